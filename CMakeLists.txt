@@ -1,0 +1,82 @@
+cmake_minimum_required(VERSION 3.18)
+project(safevln VERSION 0.1.0 LANGUAGES CXX C)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(SAFEVLN_BUILD_TESTS "Build the unit tests" ON)
+option(SAFEVLN_BUILD_BENCH "Build the Google Benchmark binaries" ON)
+option(SAFEVLN_WITH_TORCH "Build the LibTorch modules (nn and the learning parts)" ON)
+
+# Warnings apply to our targets only (third-party headers are included as SYSTEM).
+set(SAFEVLN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wno-unused-parameter)
+
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(nlohmann_json REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+# Each module is one target `safevln_<module>`; dependencies point down this list.
+set(SAFEVLN_MODULES core scene render navmesh sim sensors grid data nn agent eval)
+
+function(safevln_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(safevln_${name} ${M_SOURCES})
+  target_include_directories(safevln_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  target_compile_options(safevln_${name} PRIVATE ${SAFEVLN_WARNINGS})
+  target_link_libraries(safevln_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
+endfunction()
+
+if(SAFEVLN_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  # safevln_test(<name> SOURCES ... DEPS ... [LABELS slow])
+  function(safevln_test name)
+    cmake_parse_arguments(T "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+    add_executable(${name} ${T_SOURCES})
+    target_compile_options(${name} PRIVATE ${SAFEVLN_WARNINGS})
+    target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE
+      SAFEVLN_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+      SAFEVLN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    if(NOT T_LABELS)
+      set(T_LABELS fast)
+    endif()
+    gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  endfunction()
+endif()
+
+foreach(m ${SAFEVLN_MODULES})
+  if(EXISTS ${PROJECT_SOURCE_DIR}/src/${m}/CMakeLists.txt)
+    add_subdirectory(src/${m})
+  endif()
+endforeach()
+
+add_subdirectory(apps/safevln)
+
+if(SAFEVLN_BUILD_TESTS)
+  foreach(m ${SAFEVLN_MODULES})
+    if(EXISTS ${PROJECT_SOURCE_DIR}/tests/${m}/CMakeLists.txt)
+      add_subdirectory(tests/${m})
+    endif()
+  endforeach()
+endif()
+
+if(SAFEVLN_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

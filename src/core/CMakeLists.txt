@@ -1,0 +1,4 @@
+safevln_module(core
+  SOURCES error.cc rng.cc math.cc file_io.cc image.cc progress.cc
+  DEPS Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE_DEPS ZLIB::ZLIB PkgConfig::STB)
