@@ -22,7 +22,10 @@ void ProgressBar::Advance(size_t n, const std::string& note) {
   if (!note.empty()) note_ = note;
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_draw_).count();
-  if (since >= (tty_ ? 0.1 : 10.0) || done_ == total_) {
+  if (done_ >= total_ && !finished_) {
+    finished_ = true;
+    Draw(true);
+  } else if (since >= (tty_ ? 0.1 : 10.0) && !finished_) {
     last_draw_ = now;
     Draw(false);
   }

@@ -1,0 +1,59 @@
+// Episode metrics with the semantics of VLN-CE (references.md section 5) plus Safe-VLN's
+// navigation-collision rate. DTW is exact (the reference uses fastdtw with radius 1).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "safevln/core/math.h"
+#include "safevln/navmesh/navmesh.h"
+
+namespace safevln {
+
+struct MetricsConfig {
+  float success_distance_m = 3.0f;  // strict: success when distance < 3.0
+  float dtw_threshold_m = 3.0f;
+};
+
+// What an agent did in one episode.
+struct EpisodeTrace {
+  std::vector<Vec3f> positions;  // start pose first, then one entry per action
+  std::vector<bool> collided;    // one entry per action
+  bool called_stop = false;
+};
+
+struct EpisodeMetrics {
+  double path_length = 0;       // TL: sum of 3-D Euclidean steps
+  double distance_to_goal = 0;  // NE: geodesic from the final position
+  double oracle_success = 0;    // OSR: any position (start included) within the radius
+  double success = 0;           // SR: STOP called within the radius
+  double spl = 0;
+  double ndtw = 0;
+  double sdtw = 0;
+  double collisions = 0;        // number of colliding steps
+  double collision_rate = 0;    // N-C: colliding steps / steps
+  double steps = 0;
+};
+
+// `reference` is the ground-truth path (the _gt file's locations, or the reference path);
+// the geodesic at reset is measured from positions.front().
+EpisodeMetrics ComputeEpisodeMetrics(const EpisodeTrace& trace, const NavMesh& navmesh,
+                                     const Vec3f& goal, const std::vector<Vec3f>& reference,
+                                     const MetricsConfig& config = MetricsConfig());
+
+// Exact dynamic time warping distance with Euclidean point costs.
+double DtwDistance(const std::vector<Vec3f>& a, const std::vector<Vec3f>& b);
+// Consecutive duplicates removed (the reference deduplicates positions before DTW).
+std::vector<Vec3f> Deduplicate(const std::vector<Vec3f>& points);
+
+// Points every `spacing_m` along a polyline (its vertices kept), e.g. a dense reference path.
+std::vector<Vec3f> Densify(const std::vector<Vec3f>& polyline, float spacing_m);
+
+// Mean of every field over episodes.
+EpisodeMetrics MeanMetrics(const std::vector<EpisodeMetrics>& episodes);
+
+// Field names in ETPNav-style result files, in print order, and value access by name.
+const std::vector<std::string>& MetricNames();
+double MetricValue(const EpisodeMetrics& m, const std::string& name);
+
+}  // namespace safevln

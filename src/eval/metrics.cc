@@ -1,0 +1,119 @@
+#include "safevln/eval/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "safevln/core/check.h"
+
+namespace safevln {
+
+std::vector<Vec3f> Deduplicate(const std::vector<Vec3f>& points) {
+  std::vector<Vec3f> out;
+  for (const Vec3f& p : points) {
+    if (out.empty() || out.back() != p) out.push_back(p);
+  }
+  return out;
+}
+
+std::vector<Vec3f> Densify(const std::vector<Vec3f>& polyline, float spacing_m) {
+  SAFEVLN_CHECK(spacing_m > 0);
+  std::vector<Vec3f> out;
+  for (size_t i = 0; i < polyline.size(); ++i) {
+    if (i > 0) {
+      const Vec3f a = polyline[i - 1], d = polyline[i] - a;
+      const int n = static_cast<int>(std::ceil(d.norm() / spacing_m - 1e-4f));
+      for (int k = 1; k < n; ++k) out.push_back(a + d * (static_cast<float>(k) / n));
+    }
+    out.push_back(polyline[i]);
+  }
+  return out;
+}
+
+double DtwDistance(const std::vector<Vec3f>& a, const std::vector<Vec3f>& b) {
+  if (a.empty() || b.empty()) return std::numeric_limits<double>::infinity();
+  const size_t m = b.size();
+  std::vector<double> prev(m + 1, std::numeric_limits<double>::infinity()), cur(m + 1);
+  prev[0] = 0;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = std::numeric_limits<double>::infinity();
+    for (size_t j = 1; j <= m; ++j) {
+      const double cost = (a[i - 1] - b[j - 1]).cast<double>().norm();
+      cur[j] = cost + std::min({prev[j], cur[j - 1], prev[j - 1]});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[m];
+}
+
+EpisodeMetrics ComputeEpisodeMetrics(const EpisodeTrace& trace, const NavMesh& navmesh,
+                                     const Vec3f& goal, const std::vector<Vec3f>& reference,
+                                     const MetricsConfig& config) {
+  SAFEVLN_CHECK(!trace.positions.empty());
+  EpisodeMetrics m;
+  const double d0 = navmesh.GeodesicDistance(trace.positions.front(), goal);
+  double last = d0;
+  for (size_t i = 0; i < trace.positions.size(); ++i) {
+    // The reference recomputes the distance only when the agent moved.
+    if (i > 0 && trace.positions[i] != trace.positions[i - 1]) {
+      last = navmesh.GeodesicDistance(trace.positions[i], goal);
+      m.path_length += (trace.positions[i] - trace.positions[i - 1]).cast<double>().norm();
+    }
+    if (last < config.success_distance_m) m.oracle_success = 1;
+  }
+  m.distance_to_goal = last;
+  m.success = trace.called_stop && last < config.success_distance_m ? 1 : 0;
+  m.spl = m.success * d0 / std::max(d0, m.path_length);
+  if (!reference.empty()) {
+    const double dtw = DtwDistance(Deduplicate(trace.positions), Deduplicate(reference));
+    m.ndtw = std::exp(-dtw / (config.dtw_threshold_m * Deduplicate(reference).size()));
+  }
+  m.sdtw = m.success * m.ndtw;
+  m.steps = static_cast<double>(trace.collided.size());
+  m.collisions = static_cast<double>(std::count(trace.collided.begin(), trace.collided.end(), true));
+  m.collision_rate = m.steps > 0 ? m.collisions / m.steps : 0;
+  return m;
+}
+
+const std::vector<std::string>& MetricNames() {
+  static const std::vector<std::string> kNames = {
+      "path_length", "distance_to_goal", "oracle_success", "success", "spl", "ndtw", "sdtw",
+      "collisions", "collision_rate", "steps_taken"};
+  return kNames;
+}
+
+double MetricValue(const EpisodeMetrics& m, const std::string& name) {
+  if (name == "path_length") return m.path_length;
+  if (name == "distance_to_goal") return m.distance_to_goal;
+  if (name == "oracle_success") return m.oracle_success;
+  if (name == "success") return m.success;
+  if (name == "spl") return m.spl;
+  if (name == "ndtw") return m.ndtw;
+  if (name == "sdtw") return m.sdtw;
+  if (name == "collisions") return m.collisions;
+  if (name == "collision_rate") return m.collision_rate;
+  if (name == "steps_taken") return m.steps;
+  SAFEVLN_CHECK(false && "unknown metric");
+  return 0;
+}
+
+EpisodeMetrics MeanMetrics(const std::vector<EpisodeMetrics>& episodes) {
+  EpisodeMetrics mean;
+  if (episodes.empty()) return mean;
+  const double n = static_cast<double>(episodes.size());
+  for (const EpisodeMetrics& e : episodes) {
+    mean.path_length += e.path_length / n;
+    mean.distance_to_goal += e.distance_to_goal / n;
+    mean.oracle_success += e.oracle_success / n;
+    mean.success += e.success / n;
+    mean.spl += e.spl / n;
+    mean.ndtw += e.ndtw / n;
+    mean.sdtw += e.sdtw / n;
+    mean.collisions += e.collisions / n;
+    mean.collision_rate += e.collision_rate / n;
+    mean.steps += e.steps / n;
+  }
+  return mean;
+}
+
+}  // namespace safevln

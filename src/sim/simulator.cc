@@ -1,0 +1,123 @@
+#include "safevln/sim/simulator.h"
+
+#include "safevln/core/error.h"
+#include "safevln/core/progress.h"
+#include "safevln/navmesh/collision_rule.h"
+
+namespace safevln {
+
+const char* ActionName(Action a) {
+  switch (a) {
+    case Action::kStop: return "STOP";
+    case Action::kMoveForward: return "MOVE_FORWARD";
+    case Action::kTurnLeft: return "TURN_LEFT";
+    case Action::kTurnRight: return "TURN_RIGHT";
+  }
+  return "?";
+}
+
+void SimConfig::Validate() const {
+  if (!(forward_step_m > 0 && forward_step_m <= 2)) {
+    throw ConfigError("sim.forward_step_m", "must be in (0, 2]");
+  }
+  if (!(turn_angle_deg > 0 && turn_angle_deg <= 180)) {
+    throw ConfigError("sim.turn_angle_deg", "must be in (0, 180]");
+  }
+  if (max_actions < 1) throw ConfigError("sim.max_actions", "must be >= 1");
+  panorama.Validate();
+}
+
+Simulator::Simulator(const Mesh& mesh, NavMesh navmesh, const SimConfig& config)
+    : config_(config), navmesh_(std::move(navmesh)), ray_scene_(std::make_unique<RayScene>(mesh)) {
+  config_.Validate();
+}
+Simulator::~Simulator() = default;
+Simulator::Simulator(Simulator&&) noexcept = default;
+Simulator& Simulator::operator=(Simulator&&) noexcept = default;
+
+void Simulator::Reset(const Vec3f& position, const Quatf& rotation) {
+  if (!AllFinite(position)) ThrowInput("", "start_position", "expected 3 finite numbers");
+  if (!std::isfinite(rotation.norm()) || rotation.norm() < 1e-6f) {
+    ThrowInput("", "start_rotation", "expected a finite non-zero quaternion");
+  }
+  state_.position = position;
+  state_.rotation = rotation.normalized();
+  num_actions_ = 0;
+  episode_over_ = false;
+}
+
+StepResult Simulator::Peek(const AgentState& state, Action action) const {
+  StepResult r;
+  r.state = state;
+  if (action == Action::kStop) return r;
+  if (action == Action::kMoveForward) {
+    const Vec3f end = state.position + state.rotation * Vec3f(0, 0, -config_.forward_step_m);
+    r.state.position = navmesh_.TryStep(state.position, end, config_.allow_sliding);
+    r.collided = StepCollided(state.position, end, r.state.position);
+    return r;
+  }
+  // Turns rotate in place; the filter still runs try_step(p, p), which snaps the height.
+  const float angle = static_cast<float>(DegToRad(config_.turn_angle_deg)) *
+                      (action == Action::kTurnLeft ? 1.0f : -1.0f);
+  r.state.rotation =
+      (state.rotation * Quatf(Eigen::AngleAxisf(angle, Vec3f::UnitY()))).normalized();
+  r.state.position = navmesh_.TryStep(state.position, state.position, config_.allow_sliding);
+  return r;
+}
+
+StepResult Simulator::Step(Action action) {
+  if (episode_over_) return {state_, false, true};
+  Stopwatch watch;
+  StepResult r = Peek(state_, action);
+  state_ = r.state;
+  ++num_actions_;
+  episode_over_ = action == Action::kStop || num_actions_ >= config_.max_actions;
+  r.episode_over = episode_over_;
+  ++timings_.steps;
+  timings_.step_seconds += watch.Seconds();
+  return r;
+}
+
+Panorama Simulator::Observe() { return ObserveAt(state_); }
+
+Panorama Simulator::ObserveAt(const AgentState& state) {
+  Stopwatch watch;
+  Panorama p = RenderPanorama(*ray_scene_, state.position, state.Yaw(), config_.panorama);
+  ++timings_.renders;
+  timings_.render_seconds += watch.Seconds();
+  return p;
+}
+
+Mesh ObstacleMesh(const NavObstacle& obstacle) {
+  Mesh m;
+  const uint32_t mat = m.AddMaterial("obstacle", Vec3f(0.8f, 0.3f, 0.25f));
+  const TriangleLabel label{-1, m.ClassId("obstacle"), -1};
+  if (obstacle.shape == NavObstacle::Shape::kCylinder) {
+    m.AddCylinder(obstacle.base_center, obstacle.radius, obstacle.height, 24, mat, label);
+  } else {
+    m.AddBox(obstacle.box, mat, label);
+  }
+  return m;
+}
+
+int Simulator::AddObstacle(const NavObstacle& obstacle) {
+  ObstacleIds ids;
+  ids.nav = navmesh_.AddObstacle(obstacle);
+  if (ids.nav < 0) {
+    ThrowInput("", "obstacle", "this navmesh was loaded from a file without its source mesh, "
+               "so dynamic obstacles cannot be carved into it");
+  }
+  ids.ray = ray_scene_->AddObstacle(ObstacleMesh(obstacle));
+  obstacles_.push_back(ids);
+  return static_cast<int>(obstacles_.size() - 1);
+}
+
+bool Simulator::RemoveObstacle(int id) {
+  if (id < 0 || id >= static_cast<int>(obstacles_.size()) || !obstacles_[id]) return false;
+  navmesh_.RemoveObstacle(obstacles_[id]->nav);
+  ray_scene_->RemoveObstacle(obstacles_[id]->ray);
+  obstacles_[id].reset();
+  return true;
+}
+
+}  // namespace safevln

@@ -1,0 +1,128 @@
+// .navmesh files: round trips, Habitat version-2 settings blocks and malformed input.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+
+#include "navmesh_fixtures.h"
+#include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
+#include "safevln/core/rng.h"
+#include "safevln/navmesh/navmesh.h"
+
+namespace safevln {
+namespace {
+
+std::string TempPath(const std::string& name) { return ::testing::TempDir() + "/" + name; }
+
+void ExpectSameQueries(const NavMesh& a, const NavMesh& b) {
+  ASSERT_EQ(a.NumIslands(), b.NumIslands());
+  ASSERT_EQ(a.NumPolygons(), b.NumPolygons());
+  EXPECT_DOUBLE_EQ(a.NavigableArea(), b.NavigableArea());
+  Rng rng(11);
+  for (int i = 0; i < 50; ++i) {
+    const Vec3f p = a.RandomNavigablePoint(rng), q = a.RandomNavigablePoint(rng);
+    EXPECT_EQ(a.GeodesicDistance(p, q), b.GeodesicDistance(p, q));
+    const Vec3f e = p + Vec3f(0.3f, 0, -0.2f);
+    EXPECT_EQ(a.TryStep(p, e), b.TryStep(p, e));
+  }
+}
+
+TEST(NavMeshIoTest, SaveLoadRoundTrip) {
+  const NavMesh built = NavMesh::Build(testing_fixtures::CorridorRooms());
+  const std::string path = TempPath("corridor.navmesh");
+  built.Save(path);
+  const std::string bytes = ReadFileBytes(path);
+  int header[3];
+  std::memcpy(header, bytes.data(), sizeof(header));
+  EXPECT_EQ(header[0], 'M' << 24 | 'S' << 16 | 'E' << 8 | 'T');
+  EXPECT_EQ(header[1], 1);
+  EXPECT_EQ(header[2], 1);
+  const NavMesh loaded = NavMesh::Load(path);
+  ExpectSameQueries(built, loaded);
+  EXPECT_FALSE(loaded.CanEditObstacles());
+  NavMesh copy = NavMesh::Load(path);
+  EXPECT_EQ(copy.AddObstacle(NavObstacle::Cylinder(Vec3f(0, 0, 0), 0.3f, 1.0f)), -1);
+  // Saving the loaded mesh again gives the same bytes.
+  const std::string path2 = TempPath("corridor2.navmesh");
+  loaded.Save(path2);
+  EXPECT_EQ(ReadFileBytes(path2), bytes);
+  // Gzipped files are read transparently.
+  built.Save(path + ".gz");
+  ExpectSameQueries(built, NavMesh::Load(path + ".gz"));
+}
+
+// habitat-sim version 2 writes its NavMeshSettings struct raw after the header; both of its
+// historic layouts (56 bytes: 13 floats + 4 bools; 80 bytes: + two vec3f bounds) must load.
+TEST(NavMeshIoTest, LoadsHabitatVersion2) {
+  const NavMesh built = NavMesh::Build(testing_fixtures::PillarRoom());
+  const std::string v1 = TempPath("v1.navmesh");
+  built.Save(v1);
+  const std::string bytes = ReadFileBytes(v1);
+  for (size_t block : {size_t{56}, size_t{80}}) {
+    std::string settings(block, '\0');
+    const float f[13] = {0.05f, 0.2f, 1.5f, 0.18f, 0.2f, 45, 20, 20, 12, 1.3f, 6, 6, 1};
+    std::memcpy(&settings[0], f, sizeof(f));
+    settings[block == 56 ? 52 : 76] = 1;  // filterLowHangingObstacles on, the others off
+    std::string v2 = bytes.substr(0, 40) + settings + bytes.substr(40);
+    const int version = 2;
+    std::memcpy(&v2[4], &version, sizeof(version));
+    const std::string path = TempPath("v2_" + std::to_string(block) + ".navmesh");
+    WriteFileAtomic(path, v2);
+    const NavMesh loaded = NavMesh::Load(path);
+    ExpectSameQueries(built, loaded);
+    EXPECT_FLOAT_EQ(loaded.settings().agent_radius, 0.18f);
+    EXPECT_TRUE(loaded.settings().filter_low_hanging_obstacles);
+    EXPECT_FALSE(loaded.settings().filter_ledge_spans);
+  }
+}
+
+void ExpectInputError(const std::string& path, const std::string& field) {
+  try {
+    NavMesh::Load(path);
+    FAIL() << "expected InputError for " << path;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path);
+    if (!field.empty()) {
+      EXPECT_EQ(e.field(), field) << e.what();
+    }
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
+  }
+}
+
+TEST(NavMeshIoTest, MalformedFilesThrowInputError) {
+  const NavMesh built = NavMesh::Build(testing_fixtures::PillarRoom());
+  const std::string good = TempPath("good.navmesh");
+  built.Save(good);
+  const std::string bytes = ReadFileBytes(good);
+
+  const std::string magic = TempPath("magic.navmesh");
+  WriteFileAtomic(magic, "XSET" + bytes.substr(4));
+  ExpectInputError(magic, "magic");
+
+  const std::string version = TempPath("version.navmesh");
+  std::string v = bytes;
+  const int seven = 7;
+  std::memcpy(&v[4], &seven, sizeof(seven));
+  WriteFileAtomic(version, v);
+  ExpectInputError(version, "version");
+
+  const std::string truncated = TempPath("truncated.navmesh");
+  WriteFileAtomic(truncated, bytes.substr(0, bytes.size() / 2));
+  ExpectInputError(truncated, "tile 0");
+
+  const std::string tiny = TempPath("tiny.navmesh");
+  WriteFileAtomic(tiny, bytes.substr(0, 20));
+  ExpectInputError(tiny, "header");
+
+  std::string corrupt = bytes;
+  corrupt[40 + 8] ^= 0x55;  // first byte of the Detour tile magic
+  const std::string bad_tile = TempPath("badtile.navmesh");
+  WriteFileAtomic(bad_tile, corrupt);
+  ExpectInputError(bad_tile, "tile 0");
+
+  ExpectInputError(TempPath("does_not_exist.navmesh"), "");
+}
+
+}  // namespace
+}  // namespace safevln
