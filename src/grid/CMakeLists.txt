@@ -1,0 +1,3 @@
+safevln_module(grid
+  SOURCES occupancy_grid.cc path.cc search_state.cc astar.cc jps.cc movingai.cc grid_bench.cc
+  DEPS safevln_core)
