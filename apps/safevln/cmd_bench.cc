@@ -55,9 +55,7 @@ void AddBenchSim(CLI::App& bench) {
 }
 
 void AddBench(CLI::App& app) {
-  CLI::App* bench = app.add_subcommand("bench", "Measure the speed of the hot paths");
-  bench->require_subcommand(1);
-  AddBenchSim(*bench);
+  AddBenchSim(*GetOrAddSubcommand(app, "bench", "Measure the speed of the hot paths"));
 }
 
 const CommandRegistrar kRegistrar(90, AddBench);

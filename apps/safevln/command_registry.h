@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace CLI {
@@ -19,6 +20,11 @@ struct RegisteredCommand {
 };
 
 std::vector<RegisteredCommand>& CommandRegistry();
+
+// The subcommand `name` of `parent`, created with `description` when it does not exist yet, so
+// that several cmd_*.cc files can add their own children to one group (`gen`, `bench`, `eval`).
+CLI::App* GetOrAddSubcommand(CLI::App& parent, const std::string& name,
+                             const std::string& description);
 
 struct CommandRegistrar {
   CommandRegistrar(int order, CommandFactory add) {

@@ -12,6 +12,16 @@ std::vector<RegisteredCommand>& CommandRegistry() {
   static std::vector<RegisteredCommand> registry;
   return registry;
 }
+
+CLI::App* GetOrAddSubcommand(CLI::App& parent, const std::string& name,
+                             const std::string& description) {
+  for (CLI::App* sub : parent.get_subcommands({})) {
+    if (sub->get_name() == name) return sub;
+  }
+  CLI::App* sub = parent.add_subcommand(name, description);
+  sub->require_subcommand(1);
+  return sub;
+}
 }  // namespace safevln::cli
 
 int main(int argc, char** argv) {

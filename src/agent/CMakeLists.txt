@@ -1,0 +1,5 @@
+# Every .cc here belongs to safevln_agent; add files without editing this list.
+file(GLOB SAFEVLN_AGENT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+safevln_module(agent
+  SOURCES ${SAFEVLN_AGENT_SOURCES}
+  DEPS safevln_core safevln_sensors)

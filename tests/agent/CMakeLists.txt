@@ -1,0 +1,1 @@
+safevln_test(heatmap_test SOURCES heatmap_test.cc DEPS safevln_agent)

@@ -1,0 +1,3 @@
+safevln_test(sensors_test
+  SOURCES laser_scan_test.cc carmen_log_test.cc depth_lidar_test.cc occupancy_mask_test.cc
+  DEPS safevln_sensors)

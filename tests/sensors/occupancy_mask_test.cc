@@ -1,0 +1,153 @@
+#include "safevln/sensors/occupancy_mask.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "safevln/core/math.h"
+
+namespace safevln {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr double kDeg = kPi / 180.0;
+
+LaserScan FullScan(float fill) {
+  LaserScan s;
+  s.angle_min = 0.0f;
+  s.angle_increment = static_cast<float>(0.25 * kDeg);
+  s.ranges.assign(1440, fill);
+  s.range_min = 0.0f;
+  s.range_max = 3.0f;
+  return s;
+}
+
+int FirstOccupied(const PolarGrid& m, int row) {
+  for (int d = 0; d < PolarGrid::kNumRanges; ++d) {
+    if (m.at(row, d) != 0.0f) return d;
+  }
+  return PolarGrid::kNumRanges;
+}
+
+TEST(OccupancyMask, CellOccupiedExactlyWhenAtOrBeyondRange) {
+  // Row 0 only: cell d is occupied iff (d + 1) * 0.25 >= r.
+  for (float r : {0.1f, 0.25f, 0.26f, 1.0f, 1.6f, 2.99f, 3.0f}) {
+    LaserScan s = FullScan(kInf);
+    s.ranges[0] = r;
+    const PolarGrid m = OccupancyMask(s);
+    for (int d = 0; d < 12; ++d) {
+      EXPECT_EQ(m.at(0, d), (d + 1) * 0.25f >= r ? -1.0f : 0.0f) << "r " << r << " d " << d;
+    }
+    for (int a = 1; a < 120; ++a) EXPECT_EQ(FirstOccupied(m, a), 12) << a;
+  }
+}
+
+TEST(OccupancyMask, CounterClockwiseBeamsLandInClockwiseRows) {
+  // An obstacle 1.0 m to the LEFT (CCW +90 deg, beam 360) and 2.0 m at CCW +30 deg (beam 120):
+  // clockwise rows 90 and 110. The mirrored rows (30, 10) stay free.
+  LaserScan s = FullScan(kInf);
+  s.ranges[360] = 1.0f;
+  s.ranges[120] = 2.0f;
+  const PolarGrid m = OccupancyMask(s);
+  EXPECT_EQ(FirstOccupied(m, 90), 3);
+  EXPECT_EQ(FirstOccupied(m, 110), 7);
+  EXPECT_EQ(FirstOccupied(m, 30), 12);
+  EXPECT_EQ(FirstOccupied(m, 10), 12);
+  EXPECT_FLOAT_EQ(OccupiedProportion(m), (9.0f + 5.0f) / 1440.0f);
+}
+
+TEST(OccupancyMask, BinTakesNearestOfItsTwelveBeams) {
+  // Row a covers clockwise [3a - 1.5, 3a + 1.5) deg = CCW beams -12a - 5 .. -12a + 6.
+  LaserScan s = FullScan(2.9f);
+  const HeadingRanges far = BinScanByHeading(s);
+  for (int a = 0; a < 120; ++a) EXPECT_FLOAT_EQ(far.range[a], 2.9f);
+  s.ranges[1440 - 12 * 7 + 5] = 0.6f;  // CCW beam -79 -> clockwise 19.75 deg: row 7
+  s.ranges[1440 - 12 * 9 - 6] = 0.9f;  // CCW beam -114 -> clockwise 28.5 deg: row 10 (boundary)
+  const HeadingRanges hr = BinScanByHeading(s);
+  EXPECT_FLOAT_EQ(hr.range[7], 0.6f);
+  EXPECT_FLOAT_EQ(hr.range[10], 0.9f);
+  EXPECT_FLOAT_EQ(hr.range[9], 2.9f);
+}
+
+TEST(OccupancyMask, SensorYawOffsetRotatesRows) {
+  LaserScan s = FullScan(kInf);
+  s.ranges[0] = 1.0f;
+  MaskConfig c;
+  c.sensor_yaw_offset_rad = static_cast<float>(-30.0 * kDeg);  // sensor faces 30 deg right
+  EXPECT_EQ(FirstOccupied(OccupancyMask(s, c), 10), 3);
+  EXPECT_EQ(FirstOccupied(OccupancyMask(s, c), 0), 12);
+}
+
+TEST(OccupancyMask, PartialScanLeavesUnseenHeadingsUnmasked) {
+  // A 180 deg scanner (-90 .. +89 deg CCW, 1 deg) with every beam hitting at 0.2 m: the
+  // front half is fully occupied, the back half (no beams) is not masked.
+  LaserScan s;
+  s.angle_min = static_cast<float>(-90.0 * kDeg);
+  s.angle_increment = static_cast<float>(kDeg);
+  s.ranges.assign(180, 0.2f);
+  s.range_max = 80.0f;
+  const HeadingRanges hr = BinScanByHeading(s);
+  const PolarGrid m = MaskFromHeadingRanges(hr);
+  for (int a = 0; a < 120; ++a) {
+    const bool front = a <= 30 || a >= 90;
+    EXPECT_EQ(hr.covered[a], front) << a;
+    EXPECT_EQ(FirstOccupied(m, a), front ? 0 : 12) << a;
+  }
+  EXPECT_FLOAT_EQ(OccupiedProportion(m), 61.0f * 12.0f / 1440.0f);
+}
+
+TEST(OccupancyMask, NoReturnIsFreeAndInvalidIsIgnored) {
+  LaserScan s = FullScan(std::numeric_limits<float>::quiet_NaN());
+  s.range_min = 0.05f;
+  s.ranges[0] = -1.0f;   // invalid: dropped
+  s.ranges[1] = 0.01f;   // below range_min: dropped
+  s.ranges[360] = 7.0f;  // beyond range_max: no return
+  s.ranges[720] = kInf;
+  const HeadingRanges hr = BinScanByHeading(s);
+  EXPECT_TRUE(hr.covered[0]);  // the other beams of row 0 are NaN = no return
+  for (int a = 0; a < 120; ++a) EXPECT_TRUE(std::isinf(hr.range[a])) << a;
+  EXPECT_FLOAT_EQ(OccupiedProportion(MaskFromHeadingRanges(hr)), 0.0f);
+  LaserScan only_invalid = FullScan(-1.0f);
+  const HeadingRanges none = BinScanByHeading(only_invalid);
+  for (bool c : none.covered) EXPECT_FALSE(c);
+}
+
+TEST(FuseMasks, ClampIsUnionAndMaxAbsHalvesSingles) {
+  PolarGrid a, b;
+  a.at(0, 11) = -1.0f;
+  a.at(5, 3) = -1.0f;
+  b.at(5, 3) = -1.0f;
+  b.at(7, 0) = -1.0f;
+  const PolarGrid u = FuseMasks(a, b);
+  EXPECT_EQ(u.at(0, 11), -1.0f);
+  EXPECT_EQ(u.at(5, 3), -1.0f);
+  EXPECT_EQ(u.at(7, 0), -1.0f);
+  EXPECT_FLOAT_EQ(u.Sum(), -3.0f);
+  const PolarGrid n = FuseMasks(a, b, MaskNorm::kMaxAbs);
+  EXPECT_FLOAT_EQ(n.at(5, 3), -1.0f);
+  EXPECT_FLOAT_EQ(n.at(0, 11), -0.5f);
+  for (float v : n.data) EXPECT_TRUE(v >= -1.0f && v <= 0.0f);
+  EXPECT_FLOAT_EQ(FuseMasks(PolarGrid{}, PolarGrid{}, MaskNorm::kMaxAbs).Sum(), 0.0f);
+}
+
+TEST(OccupiedProportion, EpisodeMeanOfStepProportions) {
+  PolarGrid full, half, none;
+  full.data.fill(-1.0f);
+  for (int a = 0; a < 60; ++a) {
+    for (int d = 0; d < 12; ++d) half.at(a, d) = -1.0f;
+  }
+  EXPECT_FLOAT_EQ(OccupiedProportion(full), 1.0f);
+  EXPECT_FLOAT_EQ(OccupiedProportion(half), 0.5f);
+  OccupiedProportionMeter meter;
+  EXPECT_EQ(meter.Mean(), 0.0);
+  meter.Add(full);
+  meter.Add(half);
+  meter.Add(none);
+  meter.Add(half);
+  EXPECT_EQ(meter.steps(), 4);
+  EXPECT_DOUBLE_EQ(meter.Mean(), 0.5);
+}
+
+}  // namespace
+}  // namespace safevln
