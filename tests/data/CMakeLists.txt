@@ -1,0 +1,5 @@
+safevln_test(data_tokenizer_test SOURCES tokenizer_test.cc DEPS safevln_data)
+safevln_test(data_episode_test SOURCES episode_test.cc DEPS safevln_data)
+safevln_test(data_ground_truth_test SOURCES ground_truth_test.cc DEPS safevln_data)
+safevln_test(data_nav_graph_test SOURCES nav_graph_test.cc DEPS safevln_data)
+safevln_test(data_check_test SOURCES data_check_test.cc DEPS safevln_data)
