@@ -1,0 +1,1 @@
+safevln_test(render_test SOURCES render_test.cc DEPS safevln_render)
