@@ -1,0 +1,121 @@
+// `safevln eval` and `safevln viz episode`: agents over R2R-CE episode files.
+#include <cstdio>
+
+#include "command_registry.h"
+#include "eval_args.h"
+#include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
+#include "safevln/eval/episode_viz.h"
+
+namespace safevln::cli {
+
+void AddEvalFlags(CLI::App* c, EvalArgs& a) {
+  c->add_option("--agent", a.agent, "oracle | random | forward")->capture_default_str();
+  c->add_option("--split", a.split, "Split of the benchmark in --data-dir")->capture_default_str();
+  c->add_option("--data-dir", a.data_dir, "Benchmark root (from `safevln gen benchmark`)")
+      ->capture_default_str();
+  c->add_option("--episodes", a.episodes, "An R2R-CE episode file (.json or .json.gz)");
+  c->add_option("--scenes-dir", a.scenes_dir,
+                "Root that scene_id paths are relative to (e.g. the folder holding mp3d/)");
+  c->add_option("--gt", a.gt, "Ground-truth file for nDTW (default: <split>_gt.json.gz beside)");
+  c->add_option("--threads", a.run.num_threads, "Worker threads")->capture_default_str();
+  c->add_option("--seed", a.run.seed, "Seed of agent randomness")->capture_default_str();
+  c->add_option("--max-episodes", a.run.max_episodes, "Only the first N episodes (by id)");
+  c->add_flag("--no-sliding", [&a](int64_t) { a.run.sim.allow_sliding = false; },
+              "Stop at walls instead of sliding (RxR-CE)");
+}
+
+LoadedEpisodes LoadEvalEpisodes(const EvalArgs& a) {
+  LoadedEpisodes out;
+  std::string gt_path = a.gt;
+  if (!a.episodes.empty()) {
+    out.source = a.episodes;
+    out.scenes.scenes_dir = a.scenes_dir;
+    if (gt_path.empty()) {
+      const std::string stem = a.episodes.substr(0, a.episodes.find(".json"));
+      if (FileExists(stem + "_gt.json.gz")) gt_path = stem + "_gt.json.gz";
+    }
+  } else {
+    out.source = a.data_dir + "/" + a.split + "/" + a.split + ".json.gz";
+    out.scenes.scenes_dir = a.data_dir;
+    if (!FileExists(out.source)) {
+      ThrowInput(out.source, "--split", "episode file not found; run `safevln gen benchmark --out " +
+                 a.data_dir + "` first or pass --episodes FILE --scenes-dir DIR");
+    }
+    const std::string auto_gt = a.data_dir + "/" + a.split + "/" + a.split + "_gt.json.gz";
+    if (gt_path.empty() && FileExists(auto_gt)) gt_path = auto_gt;
+  }
+  out.file = ReadEpisodes(out.source);
+  if (!gt_path.empty()) out.gt = ReadGroundTruth(gt_path);
+  return out;
+}
+
+AgentFactory AgentByName(const std::string& name) {
+  if (!MakeBaselineAgent(name)) {
+    ThrowInput("", "--agent", "unknown agent '" + name + "' (expected oracle, random or forward)");
+  }
+  return [name] { return MakeBaselineAgent(name); };
+}
+
+namespace {
+
+void AddEval(CLI::App& app) {
+  auto a = std::make_shared<EvalArgs>();
+  auto out = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  CLI::App* c = app.add_subcommand(
+      "eval", "Run an agent over a split: per-episode JSON, aggregate table, CSV and JSON");
+  AddEvalFlags(c, *a);
+  c->add_option("--out", *out, "Output directory (default out/eval/<split>_<agent>)");
+  c->add_flag("--json", *json, "Print the aggregate as one JSON object");
+  c->callback([a, out, json] {
+    const AgentFactory factory = AgentByName(a->agent);
+    const LoadedEpisodes eps = LoadEvalEpisodes(*a);
+    a->run.progress = !*json;
+    const RunResult run = RunEpisodes(eps.file, eps.gt ? &*eps.gt : nullptr, eps.scenes, factory,
+                                      a->run);
+    const std::string name = a->episodes.empty() ? a->split : "episodes";
+    const std::string dir = out->empty() ? "out/eval/" + name + "_" + a->agent : *out;
+    const nlohmann::json meta = {{"agent", a->agent}, {"episodes_file", eps.source},
+                                 {"gt", eps.gt.has_value()}, {"seed", a->run.seed},
+                                 {"threads", a->run.num_threads},
+                                 {"sliding", a->run.sim.allow_sliding},
+                                 {"max_episodes", a->run.max_episodes}};
+    WriteRunOutputs(dir, a->agent, run, meta);
+    if (*json) {
+      std::printf("%s\n", ReadJsonFile(dir + "/metrics.json").dump().c_str());
+      return;
+    }
+    std::printf("%s\n", MetricsTable({{a->agent + " / " + name, run.mean}}).c_str());
+    std::printf("%zu episodes in %.1f s on %d threads (%.1f episodes/s); wrote %s/\n",
+                run.episodes.size(), run.seconds, run.num_threads,
+                run.episodes.size() / std::max(1e-9, run.seconds), dir.c_str());
+  });
+}
+
+void AddVizEpisode(CLI::App& app) {
+  auto a = std::make_shared<EvalArgs>();
+  auto id = std::make_shared<int>(0);
+  auto png = std::make_shared<std::string>("episode.png");
+  CLI::App* viz = GetOrAddSubcommand(app, "viz", "Pictures of scenes, episodes and heatmaps");
+  CLI::App* c = viz->add_subcommand(
+      "episode", "Top-down PNG of one episode: graph, reference path, trajectory, collisions");
+  AddEvalFlags(c, *a);
+  c->add_option("--episode-id", *id, "Episode id")->required();
+  c->add_option("--out", *png, "PNG path")->capture_default_str();
+  c->callback([a, id, png] {
+    const AgentFactory factory = AgentByName(a->agent);
+    const LoadedEpisodes eps = LoadEvalEpisodes(*a);
+    const EpisodeResult r = VisualizeEpisode(eps.file, *id, eps.gt ? &*eps.gt : nullptr,
+                                             eps.scenes, factory, a->run, *png);
+    std::printf("episode %d (%s): success %.0f, NE %.2f m, TL %.2f m, %d collisions; wrote %s\n",
+                r.episode_id, a->agent.c_str(), r.metrics.success, r.metrics.distance_to_goal,
+                r.metrics.path_length, static_cast<int>(r.metrics.collisions), png->c_str());
+  });
+}
+
+const CommandRegistrar kEval(30, AddEval);
+const CommandRegistrar kViz(70, AddVizEpisode);
+
+}  // namespace
+}  // namespace safevln::cli

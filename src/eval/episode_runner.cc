@@ -1,0 +1,212 @@
+#include "safevln/eval/episode_runner.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <exception>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
+#include "safevln/core/progress.h"
+#include "safevln/core/rng.h"
+#include "safevln/scene/loader.h"
+
+namespace safevln {
+namespace {
+
+constexpr size_t kEpisodesPerItem = 16;
+
+struct WorkItem {
+  std::string scene_id;
+  std::vector<size_t> episodes;  // indices into the sorted episode list
+};
+
+// Meshes loaded once, shared read-only by all workers.
+class MeshCache {
+ public:
+  explicit MeshCache(const SceneResolver& r) : resolver_(r) {}
+  std::shared_ptr<const Mesh> Get(const std::string& scene_id) {
+    std::lock_guard<std::mutex> lock(mu_);
+    auto& slot = meshes_[scene_id];
+    if (!slot) slot = std::make_shared<const Mesh>(LoadMesh(resolver_.MeshPath(scene_id)));
+    return slot;
+  }
+
+ private:
+  const SceneResolver& resolver_;
+  std::mutex mu_;
+  std::map<std::string, std::shared_ptr<const Mesh>> meshes_;
+};
+
+std::vector<Vec3f> ReferenceFor(const Episode& e, const GroundTruth* gt) {
+  if (gt) {
+    auto it = gt->find(e.episode_id);
+    if (it != gt->end()) return it->second.locations;
+  }
+  return Densify(e.reference_path, 0.25f);
+}
+
+EpisodeResult RunOne(Simulator& sim, NavigationAgent& agent, const Episode& e,
+                     const GroundTruth* gt, const RunConfig& cfg) {
+  EpisodeResult r;
+  r.episode_id = e.episode_id;
+  r.scene_id = e.scene_id;
+  if (e.goals.empty()) ThrowInput(e.scene_id, "goals", "episode has no goal");
+  sim.Reset(e.start_position, e.start_rotation);
+  agent.Reset(sim, {&e, DeriveSeed(cfg.seed, static_cast<uint64_t>(e.episode_id))});
+  r.trace.positions.push_back(sim.state().position);
+  while (!sim.episode_over()) {
+    const Action a = agent.Act(sim);
+    const StepResult s = sim.Step(a);
+    r.trace.positions.push_back(s.state.position);
+    r.trace.collided.push_back(s.collided);
+    r.trace.called_stop = a == Action::kStop;
+  }
+  r.metrics = ComputeEpisodeMetrics(r.trace, sim.navmesh(), e.goals.front().position,
+                                    ReferenceFor(e, gt), cfg.metrics);
+  r.agent_stats = agent.EpisodeStats();
+  return r;
+}
+
+}  // namespace
+
+std::string SceneResolver::MeshPath(const std::string& scene_id) const {
+  return scenes_dir.empty() ? scene_id : scenes_dir + "/" + scene_id;
+}
+
+std::string SceneResolver::NavMeshPath(const std::string& scene_id) const {
+  const std::string mesh = MeshPath(scene_id);
+  return mesh.substr(0, mesh.find_last_of('.')) + ".navmesh";
+}
+
+void RunConfig::Validate() const {
+  if (num_threads < 1) throw ConfigError("eval.num_threads", "must be >= 1");
+  sim.Validate();
+}
+
+RunResult RunEpisodes(const EpisodeFile& file, const GroundTruth* gt, const SceneResolver& scenes,
+                      const AgentFactory& make_agent, const RunConfig& cfg) {
+  cfg.Validate();
+  std::vector<const Episode*> sorted;
+  for (const Episode& e : file.episodes) sorted.push_back(&e);
+  std::sort(sorted.begin(), sorted.end(),
+            [](const Episode* a, const Episode* b) { return a->episode_id < b->episode_id; });
+  if (cfg.max_episodes >= 0 && sorted.size() > static_cast<size_t>(cfg.max_episodes)) {
+    sorted.resize(cfg.max_episodes);
+  }
+  std::map<std::string, std::vector<size_t>> by_scene;
+  for (size_t i = 0; i < sorted.size(); ++i) by_scene[sorted[i]->scene_id].push_back(i);
+  std::vector<WorkItem> items;
+  for (const auto& [scene, idx] : by_scene) {
+    if (!FileExists(scenes.MeshPath(scene))) {
+      ThrowInput(scenes.MeshPath(scene), "scene_id", "scene file not found (from episode " +
+                 std::to_string(sorted[idx.front()]->episode_id) + "; check --scenes-dir)");
+    }
+    for (size_t k = 0; k < idx.size(); k += kEpisodesPerItem) {
+      items.push_back({scene, std::vector<size_t>(idx.begin() + k,
+                                                  idx.begin() + std::min(idx.size(), k + kEpisodesPerItem))});
+    }
+  }
+
+  RunResult run;
+  run.episodes.resize(sorted.size());
+  run.num_threads = std::max(1, std::min<int>(cfg.num_threads, static_cast<int>(items.size())));
+  MeshCache meshes(scenes);
+  std::atomic<size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::exception_ptr error;
+  std::mutex error_mu;
+  ProgressBar bar("episodes", sorted.size(), cfg.progress);
+  Stopwatch watch;
+  auto worker = [&] {
+    std::string current_scene;
+    std::unique_ptr<Simulator> sim;
+    std::unique_ptr<NavigationAgent> agent = make_agent();
+    try {
+      for (size_t i = next++; i < items.size() && !failed; i = next++) {
+        const WorkItem& item = items[i];
+        if (item.scene_id != current_scene) {
+          const auto mesh = meshes.Get(item.scene_id);
+          const std::string nav_path = scenes.NavMeshPath(item.scene_id);
+          NavMesh nav = !cfg.build_navmesh && FileExists(nav_path) ? NavMesh::Load(nav_path)
+                                                                   : NavMesh::Build(*mesh);
+          sim = std::make_unique<Simulator>(*mesh, std::move(nav), cfg.sim);
+          current_scene = item.scene_id;
+        }
+        for (size_t idx : item.episodes) {
+          run.episodes[idx] = RunOne(*sim, *agent, *sorted[idx], gt, cfg);
+          bar.Advance(1);
+        }
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mu);
+      if (!error) error = std::current_exception();
+      failed = true;
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 0; t < run.num_threads; ++t) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+  bar.Finish();
+  run.seconds = watch.Seconds();
+  std::vector<EpisodeMetrics> all;
+  for (const auto& e : run.episodes) all.push_back(e.metrics);
+  run.mean = MeanMetrics(all);
+  return run;
+}
+
+nlohmann::json EpisodeResultJson(const EpisodeResult& r) {
+  nlohmann::json j;
+  for (const std::string& name : MetricNames()) j[name] = MetricValue(r.metrics, name);
+  j["scene_id"] = r.scene_id;
+  for (const auto& [k, v] : r.agent_stats.items()) j[k] = v;
+  return j;
+}
+
+std::string MetricsTable(const std::vector<std::pair<std::string, EpisodeMetrics>>& rows) {
+  std::ostringstream s;
+  s << "| run | TL (m) | NE (m) | OSR | SR | SPL | nDTW* | sDTW* | N-C | steps |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|\n";
+  char buf[256];
+  for (const auto& [name, m] : rows) {
+    std::snprintf(buf, sizeof(buf),
+                  "| %s | %.2f | %.2f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n",
+                  name.c_str(), m.path_length, m.distance_to_goal, 100 * m.oracle_success,
+                  100 * m.success, 100 * m.spl, 100 * m.ndtw, 100 * m.sdtw,
+                  100 * m.collision_rate, m.steps);
+    s << buf;
+  }
+  s << "\nOSR, SR, SPL, nDTW, sDTW and N-C in %. *DTW is exact (the reference uses fastdtw).\n";
+  return s.str();
+}
+
+void WriteRunOutputs(const std::string& dir, const std::string& name, const RunResult& run,
+                     const nlohmann::json& meta) {
+  MakeDirs(dir);
+  nlohmann::json results = nlohmann::json::object();
+  std::ostringstream csv;
+  csv << "episode_id";
+  for (const std::string& n : MetricNames()) csv << "," << n;
+  csv << "\n";
+  for (const EpisodeResult& e : run.episodes) {
+    results[std::to_string(e.episode_id)] = EpisodeResultJson(e);
+    csv << e.episode_id;
+    for (const std::string& n : MetricNames()) csv << "," << MetricValue(e.metrics, n);
+    csv << "\n";
+  }
+  nlohmann::json aggregate;
+  for (const std::string& n : MetricNames()) aggregate[n] = MetricValue(run.mean, n);
+  nlohmann::json summary = {{"name", name}, {"episodes", run.episodes.size()},
+                            {"aggregate", aggregate}, {"seconds", run.seconds},
+                            {"threads", run.num_threads}, {"dtw", "exact"}, {"meta", meta}};
+  WriteJsonFile(dir + "/results.json", results);
+  WriteFileAtomic(dir + "/metrics.csv", csv.str());
+  WriteFileAtomic(dir + "/table.md", MetricsTable({{name, run.mean}}));
+  WriteJsonFile(dir + "/metrics.json", summary);
+}
+
+}  // namespace safevln

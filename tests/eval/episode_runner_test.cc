@@ -1,0 +1,113 @@
+#include "safevln/eval/episode_runner.h"
+
+#include <gtest/gtest.h>
+
+#include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
+#include "safevln/scene/house_generator.h"
+#include "safevln/scene/loader.h"
+#include "safevln/sim/point_episode.h"
+
+namespace safevln {
+namespace {
+
+// Two generated houses saved as PLY with 6 point-goal episodes each.
+class RunnerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string(::testing::TempDir() + "/runner_test");
+    MakeDirs(*dir_ + "/scenes");
+    int id = 0;
+    for (int h = 0; h < 2; ++h) {
+      Rng rng(100 + h);
+      const Mesh house = GenerateHouse(HouseConfig(), rng);
+      const std::string scene_id = "scenes/h" + std::to_string(h) + ".ply";
+      SavePly(house, *dir_ + "/" + scene_id);
+      const NavMesh nav = NavMesh::Build(house);
+      for (int k = 0; k < 6; ++k) {
+        const auto p = SamplePointEpisode(nav, rng, 4, 15);
+        ASSERT_TRUE(p);
+        Episode e;
+        e.episode_id = id++;
+        e.trajectory_id = e.episode_id;
+        e.scene_id = scene_id;
+        e.start_position = p->start;
+        e.start_rotation = QuatFromYaw(p->start_yaw_rad);
+        e.goals = {{p->goal, 3.0f}};
+        e.reference_path = p->shortest_path;
+        e.geodesic_distance = p->geodesic_m;
+        file_.episodes.push_back(e);
+      }
+    }
+  }
+  static RunResult Run(const std::string& agent, int threads) {
+    RunConfig cfg;
+    cfg.num_threads = threads;
+    cfg.progress = false;
+    cfg.seed = 3;
+    return RunEpisodes(file_, nullptr, {*dir_}, [agent] { return MakeBaselineAgent(agent); }, cfg);
+  }
+  static std::string* dir_;
+  static EpisodeFile file_;
+};
+std::string* RunnerTest::dir_ = nullptr;
+EpisodeFile RunnerTest::file_;
+
+TEST_F(RunnerTest, OracleSucceedsRandomDoesNot) {
+  const RunResult oracle = Run("oracle", 2);
+  ASSERT_EQ(oracle.episodes.size(), 12u);
+  EXPECT_GE(oracle.mean.success, 0.95);
+  EXPECT_LT(oracle.mean.distance_to_goal, 0.6);
+  const RunResult random = Run("random", 2);
+  EXPECT_LT(random.mean.success, oracle.mean.success - 0.4);
+  for (size_t i = 1; i < oracle.episodes.size(); ++i) {
+    EXPECT_LT(oracle.episodes[i - 1].episode_id, oracle.episodes[i].episode_id);
+  }
+}
+
+TEST_F(RunnerTest, ResultsDoNotDependOnThreadCount) {
+  const RunResult a = Run("random", 1), b = Run("random", 2);
+  ASSERT_EQ(a.episodes.size(), b.episodes.size());
+  for (size_t i = 0; i < a.episodes.size(); ++i) {
+    EXPECT_EQ(a.episodes[i].trace.positions, b.episodes[i].trace.positions);
+    EXPECT_EQ(EpisodeResultJson(a.episodes[i]), EpisodeResultJson(b.episodes[i]));
+  }
+}
+
+TEST_F(RunnerTest, ForwardAgentTakesItsStepsThenStops) {
+  const RunResult r = Run("forward", 2);
+  for (const auto& e : r.episodes) {
+    EXPECT_EQ(e.trace.collided.size(), 41u);
+    EXPECT_TRUE(e.trace.called_stop);
+  }
+}
+
+TEST_F(RunnerTest, MissingSceneNamesTheFile) {
+  EpisodeFile broken = file_;
+  broken.episodes[0].scene_id = "scenes/missing.ply";
+  RunConfig cfg;
+  cfg.progress = false;
+  try {
+    RunEpisodes(broken, nullptr, {*dir_}, [] { return MakeBaselineAgent("oracle"); }, cfg);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.file().find("scenes/missing.ply"), std::string::npos);
+  }
+}
+
+TEST_F(RunnerTest, OutputsAreWrittenAndComplete) {
+  const RunResult r = Run("oracle", 2);
+  const std::string out = *dir_ + "/out";
+  WriteRunOutputs(out, "oracle", r, {{"seed", 3}});
+  const nlohmann::json results = ReadJsonFile(out + "/results.json");
+  EXPECT_EQ(results.size(), 12u);
+  for (const char* key : {"steps_taken", "distance_to_goal", "success", "oracle_success",
+                          "path_length", "collisions", "spl", "ndtw", "sdtw"}) {
+    EXPECT_TRUE(results["0"].contains(key)) << key;
+  }
+  const nlohmann::json m = ReadJsonFile(out + "/metrics.json");
+  EXPECT_DOUBLE_EQ(m["aggregate"]["success"].get<double>(), r.mean.success);
+}
+
+}  // namespace
+}  // namespace safevln
