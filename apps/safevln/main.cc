@@ -1,4 +1,6 @@
 // safevln: collision-safe vision-and-language navigation in continuous environments.
+#include <malloc.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -25,6 +27,10 @@ CLI::App* GetOrAddSubcommand(CLI::App& parent, const std::string& name,
 }  // namespace safevln::cli
 
 int main(int argc, char** argv) {
+  // glibc's default malloc returns big buffers to the OS after every use, so LibTorch page-faults
+  // on each training step (3-5x slower, toolchain.md); these are GLIBC_TUNABLES' values.
+  mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+  mallopt(M_TRIM_THRESHOLD, static_cast<int>(2147483647));
   CLI::App app{
       "safevln: collision-safe vision-and-language navigation (Safe-VLN) in continuous 3-D "
       "indoor scenes"};
