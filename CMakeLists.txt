@@ -61,6 +61,9 @@ if(SAFEVLN_BUILD_TESTS)
   endfunction()
 endif()
 
+# Developers may leave modules out of a build tree (e.g. -DSAFEVLN_SKIP_MODULES=nn).
+set(SAFEVLN_SKIP_MODULES "" CACHE STRING "Modules not to build (semicolon-separated)")
+list(REMOVE_ITEM SAFEVLN_MODULES ${SAFEVLN_SKIP_MODULES})
 foreach(m ${SAFEVLN_MODULES})
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${m}/CMakeLists.txt)
     add_subdirectory(src/${m})
