@@ -80,6 +80,10 @@ if(SAFEVLN_BUILD_TESTS)
   endforeach()
 endif()
 
+if(SAFEVLN_BUILD_TESTS)
+  add_subdirectory(tests/cli)
+endif()
+
 if(SAFEVLN_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()

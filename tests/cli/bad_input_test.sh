@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Bad input through the real CLI: each case must exit non-zero with exactly one line on stderr
+# that names the offending file, and must leave no output file behind.
+set -u
+BIN=$1
+DATA=$2
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+fail=0
+
+expect_error() {  # expect_error <needle-in-message> <command...>
+  local needle=$1; shift
+  "$@" >"$TMP/out" 2>"$TMP/err"
+  local rc=$?
+  local lines
+  lines=$(grep -c . "$TMP/err")
+  if [ $rc -eq 0 ] || [ "$lines" -ne 1 ] || ! grep -qF -- "$needle" "$TMP/err"; then
+    echo "FAIL (rc=$rc, $lines stderr lines, want '$needle'): $*"; cat "$TMP/err"; fail=1
+  else
+    echo "ok: $(cat "$TMP/err")"
+  fi
+}
+
+# Truncated GLB.
+head -c 5000 "$DATA/scenes/simple_room.glb" > "$TMP/trunc.glb"
+expect_error "trunc.glb" "$BIN" scene info "$TMP/trunc.glb"
+# Garbage OBJ.
+printf 'v 0 0 zero\nf 1 2 3\n' > "$TMP/bad.obj"
+expect_error "bad.obj" "$BIN" scene info "$TMP/bad.obj"
+# NaN vertex.
+printf 'v 0 0 0\nv nan 0 0\nv 0 0 1\nf 1 2 3\n' > "$TMP/nan.obj"
+expect_error "nan.obj" "$BIN" scene info "$TMP/nan.obj"
+# A mesh with no walkable floor (one vertical wall).
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n' > "$TMP/wall.obj"
+expect_error "no navigable area" "$BIN" scene info "$TMP/wall.obj"
+# A .navmesh with a wrong magic beside a valid scene.
+cp "$DATA/scenes/simple_room.glb" "$TMP/room.glb"
+head -c 200 /dev/zero | tr '\0' 'x' > "$TMP/room.navmesh"
+expect_error "room.navmesh: magic" "$BIN" scene info "$TMP/room.glb" --up y
+# Truncated gzip episode file and a malformed episode.
+head -c 20000 "$DATA/r2r-ce/val_unseen.json.gz" > "$TMP/val.json.gz"
+expect_error "val.json.gz" "$BIN" data check "$TMP/val.json.gz"
+# The real file with episode index 3's start_rotation cut to 3 numbers: the error names the
+# file, the episode and the field.
+gunzip -c "$DATA/r2r-ce/val_unseen.json.gz" |
+  sed -E '0,/"start_rotation": \[[^],]*, /s//"start_rotation": [/' > "$TMP/ep.json"
+expect_error "start_rotation" "$BIN" eval --episodes "$TMP/ep.json" --scenes-dir "$TMP"
+# A map with ragged rows.
+printf 'type octile\nheight 2\nwidth 3\nmap\n...\n..\n' > "$TMP/bad.map"
+printf 'version 1\n' > "$TMP/bad.scen"
+expect_error "bad.map" "$BIN" grid solve "$TMP/bad.map" "$TMP/bad.scen"
+# No half-written outputs were left in the temp dir.
+if ls "$TMP" | grep -q '\.tmp\.'; then echo "FAIL: temp files left"; fail=1; fi
+exit $fail
