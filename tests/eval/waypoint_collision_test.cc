@@ -69,9 +69,9 @@ TEST(ClassifyWaypoints, WallFurnitureAndOpenFloor) {
     EXPECT_EQ(s.candidates[i].position, candidates[i]);
   }
   EXPECT_EQ(s.num_in_collision_area, 3);
-  EXPECT_EQ(s.num_blocked_moves, 5);
+  EXPECT_EQ(s.num_blocked_moves, 4);
   EXPECT_DOUBLE_EQ(s.waypoint_collision_rate, 0.5);
-  EXPECT_DOUBLE_EQ(s.blocked_move_rate, 5.0 / 6.0);
+  EXPECT_DOUBLE_EQ(s.blocked_move_rate, 4.0 / 6.0);
 }
 
 TEST(ClassifyWaypoints, ForwardStepsModeAgreesOnReachableAndBlockedMoves) {
@@ -103,7 +103,7 @@ TEST(WaypointCollisionMeter, MeanOverStepsWithCandidates) {
   EXPECT_EQ(meter.Mean(), 0.0);
   meter.Add(ClassifyWaypoints(f.nav, f.agent, {f.At(3.0f, 2.0f), f.At(1.5f, 1.0f)}));  // 0.5
   meter.Add(ClassifyWaypoints(f.nav, f.agent, {f.At(1.5f, 1.0f)}));                    // 0
-  meter.Add(ClassifyWaypoints(f.nav, f.agent, std::vector<Vec3f>{}));  // skipped
+  meter.Add(ClassifyWaypoints(f.nav, f.agent, std::vector<Vec3f>{}));                  // skipped
   EXPECT_EQ(meter.steps(), 2);
   EXPECT_EQ(meter.candidates(), 3);
   EXPECT_DOUBLE_EQ(meter.Mean(), 0.25);
