@@ -101,8 +101,8 @@ bool SegmentHitsRect(const Vec3f& a, const Vec3f& b, const Aabb& r) {
 std::optional<int> SceneSemantics::RoomAt(const Vec3f& p, float margin) const {
   for (size_t i = 0; i < rooms.size(); ++i) {
     const Aabb& b = rooms[i].bounds;
-    if (p.x() >= b.min.x() + margin && p.x() <= b.max.x() - margin &&
-        p.z() >= b.min.z() + margin && p.z() <= b.max.z() - margin) {
+    if (p.x() >= b.min.x() + margin && p.x() <= b.max.x() - margin && p.z() >= b.min.z() + margin &&
+        p.z() <= b.max.z() - margin) {
       return static_cast<int>(i);
     }
   }
@@ -122,8 +122,8 @@ bool SceneSemantics::operator==(const SceneSemantics& o) const {
   }
   for (size_t i = 0; i < objects.size(); ++i) {
     const SceneObject &a = objects[i], &b = o.objects[i];
-    if (a.instance_id != b.instance_id || a.class_name != b.class_name ||
-        a.room_id != b.room_id || a.bounds.min != b.bounds.min || a.bounds.max != b.bounds.max) {
+    if (a.instance_id != b.instance_id || a.class_name != b.class_name || a.room_id != b.room_id ||
+        a.bounds.min != b.bounds.min || a.bounds.max != b.bounds.max) {
       return false;
     }
   }
@@ -162,7 +162,8 @@ float HorizontalDistanceToBox(const Vec3f& p, const Aabb& box) {
 
 float HorizontalSegmentBoxDistance(const Vec3f& a, const Vec3f& b, const Aabb& box) {
   if (SegmentHitsRect(a, b, box)) return 0.0f;
-  float d = std::min(PointRectDistance2D(a.x(), a.z(), box), PointRectDistance2D(b.x(), b.z(), box));
+  float d =
+      std::min(PointRectDistance2D(a.x(), a.z(), box), PointRectDistance2D(b.x(), b.z(), box));
   for (float x : {box.min.x(), box.max.x()}) {
     for (float z : {box.min.z(), box.max.z()}) d = std::min(d, PointSegmentDistance2D(x, z, a, b));
   }
@@ -175,13 +176,17 @@ ordered_json SemanticsToJson(const SceneSemantics& s) {
   j["rooms"] = ordered_json::array();
   for (size_t i = 0; i < s.rooms.size(); ++i) {
     const Room& r = s.rooms[i];
-    j["rooms"].push_back({{"id", i}, {"type", r.type}, {"min", VecJson(r.bounds.min)},
+    j["rooms"].push_back({{"id", i},
+                          {"type", r.type},
+                          {"min", VecJson(r.bounds.min)},
                           {"max", VecJson(r.bounds.max)}});
   }
   j["objects"] = ordered_json::array();
   for (const SceneObject& o : s.objects) {
-    j["objects"].push_back({{"instance_id", o.instance_id}, {"class", o.class_name},
-                            {"room_id", o.room_id}, {"min", VecJson(o.bounds.min)},
+    j["objects"].push_back({{"instance_id", o.instance_id},
+                            {"class", o.class_name},
+                            {"room_id", o.room_id},
+                            {"min", VecJson(o.bounds.min)},
                             {"max", VecJson(o.bounds.max)}});
   }
   return j;
@@ -197,7 +202,8 @@ SceneSemantics SemanticsFromJson(const json& j, const std::string& file) {
   const json& rooms = p.Array(j, "rooms");
   for (size_t i = 0; i < rooms.size(); ++i) {
     const std::string where = "rooms[" + std::to_string(i) + "]";
-    if (p.Int(rooms[i], "id", where) != static_cast<int>(i)) p.Fail(where + ".id", "expected " + std::to_string(i));
+    if (p.Int(rooms[i], "id", where) != static_cast<int>(i))
+      p.Fail(where + ".id", "expected " + std::to_string(i));
     Room r;
     r.type = p.String(rooms[i], "type", where);
     r.bounds.min = p.Vec(rooms[i], "min", where);

@@ -1,0 +1,293 @@
+// GenerateBenchmark: schedules the houses (optionally on threads; each house is independent and
+// seeded by DeriveSeed(seed, house index), so output does not depend on the schedule), then
+// numbers episodes, builds the vocab and writes every split.
+#include "safevln/data/benchmark.h"
+
+#include <atomic>
+#include <cstdio>
+#include <exception>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "benchmark_internal.h"
+#include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
+#include "safevln/core/progress.h"
+#include "safevln/data/episode.h"
+
+namespace safevln {
+namespace {
+
+using benchmark_internal::SceneBundle;
+using benchmark_internal::Trajectory;
+using nlohmann::ordered_json;
+
+constexpr const char* kSplits[] = {"train", "val_seen", "val_unseen", "test", "tiny"};
+constexpr int kNumSplits = 5;
+constexpr uint64_t kTinyHouseIndex = 1000000;
+constexpr uint64_t kPathStream = 2;
+
+struct HouseJob {
+  std::string name;
+  uint64_t seed = 0;
+  std::vector<std::pair<int, int>> requests;  // (split, number of paths), sampled in order
+};
+
+struct HouseResult {
+  std::vector<std::pair<int, std::vector<Trajectory>>> splits;
+};
+
+std::string HouseName(int index) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "house_%03d", index);
+  return buf;
+}
+
+std::vector<HouseJob> PlanHouses(const BenchmarkConfig& c) {
+  std::vector<HouseJob> jobs;
+  int index = 0;
+  auto add = [&](int n, std::vector<std::pair<int, int>> requests) {
+    for (int k = 0; k < n; ++k, ++index) {
+      jobs.push_back(
+          {HouseName(index), DeriveSeed(c.seed, static_cast<uint64_t>(index)), requests});
+    }
+  };
+  add(c.houses_train, {{0, c.paths_per_house_train}, {1, c.paths_per_house_val_seen}});
+  add(c.houses_val_unseen, {{2, c.paths_per_house_unseen}});
+  add(c.houses_test, {{3, c.paths_per_house_unseen}});
+  if (c.tiny)
+    jobs.push_back({"tiny_000", DeriveSeed(c.seed, kTinyHouseIndex), {{4, c.paths_tiny}}});
+  return jobs;
+}
+
+HouseResult RunHouse(const HouseJob& job, const BenchmarkConfig& cfg) {
+  SceneBundle scene =
+      benchmark_internal::BuildScene(cfg.out_dir + "/scenes", job.name, job.seed, cfg);
+  std::set<std::pair<int, int>> used;
+  HouseResult r;
+  for (const auto& [split, count] : job.requests) {
+    Rng rng(DeriveSeed(DeriveSeed(job.seed, kPathStream), static_cast<uint64_t>(split)));
+    std::vector<Trajectory> trajectories;
+    for (const auto& path : benchmark_internal::SamplePaths(scene, count, cfg, rng, used)) {
+      Trajectory t = benchmark_internal::MakeTrajectory(scene, path, cfg, rng);
+      if (!t.instructions.empty()) trajectories.push_back(std::move(t));
+    }
+    r.splits.push_back({split, std::move(trajectories)});
+  }
+  return r;
+}
+
+std::vector<HouseResult> RunHouses(const std::vector<HouseJob>& jobs, const BenchmarkConfig& cfg) {
+  std::vector<HouseResult> results(jobs.size());
+  ProgressBar bar("houses", jobs.size(), cfg.progress);
+  std::atomic<size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mu;
+  auto worker = [&] {
+    for (size_t i = next++; i < jobs.size(); i = next++) {
+      try {
+        results[i] = RunHouse(jobs[i], cfg);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mu);
+        if (!error) error = std::current_exception();
+        next = jobs.size();
+      }
+      bar.Advance(1, jobs[i].name);
+    }
+  };
+  std::vector<std::thread> pool;
+  const int n = std::max(1, std::min<int>(cfg.threads, static_cast<int>(jobs.size())));
+  for (int k = 1; k < n; ++k) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  bar.Finish();
+  if (error) std::rethrow_exception(error);
+  return results;
+}
+
+struct SplitOutput {
+  EpisodeFile episodes;
+  GroundTruth gt;
+  ordered_json meta = ordered_json::object();
+  SplitSummary summary;
+  std::vector<std::string> texts;
+};
+
+}  // namespace
+
+void BenchmarkConfig::Validate() const {
+  if (out_dir.empty()) throw ConfigError("benchmark.out_dir", "must not be empty");
+  if (houses_train < 0 || houses_val_unseen < 0 || houses_test < 0) {
+    throw ConfigError("benchmark.houses", "counts must be >= 0");
+  }
+  if (paths_per_house_train < 0 || paths_per_house_val_seen < 0 || paths_per_house_unseen < 0 ||
+      paths_tiny < 0) {
+    throw ConfigError("benchmark.paths_per_house", "counts must be >= 0");
+  }
+  if (instructions_per_path < 1)
+    throw ConfigError("benchmark.instructions_per_path", "must be >= 1");
+  if (min_edges < 1 || max_edges < min_edges) {
+    throw ConfigError("benchmark.edges", "need 1 <= min_edges <= max_edges");
+  }
+  if (!(min_geodesic_m >= 0) || !(max_geodesic_m > min_geodesic_m)) {
+    throw ConfigError("benchmark.geodesic", "need 0 <= min_geodesic_m < max_geodesic_m");
+  }
+  if (!(cross_room_fraction >= 0 && cross_room_fraction <= 1)) {
+    throw ConfigError("benchmark.cross_room_fraction", "must be in [0, 1]");
+  }
+  if (threads < 1) throw ConfigError("benchmark.threads", "must be >= 1");
+  house.Validate();
+  navmesh.Validate();
+  graph.Validate();
+  instructions.Validate();
+  sim.Validate();
+}
+
+ordered_json BenchmarkConfigToJson(const BenchmarkConfig& c) {
+  ordered_json j;
+  j["seed"] = c.seed;
+  j["houses_train"] = c.houses_train;
+  j["houses_val_unseen"] = c.houses_val_unseen;
+  j["houses_test"] = c.houses_test;
+  j["tiny"] = c.tiny;
+  j["paths_per_house_train"] = c.paths_per_house_train;
+  j["paths_per_house_val_seen"] = c.paths_per_house_val_seen;
+  j["paths_per_house_unseen"] = c.paths_per_house_unseen;
+  j["paths_tiny"] = c.paths_tiny;
+  j["instructions_per_path"] = c.instructions_per_path;
+  j["edges"] = {c.min_edges, c.max_edges};
+  j["geodesic_m"] = {c.min_geodesic_m, c.max_geodesic_m};
+  j["cross_room_fraction"] = c.cross_room_fraction;
+  j["house"] = {{"min_rooms", c.house.min_rooms},
+                {"max_rooms", c.house.max_rooms},
+                {"room_area_m2", c.house.room_area_m2},
+                {"furniture_density", c.house.furniture_density},
+                {"pit_probability", c.house.pit_probability}};
+  j["navmesh"] = {{"agent_radius", c.navmesh.agent_radius},
+                  {"agent_height", c.navmesh.agent_height},
+                  {"cell_size", c.navmesh.cell_size}};
+  j["nav_graph"] = {{"min_spacing_m", c.graph.min_spacing_m},
+                    {"max_edge_m", c.graph.max_edge_m},
+                    {"max_visible_m", c.graph.max_visible_m},
+                    {"camera_height_m", c.graph.camera_height_m},
+                    {"min_clearance_m", c.graph.min_clearance_m}};
+  j["instructions"] = {{"landmark_radius_m", c.instructions.landmark_radius_m},
+                       {"stop_radius_m", c.instructions.stop_radius_m},
+                       {"words", {c.instructions.min_words, c.instructions.max_words}}};
+  j["oracle"] = {{"goal_radius_m", c.follower.goal_radius_m},
+                 {"forward_step_m", c.sim.forward_step_m},
+                 {"turn_angle_deg", c.sim.turn_angle_deg},
+                 {"allow_sliding", c.sim.allow_sliding},
+                 {"max_actions", c.sim.max_actions}};
+  j["scene_id"] = "scenes/<name>/<name>.ply relative to the benchmark root";
+  return j;
+}
+
+std::string BenchmarkSceneId(const std::string& name) {
+  return "scenes/" + name + "/" + name + ".ply";
+}
+
+std::string BenchmarkSplitFile(const std::string& root, const std::string& split,
+                               const std::string& suffix) {
+  return root + "/" + split + "/" + split + suffix;
+}
+
+HouseFiles WriteHouse(const std::string& scenes_dir, const std::string& name, uint64_t seed,
+                      const BenchmarkConfig& config) {
+  return benchmark_internal::BuildScene(scenes_dir, name, seed, config).files;
+}
+
+BenchmarkSummary GenerateBenchmark(const BenchmarkConfig& cfg) {
+  cfg.Validate();
+  const Stopwatch watch;
+  MakeDirs(cfg.out_dir + "/scenes");
+  const std::vector<HouseJob> jobs = PlanHouses(cfg);
+  const std::vector<HouseResult> results = RunHouses(jobs, cfg);
+
+  std::vector<SplitOutput> out(kNumSplits);
+  std::vector<std::vector<const Trajectory*>> by_split(kNumSplits);
+  for (size_t h = 0; h < jobs.size(); ++h) {
+    for (const auto& [split, trajectories] : results[h].splits) {
+      out[static_cast<size_t>(split)].summary.scenes.push_back(jobs[h].name);
+      for (const Trajectory& t : trajectories) by_split[static_cast<size_t>(split)].push_back(&t);
+    }
+  }
+  std::vector<std::string> train_texts, all_texts;
+  for (int s = 0; s < kNumSplits; ++s) {
+    for (const Trajectory* t : by_split[static_cast<size_t>(s)]) {
+      for (const GeneratedInstruction& g : t->instructions) {
+        (s == 0 ? train_texts : all_texts).push_back(g.text);
+      }
+    }
+  }
+  all_texts.insert(all_texts.end(), train_texts.begin(), train_texts.end());
+  const Vocab vocab = BuildVocab(train_texts.empty() ? all_texts : train_texts);
+
+  BenchmarkSummary summary;
+  for (int s = 0; s < kNumSplits; ++s) {
+    SplitOutput& o = out[static_cast<size_t>(s)];
+    o.summary.name = kSplits[s];
+    if (o.summary.scenes.empty()) continue;
+    o.episodes.vocab = vocab;
+    int episode_id = 0, trajectory_id = 0;
+    double geo = 0, words = 0;
+    for (const Trajectory* t : by_split[static_cast<size_t>(s)]) {
+      ++trajectory_id;
+      o.summary.oracle_successes += t->oracle_success;
+      for (size_t k = 0; k < t->instructions.size(); ++k) {
+        const GeneratedInstruction& g = t->instructions[k];
+        Episode e;
+        e.episode_id = ++episode_id;
+        e.trajectory_id = trajectory_id;
+        e.scene_id = BenchmarkSceneId(t->scene);
+        e.start_position = t->reference.front();
+        e.start_rotation = QuatFromYaw(t->path.start_yaw);
+        e.goals = {Goal{t->reference.back(), 3.0f}};
+        e.instruction.instruction_text = g.text;
+        e.instruction.instruction_tokens = InstructionTokens(vocab, g.text);
+        e.reference_path = t->reference;
+        e.geodesic_distance = t->path.geodesic_m;
+        o.episodes.episodes.push_back(e);
+        o.gt[e.episode_id] = t->gt;
+        o.meta[std::to_string(e.episode_id)] = t->meta[k];
+        geo += t->path.geodesic_m;
+        words += CountWords(g.text);
+      }
+    }
+    o.summary.trajectories = trajectory_id;
+    o.summary.episodes = episode_id;
+    o.summary.mean_geodesic_m = episode_id ? geo / episode_id : 0;
+    o.summary.mean_words = episode_id ? words / episode_id : 0;
+    MakeDirs(cfg.out_dir + "/" + kSplits[s]);
+    WriteEpisodes(BenchmarkSplitFile(cfg.out_dir, kSplits[s], ".json.gz"), o.episodes);
+    WriteGroundTruth(BenchmarkSplitFile(cfg.out_dir, kSplits[s], "_gt.json.gz"), o.gt);
+    WriteFileAtomic(BenchmarkSplitFile(cfg.out_dir, kSplits[s], "_meta.json.gz"),
+                    o.meta.dump(1) + "\n");
+    summary.splits.push_back(o.summary);
+  }
+  summary.num_scenes = static_cast<int>(jobs.size());
+  summary.vocab_size = vocab.num_vocab;
+  summary.seconds = watch.Seconds();
+
+  ordered_json manifest;
+  manifest["format"] = "safevln benchmark (R2R-CE layout)";
+  manifest["seed"] = cfg.seed;
+  manifest["config"] = BenchmarkConfigToJson(cfg);
+  manifest["num_scenes"] = summary.num_scenes;
+  manifest["vocab_size"] = summary.vocab_size;
+  manifest["splits"] = ordered_json::object();
+  for (const SplitSummary& s : summary.splits) {
+    manifest["splits"][s.name] = {{"scenes", s.scenes},
+                                  {"trajectories", s.trajectories},
+                                  {"episodes", s.episodes},
+                                  {"oracle_successes", s.oracle_successes},
+                                  {"mean_geodesic_m", s.mean_geodesic_m},
+                                  {"mean_words", s.mean_words}};
+  }
+  manifest["timing"] = {{"seconds", summary.seconds}, {"threads", cfg.threads}};
+  WriteFileAtomic(cfg.out_dir + "/manifest.json", manifest.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace safevln
