@@ -84,7 +84,7 @@ void RunHouses(const GenArgs& a) {
 }
 
 CommandRegistrar reg(55, [](CLI::App& app) {
-  auto* gen = app.add_subcommand("gen", "Generate procedural scenes and the benchmark");
+  auto* gen = GetOrAddSubcommand(app, "gen", "Generate procedural scenes and the benchmark");
   gen->require_subcommand(1);
   auto a = std::make_shared<GenArgs>();
   BenchmarkConfig& c = a->config;
