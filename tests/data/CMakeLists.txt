@@ -4,3 +4,4 @@ safevln_test(data_ground_truth_test SOURCES ground_truth_test.cc DEPS safevln_da
 safevln_test(data_nav_graph_test SOURCES nav_graph_test.cc DEPS safevln_data)
 safevln_test(data_check_test SOURCES data_check_test.cc DEPS safevln_data)
 safevln_test(data_benchmark_test SOURCES benchmark_test.cc DEPS safevln_data)
+safevln_test(data_point_goal_test SOURCES point_goal_episodes_test.cc DEPS safevln_data)
