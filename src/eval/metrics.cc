@@ -61,7 +61,10 @@ EpisodeMetrics ComputeEpisodeMetrics(const EpisodeTrace& trace, const NavMesh& n
     }
     if (last < config.success_distance_m) m.oracle_success = 1;
   }
-  m.distance_to_goal = last;
+  // Habitat reports +inf when the final position has no navmesh path to the goal, which makes
+  // every mean infinite; NE falls back to the straight-line distance (success still fails).
+  m.distance_to_goal =
+      std::isfinite(last) ? last : (trace.positions.back() - goal).cast<double>().norm();
   m.success = trace.called_stop && last < config.success_distance_m ? 1 : 0;
   m.spl = m.success * d0 / std::max(d0, m.path_length);
   if (!reference.empty()) {

@@ -77,3 +77,32 @@ TEST(Metrics, NoStopMeansNoSuccessButOracleSuccess) {
 
 }  // namespace
 }  // namespace safevln
+
+namespace safevln {
+namespace {
+
+TEST(Metrics, DisconnectedFinalPositionFallsBackToEuclideanAndFails) {
+  // Two separate floor slabs 4 m apart: no navmesh path between them.
+  Mesh m;
+  const uint32_t mat = m.AddMaterial("floor", Vec3f(0.5f, 0.5f, 0.5f));
+  Aabb a, b;
+  a.Extend({0, -0.1f, 0});
+  a.Extend({3, 0, 3});
+  b.Extend({7, -0.1f, 0});
+  b.Extend({10, 0, 3});
+  m.AddBox(a, mat, {0, m.ClassId("floor"), 0});
+  m.AddBox(b, mat, {1, m.ClassId("floor"), 0});
+  const NavMesh nav = NavMesh::Build(m);
+  EpisodeTrace t;
+  t.positions = {*nav.Snap({1.5f, 0, 1.5f})};
+  t.collided = {};
+  t.called_stop = true;
+  const Vec3f goal = *nav.Snap({8.5f, 0, 1.5f});
+  const EpisodeMetrics r = ComputeEpisodeMetrics(t, nav, goal, {});
+  EXPECT_NEAR(r.distance_to_goal, 7.0, 1e-3);
+  EXPECT_EQ(r.success, 0);
+  EXPECT_EQ(r.oracle_success, 0);
+}
+
+}  // namespace
+}  // namespace safevln
