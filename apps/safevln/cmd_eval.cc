@@ -3,6 +3,7 @@
 
 #include "command_registry.h"
 #include "eval_args.h"
+#include "safevln/agent/etpnav_agent.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/eval/episode_viz.h"
@@ -10,7 +11,22 @@
 namespace safevln::cli {
 
 void AddEvalFlags(CLI::App* c, EvalArgs& a) {
-  c->add_option("--agent", a.agent, "oracle | random | forward")->capture_default_str();
+  c->add_option("--agent", a.agent, "oracle | random | forward | etpnav")->capture_default_str();
+  c->add_option("--safe-vln", a.etpnav.safe_vln,
+                "etpnav: Safe-VLN parts on: off | mask | reselect | full")
+      ->capture_default_str();
+  c->add_option("--dynamic", a.etpnav.dynamic,
+                "etpnav: probability that a selected waypoint becomes blocked (D-C SR runs; "
+                "the paper uses 0.1); off when not given");
+  c->add_option("--dynamic-mode", a.etpnav.dynamic_mode,
+                "etpnav: physical (an obstacle appears) | logical (only marked unreachable)")
+      ->capture_default_str();
+  c->add_option("--lidar-height", a.etpnav.lidar_height, "etpnav: LiDAR height in m (1.0 / 1.5)")
+      ->capture_default_str();
+  c->add_option("--delta", a.etpnav.delta, "etpnav: mask weight in H* = norm(H + delta M)")
+      ->capture_default_str();
+  c->add_flag("--build-navmesh", a.run.build_navmesh,
+              "Build navmeshes from the meshes instead of loading .navmesh files");
   c->add_option("--split", a.split, "Split of the benchmark in --data-dir")->capture_default_str();
   c->add_option("--data-dir", a.data_dir, "Benchmark root (from `safevln gen benchmark`)")
       ->capture_default_str();
@@ -59,6 +75,50 @@ AgentFactory AgentByName(const std::string& name) {
 
 namespace {
 
+EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
+  EtpNavConfig c;
+  const auto mode = ParseSafeVlnMode(e.safe_vln);
+  if (!mode) {
+    ThrowInput("", "--safe-vln", "unknown value '" + e.safe_vln +
+               "' (expected off, mask, reselect or full)");
+  }
+  c.safe_vln = *mode;
+  if (e.dynamic_mode != "physical" && e.dynamic_mode != "logical") {
+    ThrowInput("", "--dynamic-mode", "unknown value '" + e.dynamic_mode +
+               "' (expected physical or logical)");
+  }
+  c.dynamic.mode = e.dynamic_mode == "physical" ? DynamicMode::kPhysical : DynamicMode::kLogical;
+  if (e.dynamic >= 0.0) {
+    if (e.dynamic > 1.0) ThrowInput("", "--dynamic", "must be a probability in [0, 1]");
+    c.dynamic.enabled = e.dynamic > 0.0;
+    c.dynamic.probability = e.dynamic;
+  }
+  if (!(e.lidar_height > 0.0f && e.lidar_height < 3.0f)) {
+    ThrowInput("", "--lidar-height", "must be in (0, 3) m");
+  }
+  c.occupancy.lidar_height_m = e.lidar_height;
+  if (!(e.delta >= 0.0f)) ThrowInput("", "--delta", "must be >= 0");
+  c.waypoints.delta = e.delta;
+  c.Validate();
+  return c;
+}
+
+}  // namespace
+
+AgentFactory AgentByName(const EvalArgs& a) {
+  if (a.agent != "etpnav") {
+    if (!MakeBaselineAgent(a.agent)) {
+      ThrowInput("", "--agent", "unknown agent '" + a.agent +
+                 "' (expected oracle, random, forward or etpnav)");
+    }
+    return AgentByName(a.agent);
+  }
+  const EtpNavConfig config = EtpNavConfigFromArgs(a.etpnav);
+  return [config]() -> std::unique_ptr<NavigationAgent> { return MakeEtpNavAgent(config); };
+}
+
+namespace {
+
 void AddEval(CLI::App& app) {
   auto a = std::make_shared<EvalArgs>();
   auto out = std::make_shared<std::string>();
@@ -69,7 +129,7 @@ void AddEval(CLI::App& app) {
   c->add_option("--out", *out, "Output directory (default out/eval/<split>_<agent>)");
   c->add_flag("--json", *json, "Print the aggregate as one JSON object");
   c->callback([a, out, json] {
-    const AgentFactory factory = AgentByName(a->agent);
+    const AgentFactory factory = AgentByName(*a);
     const LoadedEpisodes eps = LoadEvalEpisodes(*a);
     a->run.progress = !*json;
     const RunResult run = RunEpisodes(eps.file, eps.gt ? &*eps.gt : nullptr, eps.scenes, factory,
@@ -81,12 +141,24 @@ void AddEval(CLI::App& app) {
                                  {"threads", a->run.num_threads},
                                  {"sliding", a->run.sim.allow_sliding},
                                  {"max_episodes", a->run.max_episodes}};
-    WriteRunOutputs(dir, a->agent, run, meta);
+    nlohmann::json full_meta = meta;
+    if (a->agent == "etpnav") {
+      full_meta["safe_vln"] = a->etpnav.safe_vln;
+      full_meta["dynamic"] = a->etpnav.dynamic;
+      full_meta["dynamic_mode"] = a->etpnav.dynamic_mode;
+      full_meta["lidar_height"] = a->etpnav.lidar_height;
+      full_meta["delta"] = a->etpnav.delta;
+    }
+    WriteRunOutputs(dir, a->agent, run, full_meta);
     if (*json) {
       std::printf("%s\n", ReadJsonFile(dir + "/metrics.json").dump().c_str());
       return;
     }
     std::printf("%s\n", MetricsTable({{a->agent + " / " + name, run.mean}}).c_str());
+    if (!run.agent_means.empty()) {
+      std::printf("%s\n", SafetyTable({{a->agent + " / " + name, run.mean, run.agent_means}})
+                               .c_str());
+    }
     std::printf("%zu episodes in %.1f s on %d threads (%.1f episodes/s); wrote %s/\n",
                 run.episodes.size(), run.seconds, run.num_threads,
                 run.episodes.size() / std::max(1e-9, run.seconds), dir.c_str());
@@ -104,7 +176,7 @@ void AddVizEpisode(CLI::App& app) {
   c->add_option("--episode-id", *id, "Episode id")->required();
   c->add_option("--out", *png, "PNG path")->capture_default_str();
   c->callback([a, id, png] {
-    const AgentFactory factory = AgentByName(a->agent);
+    const AgentFactory factory = AgentByName(*a);
     const LoadedEpisodes eps = LoadEvalEpisodes(*a);
     const EpisodeResult r = VisualizeEpisode(eps.file, *id, eps.gt ? &*eps.gt : nullptr,
                                              eps.scenes, factory, a->run, *png);

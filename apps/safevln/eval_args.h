@@ -12,8 +12,18 @@
 
 namespace safevln::cli {
 
+// Flags of `--agent etpnav`, parsed into EtpNavConfig by AgentByName.
+struct EtpNavArgs {
+  std::string safe_vln = "off";       // off | mask | reselect | full
+  double dynamic = -1.0;              // --dynamic P; < 0 = no dynamic obstacles
+  std::string dynamic_mode = "physical";  // physical | logical
+  float lidar_height = 1.0f;
+  float delta = 1e-4f;
+};
+
 struct EvalArgs {
   std::string agent = "oracle";
+  EtpNavArgs etpnav;
   std::string split = "val_unseen";
   std::string data_dir = "data/benchmark";
   std::string episodes;    // explicit episode file (real R2R-CE)
@@ -34,5 +44,8 @@ struct LoadedEpisodes {
 LoadedEpisodes LoadEvalEpisodes(const EvalArgs& a);
 // Baseline agents by name; throws InputError(field "--agent") for an unknown one.
 AgentFactory AgentByName(const std::string& name);
+// Baseline agents and "etpnav" (configured from a.etpnav); throws InputError naming the flag
+// of an unknown or out-of-range value.
+AgentFactory AgentByName(const EvalArgs& a);
 
 }  // namespace safevln::cli

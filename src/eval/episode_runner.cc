@@ -156,7 +156,23 @@ RunResult RunEpisodes(const EpisodeFile& file, const GroundTruth* gt, const Scen
   std::vector<EpisodeMetrics> all;
   for (const auto& e : run.episodes) all.push_back(e.metrics);
   run.mean = MeanMetrics(all);
+  run.agent_means = MeanAgentStats(run.episodes);
   return run;
+}
+
+std::map<std::string, double> MeanAgentStats(const std::vector<EpisodeResult>& episodes) {
+  std::map<std::string, double> sum;
+  std::map<std::string, int> count;
+  for (const EpisodeResult& e : episodes) {
+    if (!e.agent_stats.is_object()) continue;
+    for (const auto& [k, v] : e.agent_stats.items()) {
+      if (!v.is_number()) continue;  // is_number() is false for booleans
+      sum[k] += v.get<double>();
+      ++count[k];
+    }
+  }
+  for (auto& [k, v] : sum) v /= count[k];
+  return sum;
 }
 
 nlohmann::json EpisodeResultJson(const EpisodeResult& r) {
@@ -184,6 +200,36 @@ std::string MetricsTable(const std::vector<std::pair<std::string, EpisodeMetrics
   return s.str();
 }
 
+std::string SafetyTable(const std::vector<SafetyRow>& rows) {
+  std::ostringstream s;
+  s << "| run | SR | W-C | N-C | D-C SR | p_o | re-sel. | decision ms |\n"
+    << "|---|---|---|---|---|---|---|---|\n";
+  auto stat = [](const SafetyRow& r, const char* key, double scale, const char* fmt) {
+    const auto it = r.agent_means.find(key);
+    if (it == r.agent_means.end()) return std::string("-");
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), fmt, it->second * scale);
+    return std::string(buf);
+  };
+  char buf[64];
+  for (const SafetyRow& r : rows) {
+    const auto dyn = r.agent_means.find("dynamic_probability");
+    const bool dynamic = dyn != r.agent_means.end() && dyn->second > 0.0;
+    std::snprintf(buf, sizeof(buf), "%.1f", 100 * r.metrics.success);
+    const std::string sr = buf;
+    std::snprintf(buf, sizeof(buf), "%.1f", 100 * r.metrics.collision_rate);
+    s << "| " << r.name << " | " << (dynamic ? "-" : sr) << " | "
+      << stat(r, "waypoint_collision", 100, "%.1f") << " | " << buf << " | "
+      << (dynamic ? sr : "-") << " | " << stat(r, "occupied_proportion", 100, "%.1f") << " | "
+      << stat(r, "reselections", 1, "%.2f") << " | " << stat(r, "decision_ms_median", 1, "%.1f")
+      << " |\n";
+  }
+  s << "\nSR, W-C, N-C, D-C SR and p_o in %. D-C SR is the SR of a run with dynamic obstacles "
+       "(its SR column is then \"-\"). Re-selections per episode; decision ms = per-episode "
+       "median, averaged.\n";
+  return s.str();
+}
+
 void WriteRunOutputs(const std::string& dir, const std::string& name, const RunResult& run,
                      const nlohmann::json& meta) {
   MakeDirs(dir);
@@ -200,12 +246,17 @@ void WriteRunOutputs(const std::string& dir, const std::string& name, const RunR
   }
   nlohmann::json aggregate;
   for (const std::string& n : MetricNames()) aggregate[n] = MetricValue(run.mean, n);
+  for (const auto& [k, v] : run.agent_means) {
+    aggregate[aggregate.contains(k) ? "agent_" + k : k] = v;
+  }
   nlohmann::json summary = {{"name", name}, {"episodes", run.episodes.size()},
                             {"aggregate", aggregate}, {"seconds", run.seconds},
                             {"threads", run.num_threads}, {"dtw", "exact"}, {"meta", meta}};
   WriteJsonFile(dir + "/results.json", results);
   WriteFileAtomic(dir + "/metrics.csv", csv.str());
-  WriteFileAtomic(dir + "/table.md", MetricsTable({{name, run.mean}}));
+  std::string table = MetricsTable({{name, run.mean}});
+  if (!run.agent_means.empty()) table += "\n" + SafetyTable({{name, run.mean, run.agent_means}});
+  WriteFileAtomic(dir + "/table.md", table);
   WriteJsonFile(dir + "/metrics.json", summary);
 }
 

@@ -47,6 +47,8 @@ struct EpisodeResult {
 struct RunResult {
   std::vector<EpisodeResult> episodes;  // sorted by episode id
   EpisodeMetrics mean;
+  // Mean of every numeric (non-boolean) agent stat over the episodes that report it.
+  std::map<std::string, double> agent_means;
   double seconds = 0;
   int num_threads = 0;
 };
@@ -59,12 +61,28 @@ RunResult RunEpisodes(const EpisodeFile& episodes, const GroundTruth* gt,
                       const SceneResolver& scenes, const AgentFactory& make_agent,
                       const RunConfig& config);
 
+// Mean of every numeric (non-boolean) agent_stats field, over the episodes reporting it.
+std::map<std::string, double> MeanAgentStats(const std::vector<EpisodeResult>& episodes);
+
 // Result record of one episode with ETPNav's field names.
 nlohmann::json EpisodeResultJson(const EpisodeResult& r);
 // Markdown table, one row per named run.
 std::string MetricsTable(const std::vector<std::pair<std::string, EpisodeMetrics>>& rows);
+// The Safe-VLN safety columns of a run: SR, W-C (agent stat waypoint_collision), N-C, D-C SR
+// (= SR when the run had dynamic obstacles, i.e. agent stat dynamic_probability > 0), p_o
+// (occupied_proportion), re-selections per episode and the decision time (mean over episodes
+// of the per-episode median decision_ms_median). Missing stats print as "-".
+struct SafetyRow {
+  std::string name;
+  EpisodeMetrics metrics;
+  std::map<std::string, double> agent_means;
+};
+std::string SafetyTable(const std::vector<SafetyRow>& rows);
+
 // Writes <dir>/results.json (per episode, keyed by id), <dir>/metrics.json (aggregate +
-// `meta`), <dir>/metrics.csv and <dir>/table.md, each atomically.
+// `meta`; the aggregate also holds every agent mean, prefixed "agent_" when the name clashes
+// with a metric), <dir>/metrics.csv and <dir>/table.md (plus the safety table when the agent
+// reported stats), each atomically.
 void WriteRunOutputs(const std::string& dir, const std::string& name, const RunResult& run,
                      const nlohmann::json& meta);
 

@@ -1,0 +1,104 @@
+// ETPNav's low-level controller (references.md section 8) as an action-at-a-time state machine,
+// so that it fits NavigationAgent::Act: a path is a list of legs (graph nodes, then the
+// ghost); each leg is one rotation toward the leg target rounded to the turn angle, then
+// floor(d / step) forward steps (d horizontal, the remainder dropped), planned from the pose
+// at the start of the leg.
+//
+// Tryout (reference: only without sliding): on the first colliding forward step of a leg,
+// turn 90 deg to a random side and probe the offsets s*90, s*60, s*30, -s*30, -s*60, -s*90 deg
+// (s = the side, relative to the leg heading) with one forward step each; the first probe that
+// moves (covers at least `probe_moved_fraction` of a step) ends the search: turn back to the
+// leg heading and continue the remaining forward steps (the colliding step counts as taken).
+// When no probe moves, turn back and continue anyway. At most one tryout per leg.
+//
+// Collisions are recognised from the poses alone with the reference rule
+// |f - p|^2 + 1e-5 < step^2 (p = pose before, f = pose after the forward step).
+#pragma once
+
+#include <deque>
+#include <optional>
+#include <vector>
+
+#include "safevln/core/rng.h"
+#include "safevln/sim/simulator.h"
+
+namespace safevln {
+
+enum class TryoutMode { kAuto, kOn, kOff };  // kAuto: on exactly when the simulator does not slide
+
+struct ControllerConfig {
+  double turn_deg = 15.0;
+  float step_m = 0.25f;
+  TryoutMode tryout = TryoutMode::kAuto;
+  float probe_moved_fraction = 0.5f;
+  void Validate() const;  // throws ConfigError
+};
+
+// What the previously returned action did, known once the pose after it is observed.
+struct StepFeedback {
+  Action action = Action::kStop;
+  bool probe = false;     // a tryout probe (or one of its turns)
+  bool collided = false;  // forward steps only
+  int leg = 0;
+  float distance_before = 0.0f;  // horizontal distance to the leg target
+  float distance_after = 0.0f;
+};
+
+class PathController {
+ public:
+  PathController(const ControllerConfig& config = {}, bool tryout_enabled = false);
+
+  // Replaces any running path by legs to `targets` in order.
+  void Start(const std::vector<Vec3f>& targets);
+  void Abort();
+  bool active() const { return leg_ < static_cast<int>(targets_.size()); }
+
+  // Feeds the pose after the previously returned action; true when that produced new
+  // feedback (false when nothing was pending). Next() calls it too.
+  bool Observe(const AgentState& now);
+  // Next primitive from `now`; nullopt when every leg is done. `rng` draws the tryout side.
+  std::optional<Action> Next(const AgentState& now, Rng& rng);
+
+  const std::optional<StepFeedback>& last_feedback() const { return feedback_; }
+  int leg() const { return leg_; }
+  int num_legs() const { return static_cast<int>(targets_.size()); }
+  const Vec3f& leg_target() const { return targets_[leg_]; }
+  bool tryout_enabled() const { return tryout_enabled_; }
+  int tryouts() const { return tryouts_; }  // tryouts started since construction
+
+ private:
+  enum class Phase { kMain, kProbe };
+  void StartLeg(const AgentState& now);
+  void StartProbe(int index, int from_offset_deg);
+  void OnForwardResult(bool collided, float moved_m);
+
+  ControllerConfig config_;
+  bool tryout_enabled_;
+  std::vector<Vec3f> targets_;
+  int leg_ = 0;
+  bool leg_started_ = false;
+  std::deque<Action> queue_;  // pending turns (and a probe's forward)
+  int forward_left_ = 0;
+  Phase phase_ = Phase::kMain;
+  bool tryout_used_ = false;
+  bool start_tryout_ = false;
+  int side_ = 1;
+  int probe_ = 0;
+  int tryouts_ = 0;
+
+  struct Pending {
+    Action action;
+    bool probe;
+    AgentState before;
+    int leg;
+  };
+  std::optional<Pending> pending_;
+  std::optional<StepFeedback> feedback_;
+};
+
+// Horizontal (x, z) distance.
+float PlanarDistance(const Vec3f& a, const Vec3f& b);
+// The reference collided rule for a forward step from `before` to `after`.
+bool ForwardCollided(const Vec3f& before, const Vec3f& after, float step_m);
+
+}  // namespace safevln

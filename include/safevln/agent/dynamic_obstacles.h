@@ -1,0 +1,60 @@
+// Safe-VLN's dynamic collisions: with probability p the waypoint the agent selects becomes
+// blocked while the agent moves toward it.
+//   kPhysical: a person-sized cylinder (r 0.25 m, h 1.7 m) appears at the waypoint through
+//     Simulator::AddObstacle (rendering, LiDAR and navmesh) and stays until the next Reset.
+//   kLogical (the paper's protocol): no geometry; the waypoint is only flagged unreachable and
+//     the agent is told the move failed (it must re-plan).
+// No event is placed within min_goal_distance_m of the goal, nor where the cylinder would
+// overlap the agent (within radius + agent_clearance_m). The draw happens for every selection
+// (also for skipped placements), so the random stream depends only on the number of
+// selections.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "safevln/core/rng.h"
+#include "safevln/sim/simulator.h"
+
+namespace safevln {
+
+enum class DynamicMode { kPhysical, kLogical };
+
+struct DynamicObstacleConfig {
+  bool enabled = false;
+  double probability = 0.1;
+  DynamicMode mode = DynamicMode::kPhysical;
+  float radius_m = 0.25f;
+  float height_m = 1.7f;
+  float min_goal_distance_m = 1.0f;
+  float agent_clearance_m = 0.2f;
+  // The cylinder base is sunk this far below the waypoint height (the navmesh surface lies up
+  // to a cell height above the floor) so no gap shows under it.
+  float base_drop_m = 0.2f;
+  void Validate() const;  // throws ConfigError
+};
+
+struct DynamicEvent {
+  Vec3f position = Vec3f::Zero();  // the blocked waypoint
+  int obstacle_id = -1;            // simulator obstacle id (kPhysical), else -1
+};
+
+class DynamicObstacleInjector {
+ public:
+  explicit DynamicObstacleInjector(const DynamicObstacleConfig& config = {});
+
+  // Removes the obstacles of the previous episode from `sim` and clears the event list.
+  void Reset(Simulator& sim);
+  // Called when the agent selects `waypoint`; returns the event when one fires.
+  std::optional<DynamicEvent> OnSelect(Simulator& sim, Rng& rng, const Vec3f& waypoint,
+                                       const Vec3f& agent_position, const Vec3f& goal);
+
+  const std::vector<DynamicEvent>& events() const { return events_; }
+  const DynamicObstacleConfig& config() const { return config_; }
+
+ private:
+  DynamicObstacleConfig config_;
+  std::vector<DynamicEvent> events_;
+};
+
+}  // namespace safevln

@@ -1,0 +1,154 @@
+// The ETPNav-style agent with Safe-VLN's additions, composed from the non-learned parts:
+// waypoint source (heatmap predictor + optional occupancy-mask fusion + NMS), topological
+// graph, planner (teacher or learned), re-selection navigator, rotate-then-forward controller
+// with Tryout, and the dynamic-obstacle protocol.
+//
+// One planning step ("decision"): observe the panorama at the current pose, compute the
+// LiDAR occupancy mask M when it is fused or tracked, propose candidates (H* = norm(H +
+// delta M) when the mask is on), localise the pose in the graph and add the candidates,
+// score STOP + ghosts with the planner, record the stop probability of the current node, and
+// act: STOP -> walk back to the visited node with the highest stop probability (ties: the most
+// recently scored) and stop; a ghost -> walk the graph path to its nearest front node and on
+// to the ghost. After the travel the ghost is deleted (ETPNav). After max_planning_steps the
+// agent stops the same way as for STOP.
+//
+// Re-selection (safe_vln reselect/full): a stall on the way (reselection.h) or a logical
+// dynamic failure blocks the ghost and sends the agent to the next best unblocked ghost of
+// the same scores (at most max_per_planning_step times, then a new planning step). Without
+// re-selection a stall is ignored (the controller keeps going) and a logical failure blocks
+// the ghost and ends the planning step.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "safevln/agent/controller.h"
+#include "safevln/agent/dynamic_obstacles.h"
+#include "safevln/agent/navigation_agent.h"
+#include "safevln/agent/occupancy_sensor.h"
+#include "safevln/agent/planner.h"
+#include "safevln/agent/reselection.h"
+#include "safevln/agent/topo_graph.h"
+#include "safevln/agent/waypoint_source.h"
+
+namespace safevln {
+
+enum class SafeVlnMode { kOff, kMask, kReselect, kFull };
+const char* SafeVlnModeName(SafeVlnMode m);
+// "off", "mask", "reselect", "full"; nullopt otherwise.
+std::optional<SafeVlnMode> ParseSafeVlnMode(const std::string& s);
+inline bool MaskOn(SafeVlnMode m) { return m == SafeVlnMode::kMask || m == SafeVlnMode::kFull; }
+inline bool ReselectOn(SafeVlnMode m) {
+  return m == SafeVlnMode::kReselect || m == SafeVlnMode::kFull;
+}
+
+struct EtpNavConfig {
+  SafeVlnMode safe_vln = SafeVlnMode::kOff;
+  int max_planning_steps = 15;
+  TopoGraphConfig graph;
+  WaypointConfig waypoints;
+  OccupancySensorConfig occupancy;
+  // Compute M every step even when it is not fused, so p_o is reported for every mode (its
+  // cost is not part of decision_ms then).
+  bool track_occupancy = true;
+  ControllerConfig controller;
+  ReselectionConfig reselection;
+  DynamicObstacleConfig dynamic;
+  void Validate() const;  // throws ConfigError
+};
+
+using PlannerFactory = std::function<std::unique_ptr<Planner>()>;
+using HeatmapPredictorFactory = std::function<std::unique_ptr<HeatmapPredictor>()>;
+
+// What happened in one planning step (for tests, visualisation and debugging).
+struct DecisionRecord {
+  int planning_step = 0;
+  int action_index = 0;  // simulator actions taken before this decision
+  Vec3f position = Vec3f::Zero();
+  float yaw_rad = 0.0f;
+  int current_node = -1;
+  std::vector<WaypointCandidate> candidates;
+  double waypoint_collision = 0.0;  // fraction of candidates not navigable
+  std::optional<double> occupied_proportion;
+  bool stop = false;
+  std::vector<int> targets;  // ghost ids travelled to, in order (re-selections append)
+  std::vector<int> blocked;  // ghost ids blocked during this step
+  int dynamic_events = 0;
+  double decision_ms = 0.0;
+};
+
+class EtpNavAgent : public NavigationAgent {
+ public:
+  EtpNavAgent(const EtpNavConfig& config, std::unique_ptr<Planner> planner,
+              std::unique_ptr<HeatmapPredictor> predictor);
+
+  void Reset(Simulator& sim, const EpisodeContext& context) override;
+  Action Act(Simulator& sim) override;
+  // waypoint_collision, occupied_proportion (when tracked), reselections, dynamic_events,
+  // planning_steps, decision_ms_median, sensor_ms_median, tryouts, stalls,
+  // blocked_waypoints, navigation_collisions, dynamic_probability (0 when off), and the
+  // strings safe_vln, planner, waypoints, dynamic_mode.
+  nlohmann::json EpisodeStats() const override;
+
+  const TopoGraph& graph() const { return graph_; }
+  const std::vector<DecisionRecord>& decisions() const { return decisions_; }
+  const DynamicObstacleInjector& dynamic() const { return dynamic_; }
+  const EtpNavConfig& config() const { return config_; }
+  int reselections() const { return reselections_; }
+
+ private:
+  enum class Mode { kDecide, kTravel, kStopping };
+  void Decide(Simulator& sim);
+  void GoToGhost(Simulator& sim, int ghost_id);
+  void StartStopReturn();
+  // Handles the feedback of the last action; true when the travel plan was changed.
+  bool HandleFeedback(Simulator& sim);
+  void OnWaypointFailed(Simulator& sim);
+  void FinishTravel();
+  std::vector<Vec3f> LegsTo(int node_id) const;
+
+  EtpNavConfig config_;
+  std::unique_ptr<Planner> planner_;
+  std::unique_ptr<HeatmapPredictor> predictor_;
+  std::unique_ptr<OccupancySensor> occupancy_;
+  TopoGraph graph_;
+  PathController controller_;
+  StallDetector stall_;
+  DynamicObstacleInjector dynamic_;
+  Rng tryout_rng_, dynamic_rng_;
+
+  const Episode* episode_ = nullptr;
+  Vec3f goal_ = Vec3f::Zero();
+  Mode mode_ = Mode::kDecide;
+  bool stop_after_travel_ = false;
+  int target_ghost_ = -1;
+  bool logical_block_ = false;  // the current target failed logically (fires on its last leg)
+  int stall_leg_ = -1;
+  PlannerInput input_;
+  std::vector<float> logits_;
+  std::vector<float> stop_score_;  // per graph id; -1 = never scored
+  std::vector<int> stop_order_;    // per graph id; when its stop score was last written
+  std::vector<int> tried_;         // ghosts travelled to in this planning step
+  int reselections_in_step_ = 0;
+
+  // Episode statistics.
+  int planning_steps_ = 0, reselections_ = 0, stalls_ = 0, blocked_ = 0, nav_collisions_ = 0;
+  int actions_ = 0;
+  double wc_sum_ = 0.0;
+  int wc_steps_ = 0;
+  OccupiedProportionMeter po_;
+  std::vector<double> decision_ms_, sensor_ms_;
+  std::vector<DecisionRecord> decisions_;
+};
+
+// The geometric waypoint source and the teacher planner unless factories are given.
+std::unique_ptr<EtpNavAgent> MakeEtpNavAgent(const EtpNavConfig& config,
+                                             const PlannerFactory& planner = {},
+                                             const HeatmapPredictorFactory& predictor = {});
+
+double Median(std::vector<double> values);
+
+}  // namespace safevln

@@ -1,0 +1,156 @@
+#include "safevln/agent/controller.h"
+
+#include <cmath>
+#include <cstdlib>
+
+#include "safevln/agent/jps_navigator.h"
+#include "safevln/core/error.h"
+
+namespace safevln {
+namespace {
+
+constexpr int kProbeOffsetsDeg[] = {90, 60, 30, -30, -60, -90};
+constexpr int kNumProbes = 6;
+
+}  // namespace
+
+void ControllerConfig::Validate() const {
+  if (!(turn_deg > 0.0 && turn_deg <= 180.0)) {
+    throw ConfigError("controller.turn_deg", "must be in (0, 180]");
+  }
+  if (!(step_m > 0.0f)) throw ConfigError("controller.step_m", "must be > 0");
+  if (!(probe_moved_fraction > 0.0f && probe_moved_fraction <= 1.0f)) {
+    throw ConfigError("controller.probe_moved_fraction", "must be in (0, 1]");
+  }
+}
+
+float PlanarDistance(const Vec3f& a, const Vec3f& b) {
+  return std::hypot(a.x() - b.x(), a.z() - b.z());
+}
+
+bool ForwardCollided(const Vec3f& before, const Vec3f& after, float step_m) {
+  return (after - before).squaredNorm() + 1e-5f < step_m * step_m;
+}
+
+PathController::PathController(const ControllerConfig& config, bool tryout_enabled)
+    : config_(config), tryout_enabled_(tryout_enabled) {
+  config_.Validate();
+}
+
+void PathController::Start(const std::vector<Vec3f>& targets) {
+  targets_ = targets;
+  leg_ = 0;
+  leg_started_ = false;
+  queue_.clear();
+  pending_.reset();
+  start_tryout_ = false;
+}
+
+void PathController::Abort() {
+  targets_.clear();
+  leg_ = 0;
+  leg_started_ = false;
+  queue_.clear();
+  pending_.reset();
+  start_tryout_ = false;
+}
+
+void PathController::StartLeg(const AgentState& now) {
+  const Vec3f& target = targets_[leg_];
+  const float d = PlanarDistance(now.position, target);
+  queue_.clear();
+  if (d > 1e-4f) {
+    const float rel = static_cast<float>(WrapAngle(YawTowards(now.position, target) - now.Yaw()));
+    for (Action a : TurnActions(rel, config_.turn_deg)) queue_.push_back(a);
+  }
+  // The epsilon keeps d = k * step (up to float noise) at k steps.
+  forward_left_ = static_cast<int>(std::floor(d / config_.step_m + 1e-4f));
+  phase_ = Phase::kMain;
+  tryout_used_ = false;
+  leg_started_ = true;
+}
+
+void PathController::StartProbe(int index, int from_offset_deg) {
+  probe_ = index;
+  const int to = side_ * kProbeOffsetsDeg[index];
+  for (Action a : TurnActions(static_cast<float>(DegToRad(to - from_offset_deg)),
+                              config_.turn_deg)) {
+    queue_.push_back(a);
+  }
+  queue_.push_back(Action::kMoveForward);
+}
+
+void PathController::OnForwardResult(bool collided, float moved_m) {
+  if (phase_ == Phase::kMain) {
+    if (collided && tryout_enabled_ && !tryout_used_ && forward_left_ > 0) {
+      tryout_used_ = true;
+      ++tryouts_;
+      phase_ = Phase::kProbe;
+      start_tryout_ = true;  // Next() draws the side and queues the first probe
+    }
+    return;
+  }
+  const int offset = side_ * kProbeOffsetsDeg[probe_];
+  const bool moved = moved_m >= config_.probe_moved_fraction * config_.step_m;
+  if (moved || probe_ + 1 == kNumProbes) {
+    for (Action a : TurnActions(static_cast<float>(DegToRad(-offset)), config_.turn_deg)) {
+      queue_.push_back(a);
+    }
+    phase_ = Phase::kMain;
+    return;
+  }
+  StartProbe(probe_ + 1, offset);
+}
+
+bool PathController::Observe(const AgentState& now) {
+  if (!pending_) return false;
+  const Pending p = *pending_;
+  pending_.reset();
+  StepFeedback f;
+  f.action = p.action;
+  f.probe = p.probe;
+  f.leg = p.leg;
+  const Vec3f& target = targets_.empty() ? now.position : targets_[std::min<size_t>(
+                                                             p.leg, targets_.size() - 1)];
+  f.distance_before = PlanarDistance(p.before.position, target);
+  f.distance_after = PlanarDistance(now.position, target);
+  if (p.action == Action::kMoveForward) {
+    f.collided = ForwardCollided(p.before.position, now.position, config_.step_m);
+    if (p.leg == leg_ && active()) {
+      OnForwardResult(f.collided, PlanarDistance(p.before.position, now.position));
+    }
+  }
+  feedback_ = f;
+  return true;
+}
+
+std::optional<Action> PathController::Next(const AgentState& now, Rng& rng) {
+  Observe(now);
+  if (start_tryout_ && active()) {
+    start_tryout_ = false;
+    side_ = rng.Bernoulli(0.5) ? 1 : -1;
+    StartProbe(0, 0);
+  }
+  while (active()) {
+    if (!leg_started_) StartLeg(now);
+    Action a;
+    bool probe = phase_ == Phase::kProbe;
+    if (!queue_.empty()) {
+      a = queue_.front();
+      queue_.pop_front();
+    } else if (phase_ == Phase::kMain && forward_left_ > 0) {
+      a = Action::kMoveForward;
+      --forward_left_;
+      probe = false;
+    } else {
+      ++leg_;
+      leg_started_ = false;
+      continue;
+    }
+    pending_ = Pending{a, probe, now, leg_};
+    return a;
+  }
+  return std::nullopt;
+}
+
+}  // namespace safevln

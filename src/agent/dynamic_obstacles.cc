@@ -1,0 +1,61 @@
+#include "safevln/agent/dynamic_obstacles.h"
+
+#include "safevln/agent/controller.h"
+#include "safevln/core/error.h"
+
+namespace safevln {
+
+void DynamicObstacleConfig::Validate() const {
+  if (!(probability >= 0.0 && probability <= 1.0)) {
+    throw ConfigError("dynamic.probability", "must be in [0, 1]");
+  }
+  if (!(radius_m > 0.0f)) throw ConfigError("dynamic.radius_m", "must be > 0");
+  if (!(height_m > 0.0f)) throw ConfigError("dynamic.height_m", "must be > 0");
+  if (!(min_goal_distance_m >= 0.0f)) {
+    throw ConfigError("dynamic.min_goal_distance_m", "must be >= 0");
+  }
+  if (!(agent_clearance_m >= 0.0f)) throw ConfigError("dynamic.agent_clearance_m", "must be >= 0");
+  if (!(base_drop_m >= 0.0f)) throw ConfigError("dynamic.base_drop_m", "must be >= 0");
+}
+
+DynamicObstacleInjector::DynamicObstacleInjector(const DynamicObstacleConfig& config)
+    : config_(config) {
+  config_.Validate();
+}
+
+void DynamicObstacleInjector::Reset(Simulator& sim) {
+  for (const DynamicEvent& e : events_) {
+    if (e.obstacle_id >= 0) sim.RemoveObstacle(e.obstacle_id);
+  }
+  events_.clear();
+  if (config_.enabled && config_.mode == DynamicMode::kPhysical &&
+      !sim.navmesh().CanEditObstacles()) {
+    ThrowInput("", "--dynamic-mode",
+               "physical obstacles need a navmesh built from the scene mesh (pass "
+               "--build-navmesh) or use --dynamic-mode logical");
+  }
+}
+
+std::optional<DynamicEvent> DynamicObstacleInjector::OnSelect(Simulator& sim, Rng& rng,
+                                                              const Vec3f& waypoint,
+                                                              const Vec3f& agent_position,
+                                                              const Vec3f& goal) {
+  if (!config_.enabled) return std::nullopt;
+  const bool fire = rng.Bernoulli(config_.probability);
+  if (!fire) return std::nullopt;
+  if ((waypoint - goal).norm() < config_.min_goal_distance_m) return std::nullopt;
+  const float keep_out = config_.radius_m + sim.navmesh().settings().agent_radius +
+                         config_.agent_clearance_m;
+  if (PlanarDistance(waypoint, agent_position) < keep_out) return std::nullopt;
+  DynamicEvent e;
+  e.position = waypoint;
+  if (config_.mode == DynamicMode::kPhysical) {
+    const Vec3f base = waypoint - Vec3f(0.0f, config_.base_drop_m, 0.0f);
+    e.obstacle_id = sim.AddObstacle(NavObstacle::Cylinder(base, config_.radius_m,
+                                                          config_.height_m + config_.base_drop_m));
+  }
+  events_.push_back(e);
+  return e;
+}
+
+}  // namespace safevln

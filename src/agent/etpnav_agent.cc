@@ -1,0 +1,356 @@
+#include "safevln/agent/etpnav_agent.h"
+
+#include <algorithm>
+
+#include "safevln/core/check.h"
+#include "safevln/core/error.h"
+#include "safevln/core/progress.h"
+#include "safevln/core/rng.h"
+
+namespace safevln {
+namespace {
+
+constexpr int kMaxInnerLoops = 64;  // guards Act() against plans that issue no action
+
+double Ms(const Stopwatch& w) { return 1e3 * w.Seconds(); }
+
+std::vector<float> MeanEmbedding(const std::vector<std::vector<float>>& views) {
+  std::vector<float> mean;
+  int n = 0;
+  for (const auto& v : views) {
+    if (v.empty()) continue;
+    UpdateRunningMean(&mean, v, ++n);
+  }
+  return mean;
+}
+
+bool TryoutEnabled(TryoutMode m, const Simulator& sim) {
+  return m == TryoutMode::kOn || (m == TryoutMode::kAuto && !sim.config().allow_sliding);
+}
+
+}  // namespace
+
+const char* SafeVlnModeName(SafeVlnMode m) {
+  switch (m) {
+    case SafeVlnMode::kOff: return "off";
+    case SafeVlnMode::kMask: return "mask";
+    case SafeVlnMode::kReselect: return "reselect";
+    case SafeVlnMode::kFull: return "full";
+  }
+  return "off";
+}
+
+std::optional<SafeVlnMode> ParseSafeVlnMode(const std::string& s) {
+  for (SafeVlnMode m : {SafeVlnMode::kOff, SafeVlnMode::kMask, SafeVlnMode::kReselect,
+                        SafeVlnMode::kFull}) {
+    if (s == SafeVlnModeName(m)) return m;
+  }
+  return std::nullopt;
+}
+
+void EtpNavConfig::Validate() const {
+  if (max_planning_steps < 1) throw ConfigError("etpnav.max_planning_steps", "must be >= 1");
+  graph.Validate();
+  waypoints.Validate();
+  occupancy.Validate();
+  controller.Validate();
+  reselection.Validate();
+  dynamic.Validate();
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+EtpNavAgent::EtpNavAgent(const EtpNavConfig& config, std::unique_ptr<Planner> planner,
+                         std::unique_ptr<HeatmapPredictor> predictor)
+    : config_(config),
+      planner_(std::move(planner)),
+      predictor_(std::move(predictor)),
+      graph_(config.graph),
+      controller_(config.controller),
+      stall_(config.reselection),
+      dynamic_(config.dynamic) {
+  config_.Validate();
+  SAFEVLN_CHECK(planner_ && predictor_);
+}
+
+void EtpNavAgent::Reset(Simulator& sim, const EpisodeContext& ctx) {
+  SAFEVLN_CHECK(ctx.episode != nullptr && !ctx.episode->goals.empty());
+  dynamic_.Reset(sim);
+  episode_ = ctx.episode;
+  goal_ = ctx.episode->goals.front().position;
+  planner_->Reset(sim, *ctx.episode);
+  if (MaskOn(config_.safe_vln) || config_.track_occupancy) {
+    occupancy_ = std::make_unique<OccupancySensor>(sim.config().panorama, config_.occupancy);
+  } else {
+    occupancy_.reset();
+  }
+  graph_.Clear();
+  controller_ = PathController(config_.controller, TryoutEnabled(config_.controller.tryout, sim));
+  stall_.Reset();
+  tryout_rng_ = Rng(DeriveSeed(ctx.seed, 1));
+  dynamic_rng_ = Rng(DeriveSeed(ctx.seed, 2));
+  mode_ = Mode::kDecide;
+  stop_after_travel_ = false;
+  target_ghost_ = -1;
+  logical_block_ = false;
+  stall_leg_ = -1;
+  stop_score_.clear();
+  stop_order_.clear();
+  tried_.clear();
+  reselections_in_step_ = 0;
+  planning_steps_ = reselections_ = stalls_ = blocked_ = nav_collisions_ = actions_ = 0;
+  wc_sum_ = 0.0;
+  wc_steps_ = 0;
+  po_ = OccupiedProportionMeter();
+  decision_ms_.clear();
+  sensor_ms_.clear();
+  decisions_.clear();
+}
+
+Action EtpNavAgent::Act(Simulator& sim) {
+  const AgentState now = sim.state();
+  for (int guard = 0; guard < kMaxInnerLoops; ++guard) {
+    if (mode_ == Mode::kStopping) break;
+    if (mode_ == Mode::kDecide) {
+      Decide(sim);
+      continue;
+    }
+    if (HandleFeedback(sim)) continue;
+    const int legs = controller_.num_legs();
+    std::optional<Action> a = controller_.Next(now, tryout_rng_);
+    if (a && logical_block_ && !stop_after_travel_ && controller_.leg() == legs - 1) {
+      // The move toward the waypoint "fails": the action is withheld and the agent re-plans.
+      controller_.Abort();
+      OnWaypointFailed(sim);
+      continue;
+    }
+    if (a) {
+      ++actions_;
+      return *a;
+    }
+    FinishTravel();
+  }
+  ++actions_;
+  return Action::kStop;
+}
+
+bool EtpNavAgent::HandleFeedback(Simulator& sim) {
+  if (!controller_.Observe(sim.state())) return false;
+  const StepFeedback fb = *controller_.last_feedback();
+  if (fb.action != Action::kMoveForward) return false;
+  if (fb.collided) ++nav_collisions_;
+  if (fb.probe || stop_after_travel_) return false;
+  if (fb.leg != stall_leg_) {
+    stall_.Reset();
+    stall_leg_ = fb.leg;
+  }
+  if (!stall_.Add(fb.collided, fb.distance_before, fb.distance_after)) return false;
+  ++stalls_;
+  stall_.Reset();
+  if (!ReselectOn(config_.safe_vln) || target_ghost_ < 0) return false;
+  controller_.Abort();
+  OnWaypointFailed(sim);
+  return true;
+}
+
+void EtpNavAgent::Decide(Simulator& sim) {
+  const AgentState s = sim.state();
+  const float yaw = s.Yaw();
+  if (planning_steps_ >= config_.max_planning_steps) {
+    StartStopReturn();
+    return;
+  }
+  Stopwatch sensor_watch;
+  const Panorama pano = sim.Observe();
+  std::optional<PolarGrid> mask;
+  if (occupancy_) {
+    // The LiDAR rig render + scan stands in for a physical sensor: sensor time, not decision.
+    mask = occupancy_->Sense(sim.ray_scene(), s.position, yaw);
+    po_.Add(*mask);
+  }
+  sensor_ms_.push_back(Ms(sensor_watch));
+
+  Stopwatch watch;
+  const bool fuse = MaskOn(config_.safe_vln);
+  const PanoramaConfig& rig = sim.config().panorama;
+  const WaypointProposal prop = ProposeWaypoints(*predictor_, pano, rig, s.position, yaw,
+                                                 fuse && mask ? &*mask : nullptr,
+                                                 config_.waypoints);
+  graph_.UpdateCurrent(s.position, MeanEmbedding(prop.view_embeddings), planning_steps_);
+  std::vector<CandidateObservation> obs;
+  for (const WaypointCandidate& c : prop.candidates) {
+    CandidateObservation o;
+    o.position = c.position;
+    const int view = ViewFacing(c.rel_heading_rad, rig);
+    if (view < static_cast<int>(prop.view_embeddings.size())) {
+      o.embedding = prop.view_embeddings[view];
+    }
+    obs.push_back(std::move(o));
+  }
+  graph_.AddCandidates(obs, planning_steps_);
+  input_ = BuildPlannerInput(graph_, s.position, yaw, planning_steps_,
+                             &episode_->instruction.instruction_tokens);
+  logits_ = planner_->Score(input_);
+  SAFEVLN_CHECK(logits_.size() == input_.nodes.size());
+  const std::vector<float> probs = MaskedSoftmax(logits_, input_);
+  const int cur = graph_.current();
+  if (static_cast<int>(stop_score_.size()) < graph_.num_nodes()) {
+    stop_score_.resize(graph_.num_nodes(), -1.0f);
+    stop_order_.resize(graph_.num_nodes(), -1);
+  }
+  stop_score_[cur] = probs[0];
+  stop_order_[cur] = planning_steps_;
+
+  DecisionRecord rec;
+  rec.planning_step = planning_steps_;
+  rec.action_index = actions_;
+  rec.position = s.position;
+  rec.yaw_rad = yaw;
+  rec.current_node = cur;
+  rec.candidates = prop.candidates;
+  ++planning_steps_;
+  tried_.clear();
+  reselections_in_step_ = 0;
+  const std::vector<int> ranked = RankSelectable(logits_, input_);
+  const int choice = ranked.empty() ? 0 : ranked.front();
+  rec.stop = choice == 0;
+  decisions_.push_back(rec);
+  if (choice == 0) {
+    StartStopReturn();
+  } else {
+    GoToGhost(sim, input_.nodes[choice].graph_id);
+  }
+  const double ms = Ms(watch);
+  decisions_.back().decision_ms = ms;
+  decision_ms_.push_back(ms);
+
+  // Evaluation only (privileged navmesh), outside the timed section.
+  if (!prop.candidates.empty()) {
+    int bad = 0;
+    for (const WaypointCandidate& c : prop.candidates) bad += !sim.navmesh().IsNavigable(c.position);
+    const double wc = static_cast<double>(bad) / prop.candidates.size();
+    decisions_.back().waypoint_collision = wc;
+    wc_sum_ += wc;
+    ++wc_steps_;
+  }
+  if (mask) decisions_.back().occupied_proportion = OccupiedProportion(*mask);
+}
+
+std::vector<Vec3f> EtpNavAgent::LegsTo(int node_id) const {
+  const std::vector<int> path = graph_.Path(graph_.current(), node_id);
+  std::vector<Vec3f> legs;
+  // The agent stands at (or, after a stall, near) the current node: skip it.
+  for (size_t i = 1; i < path.size(); ++i) legs.push_back(graph_.node(path[i]).position);
+  if (path.empty()) legs.push_back(graph_.node(node_id).position);  // unreachable: go straight
+  return legs;
+}
+
+void EtpNavAgent::GoToGhost(Simulator& sim, int ghost_id) {
+  target_ghost_ = ghost_id;
+  tried_.push_back(ghost_id);
+  decisions_.back().targets.push_back(ghost_id);
+  stop_after_travel_ = false;
+  logical_block_ = false;
+  const Vec3f& p = graph_.node(ghost_id).position;
+  if (auto ev = dynamic_.OnSelect(sim, dynamic_rng_, p, sim.state().position, goal_)) {
+    ++decisions_.back().dynamic_events;
+    logical_block_ = config_.dynamic.mode == DynamicMode::kLogical;
+  }
+  controller_.Start(LegsTo(ghost_id));
+  stall_.Reset();
+  stall_leg_ = -1;
+  mode_ = Mode::kTravel;
+}
+
+void EtpNavAgent::StartStopReturn() {
+  int best = graph_.current();
+  for (int id : graph_.VisitedIds()) {
+    if (id >= static_cast<int>(stop_score_.size()) || stop_order_[id] < 0) continue;
+    if (best < 0 || stop_order_[best] < 0 || stop_score_[id] > stop_score_[best] ||
+        (stop_score_[id] == stop_score_[best] && stop_order_[id] > stop_order_[best])) {
+      best = id;
+    }
+  }
+  target_ghost_ = -1;
+  logical_block_ = false;
+  if (best < 0 || best == graph_.current()) {
+    mode_ = Mode::kStopping;
+    return;
+  }
+  controller_.Start(LegsTo(best));
+  stop_after_travel_ = true;
+  mode_ = Mode::kTravel;
+}
+
+void EtpNavAgent::OnWaypointFailed(Simulator& sim) {
+  if (target_ghost_ >= 0 && !graph_.node(target_ghost_).removed) {
+    graph_.BlockGhost(target_ghost_);
+    ++blocked_;
+    decisions_.back().blocked.push_back(target_ghost_);
+  }
+  if (ReselectOn(config_.safe_vln) &&
+      reselections_in_step_ < config_.reselection.max_per_planning_step) {
+    const int next = NextBestGhost(logits_, input_, tried_);
+    if (next >= 0) {
+      ++reselections_;
+      ++reselections_in_step_;
+      GoToGhost(sim, input_.nodes[next].graph_id);
+      return;
+    }
+  }
+  controller_.Abort();
+  target_ghost_ = -1;
+  logical_block_ = false;
+  mode_ = Mode::kDecide;
+}
+
+void EtpNavAgent::FinishTravel() {
+  if (stop_after_travel_) {
+    mode_ = Mode::kStopping;
+    return;
+  }
+  if (target_ghost_ >= 0) {
+    const GraphNode& g = graph_.node(target_ghost_);
+    if (!g.removed && !g.blocked) graph_.RemoveGhost(target_ghost_);
+  }
+  target_ghost_ = -1;
+  mode_ = Mode::kDecide;
+}
+
+nlohmann::json EtpNavAgent::EpisodeStats() const {
+  nlohmann::json j;
+  j["waypoint_collision"] = wc_steps_ ? wc_sum_ / wc_steps_ : 0.0;
+  if (po_.steps() > 0) j["occupied_proportion"] = po_.Mean();
+  j["reselections"] = reselections_;
+  j["dynamic_events"] = static_cast<int>(dynamic_.events().size());
+  j["planning_steps"] = planning_steps_;
+  j["decision_ms_median"] = Median(decision_ms_);
+  j["sensor_ms_median"] = Median(sensor_ms_);
+  j["tryouts"] = controller_.tryouts();
+  j["stalls"] = stalls_;
+  j["blocked_waypoints"] = blocked_;
+  j["navigation_collisions"] = nav_collisions_;
+  j["dynamic_probability"] = config_.dynamic.enabled ? config_.dynamic.probability : 0.0;
+  j["safe_vln"] = SafeVlnModeName(config_.safe_vln);
+  j["planner"] = planner_->Name();
+  j["waypoints"] = predictor_->Name();
+  j["dynamic_mode"] = !config_.dynamic.enabled ? "none"
+                      : config_.dynamic.mode == DynamicMode::kPhysical ? "physical"
+                                                                       : "logical";
+  return j;
+}
+
+std::unique_ptr<EtpNavAgent> MakeEtpNavAgent(const EtpNavConfig& config,
+                                             const PlannerFactory& planner,
+                                             const HeatmapPredictorFactory& predictor) {
+  return std::make_unique<EtpNavAgent>(
+      config, planner ? planner() : std::make_unique<TeacherPlanner>(),
+      predictor ? predictor() : std::make_unique<GeometricHeatmapPredictor>());
+}
+
+}  // namespace safevln

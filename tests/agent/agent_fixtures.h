@@ -1,0 +1,95 @@
+// Inline scenes and episodes for the ETPNav agent tests (floor slab top at y = 0, walls 2.5 m).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "safevln/agent/navigation_agent.h"
+#include "safevln/data/episode.h"
+#include "safevln/scene/mesh.h"
+#include "safevln/sim/simulator.h"
+
+namespace safevln {
+namespace agent_test {
+
+inline Aabb Box(float x0, float y0, float z0, float x1, float y1, float z1) {
+  Aabb b;
+  b.Extend(Vec3f(x0, y0, z0));
+  b.Extend(Vec3f(x1, y1, z1));
+  return b;
+}
+
+inline void AddSolid(Mesh* m, const Aabb& box, const char* cls) {
+  if (m->materials.empty()) m->AddMaterial("grey", Vec3f(0.7f, 0.7f, 0.7f));
+  TriangleLabel label;
+  label.class_id = m->ClassId(cls);
+  m->AddBox(box, 0, label);
+}
+
+// A closed room with interior [x0, x1] x [z0, z1].
+inline Mesh Room(float x0, float z0, float x1, float z1) {
+  Mesh m;
+  const float t = 0.1f, h = 2.5f;
+  AddSolid(&m, Box(x0 - t, -0.2f, z0 - t, x1 + t, 0.0f, z1 + t), "floor");
+  AddSolid(&m, Box(x0 - t, 0, z0 - t, x1 + t, h, z0), "wall");
+  AddSolid(&m, Box(x0 - t, 0, z1, x1 + t, h, z1 + t), "wall");
+  AddSolid(&m, Box(x0 - t, 0, z0, x0, h, z1), "wall");
+  AddSolid(&m, Box(x1, 0, z0, x1 + t, h, z1), "wall");
+  return m;
+}
+
+inline Episode PointGoalEpisode(const Vec3f& start, float yaw, const Vec3f& goal, int id = 0) {
+  Episode e;
+  e.episode_id = id;
+  e.scene_id = "inline";
+  e.start_position = start;
+  e.start_rotation = QuatFromYaw(yaw);
+  e.goals = {{goal, 3.0f}};
+  e.reference_path = {start, goal};
+  return e;
+}
+
+// Runs `act` (returns the next action) until STOP or `limit` actions; returns the actions and
+// counts the colliding steps.
+template <typename ActFn>
+std::vector<Action> RunActions(Simulator& sim, ActFn act, int limit, int* collisions) {
+  std::vector<Action> actions;
+  *collisions = 0;
+  while (static_cast<int>(actions.size()) < limit && !sim.episode_over()) {
+    const Action a = act();
+    actions.push_back(a);
+    *collisions += sim.Step(a).collided;
+    if (a == Action::kStop) break;
+  }
+  return actions;
+}
+
+// Runs one episode the way the episode runner does.
+struct EpisodeRun {
+  std::vector<Vec3f> positions;
+  int collisions = 0;
+  int steps = 0;
+  bool stopped = false;
+  nlohmann::json stats;
+};
+
+inline EpisodeRun RunEpisode(Simulator& sim, NavigationAgent& agent, const Episode& e,
+                             uint64_t seed) {
+  sim.Reset(e.start_position, e.start_rotation);
+  agent.Reset(sim, {&e, seed});
+  EpisodeRun r;
+  r.positions.push_back(sim.state().position);
+  while (!sim.episode_over()) {
+    const Action a = agent.Act(sim);
+    const StepResult s = sim.Step(a);
+    r.positions.push_back(s.state.position);
+    r.collisions += s.collided;
+    ++r.steps;
+    if (a == Action::kStop) r.stopped = true;
+  }
+  r.stats = agent.EpisodeStats();
+  return r;
+}
+
+}  // namespace agent_test
+}  // namespace safevln

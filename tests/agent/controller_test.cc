@@ -1,0 +1,140 @@
+#include "safevln/agent/controller.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "agent_fixtures.h"
+
+namespace safevln {
+namespace {
+
+using agent_test::AddSolid;
+using agent_test::Box;
+using agent_test::Room;
+
+std::vector<Action> Drive(Simulator& sim, PathController& c, Rng& rng, int limit = 200) {
+  std::vector<Action> out;
+  while (static_cast<int>(out.size()) < limit) {
+    const std::optional<Action> a = c.Next(sim.state(), rng);
+    if (!a) break;
+    out.push_back(*a);
+    sim.Step(*a);
+  }
+  return out;
+}
+
+int Count(const std::vector<Action>& v, Action a) {
+  return static_cast<int>(std::count(v.begin(), v.end(), a));
+}
+
+TEST(PathController, ReachesAGhostInAnOpenRoomWithTheExpectedPrimitives) {
+  const Mesh room = Room(-5, -5, 5, 5);
+  Simulator sim(room, NavMesh::Build(room));
+  const Vec3f start = *sim.navmesh().Snap(Vec3f(0, 0, 3));
+  sim.Reset(start, QuatFromYaw(0));
+  // 50 deg left, 2.1 m away: 3 left turns (45 deg) and floor(2.1 / 0.25) = 8 forward steps.
+  const float rel = static_cast<float>(DegToRad(50));
+  const Vec3f ghost = start + 2.1f * ForwardFromYaw(rel);
+  PathController c;
+  c.Start({ghost});
+  Rng rng(1);
+  const std::vector<Action> a = Drive(sim, c, rng);
+  std::vector<Action> expected(3, Action::kTurnLeft);
+  expected.insert(expected.end(), 8, Action::kMoveForward);
+  EXPECT_EQ(a, expected);
+  EXPECT_FALSE(c.active());
+  // The agent stands 2.0 m along the rounded heading: the 0.1 m remainder is dropped.
+  const Vec3f end = start + 2.0f * ForwardFromYaw(static_cast<float>(DegToRad(45)));
+  EXPECT_NEAR(sim.state().position.x(), end.x(), 1e-3);
+  EXPECT_NEAR(sim.state().position.z(), end.z(), 1e-3);
+}
+
+TEST(PathController, FollowsLegsThroughNodesAndTurnsRight) {
+  const Mesh room = Room(-5, -5, 5, 5);
+  Simulator sim(room, NavMesh::Build(room));
+  const Vec3f start = *sim.navmesh().Snap(Vec3f(0, 0, 3));
+  sim.Reset(start, QuatFromYaw(0));
+  // Leg 1: 1.5 m straight ahead (6 forwards). Leg 2: 90 deg right, 1.0 m (6 turns, 4 fwd).
+  const Vec3f node = start + Vec3f(0, 0, -1.5f);
+  const Vec3f ghost = node + Vec3f(1.0f, 0, 0);
+  PathController c;
+  c.Start({node, ghost});
+  Rng rng(1);
+  const std::vector<Action> a = Drive(sim, c, rng);
+  std::vector<Action> expected(6, Action::kMoveForward);
+  expected.insert(expected.end(), 6, Action::kTurnRight);
+  expected.insert(expected.end(), 4, Action::kMoveForward);
+  EXPECT_EQ(a, expected);
+  EXPECT_NEAR((sim.state().position - ghost).norm(), 0.0f, 1e-3);
+  ASSERT_TRUE(c.last_feedback());
+  EXPECT_FALSE(c.last_feedback()->collided);
+}
+
+// A thin pillar on the straight line to the target, in a room without sliding.
+class TryoutTest : public ::testing::Test {
+ protected:
+  TryoutTest() : room_(Room(-3, -3, 3, 3)) {
+    AddSolid(&room_, Box(-0.05f, 0, -0.05f, 0.05f, 2.5f, 0.05f), "pillar");
+    SimConfig cfg;
+    cfg.allow_sliding = false;
+    sim_ = std::make_unique<Simulator>(room_, NavMesh::Build(room_), cfg);
+    start_ = *sim_->navmesh().Snap(Vec3f(0, 0, 2));
+    target_ = start_ + Vec3f(0, 0, -4);
+  }
+  std::vector<Action> Run(TryoutMode mode, uint64_t seed, int* tryouts) {
+    sim_->Reset(start_, QuatFromYaw(0));
+    ControllerConfig cfg;
+    cfg.tryout = mode;
+    PathController c(cfg, mode == TryoutMode::kOn);
+    c.Start({target_});
+    Rng rng(seed);
+    std::vector<Action> a = Drive(*sim_, c, rng);
+    *tryouts = c.tryouts();
+    return a;
+  }
+  Mesh room_;
+  std::unique_ptr<Simulator> sim_;
+  Vec3f start_, target_;
+};
+
+TEST_F(TryoutTest, WithoutTryoutTheAgentStaysBehindThePillar) {
+  int tryouts = 0;
+  const std::vector<Action> a = Run(TryoutMode::kOff, 1, &tryouts);
+  EXPECT_EQ(a, std::vector<Action>(16, Action::kMoveForward));
+  EXPECT_EQ(tryouts, 0);
+  EXPECT_GT(sim_->state().position.z(), 0.1f);  // stopped at the pillar (z = 0.05 + radius)
+}
+
+TEST_F(TryoutTest, TryoutSidestepsAndContinuesPastThePillar) {
+  bool saw_left = false, saw_right = false;
+  for (uint64_t seed = 1; seed <= 6; ++seed) {
+    int tryouts = 0;
+    const std::vector<Action> a = Run(TryoutMode::kOn, seed, &tryouts);
+    EXPECT_EQ(tryouts, 1);
+    // 7 free steps, the colliding 8th, 6 turns to the side, one probe, 6 turns back, the
+    // remaining 8 steps.
+    ASSERT_EQ(a.size(), 29u);
+    EXPECT_EQ(Count(a, Action::kMoveForward), 17);
+    const Action side = a[8];
+    EXPECT_EQ(std::vector<Action>(a.begin() + 8, a.begin() + 14), std::vector<Action>(6, side));
+    EXPECT_EQ(a[14], Action::kMoveForward);
+    const Action back = side == Action::kTurnLeft ? Action::kTurnRight : Action::kTurnLeft;
+    EXPECT_EQ(std::vector<Action>(a.begin() + 15, a.begin() + 21), std::vector<Action>(6, back));
+    (side == Action::kTurnLeft ? saw_left : saw_right) = true;
+    const Vec3f p = sim_->state().position;
+    EXPECT_LT(p.z(), -1.5f);  // got around
+    EXPECT_NEAR(std::fabs(p.x()), 0.25f, 1e-2);
+    EXPECT_NEAR(sim_->state().Yaw(), 0.0f, 1e-4);
+  }
+  EXPECT_TRUE(saw_left && saw_right);  // the side is random
+}
+
+TEST(ForwardCollided, MatchesTheReferenceRule) {
+  EXPECT_FALSE(ForwardCollided(Vec3f(0, 0, 0), Vec3f(0, 0, -0.25f), 0.25f));
+  EXPECT_TRUE(ForwardCollided(Vec3f(0, 0, 0), Vec3f(0, 0, -0.2f), 0.25f));
+  EXPECT_TRUE(ForwardCollided(Vec3f(0, 0, 0), Vec3f(0, 0, 0), 0.25f));
+}
+
+}  // namespace
+}  // namespace safevln

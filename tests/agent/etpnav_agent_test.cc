@@ -1,0 +1,215 @@
+#include "safevln/agent/etpnav_agent.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "agent_fixtures.h"
+
+namespace safevln {
+namespace {
+
+using agent_test::AddSolid;
+using agent_test::Box;
+using agent_test::EpisodeRun;
+using agent_test::PointGoalEpisode;
+using agent_test::RunEpisode;
+using agent_test::Room;
+
+// Test double: proposes fixed world points (those 0.5 .. 3 m from the agent) as one-hot
+// heatmap cells, reading the pose from the simulator.
+class ScriptedPredictor : public HeatmapPredictor {
+ public:
+  ScriptedPredictor(const Simulator* sim, std::vector<Vec3f> points)
+      : sim_(sim), points_(std::move(points)) {}
+  HeatmapPrediction Predict(const Panorama&, const PanoramaConfig& rig) override {
+    HeatmapPrediction out;
+    const AgentState& s = sim_->state();
+    for (const Vec3f& p : points_) {
+      const float d = std::hypot(p.x() - s.position.x(), p.z() - s.position.z());
+      if (d < 0.5f || d > 3.0f) continue;
+      const double rel = WrapAngle(YawTowards(s.position, p) - s.Yaw());
+      const int row = HeadingRowOfClockwiseAngle(-rel);
+      const int col = std::clamp(static_cast<int>(std::lround(d / 0.25f)) - 1, 0, 11);
+      out.heatmap.at(row, col) = 1.0f;
+    }
+    const float sum = out.heatmap.Sum();
+    if (sum > 0) {
+      for (float& v : out.heatmap.data) v /= sum;
+    }
+    out.view_embeddings.assign(rig.num_views, std::vector<float>{1.0f});
+    return out;
+  }
+  std::string Name() const override { return "scripted"; }
+
+ private:
+  const Simulator* sim_;
+  std::vector<Vec3f> points_;
+};
+
+EtpNavConfig Config(SafeVlnMode mode) {
+  EtpNavConfig c;
+  c.safe_vln = mode;
+  c.track_occupancy = false;
+  return c;
+}
+
+// A wall segment between the start and the best ghost A; B lies to the side, C and the goal
+// ghost G lead around the wall.
+class ReselectionTest : public ::testing::Test {
+ protected:
+  ReselectionTest() : room_(Room(-4, -4, 4, 4)) {
+    AddSolid(&room_, Box(-1, 0, 0.3f, 1, 2.5f, 0.5f), "wall");
+    sim_ = std::make_unique<Simulator>(room_, NavMesh::Build(room_));
+    auto at = [&](float x, float z) { return *sim_->navmesh().Snap(Vec3f(x, 0, z)); };
+    start_ = at(0, 2);
+    a_ = at(0, -1);
+    points_ = {a_, at(-2, 0.8f), at(-2, -1.5f), at(0, -2.5f)};
+    episode_ = PointGoalEpisode(start_, 0.0f, at(0, -2.5f));
+  }
+  EpisodeRun Run(SafeVlnMode mode, std::unique_ptr<EtpNavAgent>* keep) {
+    *keep = std::make_unique<EtpNavAgent>(Config(mode), std::make_unique<TeacherPlanner>(),
+                                          std::make_unique<ScriptedPredictor>(sim_.get(),
+                                                                              points_));
+    return RunEpisode(*sim_, **keep, episode_, 7);
+  }
+  Mesh room_;
+  std::unique_ptr<Simulator> sim_;
+  Vec3f start_, a_;
+  std::vector<Vec3f> points_;
+  Episode episode_;
+};
+
+TEST_F(ReselectionTest, ReselectionBlocksTheWaypointBehindTheWallAndTakesTheNextGhost) {
+  std::unique_ptr<EtpNavAgent> with, without;
+  const EpisodeRun r = Run(SafeVlnMode::kReselect, &with);
+  const EpisodeRun n = Run(SafeVlnMode::kOff, &without);
+
+  // With re-selection: A (the teacher's first choice) is blocked after the stall and the
+  // agent goes to B instead, never to A again, and reaches the goal around the wall.
+  const auto& d = with->decisions();
+  ASSERT_FALSE(d.empty());
+  ASSERT_GE(d[0].targets.size(), 2u);
+  const int ghost_a = d[0].targets[0];
+  EXPECT_LT((with->graph().node(ghost_a).position - a_).norm(), 0.3f);
+  EXPECT_EQ(d[0].blocked, std::vector<int>{ghost_a});
+  EXPECT_TRUE(with->graph().node(ghost_a).blocked);
+  for (size_t i = 0; i < d.size(); ++i) {
+    for (size_t k = i == 0 ? 1 : 0; k < d[i].targets.size(); ++k) {
+      EXPECT_NE(d[i].targets[k], ghost_a);
+    }
+  }
+  EXPECT_GE(r.stats["reselections"].get<int>(), 1);
+  EXPECT_TRUE(r.stopped);
+  EXPECT_LT((r.positions.back() - episode_.goals[0].position).norm(), 1.5f);
+
+  // Without it the agent keeps walking into the wall.
+  EXPECT_EQ(n.stats["reselections"].get<int>(), 0);
+  EXPECT_GE(n.stats["stalls"].get<int>(), 1);  // detected, but not acted on
+  const double nc_with = static_cast<double>(r.collisions) / r.steps;
+  const double nc_without = static_cast<double>(n.collisions) / n.steps;
+  EXPECT_GT(n.collisions, 2 * r.collisions);
+  EXPECT_LT(nc_with, nc_without);
+  EXPECT_LE(r.collisions, 3);  // two colliding steps detect the stall
+  std::printf("N-C with re-selection %.3f (%d/%d), without %.3f (%d/%d)\n", nc_with,
+              r.collisions, r.steps, nc_without, n.collisions, n.steps);
+}
+
+class DynamicTest : public ::testing::Test {
+ protected:
+  DynamicTest() : room_(Room(-4, -4, 4, 4)) {
+    sim_ = std::make_unique<Simulator>(room_, NavMesh::Build(room_));
+    start_ = *sim_->navmesh().Snap(Vec3f(0, 0, 2));
+    a_ = *sim_->navmesh().Snap(Vec3f(0, 0, -1));
+    episode_ = PointGoalEpisode(start_, 0.0f, *sim_->navmesh().Snap(Vec3f(0, 0, -3.5f)));
+  }
+  std::unique_ptr<EtpNavAgent> Agent(DynamicMode mode) {
+    EtpNavConfig c = Config(SafeVlnMode::kOff);
+    c.dynamic.enabled = true;
+    c.dynamic.probability = 1.0;
+    c.dynamic.mode = mode;
+    return std::make_unique<EtpNavAgent>(
+        c, std::make_unique<TeacherPlanner>(),
+        std::make_unique<ScriptedPredictor>(sim_.get(), std::vector<Vec3f>{a_}));
+  }
+  float DepthAhead() {
+    const Panorama p = sim_->ObserveAt({start_, QuatFromYaw(0)});
+    const ImageF& v = p.depth[0];
+    return v.at(v.width / 2, v.height / 2);
+  }
+  Mesh room_;
+  std::unique_ptr<Simulator> sim_;
+  Vec3f start_, a_;
+  Episode episode_;
+};
+
+TEST_F(DynamicTest, PhysicalObstacleAppearsAfterSelectionAndIsGoneAfterReset) {
+  auto agent = Agent(DynamicMode::kPhysical);
+  sim_->Reset(start_, QuatFromYaw(0));
+  agent->Reset(*sim_, {&episode_, 3});
+  const float free_depth = DepthAhead();
+  EXPECT_NEAR(free_depth, 0.6f, 0.01f);  // the far wall 6 m ahead
+  EXPECT_TRUE(sim_->navmesh().IsNavigable(a_));
+  agent->Act(*sim_);  // first decision selects the waypoint A
+  ASSERT_EQ(agent->dynamic().events().size(), 1u);
+  EXPECT_FALSE(sim_->navmesh().IsNavigable(a_));
+  // The person-sized cylinder (r 0.25) stands 3 m ahead: its front at 2.75 m.
+  EXPECT_NEAR(DepthAhead(), 0.275f, 0.01f);
+  sim_->Reset(start_, QuatFromYaw(0));
+  agent->Reset(*sim_, {&episode_, 3});
+  EXPECT_TRUE(agent->dynamic().events().empty());
+  EXPECT_TRUE(sim_->navmesh().IsNavigable(a_));
+  EXPECT_NEAR(DepthAhead(), free_depth, 1e-4f);
+}
+
+TEST_F(DynamicTest, PhysicalEventCausesCollisionsAndIsCounted) {
+  auto agent = Agent(DynamicMode::kPhysical);
+  const EpisodeRun r = RunEpisode(*sim_, *agent, episode_, 3);
+  EXPECT_GE(r.stats["dynamic_events"].get<int>(), 1);
+  EXPECT_GE(r.collisions, 1);
+}
+
+TEST_F(DynamicTest, LogicalEventOnlyMarksTheWaypoint) {
+  auto agent = Agent(DynamicMode::kLogical);
+  sim_->Reset(start_, QuatFromYaw(0));
+  agent->Reset(*sim_, {&episode_, 3});
+  agent->Act(*sim_);
+  ASSERT_GE(agent->dynamic().events().size(), 1u);
+  EXPECT_EQ(agent->dynamic().events()[0].obstacle_id, -1);
+  EXPECT_TRUE(sim_->navmesh().IsNavigable(a_));  // no geometry
+  const DecisionRecord& d = agent->decisions().front();
+  ASSERT_FALSE(d.targets.empty());
+  EXPECT_EQ(d.blocked, std::vector<int>{d.targets[0]});  // told the move failed
+  EXPECT_TRUE(agent->graph().node(d.targets[0]).blocked);
+}
+
+TEST(DynamicObstacleInjector, NeverBlocksNearTheGoal) {
+  const Mesh room = Room(-4, -4, 4, 4);
+  Simulator sim(room, NavMesh::Build(room));
+  DynamicObstacleConfig c;
+  c.enabled = true;
+  c.probability = 1.0;
+  DynamicObstacleInjector inj(c);
+  inj.Reset(sim);
+  Rng rng(1);
+  const Vec3f wp = *sim.navmesh().Snap(Vec3f(0, 0, 0));
+  EXPECT_FALSE(inj.OnSelect(sim, rng, wp, Vec3f(0, 0, 3), wp + Vec3f(0.9f, 0, 0)));
+  EXPECT_TRUE(inj.OnSelect(sim, rng, wp, Vec3f(0, 0, 3), wp + Vec3f(1.1f, 0, 0)));
+  EXPECT_FALSE(sim.navmesh().IsNavigable(wp));
+  inj.Reset(sim);
+  EXPECT_TRUE(sim.navmesh().IsNavigable(wp));
+}
+
+TEST(SafeVlnMode, ParsesItsNames) {
+  for (const char* s : {"off", "mask", "reselect", "full"}) {
+    ASSERT_TRUE(ParseSafeVlnMode(s));
+    EXPECT_STREQ(SafeVlnModeName(*ParseSafeVlnMode(s)), s);
+  }
+  EXPECT_FALSE(ParseSafeVlnMode("on"));
+  EXPECT_TRUE(MaskOn(SafeVlnMode::kFull) && ReselectOn(SafeVlnMode::kFull));
+  EXPECT_FALSE(MaskOn(SafeVlnMode::kReselect) || ReselectOn(SafeVlnMode::kMask));
+}
+
+}  // namespace
+}  // namespace safevln
