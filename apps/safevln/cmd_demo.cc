@@ -1,40 +1,102 @@
-// `safevln demo`: the main job on embedded default data.
+// `safevln demo`: the main job. Without and with Safe-VLN, with and without 10 % dynamic
+// obstacles, on the first N val_unseen episodes of the default benchmark (generated on first
+// use); `--quick` runs the small simulator demo (panorama + oracle point-goal episodes).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "command_registry.h"
+#include "eval_args.h"
+#include "safevln/core/file_io.h"
+#include "safevln/data/benchmark.h"
 #include "safevln/eval/demo.h"
+#include "safevln/eval/safe_vln_demo.h"
 
 namespace safevln::cli {
 namespace {
 
+struct DemoArgs {
+  EvalArgs eval;
+  SafeVlnDemoConfig demo;
+  double dynamic = 0.1;
+  bool quick = false;
+  DemoConfig quick_cfg;
+};
+
+void EnsureBenchmark(const std::string& data_dir) {
+  if (FileExists(data_dir + "/val_unseen/val_unseen.json.gz")) return;
+  std::fprintf(stderr, "[demo] no benchmark in %s: generating the default set (seed 1)\n",
+               data_dir.c_str());
+  BenchmarkConfig cfg;
+  cfg.out_dir = data_dir;
+  GenerateBenchmark(cfg);
+}
+
+DemoRun MakeRun(const DemoArgs& d, const std::string& safe_vln, double dynamic) {
+  EvalArgs a = d.eval;
+  a.agent = "etpnav";
+  a.etpnav.safe_vln = safe_vln;
+  a.etpnav.dynamic = dynamic;
+  a.run.build_navmesh = dynamic > 0;  // physical obstacles are carved into a built navmesh
+  a.run.progress = true;
+  DemoRun r;
+  r.name = safe_vln + (dynamic > 0 ? "+dynamic" : "");
+  r.factory = AgentByName(a);
+  r.run = a.run;
+  r.meta = {{"agent", "etpnav"}, {"safe_vln", safe_vln}, {"dynamic", dynamic},
+            {"split", a.split}, {"max_episodes", a.run.max_episodes}, {"seed", a.run.seed},
+            {"threads", a.run.num_threads}};
+  return r;
+}
+
+void RunMain(const DemoArgs& d) {
+  EnsureBenchmark(d.eval.data_dir);
+  const LoadedEpisodes eps = LoadEvalEpisodes(d.eval);
+  std::vector<DemoRun> runs = {MakeRun(d, "off", 0), MakeRun(d, "full", 0)};
+  if (d.dynamic > 0) {
+    runs.push_back(MakeRun(d, "off", d.dynamic));
+    runs.push_back(MakeRun(d, "full", d.dynamic));
+  }
+  std::string report;
+  RunSafeVlnDemo(eps.file, eps.gt ? &*eps.gt : nullptr, eps.scenes, runs, d.demo, &report);
+  std::printf("%s\nwrote %s/{table.md,summary.json,<run>/,episode_*.png}\n", report.c_str(),
+              d.demo.out_dir.c_str());
+}
+
+void RunQuick(const DemoArgs& d) {
+  const nlohmann::json report = RunDemo(d.quick_cfg, true);
+  std::printf("%s\n", DemoTable(report).c_str());
+  std::printf("wrote %s/{metrics.json,metrics.csv,episodes.json,config.json,"
+              "house_topdown.png,panorama_*.png}\n", d.quick_cfg.out_dir.c_str());
+}
+
 void AddDemo(CLI::App& app) {
-  auto cfg = std::make_shared<DemoConfig>();
-  auto json = std::make_shared<bool>(false);
+  auto d = std::make_shared<DemoArgs>();
+  d->eval.run.max_episodes = 60;
+  d->eval.run.seed = 1;
   CLI::App* c = app.add_subcommand(
-      "demo", "Generate the default demo house, render a panorama to PNG and walk the oracle "
-              "follower over seeded point-goal episodes; prints and writes the metrics");
-  c->add_option("--seed", cfg->seed, "Seed of the house and the episodes")->capture_default_str();
-  c->add_option("--episodes", cfg->episodes, "Number of episodes")->capture_default_str();
-  c->add_option("--out", cfg->out_dir, "Output directory")->capture_default_str();
-  c->add_option("--threads", cfg->num_threads, "Render threads")->capture_default_str();
-  c->add_flag("--json", *json, "Print the report as one JSON object");
-  c->callback([cfg, json] {
-    const nlohmann::json report = RunDemo(*cfg, !*json);
-    if (*json) {
-      std::printf("%s\n", report.dump().c_str());
-      return;
+      "demo", "The paper's comparison on the default benchmark: the ETPNav-style agent without "
+              "and with Safe-VLN (mask + re-selection), with and without dynamic obstacles; "
+              "prints the safety table and paired comparisons and writes trajectory PNGs");
+  c->add_option("--split", d->eval.split, "Benchmark split")->capture_default_str();
+  c->add_option("--data-dir", d->eval.data_dir, "Benchmark root (generated when missing)")
+      ->capture_default_str();
+  c->add_option("--max-episodes", d->eval.run.max_episodes, "First N episodes (by id); -1 = all")
+      ->capture_default_str();
+  c->add_option("--threads", d->eval.run.num_threads, "Worker threads")->capture_default_str();
+  c->add_option("--seed", d->eval.run.seed, "Seed (dynamic obstacles, tryout)")->capture_default_str();
+  c->add_option("--dynamic", d->dynamic, "Dynamic-obstacle probability of the dynamic runs (0 = skip)")
+      ->capture_default_str();
+  c->add_option("--out", d->demo.out_dir, "Output directory")->capture_default_str();
+  c->add_option("--pictures", d->demo.pictures, "Episodes drawn as PNG")->capture_default_str();
+  c->add_flag("--quick", d->quick, "Only the simulator demo: panorama PNG + oracle episodes");
+  c->callback([d] {
+    d->quick_cfg.out_dir = d->demo.out_dir;
+    if (d->quick) {
+      RunQuick(*d);
+    } else {
+      RunMain(*d);
     }
-    std::printf("%s\n", DemoTable(report).c_str());
-    std::printf("house: %d rooms, %.1f m2 navigable, %d islands; %.1f us/step, %.2f ms/panorama\n",
-                report["house"]["rooms"].get<int>(),
-                report["house"]["navigable_area_m2"].get<double>(),
-                report["house"]["islands"].get<int>(),
-                report["timing"]["us_per_step"].get<double>(),
-                report["timing"]["ms_per_panorama"].get<double>());
-    std::printf("wrote %s/{metrics.json,metrics.csv,episodes.json,config.json,"
-                "house_topdown.png,panorama_*.png}\n", cfg->out_dir.c_str());
   });
 }
 

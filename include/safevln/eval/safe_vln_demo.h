@@ -1,0 +1,37 @@
+// The paper's comparison as one job: the same agent without and with Safe-VLN, with and without
+// dynamic obstacles, on the same episodes; the safety table, paired comparisons and top-down
+// pictures of the episodes with the most collisions.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "safevln/eval/episode_runner.h"
+
+namespace safevln {
+
+struct DemoRun {
+  std::string name;       // output sub-directory and table row
+  AgentFactory factory;
+  RunConfig run;
+  nlohmann::json meta;    // recorded beside the outputs
+};
+
+struct SafeVlnDemoConfig {
+  std::string out_dir = "out/demo";
+  int pictures = 3;              // episodes drawn for the first two runs
+  std::string baseline = "off";  // run names compared pairwise
+  std::string safe = "full";
+  std::string baseline_dynamic = "off+dynamic";
+  std::string safe_dynamic = "full+dynamic";
+};
+
+// Runs every DemoRun on `episodes`, writes <out>/<run>/..., <out>/table.md, <out>/compare.md,
+// <out>/summary.json and <out>/episode_<id>_<run>.png; returns summary.json's content and
+// fills `report` with the text to print.
+nlohmann::json RunSafeVlnDemo(const EpisodeFile& episodes, const GroundTruth* gt,
+                              const SceneResolver& scenes, const std::vector<DemoRun>& runs,
+                              const SafeVlnDemoConfig& config, std::string* report);
+
+}  // namespace safevln
