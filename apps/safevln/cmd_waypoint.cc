@@ -1,0 +1,416 @@
+// `safevln train waypoint`, `safevln eval waypoint` and `safevln viz heatmap`: the learned
+// waypoint predictor (training, mask/delta evaluation, heatmap figures).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "command_registry.h"
+#include "safevln/agent/occupancy_sensor.h"
+#include "safevln/agent/waypoint_source.h"
+#include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
+#include "safevln/core/rng.h"
+#include "safevln/eval/waypoint_eval.h"
+#include "safevln/eval/waypoint_figures.h"
+#include "safevln/nn/waypoint_data.h"
+#include "safevln/nn/waypoint_model.h"
+#include "safevln/nn/waypoint_train.h"
+#include "safevln/render/panorama.h"
+#include "safevln/sensors/occupancy_mask.h"
+
+namespace safevln::cli {
+namespace {
+
+// Where houses come from: a benchmark split when it exists, else generated houses.
+struct HouseArgs {
+  std::string data_dir = "data/benchmark";
+  bool generate = false;
+  int houses_train = 12;
+  int houses_val = 4;
+  uint64_t house_seed = 1;
+  int max_houses = 0;
+};
+
+void AddHouseFlags(CLI::App* c, HouseArgs& a) {
+  c->add_option("--data-dir", a.data_dir, "Benchmark root (`safevln gen benchmark`)")
+      ->capture_default_str();
+  c->add_flag("--generate", a.generate,
+              "Use generated houses even when the benchmark exists (automatic when it doesn't)");
+  c->add_option("--houses-train", a.houses_train, "Generated train houses")->capture_default_str();
+  c->add_option("--houses-val", a.houses_val, "Generated val houses")->capture_default_str();
+  c->add_option("--house-seed", a.house_seed, "Seed of generated houses")->capture_default_str();
+  c->add_option("--max-houses", a.max_houses, "Use only the first N houses of a split (0 = all)");
+}
+
+bool UseBenchmark(const HouseArgs& a, const std::string& split) {
+  return !a.generate && FileExists(a.data_dir + "/" + split + "/" + split + ".json.gz");
+}
+
+// Train houses are generated from DeriveSeed(seed, 1), validation houses from DeriveSeed(seed, 2)
+// so they never coincide.
+nlohmann::json HouseSource(const HouseArgs& a, const std::string& split) {
+  if (UseBenchmark(a, split)) {
+    nlohmann::json j = {{"benchmark", a.data_dir}, {"split", split}, {"max_houses", a.max_houses}};
+    const std::string manifest = a.data_dir + "/manifest.json";
+    if (FileExists(manifest)) {
+      const auto m = ReadJsonFile(manifest);
+      if (m.contains("seed")) j["benchmark_seed"] = m["seed"];
+      if (m.contains("config")) j["benchmark_config"] = m["config"];
+    }
+    return j;
+  }
+  const bool train = split == "train";
+  return {{"generated", true}, {"split", train ? "train" : "val"},
+          {"count", train ? a.houses_train : a.houses_val},
+          {"seed", DeriveSeed(a.house_seed, train ? 1 : 2)}, {"house_config", "default"}};
+}
+
+std::vector<WaypointHouse> LoadHouses(const HouseArgs& a, const std::string& split) {
+  if (UseBenchmark(a, split)) return LoadBenchmarkHouses(a.data_dir, split, a.max_houses);
+  const nlohmann::json src = HouseSource(a, split);
+  GeneratedHousesConfig g;
+  g.count = src["count"].get<int>();
+  g.seed = src["seed"].get<uint64_t>();
+  std::fprintf(stderr, "no benchmark split %s in %s: generating %d houses (seed %llu)\n",
+               split.c_str(), a.data_dir.c_str(), g.count,
+               static_cast<unsigned long long>(g.seed));
+  return GenerateWaypointHouses(g);
+}
+
+std::string HexHash(const std::string& s) {
+  char buf[20];
+  std::snprintf(buf, sizeof(buf), "%016zx", std::hash<std::string>{}(s));
+  return buf;
+}
+
+std::string GitCommit() {
+  std::string out;
+  if (FILE* p = popen("git rev-parse HEAD 2>/dev/null", "r")) {
+    char buf[128];
+    while (std::fgets(buf, sizeof(buf), p)) out += buf;
+    pclose(p);
+  }
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  return out;
+}
+
+// The flags given to `c`, as a command line (for manifests).
+std::string CommandLine(const CLI::App* c) {
+  std::string s = "safevln train waypoint";
+  for (const CLI::Option* o : c->get_options()) {
+    if (o->count() == 0 || o->get_name() == "--help") continue;
+    s += " " + o->get_name();
+    for (const auto& r : o->results()) {
+      if (r != "true") s += " " + r;  // flags record "true"
+    }
+  }
+  return s;
+}
+
+struct TrainArgs {
+  HouseArgs houses;
+  WaypointTrainConfig train;
+  WaypointSampleConfig data;
+  std::string cache_dir = "out/cache/waypoint";
+  std::string loss = "mse";
+  std::string export_dir;
+};
+
+void AddTrainWaypoint(CLI::App& app) {
+  auto a = std::make_shared<TrainArgs>();
+  CLI::App* train = GetOrAddSubcommand(app, "train", "Train learned components");
+  CLI::App* c = train->add_subcommand(
+      "waypoint", "Train the CWP/ETPNav waypoint predictor on the train houses' nav-graphs");
+  AddHouseFlags(c, a->houses);
+  WaypointTrainConfig& t = a->train;
+  c->add_option("--out", t.out_dir, "Output directory")->capture_default_str();
+  c->add_option("--cache-dir", a->cache_dir, "Where sample caches are kept")
+      ->capture_default_str();
+  c->add_option("--epochs", t.epochs, "Predictor epochs")->capture_default_str();
+  c->add_option("--pretrain-epochs", t.pretrain_epochs, "Depth-encoder pretraining epochs")
+      ->capture_default_str();
+  c->add_option("--batch", t.batch_size, "Panoramas per batch")->capture_default_str();
+  c->add_option("--lr", t.lr, "AdamW learning rate (cosine decay)")->capture_default_str();
+  c->add_option("--seed", t.seed, "Seed (weights, data order)")->capture_default_str();
+  c->add_option("--threads", t.threads, "Torch threads")->capture_default_str();
+  c->add_option("--resolution", a->data.resolution, "Depth view resolution")
+      ->capture_default_str();
+  c->add_option("--yaws", a->data.yaws_per_viewpoint, "Rendered yaws per viewpoint")
+      ->capture_default_str();
+  c->add_option("--jitter", a->data.jitter_m, "Viewpoint jitter (m) of extra yaws")
+      ->capture_default_str();
+  c->add_option("--d-model", t.model.d_model, "Transformer width")->capture_default_str();
+  c->add_option("--layers", t.model.num_layers, "Transformer layers")->capture_default_str();
+  c->add_option("--heads", t.model.num_heads, "Attention heads")->capture_default_str();
+  c->add_option("--ff", t.model.ff_dim, "Feed-forward width")->capture_default_str();
+  c->add_option("--encoder-channels", t.model.encoder_channels, "Stride-2 conv widths")
+      ->capture_default_str();
+  c->add_option("--weight-decay", t.weight_decay, "AdamW weight decay")->capture_default_str();
+  c->add_option("--dropout", t.model.dropout, "Transformer dropout")->capture_default_str();
+  c->add_option("--embedding", t.model.embedding_dim, "Depth embedding size")
+      ->capture_default_str();
+  c->add_flag("--freeze-encoder", t.freeze_encoder, "Freeze the pretrained depth encoder");
+  c->add_flag("--no-rotate", [a](int64_t) { a->train.rotate_augment = false; },
+              "No yaw augmentation by whole views");
+  c->add_option("--loss", a->loss, "mse (reference) | ce (soft-target cross-entropy)")
+      ->capture_default_str();
+  c->add_flag("--resume", t.resume, "Continue from <out>/state.json");
+  c->add_flag("--no-progress", [a](int64_t) { a->train.progress = false; }, "No progress bar");
+  c->add_option("--export", a->export_dir,
+                "Copy best.ckpt to DIR/waypoint.ckpt and write DIR/manifest.json");
+  c->callback([a, c] {
+    WaypointTrainConfig cfg = a->train;
+    if (a->loss == "ce") {
+      cfg.loss = WaypointLoss::kSoftCrossEntropy;
+    } else if (a->loss != "mse") {
+      ThrowInput("", "--loss", "expected mse or ce");
+    }
+    cfg.model.input_resolution = a->data.resolution;
+    cfg.Validate();
+    MakeDirs(a->cache_dir);
+    auto cache = [&](const std::string& split, WaypointSampleConfig dc) {
+      const nlohmann::json src = {{"houses", HouseSource(a->houses, split)}, {"data", dc.ToJson()}};
+      const std::string path = a->cache_dir + "/" + split + "_" + HexHash(src.dump()) + ".bin";
+      return LoadOrBuildWaypointCache(
+          path, [&] { return LoadHouses(a->houses, split); }, dc, src, 2, cfg.progress);
+    };
+    const WaypointDataset train_data = cache("train", a->data);
+    WaypointSampleConfig vc = a->data;
+    vc.yaws_per_viewpoint = 1;
+    vc.jitter_m = 0;
+    const std::string val_split = "val_unseen";
+    const WaypointDataset val_data = cache(val_split, vc);
+    const auto val_houses = LoadHouses(a->houses, val_split);
+    std::fprintf(stderr, "train samples %zu (%zu houses), val samples %zu (%zu houses)\n",
+                 train_data.samples.size(), train_data.house_names.size(),
+                 val_data.samples.size(), val_data.house_names.size());
+    const WaypointValidator validate = [&](const WaypointPredictor& m) {
+      return ValidateOnDataset(m, val_data, val_houses).ToJson();
+    };
+    const WaypointTrainResult r = TrainWaypointPredictor(train_data, val_data, cfg, validate);
+    std::printf("trained in %.0f s; best %s, last %s, log %s/train_log.json\n", r.seconds,
+                r.best_path.c_str(), r.last_path.c_str(), cfg.out_dir.c_str());
+    if (!a->export_dir.empty()) {
+      MakeDirs(a->export_dir);
+      const WaypointPredictor best = WaypointPredictor::Load(r.best_path);
+      WriteFileAtomic(a->export_dir + "/waypoint.ckpt", ReadFileBytes(r.best_path));
+      const nlohmann::json manifest = {
+          {"model", "waypoint.ckpt"},
+          {"command", CommandLine(c)},
+          {"seed", cfg.seed},
+          {"train_config", cfg.ToJson()},
+          {"data", {{"train", train_data.source}, {"val", val_data.source}}},
+          {"train_samples", train_data.samples.size()},
+          {"val_samples", val_data.samples.size()},
+          {"git_commit", GitCommit()},
+          {"best", best.meta()},
+          {"train_seconds", r.seconds}};
+      WriteJsonFile(a->export_dir + "/manifest.json", manifest);
+      std::printf("exported %s/waypoint.ckpt and manifest.json\n", a->export_dir.c_str());
+    }
+  });
+}
+
+struct EvalWaypointArgs {
+  HouseArgs houses;
+  std::string split = "val_unseen";
+  std::string model;
+  std::string predictors = "both";
+  std::vector<std::string> masks = {"none"};
+  std::vector<std::string> noise = {"none"};
+  float delta = 1e-4f;
+  bool sweep = false;
+  std::string out = "out/eval/waypoint";
+  bool json = false;
+  int max_viewpoints = 0;
+  uint64_t seed = 1;
+};
+
+void AddEvalWaypoint(CLI::App& app) {
+  CLI::App* eval = nullptr;
+  for (CLI::App* s : app.get_subcommands({})) {
+    if (s->get_name() == "eval") eval = s;
+  }
+  if (!eval) eval = GetOrAddSubcommand(app, "eval", "Evaluation");
+  eval->require_subcommand(0, 1);
+  auto a = std::make_shared<EvalWaypointArgs>();
+  CLI::App* c = eval->add_subcommand(
+      "waypoint", "Waypoint predictor metrics (W-C, open space, target distance, p_o) per mask");
+  AddHouseFlags(c, a->houses);
+  c->add_option("--split", a->split, "Benchmark split")->capture_default_str();
+  c->add_option("--waypoint-model", a->model,
+                "Checkpoint (.ckpt) or TorchScript (.pt); default models/waypoint/waypoint.ckpt");
+  c->add_option("--predictor", a->predictors, "learned | geometric | both")->capture_default_str();
+  c->add_option("--mask", a->masks, "none|2d@1.0|2d@1.5|3d@1.0|3d@1.5|2d+3d (repeatable)")
+      ->capture_default_str();
+  c->add_option("--noise", a->noise, "Reconstruction noise of the rendered mesh: none|low|"
+                "medium|high (repeatable)")->capture_default_str();
+  c->add_option("--delta", a->delta, "Mask weight delta")->capture_default_str();
+  c->add_flag("--sweep", a->sweep, "Sweep delta over 1e-6 .. 1e-2 (CSV + PNG in --out)");
+  c->add_option("--out", a->out, "Output directory (CSV, JSON, PNG)")->capture_default_str();
+  c->add_flag("--json", a->json, "Print the result as one JSON object");
+  c->add_option("--max-viewpoints", a->max_viewpoints, "Viewpoints per house (0 = all)");
+  c->add_option("--seed", a->seed, "Seed of the agent yaws")->capture_default_str();
+  c->callback([a] {
+    WaypointEvalConfig cfg;
+    cfg.masks.clear();
+    for (const auto& m : a->masks) cfg.masks.push_back(ParseMaskSpec(m));
+    if (a->sweep) {
+      cfg.deltas.clear();
+      for (int i = 0; i <= 8; ++i) cfg.deltas.push_back(static_cast<float>(std::pow(10.0, -6 + 0.5 * i)));
+    } else {
+      cfg.deltas = {a->delta};
+    }
+    cfg.max_viewpoints_per_house = a->max_viewpoints;
+    cfg.seed = a->seed;
+    cfg.progress = !a->json;
+    std::shared_ptr<const WaypointPredictor> model;
+    std::unique_ptr<HeatmapPredictor> learned, geometric;
+    std::vector<NamedPredictor> preds;
+    if (a->predictors == "learned" || a->predictors == "both") {
+      model = LoadWaypointModel(a->model);
+      cfg.depth_resolution = model->input_resolution();
+      learned = std::make_unique<LearnedHeatmapPredictor>(model, false);
+      preds.push_back({"learned", learned.get()});
+    }
+    if (a->predictors == "geometric" || a->predictors == "both") {
+      geometric = std::make_unique<GeometricHeatmapPredictor>();
+      preds.push_back({"geometric", geometric.get()});
+    }
+    if (preds.empty()) ThrowInput("", "--predictor", "expected learned, geometric or both");
+    const auto houses = LoadHouses(a->houses, a->split);
+    std::vector<WaypointEvalRow> rows;
+    for (const auto& n : a->noise) {
+      cfg.recon_noise = n;
+      const auto r = EvaluateWaypoints(houses, preds, cfg);
+      rows.insert(rows.end(), r.begin(), r.end());
+    }
+    MakeDirs(a->out);
+    WriteFileAtomic(a->out + "/waypoint_eval.csv", WaypointEvalCsv(rows));
+    nlohmann::json j = WaypointEvalJson(rows);
+    j["split"] = a->split;
+    j["houses"] = houses.size();
+    j["model"] = model ? (a->model.empty() ? DefaultWaypointModelPath() : a->model) : "";
+    WriteJsonFile(a->out + "/waypoint_eval.json", j);
+    if (a->sweep) {
+      // The paper's delta figure: W-C and target distance against delta, one line per
+      // (predictor, mask, noise).
+      std::vector<PlotSeries> wc, dist;
+      const uint8_t colours[6][3] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44},
+                                     {214, 39, 40}, {148, 103, 189}, {140, 86, 75}};
+      for (size_t i = 0; i < rows.size(); i += cfg.deltas.size()) {
+        PlotSeries s;
+        s.label = rows[i].predictor + " " + rows[i].mask + (rows[i].noise == "none" ? "" :
+                  " " + rows[i].noise);
+        const auto* col = colours[(i / cfg.deltas.size()) % 6];
+        std::copy(col, col + 3, s.rgb);
+        PlotSeries d = s;
+        for (size_t k = 0; k < cfg.deltas.size(); ++k) {
+          s.x.push_back(rows[i + k].delta);
+          s.y.push_back(100 * rows[i + k].metrics.waypoint_collision);
+          d.x.push_back(rows[i + k].delta);
+          d.y.push_back(rows[i + k].metrics.target_to_prediction_m);
+        }
+        wc.push_back(s);
+        dist.push_back(d);
+      }
+      LinePlotConfig pc;
+      pc.log_x = true;
+      pc.x_label = "delta";
+      pc.title = "Waypoint collisions vs delta";
+      pc.y_label = "W-C (%)";
+      const ImageU8 a_img = DrawLinePlot(pc, wc);
+      pc.title = "Target-to-prediction distance vs delta";
+      pc.y_label = "distance (m)";
+      const ImageU8 b_img = DrawLinePlot(pc, dist);
+      WritePng(a->out + "/delta_sweep.png", HStack({a_img, b_img}));
+      WriteFileAtomic(a->out + "/delta_sweep.csv", WaypointEvalCsv(rows));
+    }
+    if (a->json) {
+      std::printf("%s\n", j.dump().c_str());
+    } else {
+      std::printf("%s", WaypointEvalTable(rows).c_str());
+      std::printf("%zu houses of %s; wrote %s/\n", houses.size(), a->split.c_str(),
+                  a->out.c_str());
+    }
+    throw CLI::Success();  // `eval`'s own callback (episodes) must not run after us
+  });
+}
+
+struct VizHeatmapArgs {
+  HouseArgs houses;
+  std::string split = "val_unseen";
+  std::string model;
+  std::string mask = "2d@1.0";
+  float delta = 1e-4f;
+  int house = 0, viewpoint = 0;
+  float yaw_deg = 0;
+  std::string out = "heatmap.png";
+};
+
+void AddVizHeatmap(CLI::App& app) {
+  auto a = std::make_shared<VizHeatmapArgs>();
+  CLI::App* viz = GetOrAddSubcommand(app, "viz", "Pictures of scenes, episodes and heatmaps");
+  CLI::App* c = viz->add_subcommand(
+      "heatmap", "PNG of H, M and H* with the chosen candidates at one viewpoint");
+  AddHouseFlags(c, a->houses);
+  c->add_option("--split", a->split, "Benchmark split")->capture_default_str();
+  c->add_option("--waypoint-model", a->model, "Checkpoint or TorchScript module");
+  c->add_option("--mask", a->mask, "Mask spec (see eval waypoint)")->capture_default_str();
+  c->add_option("--delta", a->delta, "Mask weight delta")->capture_default_str();
+  c->add_option("--house", a->house, "House index in the split")->capture_default_str();
+  c->add_option("--viewpoint", a->viewpoint, "Viewpoint index")->capture_default_str();
+  c->add_option("--yaw-deg", a->yaw_deg, "Agent yaw (deg, CCW)")->capture_default_str();
+  c->add_option("--out", a->out, "PNG path")->capture_default_str();
+  c->callback([a] {
+    const MaskSpec spec = ParseMaskSpec(a->mask);
+    const auto model = LoadWaypointModel(a->model);
+    HouseArgs ha = a->houses;
+    ha.max_houses = a->house + 1;
+    const auto houses = LoadHouses(ha, a->split);
+    if (a->house < 0 || a->house >= static_cast<int>(houses.size())) {
+      ThrowInput("", "--house", "out of range (" + std::to_string(houses.size()) + " houses)");
+    }
+    const WaypointHouse& h = houses[static_cast<size_t>(a->house)];
+    if (a->viewpoint < 0 || a->viewpoint >= static_cast<int>(h.floor.size())) {
+      ThrowInput("", "--viewpoint", "out of range (" + std::to_string(h.floor.size()) + ")");
+    }
+    const Vec3f floor = h.floor[static_cast<size_t>(a->viewpoint)];
+    const float yaw = static_cast<float>(DegToRad(a->yaw_deg));
+    const RayScene scene(h.mesh);
+    PanoramaConfig rig;
+    rig.depth_resolution = model->input_resolution();
+    const Panorama pano = RenderPanorama(scene, floor, yaw, rig);
+    const Heatmap heat = model->Predict(pano.depth);
+    PolarGrid mask;
+    auto sense = [&](bool use3d, float height) {
+      OccupancySensorConfig oc;
+      oc.lidar_height_m = height;
+      oc.use_2d = !use3d;
+      oc.use_3d = use3d;
+      OccupancySensor s(rig, oc);
+      return s.Sense(scene, floor, yaw);
+    };
+    if (spec.use_2d && spec.use_3d) {
+      mask = FuseMasks(sense(false, spec.height_2d_m), sense(true, spec.height_3d_m));
+    } else if (!spec.none()) {
+      mask = sense(spec.use_3d, spec.use_3d ? spec.height_3d_m : spec.height_2d_m);
+    }
+    const Heatmap fused = spec.none() ? heat : FuseHeatmap(heat, mask, a->delta);
+    const auto cands = ExtractCandidates(fused, floor, yaw);
+    const auto targets = NeighbourTargets(h, a->viewpoint, floor, yaw, WaypointSampleConfig{});
+    WritePng(a->out, DrawHeatmapFigure(heat, mask, fused, cands, targets));
+    std::printf("%s viewpoint %d: %zu candidates, %zu targets, p_o %.3f; wrote %s\n",
+                h.name.c_str(), a->viewpoint, cands.size(), targets.size(),
+                OccupiedProportion(mask), a->out.c_str());
+  });
+}
+
+const CommandRegistrar kTrain(60, AddTrainWaypoint);
+const CommandRegistrar kEvalWaypoint(31, AddEvalWaypoint);
+const CommandRegistrar kVizHeatmap(71, AddVizHeatmap);
+
+}  // namespace
+}  // namespace safevln::cli

@@ -1,0 +1,64 @@
+// Training of the waypoint predictor (`safevln train waypoint`): encoder pretraining on the
+// views' free-range profiles, then the predictor with MSE on logits against the CWP target
+// heatmaps (or soft-target cross-entropy), yaw augmentation by whole views, validation every
+// epoch, atomic checkpoints, --resume and a JSON log. Deterministic for a seed.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "safevln/nn/waypoint_data.h"
+#include "safevln/nn/waypoint_model.h"
+
+namespace safevln {
+
+enum class WaypointLoss { kMse, kSoftCrossEntropy };
+
+struct WaypointTrainConfig {
+  WaypointModelConfig model;
+  TargetHeatmapConfig target;
+  WaypointLoss loss = WaypointLoss::kMse;
+  int epochs = 30;
+  int batch_size = 16;
+  float lr = 1e-3f;
+  float weight_decay = 1e-4f;
+  // Encoder pretraining: regress each view's free range (navmesh stepping) in 10 column groups.
+  int pretrain_epochs = 3;
+  bool freeze_encoder = false;  // after pretraining: frozen (true) or fine-tuned (false)
+  bool rotate_augment = true;   // random roll of the panorama by whole views
+  uint64_t seed = 1;
+  int threads = 2;
+  std::string out_dir = "out/train/waypoint";
+  bool resume = false;
+  int stop_after_epochs = 0;  // > 0: stop after this many epochs in this call (time boxing)
+  bool progress = true;
+  void Validate() const;  // throws ConfigError
+  nlohmann::json ToJson() const;
+};
+
+// Called after every epoch with the current model; returns metrics for the log. The key
+// "target_to_prediction_m" (lower is better), when present, selects best.ckpt; otherwise the
+// validation loss does.
+using WaypointValidator = std::function<nlohmann::json(const WaypointPredictor&)>;
+
+struct WaypointTrainResult {
+  nlohmann::json log;       // also <out_dir>/train_log.json
+  std::string best_path;    // <out_dir>/best.ckpt
+  std::string last_path;    // <out_dir>/last.ckpt
+  double seconds = 0;
+};
+
+// Outputs in config.out_dir: last.ckpt (+ last_optim.pt, state.json) after every epoch,
+// best.ckpt, train_log.json, config.json. With resume, continues from state.json.
+WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train,
+                                           const WaypointDataset& val,
+                                           const WaypointTrainConfig& config,
+                                           const WaypointValidator& validate = nullptr);
+
+// Range-profile target of one view for encoder pretraining: 10 groups of 3 heading rows
+// spanning the view's 90 deg (left to right), min obstacle range / 3.25.
+std::array<float, 10> ViewRangeProfile(const WaypointSample& s, int view);
+
+}  // namespace safevln

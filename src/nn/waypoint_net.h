@@ -1,0 +1,55 @@
+// Torch internals of the waypoint predictor, shared by the model and the trainer (src/nn only).
+#pragma once
+
+#include <torch/script.h>
+#include <torch/torch.h>
+
+#include <optional>
+
+#include "safevln/nn/waypoint_model.h"
+
+namespace safevln {
+
+struct DepthEncoderImpl : torch::nn::Module {
+  explicit DepthEncoderImpl(const WaypointModelConfig& c);
+  // [N, 1, R, R] -> [N, embedding_dim]
+  torch::Tensor forward(torch::Tensor x);
+  torch::nn::Sequential convs{nullptr};
+  torch::nn::Linear fc{nullptr};
+};
+TORCH_MODULE(DepthEncoder);
+
+struct WaypointNetImpl : torch::nn::Module {
+  explicit WaypointNetImpl(const WaypointModelConfig& c);
+  // [B, 12, 1, R, R] -> [B, 12, E]
+  torch::Tensor Embed(const torch::Tensor& depth);
+  // [B, 12, E] -> logits [B, 120, 12] in PolarGrid order.
+  torch::Tensor Predict(const torch::Tensor& embeddings);
+  torch::Tensor forward(const torch::Tensor& depth) { return Predict(Embed(depth)); }
+  // Range profile of each view for encoder pretraining: [N, E] -> [N, 10].
+  torch::Tensor Pretrain(const torch::Tensor& embeddings) { return pretrain_head(embeddings); }
+
+  WaypointModelConfig config;
+  DepthEncoder encoder{nullptr};
+  torch::nn::Linear pretrain_head{nullptr};
+  torch::nn::Linear input_proj{nullptr};
+  torch::nn::TransformerEncoder transformer{nullptr};
+  torch::nn::Linear head{nullptr};
+  torch::Tensor attn_mask;    // [12, 12], 0 = attend, -inf = masked
+  torch::Tensor orientation;  // [12, 2] cos/sin of each view's heading
+};
+TORCH_MODULE(WaypointNet);
+
+struct WaypointPredictor::Impl {
+  WaypointModelConfig config;
+  nlohmann::json meta;
+  mutable WaypointNet net{nullptr};  // our network, or
+  mutable std::optional<torch::jit::Module> script;  // a TorchScript module
+  torch::Tensor Forward(const torch::Tensor& depth) const;
+};
+
+// Depth views -> [1, 12, 1, R, R] (nearest-sampled to R).
+torch::Tensor DepthViewsToTensor(const std::vector<ImageF>& views, int resolution);
+PolarGrid LogitsToGrid(const torch::Tensor& logits_120x12);
+
+}  // namespace safevln

@@ -1,0 +1,302 @@
+// Training loop of the waypoint predictor.
+#include "safevln/nn/waypoint_train.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "safevln/core/check.h"
+#include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
+#include "safevln/core/progress.h"
+#include "safevln/core/rng.h"
+#include "waypoint_net.h"
+
+namespace safevln {
+namespace {
+
+constexpr int kViews = WaypointPredictor::kNumViews;
+constexpr float kMaxRange = 3.25f;
+
+struct Tensors {
+  torch::Tensor depth;    // uint8 [N, 12, 1, R, R]
+  torch::Tensor target;   // float [N, 120, 12]
+  torch::Tensor profile;  // float [N, 12, 10]
+};
+
+Tensors MakeTensors(const WaypointDataset& d, const TargetHeatmapConfig& tc) {
+  const int64_t n = static_cast<int64_t>(d.samples.size()), r = d.resolution;
+  Tensors t;
+  t.depth = torch::empty({n, kViews, 1, r, r}, torch::kUInt8);
+  t.target = torch::empty({n, PolarGrid::kNumHeadings, PolarGrid::kNumRanges});
+  t.profile = torch::empty({n, kViews, WaypointPredictor::kPretrainBins});
+  for (int64_t i = 0; i < n; ++i) {
+    const WaypointSample& s = d.samples[static_cast<size_t>(i)];
+    SAFEVLN_CHECK(static_cast<int64_t>(s.depth.size()) == kViews * r * r);
+    std::memcpy(t.depth[i].data_ptr<uint8_t>(), s.depth.data(), s.depth.size());
+    const PolarGrid g = TargetHeatmap(s.targets, s.obstacle_range, tc);
+    std::memcpy(t.target[i].data_ptr<float>(), g.data.data(), sizeof(float) * PolarGrid::kSize);
+    for (int v = 0; v < kViews; ++v) {
+      const auto p = ViewRangeProfile(s, v);
+      for (int k = 0; k < WaypointPredictor::kPretrainBins; ++k) t.profile[i][v][k] = p[k];
+    }
+  }
+  return t;
+}
+
+struct Batch {
+  torch::Tensor depth, target, profile;
+};
+
+Batch MakeBatch(const Tensors& t, const std::vector<int64_t>& idx, const std::vector<int>& roll) {
+  std::vector<torch::Tensor> d, g, p;
+  for (size_t i = 0; i < idx.size(); ++i) {
+    const int k = roll.empty() ? 0 : roll[i];
+    // Views shifted by k (view'[i] = view[i + k]) = agent yaw turned k * 30 deg clockwise, so
+    // the target rows shift by 10 k the same way.
+    d.push_back(torch::roll(t.depth[idx[i]], {-k}, {0}));
+    g.push_back(torch::roll(t.target[idx[i]], {-10 * k}, {0}));
+    p.push_back(torch::roll(t.profile[idx[i]], {-k}, {0}));
+  }
+  return {torch::stack(d).to(torch::kFloat32).div_(255.0f), torch::stack(g), torch::stack(p)};
+}
+
+torch::Tensor HeatmapLoss(const torch::Tensor& logits, const torch::Tensor& target,
+                          WaypointLoss loss) {
+  if (loss == WaypointLoss::kMse) return torch::mse_loss(logits, target);
+  const auto flat_t = target.flatten(1);
+  const auto sum = flat_t.sum(1, true);
+  const auto has = (sum.squeeze(1) > 0).to(torch::kFloat32);
+  const auto p = flat_t / sum.clamp_min(1e-6);
+  const auto ce = -(p * torch::log_softmax(logits.flatten(1), 1)).sum(1);
+  return (ce * has).sum() / has.sum().clamp_min(1.0);
+}
+
+void SetLr(torch::optim::Optimizer& opt, double lr) {
+  for (auto& group : opt.param_groups()) {
+    static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
+  }
+}
+
+std::vector<torch::Tensor> Params(WaypointNet& net, bool pretrain, bool freeze_encoder) {
+  std::vector<torch::Tensor> out;
+  for (auto& item : net->named_parameters()) {
+    const std::string& name = item.key();
+    const bool enc = name.rfind("encoder.", 0) == 0;
+    const bool pre = name.rfind("pretrain_head.", 0) == 0;
+    if (pretrain ? (enc || pre) : (!pre && (!enc || !freeze_encoder))) {
+      out.push_back(item.value());
+    }
+  }
+  return out;
+}
+
+std::string StreamToString(const std::function<void(std::ostream&)>& f) {
+  std::ostringstream s;
+  f(s);
+  return s.str();
+}
+
+}  // namespace
+
+std::array<float, 10> ViewRangeProfile(const WaypointSample& s, int view) {
+  std::array<float, 10> out{};
+  for (int g = 0; g < 10; ++g) {
+    float m = kMaxRange;
+    for (int j = 0; j < 3; ++j) {
+      const int row = ((10 * view - 15 + 3 * g + j) % 120 + 120) % 120;
+      m = std::min(m, s.obstacle_range[static_cast<size_t>(row)]);
+    }
+    out[static_cast<size_t>(g)] = m / kMaxRange;
+  }
+  return out;
+}
+
+void WaypointTrainConfig::Validate() const {
+  model.Validate();
+  if (epochs < 0 || pretrain_epochs < 0) throw ConfigError("train.epochs", ">= 0");
+  if (batch_size < 1) throw ConfigError("train.batch_size", ">= 1");
+  if (!(lr > 0)) throw ConfigError("train.lr", "> 0");
+  if (!(weight_decay >= 0)) throw ConfigError("train.weight_decay", ">= 0");
+  if (stop_after_epochs < 0) throw ConfigError("train.stop_after_epochs", ">= 0");
+  if (threads < 1) throw ConfigError("train.threads", ">= 1");
+  if (out_dir.empty()) throw ConfigError("train.out_dir", "non-empty");
+}
+
+nlohmann::json WaypointTrainConfig::ToJson() const {
+  return {{"model", model.ToJson()},
+          {"target", {{"sigma_heading_bins", target.sigma_heading_bins},
+                      {"sigma_range_bins", target.sigma_range_bins}, {"peak", target.peak}}},
+          {"loss", loss == WaypointLoss::kMse ? "mse" : "ce"},
+          {"epochs", epochs}, {"batch_size", batch_size}, {"lr", lr},
+          {"weight_decay", weight_decay}, {"pretrain_epochs", pretrain_epochs},
+          {"freeze_encoder", freeze_encoder}, {"rotate_augment", rotate_augment},
+          {"seed", seed}, {"threads", threads}};
+}
+
+WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train,
+                                           const WaypointDataset& val,
+                                           const WaypointTrainConfig& config,
+                                           const WaypointValidator& validate) {
+  config.Validate();
+  if (train.samples.empty()) throw ConfigError("train.data", "no training samples");
+  if (train.resolution != config.model.input_resolution) {
+    throw ConfigError("model.input_resolution", "must equal the data resolution " +
+                                                    std::to_string(train.resolution));
+  }
+  Stopwatch total;
+  torch::set_num_threads(config.threads);
+  MakeDirs(config.out_dir);
+  const std::string dir = config.out_dir;
+  WaypointTrainResult result;
+  result.best_path = dir + "/best.ckpt";
+  result.last_path = dir + "/last.ckpt";
+  const std::string state_path = dir + "/state.json", log_path = dir + "/train_log.json";
+  const std::string optim_path = dir + "/last_optim.pt";
+  WriteJsonFile(dir + "/config.json", config.ToJson());
+
+  WaypointPredictor model = WaypointPredictor::Create(config.model, config.seed);
+  nlohmann::json log = {{"config", config.ToJson()}, {"epochs", nlohmann::json::array()}};
+  int start = 0;
+  double best = std::numeric_limits<double>::infinity();
+  std::string saved_phase;
+  if (config.resume && FileExists(state_path)) {
+    const nlohmann::json st = ReadJsonFile(state_path);
+    model = WaypointPredictor::Load(result.last_path);
+    start = st.at("next_epoch").get<int>();
+    best = st.value("best", best);
+    saved_phase = st.value("phase", "");
+    if (FileExists(log_path)) log = ReadJsonFile(log_path);
+    std::fprintf(stderr, "resuming at epoch %d from %s\n", start, result.last_path.c_str());
+  }
+  WaypointNet& live = model.impl().net;
+
+  const Tensors tr = MakeTensors(train, config.target);
+  const Tensors va = MakeTensors(val, config.target);
+  const int total_epochs = config.pretrain_epochs + config.epochs;
+  std::unique_ptr<torch::optim::AdamW> opt;
+  std::string opt_phase;
+  for (int epoch = start; epoch < total_epochs; ++epoch) {
+    if (config.stop_after_epochs > 0 && epoch - start >= config.stop_after_epochs) break;
+    Stopwatch sw;
+    const bool pretrain = epoch < config.pretrain_epochs;
+    const std::string phase = pretrain ? "pretrain" : "predictor";
+    if (opt_phase != phase) {
+      opt = std::make_unique<torch::optim::AdamW>(
+          Params(live, pretrain, config.freeze_encoder),
+          torch::optim::AdamWOptions(config.lr).weight_decay(config.weight_decay));
+      if (epoch == start && saved_phase == phase && FileExists(optim_path)) {
+        std::istringstream in(ReadFileBytes(optim_path));
+        torch::serialize::InputArchive a;
+        a.load_from(in);
+        opt->load(a);
+      }
+      opt_phase = phase;
+    }
+    // Cosine decay within each phase.
+    const int e0 = pretrain ? 0 : config.pretrain_epochs;
+    const int ne = pretrain ? config.pretrain_epochs : config.epochs;
+    const double lr = config.lr * 0.5 * (1.0 + std::cos(kPi * (epoch - e0) / std::max(1, ne)));
+    SetLr(*opt, lr);
+    torch::manual_seed(DeriveSeed(config.seed, 1000 + static_cast<uint64_t>(epoch)));
+    Rng rng(DeriveSeed(config.seed, static_cast<uint64_t>(epoch)));
+    std::vector<int64_t> order(train.samples.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int64_t>(i);
+    for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng.UniformInt(i)]);
+    std::vector<int> rolls(order.size(), 0);
+    if (config.rotate_augment) {
+      for (int& k : rolls) k = static_cast<int>(rng.UniformInt(static_cast<uint64_t>(kViews)));
+    }
+    live->train();
+    if (!pretrain && config.freeze_encoder) live->encoder->eval();
+    const size_t nb = (order.size() + config.batch_size - 1) / config.batch_size;
+    ProgressBar bar("epoch " + std::to_string(epoch + 1) + "/" + std::to_string(total_epochs) +
+                        " " + phase, nb, config.progress);
+    double loss_sum = 0;
+    for (size_t b = 0; b < nb; ++b) {
+      const size_t lo = b * config.batch_size, hi = std::min(order.size(), lo + config.batch_size);
+      const std::vector<int64_t> idx(order.begin() + lo, order.begin() + hi);
+      const std::vector<int> rl(rolls.begin() + lo, rolls.begin() + hi);
+      const Batch batch = MakeBatch(tr, idx, rl);
+      opt->zero_grad();
+      torch::Tensor loss;
+      if (pretrain) {
+        const auto n = batch.depth.size(0);
+        const auto emb = live->Embed(batch.depth).reshape({n * kViews, -1});
+        loss = torch::mse_loss(live->Pretrain(emb), batch.profile.reshape({n * kViews, -1}));
+      } else {
+        loss = HeatmapLoss(live->forward(batch.depth), batch.target, config.loss);
+      }
+      loss.backward();
+      opt->step();
+      loss_sum += loss.item<double>();
+      char note[64];
+      std::snprintf(note, sizeof(note), "loss %.4f", loss_sum / (b + 1));
+      bar.Advance(1, note);
+    }
+    bar.Finish();
+    live->eval();
+    double val_loss = 0;
+    if (!val.samples.empty()) {
+      torch::NoGradGuard ng;
+      double sum = 0;
+      size_t count = 0;
+      for (size_t lo = 0; lo < val.samples.size(); lo += 32) {
+        std::vector<int64_t> idx;
+        for (size_t i = lo; i < std::min(val.samples.size(), lo + 32); ++i) idx.push_back(i);
+        const Batch batch = MakeBatch(va, idx, {});
+        torch::Tensor l;
+        if (pretrain) {
+          const auto n = batch.depth.size(0);
+          const auto emb = live->Embed(batch.depth).reshape({n * kViews, -1});
+          l = torch::mse_loss(live->Pretrain(emb), batch.profile.reshape({n * kViews, -1}));
+        } else {
+          l = HeatmapLoss(live->forward(batch.depth), batch.target, config.loss);
+        }
+        sum += l.item<double>() * idx.size();
+        count += idx.size();
+      }
+      val_loss = sum / std::max<size_t>(1, count);
+    }
+    nlohmann::json entry = {{"epoch", epoch + 1}, {"phase", phase},
+                            {"train_loss", loss_sum / std::max<size_t>(1, nb)},
+                            {"val_loss", val_loss}, {"lr", lr}};
+    double score = val_loss;
+    if (!pretrain && validate) {
+      entry["metrics"] = validate(model);
+      if (entry["metrics"].contains("target_to_prediction_m")) {
+        score = entry["metrics"]["target_to_prediction_m"].get<double>();
+      }
+    }
+    entry["seconds"] = sw.Seconds();
+    log["epochs"].push_back(entry);
+    const nlohmann::json meta = {{"epoch", epoch + 1}, {"phase", phase},
+                                 {"val_loss", val_loss}, {"metrics", entry.value("metrics",
+                                                                     nlohmann::json())}};
+    model.Save(result.last_path, meta);
+    WriteFileAtomic(optim_path, StreamToString([&](std::ostream& s) {
+                      torch::serialize::OutputArchive a;
+                      opt->save(a);
+                      a.save_to(s);
+                    }));
+    if (!pretrain && score < best) {
+      best = score;
+      model.Save(result.best_path, meta);
+    }
+    WriteJsonFile(log_path, log);
+    WriteJsonFile(state_path, {{"next_epoch", epoch + 1}, {"best", best}, {"phase", phase}});
+    std::fprintf(stderr, "epoch %d %s: train %.4f val %.4f%s (%.0f s)\n", epoch + 1,
+                 phase.c_str(), entry["train_loss"].get<double>(), val_loss,
+                 entry.contains("metrics") ? (" " + entry["metrics"].dump()).c_str() : "",
+                 sw.Seconds());
+  }
+  if (!FileExists(result.best_path) && FileExists(result.last_path)) {
+    WriteFileAtomic(result.best_path, ReadFileBytes(result.last_path));
+  }
+  result.log = log;
+  result.seconds = total.Seconds();
+  return result;
+}
+
+}  // namespace safevln

@@ -1,0 +1,6 @@
+find_package(Torch REQUIRED)
+# Torch-free: links safevln_nn, but --as-needed keeps libtorch from loading.
+safevln_test(waypoint_data_test SOURCES waypoint_data_test.cc DEPS safevln_nn)
+safevln_test(waypoint_model_test SOURCES waypoint_model_test.cc DEPS safevln_nn ${TORCH_LIBRARIES})
+safevln_test(waypoint_train_test SOURCES waypoint_train_test.cc DEPS safevln_nn)
+safevln_test(waypoint_eval_test SOURCES waypoint_eval_test.cc DEPS safevln_eval)

@@ -1,0 +1,129 @@
+// Waypoint metrics, mask specs and figures (torch-free).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "safevln/core/error.h"
+#include "safevln/eval/waypoint_eval.h"
+#include "safevln/eval/waypoint_figures.h"
+
+namespace safevln {
+namespace {
+
+Aabb Box(float x0, float y0, float z0, float x1, float y1, float z1) {
+  Aabb b;
+  b.Extend(Vec3f(x0, y0, z0));
+  b.Extend(Vec3f(x1, y1, z1));
+  return b;
+}
+
+Mesh SquareRoom() {
+  Mesh m;
+  const uint32_t mat = m.AddMaterial("grey", Vec3f(0.6f, 0.6f, 0.6f));
+  m.AddBox(Box(-2.2f, -0.1f, -2.2f, 2.2f, 0.0f, 2.2f), mat, {});
+  m.AddBox(Box(2.0f, 0.0f, -2.2f, 2.2f, 2.5f, 2.2f), mat, {});
+  m.AddBox(Box(-2.2f, 0.0f, -2.2f, -2.0f, 2.5f, 2.2f), mat, {});
+  m.AddBox(Box(-2.0f, 0.0f, 2.0f, 2.0f, 2.5f, 2.2f), mat, {});
+  m.AddBox(Box(-2.0f, 0.0f, -2.2f, 2.0f, 2.5f, -2.0f), mat, {});
+  return m;
+}
+
+WaypointCandidate Cand(const Vec3f& agent, int heading, int range) {
+  WaypointCandidate c;
+  c.heading_bin = heading;
+  c.range_bin = range;
+  c.rel_heading_rad = HeadingBinToRelativeYaw(heading);
+  c.distance_m = RangeBinToDistance(range);
+  c.position = CandidatePosition(agent, 0.0f, c.rel_heading_rad, c.distance_m);
+  return c;
+}
+
+TEST(ParseMaskSpec, AcceptsThePaperVariants) {
+  EXPECT_TRUE(ParseMaskSpec("none").none());
+  const MaskSpec a = ParseMaskSpec("2d@1.5");
+  EXPECT_TRUE(a.use_2d && !a.use_3d);
+  EXPECT_FLOAT_EQ(a.height_2d_m, 1.5f);
+  const MaskSpec b = ParseMaskSpec("2d+3d");
+  EXPECT_TRUE(b.use_2d && b.use_3d);
+  const MaskSpec c = ParseMaskSpec("2d@1.0+3d@1.5");
+  EXPECT_FLOAT_EQ(c.height_3d_m, 1.5f);
+  EXPECT_THROW(ParseMaskSpec("4d@1"), ConfigError);
+  EXPECT_THROW(ParseMaskSpec("2d@x"), ConfigError);
+  EXPECT_THROW(ParseMaskSpec("2d+2d"), ConfigError);
+}
+
+TEST(ScoreWaypoints, CollisionOpenSpaceAndDistances) {
+  const NavMesh nav = NavMesh::Build(SquareRoom());
+  const Vec3f c = *nav.Snap(Vec3f(0, 0, 0));
+  const auto ranges = HeadingObstacleRanges(nav, c, 0.0f);
+  // Ahead 1.0 m (open), right 2.5 m (behind the wall at 2 m: collision, not open).
+  const std::vector<WaypointCandidate> cands = {Cand(c, 0, 3), Cand(c, 30, 9)};
+  const std::vector<PolarTarget> targets = {{0.0f, 1.5f}};
+  const WaypointStepScore s = ScoreWaypoints(nav, c, 0.0f, cands, targets, ranges);
+  EXPECT_EQ(s.candidates, 2);
+  EXPECT_DOUBLE_EQ(s.waypoint_collision, 0.5);
+  EXPECT_DOUBLE_EQ(s.open_space, 0.5);
+  ASSERT_EQ(s.target_distances.size(), 1u);
+  EXPECT_NEAR(s.target_distances[0], 0.5, 1e-4);
+  // Target -> nearest 0.5; candidates -> target: 0.5 and hypot(1.5, 2.5).
+  const double far = std::hypot(1.5, 2.5);
+  EXPECT_NEAR(s.chamfer_m, 0.5 * (0.5 + 0.5 * (0.5 + far)), 1e-4);
+  EXPECT_NEAR(s.hausdorff_m, far, 1e-4);
+
+  WaypointMetricsMeter m;
+  PolarGrid mask;
+  mask.at(0, 0) = -1;
+  m.Add(s, &mask);
+  m.Add(ScoreWaypoints(nav, c, 0.0f, {Cand(c, 0, 5)}, targets, ranges), nullptr);
+  const WaypointMetrics r = m.Result();
+  EXPECT_EQ(r.viewpoints, 2);
+  EXPECT_DOUBLE_EQ(r.waypoint_collision, 0.25);
+  EXPECT_NEAR(r.target_to_prediction_m, 0.25, 1e-4);
+  EXPECT_NEAR(r.candidates, 1.5, 1e-9);
+  EXPECT_NEAR(r.p_o, 0.5 / PolarGrid::kSize, 1e-9);
+}
+
+TEST(SoftmaxHeatmap, SumsToOneAndKeepsOrder) {
+  PolarGrid l;
+  l.at(3, 4) = 5.0f;
+  l.at(9, 1) = 2.0f;
+  const Heatmap h = SoftmaxHeatmap(l);
+  EXPECT_NEAR(h.Sum(), 1.0f, 1e-5);
+  EXPECT_GT(h.at(3, 4), h.at(9, 1));
+  EXPECT_NEAR(h.at(3, 4) / h.at(9, 1), std::exp(3.0f), 1e-2);
+}
+
+int NonWhite(const ImageU8& img) {
+  int n = 0;
+  for (size_t i = 0; i < img.data.size(); i += 3) {
+    if (img.data[i] != 255 || img.data[i + 1] != 255 || img.data[i + 2] != 255) ++n;
+  }
+  return n;
+}
+
+TEST(Figures, TextPlotAndHeatmapPanelsAreDrawn) {
+  ImageU8 img(100, 30, 3, 255);
+  const uint8_t black[3] = {0, 0, 0};
+  DrawText(img, 2, 2, "W-C 1e-4", black);
+  EXPECT_GT(NonWhite(img), 20);
+  EXPECT_GT(TextWidth("abcd"), TextWidth("ab"));
+  PlotSeries s;
+  s.label = "2d@1.0";
+  s.x = {1e-6, 1e-4, 1e-2};
+  s.y = {10, 5, 4};
+  LinePlotConfig pc;
+  pc.log_x = true;
+  pc.title = "t";
+  const ImageU8 plot = DrawLinePlot(pc, {s});
+  EXPECT_EQ(plot.width, pc.width);
+  EXPECT_GT(NonWhite(plot), 1000);
+  Heatmap h;
+  h.at(0, 5) = 1.0f;
+  const ImageU8 fig = DrawHeatmapFigure(h, PolarGrid{}, h, {}, {{0.0f, 1.5f}}, 50);
+  EXPECT_EQ(fig.width, 3 * (100 + 40));
+  // The hot cell straight ahead of the agent (up in the panel) is coloured, not background.
+  EXPECT_NE(fig.at(70, 30 + 70 - 50 * 1.5 / 3.0, 0), 255);
+}
+
+}  // namespace
+}  // namespace safevln
