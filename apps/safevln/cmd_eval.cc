@@ -4,6 +4,7 @@
 #include "command_registry.h"
 #include "eval_args.h"
 #include "safevln/agent/etpnav_agent.h"
+#include "safevln/agent/learned_planner.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/eval/episode_viz.h"
@@ -23,8 +24,20 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
       ->capture_default_str();
   c->add_option("--lidar-height", a.etpnav.lidar_height, "etpnav: LiDAR height in m (1.0 / 1.5)")
       ->capture_default_str();
+  c->add_option("--lidar", a.etpnav.lidar,
+                "etpnav: LiDAR of the occupancy mask: 2d | 3d | 2d+3d (M = norm(M2D + M3D))")
+      ->capture_default_str();
+  c->add_option("--controller", a.etpnav.controller,
+                "etpnav: low-level controller: straight (rotate-then-forward) | jps (JPS on the "
+                "50 x 50 egocentric depth grid, the \"ETPNav w/ JPS\" baseline)")
+      ->capture_default_str();
   c->add_option("--delta", a.etpnav.delta, "etpnav: mask weight in H* = norm(H + delta M)")
       ->capture_default_str();
+  c->add_option("--planner", a.etpnav.planner,
+                "etpnav: learned | teacher | auto (learned when the agent model exists)")
+      ->capture_default_str();
+  c->add_option("--agent-model", a.etpnav.agent_model,
+                "etpnav: learned planner model directory (default models/agent)");
   c->add_flag("--build-navmesh", a.run.build_navmesh,
               "Build navmeshes from the meshes instead of loading .navmesh files");
   c->add_option("--split", a.split, "Split of the benchmark in --data-dir")->capture_default_str();
@@ -97,6 +110,17 @@ EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
     ThrowInput("", "--lidar-height", "must be in (0, 3) m");
   }
   c.occupancy.lidar_height_m = e.lidar_height;
+  if (e.lidar != "2d" && e.lidar != "3d" && e.lidar != "2d+3d") {
+    ThrowInput("", "--lidar", "unknown value '" + e.lidar + "' (expected 2d, 3d or 2d+3d)");
+  }
+  c.occupancy.use_2d = e.lidar != "3d";
+  c.occupancy.use_3d = e.lidar != "2d";
+  const auto controller = ParseLowLevelController(e.controller);
+  if (!controller) {
+    ThrowInput("", "--controller", "unknown value '" + e.controller +
+               "' (expected straight or jps)");
+  }
+  c.low_level = *controller;
   if (!(e.delta >= 0.0f)) ThrowInput("", "--delta", "must be >= 0");
   c.waypoints.delta = e.delta;
   c.Validate();
@@ -105,7 +129,7 @@ EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
 
 }  // namespace
 
-AgentFactory AgentByName(const EvalArgs& a) {
+AgentFactory AgentByName(EvalArgs& a) {
   if (a.agent != "etpnav") {
     if (!MakeBaselineAgent(a.agent)) {
       ThrowInput("", "--agent", "unknown agent '" + a.agent +
@@ -114,6 +138,21 @@ AgentFactory AgentByName(const EvalArgs& a) {
     return AgentByName(a.agent);
   }
   const EtpNavConfig config = EtpNavConfigFromArgs(a.etpnav);
+  const std::string& planner = a.etpnav.planner;
+  if (planner != "auto" && planner != "learned" && planner != "teacher") {
+    ThrowInput("", "--planner",
+               "unknown value '" + planner + "' (expected learned, teacher or auto)");
+  }
+  const std::string dir = a.etpnav.agent_model.empty() ? DefaultAgentModelDir()
+                                                       : a.etpnav.agent_model;
+  if (planner == "learned" || (planner == "auto" && LearnedAgentModelsExist(dir))) {
+    const LearnedAgentModels models = LoadLearnedAgentModels(dir);
+    ConfigureSimForLearnedAgent(models, &a.run.sim);
+    SetTorchThreads(1);  // the runner parallelises over episodes
+    return [config, models]() -> std::unique_ptr<NavigationAgent> {
+      return MakeLearnedEtpNavAgent(config, models);
+    };
+  }
   return [config]() -> std::unique_ptr<NavigationAgent> { return MakeEtpNavAgent(config); };
 }
 
@@ -147,7 +186,10 @@ void AddEval(CLI::App& app) {
       full_meta["dynamic"] = a->etpnav.dynamic;
       full_meta["dynamic_mode"] = a->etpnav.dynamic_mode;
       full_meta["lidar_height"] = a->etpnav.lidar_height;
+      full_meta["lidar"] = a->etpnav.lidar;
+      full_meta["controller"] = a->etpnav.controller;
       full_meta["delta"] = a->etpnav.delta;
+      full_meta["planner"] = a->etpnav.planner;
     }
     WriteRunOutputs(dir, a->agent, run, full_meta);
     if (*json) {

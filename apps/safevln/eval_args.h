@@ -18,7 +18,12 @@ struct EtpNavArgs {
   double dynamic = -1.0;              // --dynamic P; < 0 = no dynamic obstacles
   std::string dynamic_mode = "physical";  // physical | logical
   float lidar_height = 1.0f;
+  std::string lidar = "2d";           // 2d | 3d | 2d+3d (the LiDAR scans fused into the mask)
+  std::string controller = "straight";  // straight | jps (the "ETPNav w/ JPS" row)
   float delta = 1e-4f;
+  // learned | teacher | auto (= learned when the model directory holds the models).
+  std::string planner = "auto";
+  std::string agent_model;  // learned planner models (default: DefaultAgentModelDir())
 };
 
 struct EvalArgs {
@@ -45,7 +50,9 @@ LoadedEpisodes LoadEvalEpisodes(const EvalArgs& a);
 // Baseline agents by name; throws InputError(field "--agent") for an unknown one.
 AgentFactory AgentByName(const std::string& name);
 // Baseline agents and "etpnav" (configured from a.etpnav); throws InputError naming the flag
-// of an unknown or out-of-range value.
-AgentFactory AgentByName(const EvalArgs& a);
+// of an unknown or out-of-range value. With the learned planner it also sets a.run.sim's
+// panorama to what the encoders expect (RGB on, low resolution) and torch to one thread per
+// worker.
+AgentFactory AgentByName(EvalArgs& a);
 
 }  // namespace safevln::cli

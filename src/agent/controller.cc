@@ -1,5 +1,6 @@
 #include "safevln/agent/controller.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -55,7 +56,39 @@ void PathController::Abort() {
   start_tryout_ = false;
 }
 
+void PathController::SetLocalPlanner(LocalAimFn aim, const LocalPlannerConfig& config) {
+  aim_ = std::move(aim);
+  local_ = config;
+  tryout_enabled_ = tryout_enabled_ && !aim_;
+}
+
+bool PathController::PlanLocalPiece(const AgentState& now) {
+  const Vec3f& target = targets_[leg_];
+  if (PlanarDistance(now.position, target) < local_.goal_radius_m ||
+      leg_actions_ >= local_.max_actions_per_leg) {
+    return false;
+  }
+  const Vec2f straight = WorldToEgocentric(now.position, now.Yaw(), target);
+  const Vec2f aim = aim_(now, target).value_or(straight);
+  for (Action a : TurnActions(std::atan2(-aim.x(), aim.y()), config_.turn_deg)) {
+    queue_.push_back(a);
+  }
+  const long wanted = std::lround(aim.norm() / config_.step_m);
+  forward_left_ = static_cast<int>(std::clamp<long>(wanted, 1, local_.max_forward));
+  return true;
+}
+
 void PathController::StartLeg(const AgentState& now) {
+  if (aim_) {
+    queue_.clear();
+    phase_ = Phase::kMain;
+    tryout_used_ = true;
+    leg_actions_ = 0;
+    leg_started_ = true;
+    forward_left_ = 0;
+    PlanLocalPiece(now);  // when the leg is already done, Next() moves on to the next one
+    return;
+  }
   const Vec3f& target = targets_[leg_];
   const float d = PlanarDistance(now.position, target);
   queue_.clear();
@@ -82,6 +115,7 @@ void PathController::StartProbe(int index, int from_offset_deg) {
 
 void PathController::OnForwardResult(bool collided, float moved_m) {
   if (phase_ == Phase::kMain) {
+    if (collided && aim_) forward_left_ = 0;  // replan from the deviated pose
     if (collided && tryout_enabled_ && !tryout_used_ && forward_left_ > 0) {
       tryout_used_ = true;
       ++tryouts_;
@@ -142,12 +176,15 @@ std::optional<Action> PathController::Next(const AgentState& now, Rng& rng) {
       a = Action::kMoveForward;
       --forward_left_;
       probe = false;
+    } else if (aim_ && PlanLocalPiece(now)) {
+      continue;
     } else {
       ++leg_;
       leg_started_ = false;
       continue;
     }
     pending_ = Pending{a, probe, now, leg_};
+    ++leg_actions_;
     return a;
   }
   return std::nullopt;

@@ -40,6 +40,17 @@ const char* SafeVlnModeName(SafeVlnMode m) {
   return "off";
 }
 
+const char* LowLevelControllerName(LowLevelController c) {
+  return c == LowLevelController::kJps ? "jps" : "straight";
+}
+
+std::optional<LowLevelController> ParseLowLevelController(const std::string& s) {
+  for (LowLevelController c : {LowLevelController::kStraight, LowLevelController::kJps}) {
+    if (s == LowLevelControllerName(c)) return c;
+  }
+  return std::nullopt;
+}
+
 std::optional<SafeVlnMode> ParseSafeVlnMode(const std::string& s) {
   for (SafeVlnMode m : {SafeVlnMode::kOff, SafeVlnMode::kMask, SafeVlnMode::kReselect,
                         SafeVlnMode::kFull}) {
@@ -54,6 +65,7 @@ void EtpNavConfig::Validate() const {
   waypoints.Validate();
   occupancy.Validate();
   controller.Validate();
+  jps.Validate();
   reselection.Validate();
   dynamic.Validate();
 }
@@ -91,12 +103,28 @@ void EtpNavAgent::Reset(Simulator& sim, const EpisodeContext& ctx) {
   }
   graph_.Clear();
   controller_ = PathController(config_.controller, TryoutEnabled(config_.controller.tryout, sim));
+  jps_sim_ = &sim;
+  if (config_.low_level == LowLevelController::kJps) {
+    PanoramaConfig depth_rig = sim.config().panorama;
+    depth_rig.modalities = kModalityDepth;
+    jps_ = std::make_unique<JpsLocalPlanner>(depth_rig, config_.jps.grid);
+    LocalPlannerConfig local;
+    local.max_forward = config_.jps.max_forward_per_decision;
+    local.goal_radius_m = config_.jps.goal_radius_m;
+    local.max_actions_per_leg = config_.jps.max_actions;
+    controller_.SetLocalPlanner(
+        [this](const AgentState& now, const Vec3f& target) { return JpsAim(now, target); },
+        local);
+  }
+  jps_ms_ = 0.0;
   stall_.Reset();
   tryout_rng_ = Rng(DeriveSeed(ctx.seed, 1));
   dynamic_rng_ = Rng(DeriveSeed(ctx.seed, 2));
   mode_ = Mode::kDecide;
   stop_after_travel_ = false;
   target_ghost_ = -1;
+  target_front_ = -1;
+  after_stall_ = false;
   logical_block_ = false;
   stall_leg_ = -1;
   stop_score_.clear();
@@ -114,6 +142,7 @@ void EtpNavAgent::Reset(Simulator& sim, const EpisodeContext& ctx) {
 
 Action EtpNavAgent::Act(Simulator& sim) {
   const AgentState now = sim.state();
+  jps_sim_ = &sim;
   for (int guard = 0; guard < kMaxInnerLoops; ++guard) {
     if (mode_ == Mode::kStopping) break;
     if (mode_ == Mode::kDecide) {
@@ -126,8 +155,13 @@ Action EtpNavAgent::Act(Simulator& sim) {
     if (a && logical_block_ && !stop_after_travel_ && controller_.leg() == legs - 1) {
       // The move toward the waypoint "fails": the action is withheld and the agent re-plans.
       controller_.Abort();
-      OnWaypointFailed(sim);
+      OnWaypointFailed(sim, /*stall=*/false);
       continue;
+    }
+    if (jps_ms_ > 0.0 && !decisions_.empty()) {
+      decisions_.back().decision_ms += jps_ms_;
+      decision_ms_.back() += jps_ms_;
+      jps_ms_ = 0.0;
     }
     if (a) {
       ++actions_;
@@ -154,7 +188,7 @@ bool EtpNavAgent::HandleFeedback(Simulator& sim) {
   stall_.Reset();
   if (!ReselectOn(config_.safe_vln) || target_ghost_ < 0) return false;
   controller_.Abort();
-  OnWaypointFailed(sim);
+  OnWaypointFailed(sim, /*stall=*/true);
   return true;
 }
 
@@ -216,7 +250,8 @@ void EtpNavAgent::Decide(Simulator& sim) {
   ++planning_steps_;
   tried_.clear();
   reselections_in_step_ = 0;
-  const std::vector<int> ranked = RankSelectable(logits_, input_);
+  const std::vector<int> ranked =
+      FallBackToBlocked(s.position, yaw, RankSelectable(logits_, input_));
   const int choice = ranked.empty() ? 0 : ranked.front();
   rec.stop = choice == 0;
   decisions_.push_back(rec);
@@ -241,9 +276,28 @@ void EtpNavAgent::Decide(Simulator& sim) {
   if (mask) decisions_.back().occupied_proportion = OccupiedProportion(*mask);
 }
 
-std::vector<Vec3f> EtpNavAgent::LegsTo(int node_id) const {
+std::vector<int> EtpNavAgent::FallBackToBlocked(const Vec3f& position, float yaw,
+                                                std::vector<int> ranked) {
+  const bool only_stop = ranked.size() == 1 && ranked.front() == 0;
+  if (!only_stop || !ReselectOn(config_.safe_vln) || !config_.reselection.fallback_to_blocked ||
+      graph_.ClearFrontBlocks() == 0) {
+    return ranked;
+  }
+  input_ = BuildPlannerInput(graph_, position, yaw, input_.planning_step,
+                             &episode_->instruction.instruction_tokens);
+  logits_ = planner_->Score(input_);
+  SAFEVLN_CHECK(logits_.size() == input_.nodes.size());
+  return RankSelectable(logits_, input_);
+}
+
+std::vector<Vec3f> EtpNavAgent::LegsTo(int node_id, const Vec3f& position) const {
   const std::vector<int> path = graph_.Path(graph_.current(), node_id);
   std::vector<Vec3f> legs;
+  const float back = config_.reselection.return_after_stall_m;
+  if (after_stall_ && back > 0.0f && !path.empty() &&
+      PlanarDistance(position, graph_.node(path.front()).position) > back) {
+    legs.push_back(graph_.node(path.front()).position);  // rule 4: back to the decision node
+  }
   // The agent stands at (or, after a stall, near) the current node: skip it.
   for (size_t i = 1; i < path.size(); ++i) legs.push_back(graph_.node(path[i]).position);
   if (path.empty()) legs.push_back(graph_.node(node_id).position);  // unreachable: go straight
@@ -261,10 +315,24 @@ void EtpNavAgent::GoToGhost(Simulator& sim, int ghost_id) {
     ++decisions_.back().dynamic_events;
     logical_block_ = config_.dynamic.mode == DynamicMode::kLogical;
   }
-  controller_.Start(LegsTo(ghost_id));
+  target_front_ = graph_.NearestFront(graph_.current(), ghost_id);
+  controller_.Start(LegsTo(ghost_id, sim.state().position));
+  after_stall_ = false;
   stall_.Reset();
   stall_leg_ = -1;
   mode_ = Mode::kTravel;
+}
+
+std::optional<Vec2f> EtpNavAgent::JpsAim(const AgentState& now, const Vec3f& target) {
+  Stopwatch watch;
+  const PanoramaConfig& rig = jps_sim_->config().panorama;
+  PanoramaConfig depth_rig = rig;
+  depth_rig.modalities = kModalityDepth;
+  RenderPanorama(jps_sim_->ray_scene(), now.position, now.Yaw(), depth_rig, &jps_pano_);
+  const Vec2f local = WorldToEgocentric(now.position, now.Yaw(), target);
+  const std::optional<Vec2f> aim = jps_->AimPoint(jps_pano_.depth, local, config_.jps.lookahead_m);
+  jps_ms_ += Ms(watch);
+  return aim;
 }
 
 void EtpNavAgent::StartStopReturn() {
@@ -282,14 +350,18 @@ void EtpNavAgent::StartStopReturn() {
     mode_ = Mode::kStopping;
     return;
   }
-  controller_.Start(LegsTo(best));
+  controller_.Start(LegsTo(best, graph_.node(graph_.current()).position));
   stop_after_travel_ = true;
   mode_ = Mode::kTravel;
 }
 
-void EtpNavAgent::OnWaypointFailed(Simulator& sim) {
+void EtpNavAgent::OnWaypointFailed(Simulator& sim, bool stall) {
   if (target_ghost_ >= 0 && !graph_.node(target_ghost_).removed) {
-    graph_.BlockGhost(target_ghost_);
+    if (stall && config_.reselection.block_pairs && target_front_ >= 0) {
+      graph_.BlockGhostFrom(target_ghost_, target_front_);
+    } else {
+      graph_.BlockGhost(target_ghost_);
+    }
     ++blocked_;
     decisions_.back().blocked.push_back(target_ghost_);
   }
@@ -299,6 +371,7 @@ void EtpNavAgent::OnWaypointFailed(Simulator& sim) {
     if (next >= 0) {
       ++reselections_;
       ++reselections_in_step_;
+      after_stall_ = stall;
       GoToGhost(sim, input_.nodes[next].graph_id);
       return;
     }
@@ -337,6 +410,7 @@ nlohmann::json EtpNavAgent::EpisodeStats() const {
   j["navigation_collisions"] = nav_collisions_;
   j["dynamic_probability"] = config_.dynamic.enabled ? config_.dynamic.probability : 0.0;
   j["safe_vln"] = SafeVlnModeName(config_.safe_vln);
+  j["controller"] = LowLevelControllerName(config_.low_level);
   j["planner"] = planner_->Name();
   j["waypoints"] = predictor_->Name();
   j["dynamic_mode"] = !config_.dynamic.enabled ? "none"

@@ -173,6 +173,13 @@ std::optional<JpsLocalPlanner::Plan> JpsLocalPlanner::PlanTo(const std::vector<I
   return plan;
 }
 
+std::optional<Vec2f> JpsLocalPlanner::AimPoint(const std::vector<ImageF>& depth,
+                                               const Vec2f& target_local, float lookahead_m) {
+  const auto plan = PlanTo(depth, target_local);
+  if (!plan) return std::nullopt;
+  return LookAhead(plan->waypoints, lookahead_m);
+}
+
 NavigationResult NavigateTo(Simulator& sim, const Vec3f& target, const JpsNavigatorConfig& config) {
   config.Validate();
   PanoramaConfig pano_cfg = sim.config().panorama;

@@ -131,6 +131,8 @@ std::vector<CandidateUpdate> TopoGraph::AddCandidates(
       if (std::find(f.begin(), f.end(), current_) == f.end()) {
         f.push_back(current_);
         std::sort(f.begin(), f.end());
+        // Seen from a new place: the stalled legs from the old fronts say nothing about it.
+        if (config_.unblock_on_new_front && !g.blocked_everywhere) g.blocked = false;
       }
       out.push_back({CandidateOutcome::kGhostMerged, ghost});
       continue;
@@ -150,6 +152,32 @@ void TopoGraph::RemoveGhost(int id) {
 void TopoGraph::BlockGhost(int id) {
   SAFEVLN_CHECK(node(id).kind == NodeKind::kGhost);
   nodes_[id].blocked = true;
+  nodes_[id].blocked_everywhere = true;
+}
+
+void TopoGraph::BlockGhostFrom(int id, int front) {
+  SAFEVLN_CHECK(node(id).kind == NodeKind::kGhost);
+  GraphNode& g = nodes_[id];
+  auto& b = g.blocked_fronts;
+  if (std::find(b.begin(), b.end(), front) == b.end()) {
+    b.push_back(front);
+    std::sort(b.begin(), b.end());
+  }
+  g.blocked = g.blocked_everywhere ||
+              std::all_of(g.front_nodes.begin(), g.front_nodes.end(), [&](int f) {
+                return std::binary_search(b.begin(), b.end(), f);
+              });
+}
+
+int TopoGraph::ClearFrontBlocks() {
+  int freed = 0;
+  for (GraphNode& g : nodes_) {
+    if (g.kind != NodeKind::kGhost || g.removed || g.blocked_everywhere) continue;
+    freed += g.blocked ? 1 : 0;
+    g.blocked = false;
+    g.blocked_fronts.clear();
+  }
+  return freed;
 }
 
 std::vector<int> TopoGraph::VisitedIds() const {
@@ -228,7 +256,12 @@ int TopoGraph::NearestFront(int from_visited, int ghost) const {
   const size_t n = id_of_dense_.size();
   int best = -1;
   float best_d = kInf;
+  const auto& b = g.blocked_fronts;
+  const bool any_open = std::any_of(g.front_nodes.begin(), g.front_nodes.end(), [&](int f) {
+    return !std::binary_search(b.begin(), b.end(), f);
+  });
   for (int f : g.front_nodes) {
+    if (any_open && std::binary_search(b.begin(), b.end(), f)) continue;
     const float d = dist_[i * n + Dense(f)] + EdgeLength(nodes_[f].position, g.position);
     if (d < best_d) {
       best_d = d;

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "agent_fixtures.h"
+#include "safevln/agent/jps_navigator.h"
 
 namespace safevln {
 namespace {
@@ -128,6 +129,40 @@ TEST_F(TryoutTest, TryoutSidestepsAndContinuesPastThePillar) {
     EXPECT_NEAR(sim_->state().Yaw(), 0.0f, 1e-4);
   }
   EXPECT_TRUE(saw_left && saw_right);  // the side is random
+}
+
+// Local-planner mode with the real JPS planner on the egocentric depth grid: it steers around
+// the pillar that stops the straight controller, in replanned pieces of at most 2 steps.
+TEST_F(TryoutTest, JpsLocalPlannerGoesAroundThePillarWithoutCollisions) {
+  sim_->Reset(start_, QuatFromYaw(0));
+  PanoramaConfig rig = sim_->config().panorama;
+  rig.modalities = kModalityDepth;
+  JpsLocalPlanner jps(rig);
+  Panorama pano;
+  int plans = 0;
+  PathController c({}, false);
+  c.SetLocalPlanner([&](const AgentState& now, const Vec3f& target) {
+    ++plans;
+    RenderPanorama(sim_->ray_scene(), now.position, now.Yaw(), rig, &pano);
+    return jps.AimPoint(pano.depth, WorldToEgocentric(now.position, now.Yaw(), target), 0.5f);
+  });
+  c.Start({target_});
+  Rng rng(1);
+  int collisions = 0;
+  std::vector<Action> a;
+  while (a.size() < 200) {
+    const std::optional<Action> next = c.Next(sim_->state(), rng);
+    if (!next) break;
+    a.push_back(*next);
+    collisions += sim_->Step(*next).collided;
+  }
+  EXPECT_FALSE(c.active());
+  EXPECT_LT(PlanarDistance(sim_->state().position, target_), 0.25f);
+  EXPECT_EQ(collisions, 0);
+  EXPECT_EQ(c.tryouts(), 0);
+  // 4 m in pieces of <= 2 forward steps: at least 8 plans.
+  EXPECT_GE(plans, 8);
+  EXPECT_GE(Count(a, Action::kTurnLeft) + Count(a, Action::kTurnRight), 2);  // a detour
 }
 
 TEST(ForwardCollided, MatchesTheReferenceRule) {

@@ -69,7 +69,10 @@ class ReselectionTest : public ::testing::Test {
     episode_ = PointGoalEpisode(start_, 0.0f, at(0, -2.5f));
   }
   EpisodeRun Run(SafeVlnMode mode, std::unique_ptr<EtpNavAgent>* keep) {
-    *keep = std::make_unique<EtpNavAgent>(Config(mode), std::make_unique<TeacherPlanner>(),
+    return Run(Config(mode), keep);
+  }
+  EpisodeRun Run(const EtpNavConfig& config, std::unique_ptr<EtpNavAgent>* keep) {
+    *keep = std::make_unique<EtpNavAgent>(config, std::make_unique<TeacherPlanner>(),
                                           std::make_unique<ScriptedPredictor>(sim_.get(),
                                                                               points_));
     return RunEpisode(*sim_, **keep, episode_, 7);
@@ -86,18 +89,33 @@ TEST_F(ReselectionTest, ReselectionBlocksTheWaypointBehindTheWallAndTakesTheNext
   const EpisodeRun r = Run(SafeVlnMode::kReselect, &with);
   const EpisodeRun n = Run(SafeVlnMode::kOff, &without);
 
-  // With re-selection: A (the teacher's first choice) is blocked after the stall and the
-  // agent goes to B instead, never to A again, and reaches the goal around the wall.
+  // With re-selection: A (the teacher's first choice) is blocked from the start node after
+  // the stall and the agent goes to B instead, and reaches the goal around the wall. (Later
+  // sightings of A from other nodes may reopen it: rule 2 of reselection.h.)
   const auto& d = with->decisions();
   ASSERT_FALSE(d.empty());
   ASSERT_GE(d[0].targets.size(), 2u);
   const int ghost_a = d[0].targets[0];
   EXPECT_LT((with->graph().node(ghost_a).position - a_).norm(), 0.3f);
   EXPECT_EQ(d[0].blocked, std::vector<int>{ghost_a});
-  EXPECT_TRUE(with->graph().node(ghost_a).blocked);
-  for (size_t i = 0; i < d.size(); ++i) {
-    for (size_t k = i == 0 ? 1 : 0; k < d[i].targets.size(); ++k) {
-      EXPECT_NE(d[i].targets[k], ghost_a);
+  const std::vector<int>& fronts = with->graph().node(ghost_a).blocked_fronts;
+  EXPECT_NE(std::find(fronts.begin(), fronts.end(), d[0].current_node), fronts.end());
+  for (size_t k = 1; k < d[0].targets.size(); ++k) EXPECT_NE(d[0].targets[k], ghost_a);
+  {
+    // With the ghost blocked for every route (rules 1 and 2 off), A is never chosen again.
+    EtpNavConfig legacy = Config(SafeVlnMode::kReselect);
+    legacy.reselection.block_pairs = false;
+    legacy.graph.unblock_on_new_front = false;
+    std::unique_ptr<EtpNavAgent> agent;
+    Run(legacy, &agent);
+    const auto& ld = agent->decisions();
+    ASSERT_FALSE(ld.empty());
+    const int a_id = ld[0].targets[0];
+    EXPECT_TRUE(agent->graph().node(a_id).blocked);
+    for (size_t i = 0; i < ld.size(); ++i) {
+      for (size_t k = i == 0 ? 1 : 0; k < ld[i].targets.size(); ++k) {
+        EXPECT_NE(ld[i].targets[k], a_id);
+      }
     }
   }
   EXPECT_GE(r.stats["reselections"].get<int>(), 1);
@@ -114,6 +132,56 @@ TEST_F(ReselectionTest, ReselectionBlocksTheWaypointBehindTheWallAndTakesTheNext
   EXPECT_LE(r.collisions, 3);  // two colliding steps detect the stall
   std::printf("N-C with re-selection %.3f (%d/%d), without %.3f (%d/%d)\n", nc_with,
               r.collisions, r.steps, nc_without, n.collisions, n.steps);
+}
+
+// Re-selection rule 4: the stall leaves the agent at the wall, 1.4 m from the node where it
+// decided; the route to the next ghost starts by walking back to that node.
+TEST_F(ReselectionTest, AfterAStallTheRouteStartsBackAtTheDecisionNode) {
+  auto min_distance_to_start_after_first_collision = [&](const EpisodeRun& r) {
+    float best = 1e9f;
+    bool after = false;
+    for (size_t i = 1; i < r.positions.size(); ++i) {
+      after = after || (r.positions[i] - r.positions[i - 1]).norm() < 0.2f;
+      if (after && i + 1 < r.positions.size()) {
+        best = std::min(best, PlanarDistance(r.positions[i], start_));
+      }
+    }
+    return best;
+  };
+  std::unique_ptr<EtpNavAgent> agent;
+  EtpNavConfig c = Config(SafeVlnMode::kReselect);
+  ASSERT_GT(c.reselection.return_after_stall_m, 0.0f);
+  const EpisodeRun back = Run(c, &agent);
+  EXPECT_LT(min_distance_to_start_after_first_collision(back), 0.2f);
+  EXPECT_GE(agent->reselections(), 1);
+  c.reselection.return_after_stall_m = 0.0f;
+  const EpisodeRun straight = Run(c, &agent);
+  EXPECT_GT(min_distance_to_start_after_first_collision(straight), 0.5f);
+  EXPECT_LT((back.positions.back() - episode_.goals[0].position).norm(), 1.5f);
+}
+
+// The "ETPNav w/ JPS" row: the JPS controller plans around the wall on the egocentric grid
+// instead of walking into it, and its planning time is part of the decision time.
+TEST_F(ReselectionTest, JpsControllerWalksAroundTheWall) {
+  std::unique_ptr<EtpNavAgent> jps_agent, straight_agent;
+  EtpNavConfig c = Config(SafeVlnMode::kOff);
+  const EpisodeRun straight = Run(c, &straight_agent);
+  c.low_level = LowLevelController::kJps;
+  const EpisodeRun jps = Run(c, &jps_agent);
+  EXPECT_EQ(jps.stats["controller"], "jps");
+  EXPECT_TRUE(jps.stopped);
+  EXPECT_LT((jps.positions.back() - episode_.goals[0].position).norm(), 1.5f);
+  EXPECT_LT(jps.collisions, straight.collisions);
+  EXPECT_GT(jps.stats["decision_ms_median"].get<double>(),
+            straight.stats["decision_ms_median"].get<double>());
+}
+
+TEST(LowLevelController, ParsesItsNames) {
+  for (const char* s : {"straight", "jps"}) {
+    ASSERT_TRUE(ParseLowLevelController(s));
+    EXPECT_STREQ(LowLevelControllerName(*ParseLowLevelController(s)), s);
+  }
+  EXPECT_FALSE(ParseLowLevelController("astar"));
 }
 
 class DynamicTest : public ::testing::Test {

@@ -151,6 +151,70 @@ TEST(TopoGraph, PositionFeaturesFollowTheLayout) {
   EXPECT_EQ(fc[kFeatPathSteps], 0.0f);
 }
 
+// Re-selection rule 1: a stall blocks the (ghost, front) pair; the ghost stays selectable and
+// is routed through its other front until every front is blocked.
+TEST(TopoGraph, PairBlockingSkipsTheBlockedFrontUntilAllAreBlocked) {
+  TopoGraph g;
+  const int a = g.UpdateCurrent(Vec3f(0, 0, 0), {}, 0);
+  const int ghost = g.AddCandidates({Cand(2, 0)}, 0)[0].node_id;
+  const int b = g.UpdateCurrent(Vec3f(0, 0, 1.5f), {}, 1);
+  g.AddCandidates({Cand(2, 0.2f)}, 1);  // merges: fronts {a, b}
+  ASSERT_EQ(g.node(ghost).front_nodes, (std::vector<int>{a, b}));
+  EXPECT_EQ(g.NearestFront(b, ghost), b);
+  g.BlockGhostFrom(ghost, b);
+  EXPECT_FALSE(g.node(ghost).blocked);
+  EXPECT_EQ(g.NearestFront(b, ghost), a);  // the route avoids the stalled leg
+  EXPECT_EQ(g.Path(b, ghost), (std::vector<int>{b, a, ghost}));
+  g.BlockGhostFrom(ghost, a);
+  EXPECT_TRUE(g.node(ghost).blocked);
+  EXPECT_EQ(g.NearestFront(b, ghost), b);  // all blocked: the plain nearest again
+}
+
+// Rule 2: a sighting from a visited node that is not a blocked front reopens the ghost; one
+// from a blocked front, or a global (dynamic) block, does not.
+TEST(TopoGraph, BlockedGhostReopensWhenSeenFromANewVisitedNode) {
+  TopoGraph g;
+  const int a = g.UpdateCurrent(Vec3f(0, 0, 0), {}, 0);
+  const int ghost = g.AddCandidates({Cand(2, 0)}, 0)[0].node_id;
+  g.BlockGhostFrom(ghost, a);
+  EXPECT_TRUE(g.node(ghost).blocked);
+  g.AddCandidates({Cand(2.1f, 0)}, 0);  // same front again
+  EXPECT_TRUE(g.node(ghost).blocked);
+  const int b = g.UpdateCurrent(Vec3f(0, 0, 1.5f), {}, 1);
+  EXPECT_EQ(g.AddCandidates({Cand(2, 0.1f)}, 1)[0].node_id, ghost);
+  EXPECT_FALSE(g.node(ghost).blocked);
+  EXPECT_EQ(g.NearestFront(b, ghost), b);
+
+  TopoGraphConfig off;
+  off.unblock_on_new_front = false;
+  TopoGraph h(off);
+  const int c = h.UpdateCurrent(Vec3f(0, 0, 0), {}, 0);
+  const int k = h.AddCandidates({Cand(2, 0)}, 0)[0].node_id;
+  h.BlockGhostFrom(k, c);
+  h.UpdateCurrent(Vec3f(0, 0, 1.5f), {}, 1);
+  h.AddCandidates({Cand(2, 0.1f)}, 1);
+  EXPECT_TRUE(h.node(k).blocked);
+
+  g.BlockGhost(ghost);  // a dynamic obstacle: blocked for every route
+  g.UpdateCurrent(Vec3f(1.5f, 0, 1.5f), {}, 2);
+  g.AddCandidates({Cand(2, 0)}, 2);
+  EXPECT_TRUE(g.node(ghost).blocked);
+}
+
+// Rule 3: the fallback drops the per-front blocks only.
+TEST(TopoGraph, ClearFrontBlocksKeepsGlobalBlocks) {
+  TopoGraph g;
+  const int a = g.UpdateCurrent(Vec3f(0, 0, 0), {}, 0);
+  const auto u = g.AddCandidates({Cand(2, 0), Cand(-2, 0)}, 0);
+  g.BlockGhostFrom(u[0].node_id, a);
+  g.BlockGhost(u[1].node_id);
+  EXPECT_TRUE(g.GhostIds(false).empty());
+  EXPECT_EQ(g.ClearFrontBlocks(), 1);
+  EXPECT_EQ(g.GhostIds(false), std::vector<int>{u[0].node_id});
+  EXPECT_TRUE(g.node(u[0].node_id).blocked_fronts.empty());
+  EXPECT_EQ(g.ClearFrontBlocks(), 0);
+}
+
 TEST(PlannerInput, ListsStopVisitedAndGhostsWithMaskAndPairDistances) {
   TopoGraph g;
   const int a = g.UpdateCurrent(Vec3f(0, 0, 0), {}, 0);

@@ -4,3 +4,6 @@ safevln_test(waypoint_data_test SOURCES waypoint_data_test.cc DEPS safevln_nn)
 safevln_test(waypoint_model_test SOURCES waypoint_model_test.cc DEPS safevln_nn ${TORCH_LIBRARIES})
 safevln_test(waypoint_train_test SOURCES waypoint_train_test.cc DEPS safevln_nn)
 safevln_test(waypoint_eval_test SOURCES waypoint_eval_test.cc DEPS safevln_eval)
+# Learned planner and RGB encoder (planner_model_test calls the torch-free API only).
+safevln_test(planner_model_test SOURCES planner_model_test.cc DEPS safevln_nn)
+safevln_test(rgb_encoder_test SOURCES rgb_encoder_test.cc DEPS safevln_nn ${TORCH_LIBRARIES})

@@ -11,11 +11,19 @@
 // leg heading and continue the remaining forward steps (the colliding step counts as taken).
 // When no probe moves, turn back and continue anyway. At most one tryout per leg.
 //
+// Local-planner mode (SetLocalPlanner, the "ETPNav w/ JPS" row): each leg is walked in short
+// replanned pieces instead: ask the local planner for an aim point (egocentric, see
+// grid/egocentric_grid.h) toward the leg target, turn toward it (rounded to the turn angle),
+// take round(|aim| / step) forward steps clamped to [1, max_forward], and replan; a colliding
+// step replans at once. The leg ends within goal_radius_m of its target or after
+// max_actions_per_leg actions. No tryout in this mode.
+//
 // Collisions are recognised from the poses alone with the reference rule
 // |f - p|^2 + 1e-5 < step^2 (p = pose before, f = pose after the forward step).
 #pragma once
 
 #include <deque>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -44,6 +52,16 @@ struct StepFeedback {
   float distance_after = 0.0f;
 };
 
+// Aim point (egocentric metres: x right, y forward) from pose `now` toward world `target`;
+// nullopt when the planner has no path (the controller then heads straight for the target).
+using LocalAimFn = std::function<std::optional<Vec2f>(const AgentState& now, const Vec3f& target)>;
+
+struct LocalPlannerConfig {
+  int max_forward = 2;           // forward steps before replanning
+  float goal_radius_m = 0.25f;   // a leg is done this close to its target
+  int max_actions_per_leg = 60;  // budget of one leg
+};
+
 class PathController {
  public:
   PathController(const ControllerConfig& config = {}, bool tryout_enabled = false);
@@ -51,6 +69,8 @@ class PathController {
   // Replaces any running path by legs to `targets` in order.
   void Start(const std::vector<Vec3f>& targets);
   void Abort();
+  // Switches to local-planner mode (empty `aim` = back to rotate-then-forward).
+  void SetLocalPlanner(LocalAimFn aim, const LocalPlannerConfig& config = {});
   bool active() const { return leg_ < static_cast<int>(targets_.size()); }
 
   // Feeds the pose after the previously returned action; true when that produced new
@@ -71,6 +91,8 @@ class PathController {
   void StartLeg(const AgentState& now);
   void StartProbe(int index, int from_offset_deg);
   void OnForwardResult(bool collided, float moved_m);
+  // Local-planner mode: queues the next replanned piece; false when the leg is done.
+  bool PlanLocalPiece(const AgentState& now);
 
   ControllerConfig config_;
   bool tryout_enabled_;
@@ -85,6 +107,9 @@ class PathController {
   int side_ = 1;
   int probe_ = 0;
   int tryouts_ = 0;
+  LocalAimFn aim_;
+  LocalPlannerConfig local_;
+  int leg_actions_ = 0;
 
   struct Pending {
     Action action;

@@ -12,11 +12,11 @@
 // to the ghost. After the travel the ghost is deleted (ETPNav). After max_planning_steps the
 // agent stops the same way as for STOP.
 //
-// Re-selection (safe_vln reselect/full): a stall on the way (reselection.h) or a logical
-// dynamic failure blocks the ghost and sends the agent to the next best unblocked ghost of
-// the same scores (at most max_per_planning_step times, then a new planning step). Without
-// re-selection a stall is ignored (the controller keeps going) and a logical failure blocks
-// the ghost and ends the planning step.
+// Re-selection (safe_vln reselect/full): a stall on the way blocks the (ghost, front node)
+// pair (reselection.h rules 1-4), a logical dynamic failure the ghost; either sends the
+// agent to the next best unblocked ghost of the same scores (at most max_per_planning_step
+// times, then a new planning step). Without re-selection a stall is ignored (the controller
+// keeps going) and a logical failure blocks the ghost and ends the planning step.
 #pragma once
 
 #include <functional>
@@ -27,6 +27,7 @@
 
 #include "safevln/agent/controller.h"
 #include "safevln/agent/dynamic_obstacles.h"
+#include "safevln/agent/jps_navigator.h"
 #include "safevln/agent/navigation_agent.h"
 #include "safevln/agent/occupancy_sensor.h"
 #include "safevln/agent/planner.h"
@@ -45,6 +46,15 @@ inline bool ReselectOn(SafeVlnMode m) {
   return m == SafeVlnMode::kReselect || m == SafeVlnMode::kFull;
 }
 
+// Low-level controller that walks the legs: ETPNav's rotate-then-forward (kStraight) or the
+// "ETPNav w/ JPS" baseline (kJps): every few steps the depth panorama is rendered, the 50 x 50
+// egocentric grid built and JPS planned toward the leg target (controller.h local-planner
+// mode). The JPS time (render + grid + search) counts toward the decision time of the
+// planning step that chose the leg.
+enum class LowLevelController { kStraight, kJps };
+const char* LowLevelControllerName(LowLevelController c);
+std::optional<LowLevelController> ParseLowLevelController(const std::string& s);
+
 struct EtpNavConfig {
   SafeVlnMode safe_vln = SafeVlnMode::kOff;
   int max_planning_steps = 15;
@@ -55,6 +65,8 @@ struct EtpNavConfig {
   // cost is not part of decision_ms then).
   bool track_occupancy = true;
   ControllerConfig controller;
+  LowLevelController low_level = LowLevelController::kStraight;
+  JpsNavigatorConfig jps;  // kJps: grid, lookahead_m, max_forward_per_decision, goal_radius_m
   ReselectionConfig reselection;
   DynamicObstacleConfig dynamic;
   void Validate() const;  // throws ConfigError
@@ -106,9 +118,16 @@ class EtpNavAgent : public NavigationAgent {
   void StartStopReturn();
   // Handles the feedback of the last action; true when the travel plan was changed.
   bool HandleFeedback(Simulator& sim);
-  void OnWaypointFailed(Simulator& sim);
+  // `stall`: the controller stalled (blocks the ghost for its front node only, when
+  // reselection.block_pairs); else a logical dynamic failure (blocks it for every route).
+  void OnWaypointFailed(Simulator& sim, bool stall);
+  // Rule 3 of reselection.h: re-scores with the per-front blocks dropped when only STOP is
+  // selectable; returns the new ranking (or `ranked` unchanged).
+  std::vector<int> FallBackToBlocked(const Vec3f& position, float yaw, std::vector<int> ranked);
   void FinishTravel();
-  std::vector<Vec3f> LegsTo(int node_id) const;
+  std::vector<Vec3f> LegsTo(int node_id, const Vec3f& position) const;
+  // kJps: the aim point toward `target` from the JPS plan on the egocentric grid.
+  std::optional<Vec2f> JpsAim(const AgentState& now, const Vec3f& target);
 
   EtpNavConfig config_;
   std::unique_ptr<Planner> planner_;
@@ -118,6 +137,10 @@ class EtpNavAgent : public NavigationAgent {
   PathController controller_;
   StallDetector stall_;
   DynamicObstacleInjector dynamic_;
+  std::unique_ptr<JpsLocalPlanner> jps_;
+  Simulator* jps_sim_ = nullptr;  // the simulator of the running episode (kJps)
+  Panorama jps_pano_;
+  double jps_ms_ = 0.0;  // JPS time since the last decision
   Rng tryout_rng_, dynamic_rng_;
 
   const Episode* episode_ = nullptr;
@@ -125,6 +148,8 @@ class EtpNavAgent : public NavigationAgent {
   Mode mode_ = Mode::kDecide;
   bool stop_after_travel_ = false;
   int target_ghost_ = -1;
+  int target_front_ = -1;  // the front node the route to target_ghost_ passes
+  bool after_stall_ = false;  // the next GoToGhost follows a stall (rule 4)
   bool logical_block_ = false;  // the current target failed logically (fires on its last leg)
   int stall_leg_ = -1;
   PlannerInput input_;

@@ -67,6 +67,10 @@ class JpsLocalPlanner {
   // Builds the grid from `depth` and plans to `target_local` (egocentric metres); nullopt
   // when no cell other than the agent's own is reachable.
   std::optional<Plan> PlanTo(const std::vector<ImageF>& depth, const Vec2f& target_local);
+  // PlanTo, then the first path point at least `lookahead_m` from the agent (else the last):
+  // where NavigateTo steers. nullopt when PlanTo finds no plan.
+  std::optional<Vec2f> AimPoint(const std::vector<ImageF>& depth, const Vec2f& target_local,
+                                float lookahead_m);
   const OccupancyGrid& grid() const { return grid_; }
   double last_grid_us() const { return grid_us_; }
   double last_plan_us() const { return plan_us_; }

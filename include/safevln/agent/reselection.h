@@ -8,7 +8,21 @@
 //   (a) the last `collision_window` (2) forward steps all collided and gained < min_gain_m
 //       (0.1 m) together, or
 //   (b) the last `stall_window` (4) forward steps gained <= 0 together.
-// The history restarts with every leg.
+// The history restarts with every leg. Measured on 60 val_unseen episodes (teacher, geometric
+// waypoints, no re-selection): of 240 travels with a stall only 3 still ended within 0.5 m of
+// their ghost, so the rule does not fire on slides that would have arrived; it is unchanged.
+//
+// What a stall blocks, and what undoes it (the rules that keep re-selection from costing SR;
+// docs/agent.md has the measurements):
+//   1. block_pairs: the (ghost, front node) pair the stalled route used, not the ghost. The
+//      ghost stays selectable through its other fronts; blocked when all fronts are.
+//   2. TopoGraphConfig::unblock_on_new_front: a later candidate merging into the ghost from a
+//      visited node that is not a blocked front reopens it (seen from a new place, the
+//      stalled leg says nothing about the new one).
+//   3. fallback_to_blocked: when only STOP is left selectable, the per-front blocks are
+//      dropped and the step is scored again (a dynamic-obstacle block stays).
+//   4. return_after_stall_m: the route to the re-selected ghost first walks back to the node
+//      where the agent decided, so the new leg does not start beside the obstacle.
 #pragma once
 
 #include <deque>
@@ -23,6 +37,18 @@ struct ReselectionConfig {
   float min_gain_m = 0.1f;
   int stall_window = 4;
   int max_per_planning_step = 3;  // re-selections before giving up the planning step
+  // Rule 1: a stall blocks the (ghost, front node) pair the leg started from, not the ghost
+  // (TopoGraph::BlockGhostFrom); rule 2 (TopoGraphConfig::unblock_on_new_front) lets a later
+  // sighting from another visited node reopen it. Off: the ghost is blocked for every route.
+  bool block_pairs = true;
+  // Rule 3: when every ghost is blocked and only STOP is left, drop the per-front blocks and
+  // score again rather than stopping far from the goal (TopoGraph::ClearFrontBlocks).
+  bool fallback_to_blocked = true;
+  // Rule 4: after a stall the agent stands beside an obstacle, away from the node where it
+  // decided; the route to the re-selected ghost first walks back to that node when the agent
+  // is more than this far (m) from it, so the next leg starts where the graph edge does
+  // (0 = go straight from the stall position).
+  float return_after_stall_m = 0.5f;
   void Validate() const;          // throws ConfigError
 };
 

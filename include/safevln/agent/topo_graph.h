@@ -22,6 +22,12 @@ struct TopoGraphConfig {
   // A new visited node absorbs (removes) the ghosts within merge_radius_m of it: the agent
   // stands there now, so they are no longer unexplored.
   bool absorb_ghosts = true;
+  // Re-selection blocks (ghost, front node) pairs (BlockGhostFrom). A blocked pair says "the
+  // straight leg from this front node hit something", not "the ghost is unreachable": when a
+  // later candidate merges into the ghost from a visited node that is not a blocked front,
+  // that node becomes a new, unblocked front and the ghost is selectable again (routed through
+  // it). Off: a pair-blocked ghost stays blocked once all its fronts at the time were blocked.
+  bool unblock_on_new_front = true;
   void Validate() const;  // throws ConfigError
 };
 
@@ -39,7 +45,11 @@ struct GraphNode {
   int num_observations = 0;  // visits (visited) or estimates (ghost) averaged so far
   int created_step = 0;
   std::vector<int> front_nodes;  // ghost only: ids of the visited nodes that saw it, ascending
-  bool blocked = false;  // ghost only: marked unreachable (re-selection, dynamic event)
+  // Ghost only: not selectable. True when blocked_everywhere, or when every front node is in
+  // blocked_fronts (re-selection stalls; see TopoGraphConfig::unblock_on_new_front).
+  bool blocked = false;
+  bool blocked_everywhere = false;  // BlockGhost (dynamic event): no front node helps
+  std::vector<int> blocked_fronts;  // BlockGhostFrom: fronts whose leg to the ghost stalled
   bool removed = false;  // ghost only: visited, absorbed or deleted
 };
 
@@ -89,7 +99,14 @@ class TopoGraph {
                                              int step);
 
   void RemoveGhost(int id);
+  // Blocks the ghost for every route (a dynamic obstacle appeared at it).
   void BlockGhost(int id);
+  // Blocks the ghost for routes through visited node `front` (one of its front nodes); the
+  // ghost stays selectable, routed through its other fronts, until all of them are blocked.
+  void BlockGhostFrom(int id, int front);
+  // Drops every per-front block (not the BlockGhost ones): the fallback when no other ghost
+  // is left to try. Returns the number of ghosts that became selectable.
+  int ClearFrontBlocks();
 
   int current() const { return current_; }
   const GraphNode& node(int id) const;
@@ -107,7 +124,8 @@ class TopoGraph {
   int PathSteps(int from_visited, int to) const;
   // Node ids from `from_visited` to `to` inclusive (ghost last when `to` is a ghost).
   std::vector<int> Path(int from_visited, int to) const;
-  // The front node of `ghost` used by PathDistance from `from_visited`; -1 when unreachable.
+  // The front node of `ghost` used by PathDistance from `from_visited` (fronts in
+  // blocked_fronts are skipped while an unblocked one exists); -1 when unreachable.
   int NearestFront(int from_visited, int ghost) const;
 
   // Features of node `id` for an agent at `position` with yaw `yaw_rad`, paths measured from

@@ -1,0 +1,262 @@
+// `safevln train agent`: RGB encoder pretraining + imitation learning of the learned planner,
+// validation SR/SPL on val_unseen episodes, export to models/agent/ with a manifest.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+
+#include "command_registry.h"
+#include "safevln/agent/planner_training.h"
+#include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
+#include "safevln/core/progress.h"
+#include "safevln/data/episode.h"
+#include "safevln/eval/episode_runner.h"
+#include "safevln/eval/metrics.h"
+#include "safevln/nn/rgb_data.h"
+#include "safevln/nn/waypoint_model.h"
+
+namespace safevln::cli {
+namespace {
+
+struct TrainAgentArgs {
+  std::string data_dir = "data/benchmark";
+  std::string depth_encoder;  // default: DefaultWaypointModelPath()
+  std::string rgb_encoder;    // default: pretrain into <out>/rgb_encoder.ckpt
+  std::string export_dir;
+  RgbDataConfig rgb_data;
+  RgbTrainConfig rgb_train;
+  PlannerTrainConfig train;
+  int val_episodes = 60;
+  int max_train_episodes = 0;  // 0 = all (smaller for smoke runs)
+  int rgb_max_houses = 0;
+  bool no_reselect_loss = false;
+  bool no_progress = false;
+};
+
+std::string GitCommit() {
+  std::string out;
+  if (FILE* p = popen("git rev-parse HEAD 2>/dev/null", "r")) {
+    char buf[128];
+    while (std::fgets(buf, sizeof(buf), p)) out += buf;
+    pclose(p);
+  }
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  return out;
+}
+
+std::string CommandLine(const CLI::App* c) {
+  std::string s = "safevln train agent";
+  for (const CLI::Option* o : c->get_options()) {
+    if (o->count() == 0 || o->get_name() == "--help") continue;
+    s += " " + o->get_name();
+    for (const auto& r : o->results()) {
+      if (r != "true") s += " " + r;
+    }
+  }
+  return s;
+}
+
+std::shared_ptr<const RgbEncoder> PretrainRgb(const TrainAgentArgs& a) {
+  const std::string path = a.train.out_dir + "/rgb_encoder.ckpt";
+  if (a.train.resume && FileExists(path)) {
+    return std::make_shared<const RgbEncoder>(RgbEncoder::Load(path));
+  }
+  Stopwatch watch;
+  const auto train_houses = LoadRgbHouses(a.data_dir, "train", a.rgb_max_houses);
+  const auto val_houses = LoadRgbHouses(a.data_dir, "val_unseen", 3);
+  RgbEncoderConfig cfg;
+  cfg.input_resolution = a.rgb_data.resolution;
+  CollectRgbLabels(train_houses, &cfg.object_classes, &cfg.room_types);
+  const auto train = BuildRgbDataset(train_houses, cfg, a.rgb_data, 2, !a.no_progress);
+  RgbDataConfig vc = a.rgb_data;
+  vc.seed = DeriveSeed(a.rgb_data.seed, 99);
+  const auto val = BuildRgbDataset(val_houses, cfg, vc, 2, !a.no_progress);
+  SetTorchThreads(a.train.torch_threads > 0 ? a.train.torch_threads : a.train.threads);
+  RgbEncoder enc = RgbEncoder::Create(cfg, a.rgb_train.seed);
+  RgbTrainConfig tc = a.rgb_train;
+  tc.progress = !a.no_progress;
+  const nlohmann::json log = TrainRgbEncoder(&enc, train, val, tc);
+  MakeDirs(a.train.out_dir);
+  const nlohmann::json meta = {{"train_views", train.size()},
+                               {"val_views", val.size()},
+                               {"epochs", tc.epochs},
+                               {"seed", tc.seed},
+                               {"val", log.empty() ? nlohmann::json() : log.back()},
+                               {"seconds", watch.Seconds()}};
+  enc.Save(path, meta);
+  WriteJsonFile(a.train.out_dir + "/rgb_log.json", {{"log", log}, {"meta", meta}});
+  std::fprintf(stderr, "rgb encoder: %zu train views, %s\n", train.size(),
+               meta["val"].dump().c_str());
+  return std::make_shared<const RgbEncoder>(std::move(enc));
+}
+
+// SR/SPL (and the other metrics) of the learned agent on the first `n` val_unseen episodes.
+PlannerValidator MakeValidator(const TrainAgentArgs& a, const EtpNavConfig& agent) {
+  auto eps =
+      std::make_shared<EpisodeFile>(ReadEpisodes(a.data_dir + "/val_unseen/val_unseen.json.gz"));
+  const int n = a.val_episodes;
+  const std::string dir = a.data_dir;
+  const int threads = a.train.threads;
+  return [eps, n, dir, threads, agent](const LearnedAgentModels& m) {
+    RunConfig rc;
+    rc.num_threads = threads;
+    rc.max_episodes = n;
+    rc.progress = false;
+    ConfigureSimForLearnedAgent(m, &rc.sim);
+    const RunResult run = RunEpisodes(
+        *eps, nullptr, SceneResolver{dir}, [agent, m] { return MakeLearnedEtpNavAgent(agent, m); },
+        rc);
+    nlohmann::json j;
+    for (const std::string& name : MetricNames()) j[name] = MetricValue(run.mean, name);
+    j["episodes"] = run.episodes.size();
+    j["seconds"] = run.seconds;
+    if (run.agent_means.count("decision_ms_median")) {
+      j["decision_ms"] = run.agent_means.at("decision_ms_median");
+    }
+    return j;
+  };
+}
+
+void Export(const TrainAgentArgs& a, const PlannerTrainResult& r, const std::string& rgb_path,
+            const std::string& depth_path, const std::string& command, double seconds) {
+  const std::string d = a.export_dir;
+  MakeDirs(d);
+  WriteFileAtomic(d + "/" + kPlannerFile, ReadFileBytes(r.best_path));
+  WriteFileAtomic(d + "/" + kRgbEncoderFile, ReadFileBytes(rgb_path));
+  WriteFileAtomic(d + "/" + kDepthEncoderFile, ReadFileBytes(depth_path));
+  nlohmann::json best_val;
+  for (const auto& e : r.log) {
+    if (e.value("best", false)) best_val = e.value("val", nlohmann::json());
+  }
+  nlohmann::json data = {{"benchmark", a.data_dir}};
+  if (FileExists(a.data_dir + "/manifest.json")) {
+    const auto m = ReadJsonFile(a.data_dir + "/manifest.json");
+    if (m.contains("seed")) data["benchmark_seed"] = m["seed"];
+  }
+  WriteJsonFile(d + "/manifest.json",
+                {{"command", command},
+                 {"seed", a.train.seed},
+                 {"data", data},
+                 {"git_commit", GitCommit()},
+                 {"train", a.train.ToJson()},
+                 {"depth_encoder_source", depth_path},
+                 {"validation",
+                  {{"split", "val_unseen"}, {"episodes", a.val_episodes}, {"metrics", best_val}}},
+                 {"train_seconds", seconds},
+                 {"log", r.log}});
+  std::printf("exported %s/{%s,%s,%s,manifest.json}\n", d.c_str(), kPlannerFile, kRgbEncoderFile,
+              kDepthEncoderFile);
+}
+
+void AddTrainAgent(CLI::App& app) {
+  auto a = std::make_shared<TrainAgentArgs>();
+  CLI::App* train = GetOrAddSubcommand(app, "train", "Train learned components");
+  CLI::App* c = train->add_subcommand(
+      "agent", "Pretrain the RGB encoder and train the planner by imitation (DAgger rounds)");
+  c->add_option("--data-dir", a->data_dir, "Benchmark root")->capture_default_str();
+  c->add_option("--out", a->train.out_dir, "Output directory")->capture_default_str();
+  c->add_option("--export", a->export_dir, "Copy the best models to DIR with a manifest.json");
+  c->add_option("--depth-encoder", a->depth_encoder,
+                "Waypoint predictor checkpoint whose depth CNN gives the depth features "
+                "(default: models/waypoint/waypoint.ckpt)");
+  c->add_option("--rgb-encoder", a->rgb_encoder,
+                "RGB encoder checkpoint or TorchScript module (default: pretrain one)");
+  c->add_option("--rgb-epochs", a->rgb_train.epochs, "RGB pretraining epochs")
+      ->capture_default_str();
+  c->add_option("--rounds", a->train.rounds, "DAgger rounds")->capture_default_str();
+  c->add_option("--epochs-per-round", a->train.epochs_per_round, "Epochs on the buffer per round")
+      ->capture_default_str();
+  c->add_option("--episodes-per-round", a->train.episodes_per_round,
+                "Rollout episodes in rounds after the first (0 = all)")
+      ->capture_default_str();
+  c->add_option("--teacher-prob", a->train.teacher_prob_start, "Teacher probability of round 1")
+      ->capture_default_str();
+  c->add_option("--teacher-decay", a->train.teacher_prob_decay, "Per-round factor on it")
+      ->capture_default_str();
+  c->add_option("--lambda1", a->train.optim.loss.lambda1, "Weight of log p(best)")
+      ->capture_default_str();
+  c->add_option("--lambda2", a->train.optim.loss.lambda2, "Weight of log p(second)")
+      ->capture_default_str();
+  c->add_flag("--no-reselect-loss", a->no_reselect_loss, "lambda2 = 0 (ablation)");
+  c->add_flag("--mask", a->train.mask, "Roll out with the occupancy mask fused (Safe-VLN mask)");
+  c->add_option("--batch-size", a->train.optim.batch_size, "")->capture_default_str();
+  c->add_option("--lr", a->train.optim.lr, "")->capture_default_str();
+  c->add_option("--d-model", a->train.model.d_model, "")->capture_default_str();
+  c->add_option("--graph-layers", a->train.model.graph_layers, "")->capture_default_str();
+  c->add_option("--text-layers", a->train.model.text_layers, "")->capture_default_str();
+  c->add_option("--feature-offset", a->train.model.feature_offset,
+                "First node feature the planner reads (view feature = [depth emb, RGB emb, "
+                "object probs, room probs])")
+      ->capture_default_str();
+  c->add_option("--feature-count", a->train.model.feature_count, "Node features read (0 = all)")
+      ->capture_default_str();
+  c->add_option("--input-dropout", a->train.model.input_dropout, "Dropout on node features")
+      ->capture_default_str();
+  c->add_option("--reuse-buffers", a->train.reuse_buffers_dir,
+                "Load buffer_<round>.bin from DIR instead of rolling out (same encoders)");
+  c->add_option("--val-episodes", a->val_episodes,
+                "val_unseen episodes validated per round (0 = none)")
+      ->capture_default_str();
+  c->add_option("--max-train-episodes", a->max_train_episodes,
+                "Only the first N train episodes by id (0 = all)")
+      ->capture_default_str();
+  c->add_option("--rgb-max-houses", a->rgb_max_houses, "RGB pretraining houses (0 = all)")
+      ->capture_default_str();
+  c->add_option("--seed", a->train.seed, "")->capture_default_str();
+  c->add_option("--threads", a->train.threads, "Rollout and validation workers")
+      ->capture_default_str();
+  c->add_option("--torch-threads", a->train.torch_threads,
+                "Training threads (0 = --threads; use 1 while the cores are shared)")
+      ->capture_default_str();
+  c->add_flag("--resume", a->train.resume, "Continue from <out>/state.json");
+  c->add_option("--stop-after-rounds", a->train.stop_after_rounds,
+                "Stop after N rounds in this call");
+  c->add_flag("--no-progress", a->no_progress, "");
+  c->callback([a, c] {
+    Stopwatch watch;
+    if (a->no_reselect_loss) a->train.optim.loss.lambda2 = 0.0f;
+    a->train.progress = !a->no_progress;
+    a->rgb_train.seed = a->train.seed;
+    a->rgb_data.seed = a->train.seed;
+    const std::string train_file = a->data_dir + "/train/train.json.gz";
+    if (!FileExists(train_file)) ThrowInput(train_file, "--data-dir", "train split not found");
+    EpisodeFile train_eps = ReadEpisodes(train_file);
+    if (a->max_train_episodes > 0 &&
+        a->max_train_episodes < static_cast<int>(train_eps.episodes.size())) {
+      std::sort(train_eps.episodes.begin(), train_eps.episodes.end(),
+                [](const Episode& x, const Episode& y) { return x.episode_id < y.episode_id; });
+      train_eps.episodes.resize(static_cast<size_t>(a->max_train_episodes));
+    }
+    a->train.model.vocab_size = std::max(2, train_eps.vocab.num_vocab);
+    const std::string depth_path =
+        a->depth_encoder.empty() ? DefaultWaypointModelPath() : a->depth_encoder;
+    if (!FileExists(depth_path)) {
+      ThrowInput(depth_path, "--depth-encoder", "not found; run `safevln train waypoint` first");
+    }
+    LearnedAgentModels enc;
+    enc.depth = std::make_shared<const WaypointPredictor>(WaypointPredictor::Load(depth_path));
+    std::string rgb_path = a->rgb_encoder;
+    if (rgb_path.empty()) {
+      enc.rgb = PretrainRgb(*a);
+      rgb_path = a->train.out_dir + "/rgb_encoder.ckpt";
+    } else {
+      enc.rgb = std::make_shared<const RgbEncoder>(RgbEncoder::Load(rgb_path));
+    }
+    EtpNavConfig agent;
+    agent.track_occupancy = false;
+    const PlannerValidator validate = a->val_episodes > 0 ? MakeValidator(*a, agent) : nullptr;
+    const PlannerTrainResult r =
+        TrainLearnedPlanner(train_eps, a->data_dir, enc, agent, SimConfig(), a->train, validate);
+    std::printf("planner training: %zu rounds logged, %.0f s; best %s\n", r.log.size(), r.seconds,
+                r.best_path.c_str());
+    if (!a->export_dir.empty() && FileExists(r.best_path)) {
+      Export(*a, r, rgb_path, depth_path, CommandLine(c), watch.Seconds());
+    }
+  });
+}
+
+const CommandRegistrar kTrainAgent(61, AddTrainAgent);
+
+}  // namespace
+}  // namespace safevln::cli

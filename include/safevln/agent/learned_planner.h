@@ -1,0 +1,89 @@
+// The learned planner plugged into the ETPNav agent (nn module behind torch-free headers):
+//   - ViewFeaturePredictor wraps any HeatmapPredictor and replaces its view embeddings with the
+//     learned view features [depth encoder embedding (the waypoint predictor's CNN), RGB encoder
+//     features], so the graph's node embeddings (visited: mean over the 12 views, ghosts: the
+//     view facing them) are what the planner was trained on;
+//   - LearnedPlanner implements Planner: the instruction is encoded once in Reset(), Score()
+//     turns the PlannerInput into a PlannerSample and runs the graph transformer.
+// Model directory (models/agent/): planner.ckpt, rgb_encoder.ckpt (or a TorchScript module),
+// depth_encoder.ckpt (a waypoint predictor checkpoint; only its depth CNN is used) and
+// manifest.json.
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "safevln/agent/etpnav_agent.h"
+#include "safevln/agent/planner.h"
+#include "safevln/agent/waypoint_source.h"
+#include "safevln/nn/planner_model.h"
+#include "safevln/nn/rgb_encoder.h"
+#include "safevln/nn/waypoint_model.h"
+
+namespace safevln {
+
+struct LearnedAgentModels {
+  std::shared_ptr<const PlannerModel> planner;  // null while collecting the first round
+  std::shared_ptr<const RgbEncoder> rgb;
+  std::shared_ptr<const WaypointPredictor> depth;
+  nlohmann::json manifest;  // {} when not loaded from a directory
+  // Size of one view feature: depth embedding + RGB features.
+  int view_feature_dim() const;
+};
+
+constexpr const char* kPlannerFile = "planner.ckpt";
+constexpr const char* kRgbEncoderFile = "rgb_encoder.ckpt";
+constexpr const char* kDepthEncoderFile = "depth_encoder.ckpt";
+
+// Loads <dir>/{planner,rgb_encoder,depth_encoder}.ckpt (+ manifest.json when present). Throws
+// InputError naming a missing or bad file, or a planner whose embedding size does not match the
+// encoders.
+LearnedAgentModels LoadLearnedAgentModels(const std::string& dir);
+bool LearnedAgentModelsExist(const std::string& dir);
+// First existing of $SAFEVLN_MODELS/agent, <exe dir>/../../models/agent, <exe dir>/../models/
+// agent, ./models/agent (the first candidate when none exists).
+std::string DefaultAgentModelDir();
+
+// The renderer settings the encoders expect: RGB on at the RGB encoder's resolution, depth at
+// the depth encoder's resolution.
+void ConfigureSimForLearnedAgent(const LearnedAgentModels& models, SimConfig* sim);
+
+// Per panorama view: [depth embedding, RGB features]. Needs depth and RGB views.
+std::vector<std::vector<float>> ComputeViewFeatures(const LearnedAgentModels& models,
+                                                    const Panorama& panorama);
+
+class ViewFeaturePredictor : public HeatmapPredictor {
+ public:
+  ViewFeaturePredictor(std::unique_ptr<HeatmapPredictor> inner, LearnedAgentModels models);
+  HeatmapPrediction Predict(const Panorama& panorama, const PanoramaConfig& rig) override;
+  std::string Name() const override { return inner_->Name(); }
+
+ private:
+  std::unique_ptr<HeatmapPredictor> inner_;
+  LearnedAgentModels models_;
+};
+
+// The planner's view of one planning step (labels unset).
+PlannerSample PlannerSampleFromInput(const PlannerInput& input);
+
+class LearnedPlanner : public Planner {
+ public:
+  explicit LearnedPlanner(std::shared_ptr<const PlannerModel> model);
+  void Reset(const Simulator& sim, const Episode& episode) override;
+  std::vector<float> Score(const PlannerInput& input) override;
+  std::string Name() const override { return "learned"; }
+
+ private:
+  std::shared_ptr<const PlannerModel> model_;
+  std::unique_ptr<EncodedInstruction> text_;
+};
+
+// The ETPNav agent with the learned planner and view features around `inner` (default: the
+// geometric waypoint source). Call ConfigureSimForLearnedAgent on the simulator config.
+std::unique_ptr<EtpNavAgent> MakeLearnedEtpNavAgent(const EtpNavConfig& config,
+                                                    const LearnedAgentModels& models,
+                                                    const HeatmapPredictorFactory& inner = {});
+
+}  // namespace safevln

@@ -1,0 +1,149 @@
+// The learned planner adapter and the view-feature waypoint source.
+#include "safevln/agent/learned_planner.h"
+
+#include <unistd.h>
+
+#include <cstdlib>
+
+#include "safevln/core/check.h"
+#include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
+
+namespace safevln {
+
+int LearnedAgentModels::view_feature_dim() const {
+  SAFEVLN_CHECK(rgb && depth);
+  return depth->embedding_dim() + rgb->feature_dim();
+}
+
+bool LearnedAgentModelsExist(const std::string& dir) {
+  return FileExists(dir + "/" + kPlannerFile) && FileExists(dir + "/" + kRgbEncoderFile) &&
+         FileExists(dir + "/" + kDepthEncoderFile);
+}
+
+LearnedAgentModels LoadLearnedAgentModels(const std::string& dir) {
+  for (const char* f : {kPlannerFile, kRgbEncoderFile, kDepthEncoderFile}) {
+    if (!FileExists(dir + "/" + f)) {
+      ThrowInput(dir + "/" + f, "model", "file not found; train with `safevln train agent`");
+    }
+  }
+  LearnedAgentModels m;
+  m.depth = std::make_shared<const WaypointPredictor>(
+      WaypointPredictor::Load(dir + "/" + kDepthEncoderFile));
+  if (m.depth->embedding_dim() <= 0) {
+    ThrowInput(dir + "/" + kDepthEncoderFile, "encode", "the depth model has no depth encoder");
+  }
+  m.rgb = std::make_shared<const RgbEncoder>(RgbEncoder::Load(dir + "/" + kRgbEncoderFile));
+  m.planner = std::make_shared<const PlannerModel>(PlannerModel::Load(dir + "/" + kPlannerFile));
+  if (m.planner->config().embedding_dim != m.view_feature_dim()) {
+    ThrowInput(dir + "/" + kPlannerFile, "embedding_dim",
+               "planner expects " + std::to_string(m.planner->config().embedding_dim) +
+                   " floats per node, the encoders give " + std::to_string(m.view_feature_dim()));
+  }
+  if (FileExists(dir + "/manifest.json")) m.manifest = ReadJsonFile(dir + "/manifest.json");
+  return m;
+}
+
+std::string DefaultAgentModelDir() {
+  std::vector<std::string> candidates;
+  if (const char* env = std::getenv("SAFEVLN_MODELS"); env && *env) {
+    candidates.push_back(std::string(env) + "/agent");
+  }
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
+  if (n > 0) {
+    const std::string exe(buf, static_cast<size_t>(n));
+    const std::string d = exe.substr(0, exe.find_last_of('/'));
+    candidates.push_back(d + "/../../models/agent");
+    candidates.push_back(d + "/../models/agent");
+  }
+  candidates.push_back("models/agent");
+  for (const auto& c : candidates) {
+    if (LearnedAgentModelsExist(c)) return c;
+  }
+  return candidates.front();
+}
+
+void ConfigureSimForLearnedAgent(const LearnedAgentModels& models, SimConfig* sim) {
+  SAFEVLN_CHECK(models.rgb && models.depth);
+  sim->panorama.modalities |= kModalityDepth | kModalityRgb;
+  sim->panorama.rgb_resolution = models.rgb->input_resolution();
+  sim->panorama.depth_resolution = models.depth->input_resolution();
+}
+
+std::vector<std::vector<float>> ComputeViewFeatures(const LearnedAgentModels& models,
+                                                    const Panorama& panorama) {
+  SAFEVLN_CHECK(models.rgb && models.depth);
+  SAFEVLN_CHECK(!panorama.rgb.empty() && panorama.rgb.size() == panorama.depth.size());
+  std::vector<std::vector<float>> depth = models.depth->EncodeDepth(panorama.depth);
+  const std::vector<std::vector<float>> rgb = models.rgb->Encode(panorama.rgb);
+  SAFEVLN_CHECK(depth.size() == rgb.size());
+  for (size_t i = 0; i < depth.size(); ++i)
+    depth[i].insert(depth[i].end(), rgb[i].begin(), rgb[i].end());
+  return depth;
+}
+
+ViewFeaturePredictor::ViewFeaturePredictor(std::unique_ptr<HeatmapPredictor> inner,
+                                           LearnedAgentModels models)
+    : inner_(std::move(inner)), models_(std::move(models)) {
+  SAFEVLN_CHECK(inner_ && models_.rgb && models_.depth);
+}
+
+HeatmapPrediction ViewFeaturePredictor::Predict(const Panorama& panorama,
+                                                const PanoramaConfig& rig) {
+  HeatmapPrediction p = inner_->Predict(panorama, rig);
+  p.view_embeddings = ComputeViewFeatures(models_, panorama);
+  return p;
+}
+
+PlannerSample PlannerSampleFromInput(const PlannerInput& input) {
+  SAFEVLN_CHECK(input.graph != nullptr);
+  PlannerSample s;
+  const size_t n = input.nodes.size();
+  s.node_embeddings.resize(n);
+  s.position_features.resize(n);
+  s.step_ids.resize(n);
+  s.selectable.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const PlannerNode& node = input.nodes[i];
+    if (node.graph_id >= 0) s.node_embeddings[i] = input.graph->node(node.graph_id).embedding;
+    s.position_features[i] = node.position_features;
+    s.step_ids[i] = node.step_id;
+    s.selectable[i] = node.selectable ? 1 : 0;
+  }
+  s.pair_distances = input.pair_distances;
+  if (input.instruction_tokens) s.tokens = *input.instruction_tokens;
+  return s;
+}
+
+LearnedPlanner::LearnedPlanner(std::shared_ptr<const PlannerModel> model)
+    : model_(std::move(model)) {
+  SAFEVLN_CHECK(model_ != nullptr);
+}
+
+void LearnedPlanner::Reset(const Simulator&, const Episode& episode) {
+  text_ = std::make_unique<EncodedInstruction>(
+      model_->EncodeInstruction(episode.instruction.instruction_tokens));
+}
+
+std::vector<float> LearnedPlanner::Score(const PlannerInput& input) {
+  PlannerSample s = PlannerSampleFromInput(input);
+  if (!text_) return model_->Score(s);
+  return model_->Score(s, *text_);
+}
+
+std::unique_ptr<EtpNavAgent> MakeLearnedEtpNavAgent(const EtpNavConfig& config,
+                                                    const LearnedAgentModels& models,
+                                                    const HeatmapPredictorFactory& inner) {
+  SAFEVLN_CHECK(models.planner != nullptr);
+  auto planner = models.planner;
+  return MakeEtpNavAgent(
+      config, [planner] { return std::make_unique<LearnedPlanner>(planner); },
+      [models, inner]() -> std::unique_ptr<HeatmapPredictor> {
+        std::unique_ptr<HeatmapPredictor> base =
+            inner ? inner() : std::make_unique<GeometricHeatmapPredictor>();
+        return std::make_unique<ViewFeaturePredictor>(std::move(base), models);
+      });
+}
+
+}  // namespace safevln

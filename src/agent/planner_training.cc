@@ -1,0 +1,356 @@
+// DAgger-style imitation learning of the learned planner: mixed-policy rollouts that store
+// teacher-labelled samples, epochs on the aggregated buffer, checkpoints and resume.
+#include "safevln/agent/planner_training.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "safevln/core/check.h"
+#include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
+#include "safevln/core/progress.h"
+#include "safevln/core/rng.h"
+#include "safevln/nn/waypoint_model.h"
+#include "safevln/scene/loader.h"
+
+namespace safevln {
+namespace {
+
+constexpr float kSuccessDistanceM = 3.0f;
+
+// Labels every planning step with the teacher and executes the teacher or the model.
+class RecordingPlanner : public Planner {
+ public:
+  RecordingPlanner(std::shared_ptr<const PlannerModel> model, double teacher_prob, uint64_t seed,
+                   std::vector<PlannerSample>* out, int* teacher_steps)
+      : model_(std::move(model)),
+        p_(teacher_prob),
+        rng_(seed),
+        out_(out),
+        teacher_steps_(teacher_steps) {}
+
+  void Reset(const Simulator& sim, const Episode& episode) override {
+    navmesh_ = &sim.navmesh();
+    goal_ = episode.goals.front().position;
+    if (model_) {
+      text_ = std::make_unique<EncodedInstruction>(
+          model_->EncodeInstruction(episode.instruction.instruction_tokens));
+    }
+  }
+
+  std::vector<float> Score(const PlannerInput& input) override {
+    const TeacherTargets t = ComputeTeacherTargets(input, *navmesh_, goal_);
+    PlannerSample s = PlannerSampleFromInput(input);
+    s.best = t.best;
+    s.second = t.second;
+    const bool teacher = rng_.Uniform() < p_ || !model_;
+    std::vector<float> logits = teacher ? TeacherLogits(t, input, goal_) : model_->Score(s, *text_);
+    *teacher_steps_ += teacher;
+    if (s.best >= 0) out_->push_back(std::move(s));
+    return logits;
+  }
+  std::string Name() const override { return "recording"; }
+
+ private:
+  std::shared_ptr<const PlannerModel> model_;
+  double p_;
+  Rng rng_;
+  std::vector<PlannerSample>* out_;
+  int* teacher_steps_;
+  const NavMesh* navmesh_ = nullptr;
+  Vec3f goal_ = Vec3f::Zero();
+  std::unique_ptr<EncodedInstruction> text_;
+};
+
+struct EpisodeOutcome {
+  std::vector<PlannerSample> samples;
+  int planning_steps = 0;
+  int teacher_steps = 0;
+  bool success = false;
+};
+
+EpisodeOutcome RollOut(Simulator& sim, const Episode& e, const LearnedAgentModels& models,
+                       const EtpNavConfig& agent_cfg, const PlannerRolloutConfig& cfg) {
+  EpisodeOutcome out;
+  const uint64_t seed = DeriveSeed(cfg.seed, static_cast<uint64_t>(e.episode_id));
+  auto agent = MakeEtpNavAgent(
+      agent_cfg,
+      [&] {
+        return std::make_unique<RecordingPlanner>(models.planner, cfg.teacher_prob,
+                                                  DeriveSeed(seed, 3), &out.samples,
+                                                  &out.teacher_steps);
+      },
+      [&] {
+        return std::make_unique<ViewFeaturePredictor>(std::make_unique<GeometricHeatmapPredictor>(),
+                                                      models);
+      });
+  sim.Reset(e.start_position, e.start_rotation);
+  agent->Reset(sim, {&e, seed});
+  while (!sim.episode_over()) sim.Step(agent->Act(sim));
+  out.planning_steps = static_cast<int>(agent->decisions().size());
+  const Vec3f goal = e.goals.front().position;
+  float d = sim.navmesh().GeodesicDistance(sim.state().position, goal);
+  if (!std::isfinite(d)) d = (sim.state().position - goal).norm();
+  out.success = d < kSuccessDistanceM;
+  return out;
+}
+
+std::string NavMeshPathOf(const std::string& mesh) {
+  return mesh.substr(0, mesh.find_last_of('.')) + ".navmesh";
+}
+
+}  // namespace
+
+std::vector<PlannerSample> CollectPlannerSamples(const std::vector<Episode>& episodes,
+                                                 const std::string& scenes_dir,
+                                                 const LearnedAgentModels& models,
+                                                 const EtpNavConfig& agent, const SimConfig& sim,
+                                                 const PlannerRolloutConfig& config,
+                                                 RolloutStats* stats) {
+  SAFEVLN_CHECK(models.rgb && models.depth);
+  SAFEVLN_CHECK(models.planner || config.teacher_prob >= 1.0);
+  Stopwatch watch;
+  std::map<std::string, std::vector<size_t>> by_scene;
+  for (size_t i = 0; i < episodes.size(); ++i) by_scene[episodes[i].scene_id].push_back(i);
+  std::vector<std::pair<std::string, std::vector<size_t>>> items(by_scene.begin(), by_scene.end());
+  for (const auto& [scene, idx] : items) {
+    if (!FileExists(scenes_dir + "/" + scene)) {
+      ThrowInput(scenes_dir + "/" + scene, "scene_id", "scene file not found");
+    }
+  }
+  std::vector<EpisodeOutcome> outcomes(episodes.size());
+  std::atomic<size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mu;
+  ProgressBar bar("rollouts", episodes.size(), config.progress);
+  auto worker = [&] {
+    try {
+      for (size_t i = next++; i < items.size() && !error; i = next++) {
+        const std::string mesh_path = scenes_dir + "/" + items[i].first;
+        const Mesh mesh = LoadMesh(mesh_path);
+        Simulator s(mesh, NavMesh::Load(NavMeshPathOf(mesh_path)), sim);
+        for (size_t k : items[i].second) {
+          outcomes[k] = RollOut(s, episodes[k], models, agent, config);
+          bar.Advance();
+        }
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mu);
+      if (!error) error = std::current_exception();
+    }
+  };
+  std::vector<std::thread> threads;
+  const int n = std::max(1, std::min<int>(config.threads, static_cast<int>(items.size())));
+  for (int t = 0; t < n; ++t) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+  bar.Finish();
+  std::vector<PlannerSample> all;
+  RolloutStats st;
+  int steps = 0, teacher = 0;
+  for (EpisodeOutcome& o : outcomes) {
+    ++st.episodes;
+    st.success_rate += o.success;
+    steps += o.planning_steps;
+    teacher += o.teacher_steps;
+    for (PlannerSample& s : o.samples) all.push_back(std::move(s));
+  }
+  st.samples = static_cast<int>(all.size());
+  st.success_rate /= std::max(1, st.episodes);
+  st.teacher_steps = steps ? static_cast<double>(teacher) / steps : 0.0;
+  st.seconds = watch.Seconds();
+  if (stats) *stats = st;
+  return all;
+}
+
+}  // namespace safevln
+
+namespace safevln {
+
+void PlannerTrainConfig::Validate() const {
+  model.Validate();
+  optim.Validate();
+  if (rounds < 1) throw ConfigError("train.rounds", ">= 1");
+  if (epochs_per_round < 1) throw ConfigError("train.epochs_per_round", ">= 1");
+  if (episodes_per_round < 0) throw ConfigError("train.episodes_per_round", ">= 0");
+  if (!(teacher_prob_start >= 0 && teacher_prob_start <= 1)) {
+    throw ConfigError("train.teacher_prob", "[0, 1]");
+  }
+  if (!(teacher_prob_decay >= 0 && teacher_prob_decay <= 1)) {
+    throw ConfigError("train.teacher_decay", "[0, 1]");
+  }
+  if (threads < 1) throw ConfigError("train.threads", ">= 1");
+  if (torch_threads < 0) throw ConfigError("train.torch_threads", ">= 0");
+  if (out_dir.empty()) throw ConfigError("train.out_dir", "non-empty");
+}
+
+nlohmann::json PlannerTrainConfig::ToJson() const {
+  return {{"model", model.ToJson()},
+          {"lambda1", optim.loss.lambda1},
+          {"lambda2", optim.loss.lambda2},
+          {"batch_size", optim.batch_size},
+          {"lr", optim.lr},
+          {"weight_decay", optim.weight_decay},
+          {"grad_clip", optim.grad_clip},
+          {"rounds", rounds},
+          {"epochs_per_round", epochs_per_round},
+          {"episodes_per_round", episodes_per_round},
+          {"teacher_prob_start", teacher_prob_start},
+          {"teacher_prob_decay", teacher_prob_decay},
+          {"mask", mask},
+          {"seed", seed},
+          {"threads", threads},
+          {"reuse_buffers", reuse_buffers_dir},
+          {"torch_threads", torch_threads}};
+}
+
+namespace {
+
+std::vector<Episode> RoundEpisodes(const EpisodeFile& train, int count, uint64_t seed) {
+  std::vector<Episode> eps = train.episodes;
+  std::sort(eps.begin(), eps.end(),
+            [](const Episode& a, const Episode& b) { return a.episode_id < b.episode_id; });
+  if (count <= 0 || count >= static_cast<int>(eps.size())) return eps;
+  Rng rng(seed);
+  for (size_t i = eps.size(); i > 1; --i) std::swap(eps[i - 1], eps[rng.UniformInt(i)]);
+  eps.resize(static_cast<size_t>(count));
+  std::sort(eps.begin(), eps.end(),
+            [](const Episode& a, const Episode& b) { return a.episode_id < b.episode_id; });
+  return eps;
+}
+
+// (SR, SPL) for best-checkpoint selection; higher is better.
+std::pair<double, double> Score(const nlohmann::json& val) {
+  return {val.value("success", 0.0), val.value("spl", 0.0)};
+}
+
+std::string BufferPath(const std::string& dir, int round) {
+  return dir + "/buffer_" + std::to_string(round) + ".bin";
+}
+
+}  // namespace
+
+PlannerTrainResult TrainLearnedPlanner(const EpisodeFile& train, const std::string& scenes_dir,
+                                       const LearnedAgentModels& encoders,
+                                       const EtpNavConfig& agent_in, const SimConfig& sim_in,
+                                       const PlannerTrainConfig& config_in,
+                                       const PlannerValidator& validate) {
+  PlannerTrainConfig config = config_in;
+  config.model.embedding_dim = encoders.view_feature_dim();
+  config.Validate();
+  Stopwatch watch;
+  MakeDirs(config.out_dir);
+  const std::string dir = config.out_dir;
+  PlannerTrainResult result;
+  result.best_path = dir + "/best.ckpt";
+  result.last_path = dir + "/last.ckpt";
+  EtpNavConfig agent = agent_in;
+  agent.safe_vln = config.mask ? SafeVlnMode::kMask : SafeVlnMode::kOff;
+  agent.track_occupancy = config.mask;  // p_o is not needed while collecting
+  SimConfig sim = sim_in;
+  ConfigureSimForLearnedAgent(encoders, &sim);
+  WriteJsonFile(dir + "/config.json", config.ToJson());
+
+  int start_round = 0;
+  nlohmann::json log = nlohmann::json::array();
+  std::pair<double, double> best{-1.0, -1.0};
+  std::shared_ptr<PlannerModel> model;
+  std::vector<PlannerSample> buffer;
+  const std::string state_path = dir + "/state.json";
+  if (config.resume && FileExists(state_path)) {
+    const nlohmann::json st = ReadJsonFile(state_path);
+    start_round = st.value("rounds_done", 0);
+    log = st.value("log", nlohmann::json::array());
+    best = {st.value("best_success", -1.0), st.value("best_spl", -1.0)};
+    model = std::make_shared<PlannerModel>(PlannerModel::Load(result.last_path));
+    for (int r = 0; r < start_round; ++r) {
+      for (PlannerSample& s : LoadPlannerSamples(BufferPath(dir, r)))
+        buffer.push_back(std::move(s));
+    }
+  } else {
+    model = std::make_shared<PlannerModel>(PlannerModel::Create(config.model, config.seed));
+  }
+  PlannerTrainer trainer(model.get(), config.optim);
+  if (start_round > 0 && FileExists(dir + "/last_optim.pt"))
+    trainer.LoadState(dir + "/last_optim.pt");
+
+  int rounds_this_call = 0;
+  for (int round = start_round; round < config.rounds; ++round) {
+    if (config.stop_after_rounds > 0 && rounds_this_call >= config.stop_after_rounds) break;
+    Stopwatch round_watch;
+    const double p = config.teacher_prob_start * std::pow(config.teacher_prob_decay, round);
+    LearnedAgentModels m = encoders;
+    m.planner = round == 0 && p >= 1.0 ? nullptr : std::shared_ptr<const PlannerModel>(model);
+    PlannerRolloutConfig rc;
+    rc.teacher_prob = m.planner ? p : 1.0;
+    rc.seed = DeriveSeed(config.seed, 100 + static_cast<uint64_t>(round));
+    rc.threads = config.threads;
+    rc.progress = config.progress;
+    const auto eps = RoundEpisodes(train, round == 0 ? 0 : config.episodes_per_round,
+                                   DeriveSeed(config.seed, 200 + static_cast<uint64_t>(round)));
+    SetTorchThreads(1);
+    RolloutStats rs;
+    const std::string reuse =
+        config.reuse_buffers_dir.empty() ? "" : BufferPath(config.reuse_buffers_dir, round);
+    std::vector<PlannerSample> fresh =
+        !reuse.empty() && FileExists(reuse)
+            ? LoadPlannerSamples(reuse)
+            : CollectPlannerSamples(eps, scenes_dir, m, agent, sim, rc, &rs);
+    if (rs.episodes == 0) rs.samples = static_cast<int>(fresh.size());
+    SavePlannerSamples(BufferPath(dir, round), fresh);
+    for (PlannerSample& s : fresh) buffer.push_back(std::move(s));
+
+    SetTorchThreads(config.torch_threads > 0 ? config.torch_threads : config.threads);
+    nlohmann::json epochs = nlohmann::json::array();
+    for (int e = 0; e < config.epochs_per_round; ++e) {
+      const uint64_t seed = DeriveSeed(config.seed, 1000 + 100 * static_cast<uint64_t>(round) + e);
+      const PlannerEpochStats es = trainer.TrainEpoch(buffer, seed, config.progress);
+      epochs.push_back({{"loss", es.loss}, {"accuracy", es.accuracy}, {"samples", es.samples}});
+    }
+    nlohmann::json entry = {{"round", round + 1},
+                            {"teacher_prob", rc.teacher_prob},
+                            {"rollout_episodes", rs.episodes},
+                            {"rollout_samples", rs.samples},
+                            {"rollout_success", rs.success_rate},
+                            {"rollout_teacher_steps", rs.teacher_steps},
+                            {"rollout_seconds", rs.seconds},
+                            {"buffer", buffer.size()},
+                            {"epochs", epochs}};
+    model->Save(result.last_path, {{"round", round + 1}, {"train", config.ToJson()}});
+    trainer.SaveState(dir + "/last_optim.pt");
+    if (validate) {
+      SetTorchThreads(1);
+      LearnedAgentModels vm = encoders;
+      vm.planner = model;
+      entry["val"] = validate(vm);
+    }
+    const auto score = validate ? Score(entry["val"]) : std::make_pair(1.0 * round, 0.0);
+    if (score > best) {
+      best = score;
+      model->Save(result.best_path, {{"round", round + 1},
+                                     {"train", config.ToJson()},
+                                     {"val", entry.value("val", nlohmann::json())}});
+      entry["best"] = true;
+    }
+    entry["seconds"] = round_watch.Seconds();
+    log.push_back(entry);
+    if (config.progress) std::fprintf(stderr, "planner round %s\n", entry.dump().c_str());
+    WriteJsonFile(dir + "/train_log.json", log);
+    WriteJsonFile(state_path, {{"rounds_done", round + 1},
+                               {"log", log},
+                               {"best_success", best.first},
+                               {"best_spl", best.second}});
+    ++rounds_this_call;
+  }
+  SetTorchThreads(config.threads);
+  result.log = log;
+  result.seconds = watch.Seconds();
+  return result;
+}
+
+}  // namespace safevln

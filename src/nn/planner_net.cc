@@ -1,0 +1,377 @@
+// The planner network (text encoder x graph transformer) and its checkpoints.
+#include "planner_net.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+#include "safevln/core/check.h"
+#include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
+
+namespace safevln {
+namespace {
+
+namespace nn = torch::nn;
+constexpr char kCkptMagic[8] = {'S', 'V', 'P', 'L', 'C', 'K', 'P', 'T'};
+constexpr uint32_t kCkptVersion = 1;
+constexpr int kUnk = 1;
+
+int GetInt(const nlohmann::json& j, const char* key, const std::string& file) {
+  if (!j.contains(key) || !j[key].is_number_integer()) ThrowInput(file, key, "expected integer");
+  return j[key].get<int>();
+}
+
+}  // namespace
+
+void PlannerModelConfig::Validate() const {
+  if (vocab_size < 2) throw ConfigError("planner.vocab_size", ">= 2");
+  if (max_tokens < 1) throw ConfigError("planner.max_tokens", ">= 1");
+  if (embedding_dim < 1) throw ConfigError("planner.embedding_dim", ">= 1");
+  if (feature_offset < 0 || feature_count < 0 || input_dim() < 1 ||
+      feature_offset + input_dim() > embedding_dim) {
+    throw ConfigError("planner.feature_offset", "slice must lie inside the embedding");
+  }
+  if (!(input_dropout >= 0 && input_dropout < 1)) {
+    throw ConfigError("planner.input_dropout", "[0, 1)");
+  }
+  if (num_heads < 1 || d_model % num_heads != 0) {
+    throw ConfigError("planner.num_heads", "must divide d_model");
+  }
+  if (text_layers < 1) throw ConfigError("planner.text_layers", ">= 1");
+  if (graph_layers < 1) throw ConfigError("planner.graph_layers", ">= 1");
+  if (ff_dim < 1) throw ConfigError("planner.ff_dim", ">= 1");
+  if (max_step_id < 1) throw ConfigError("planner.max_step_id", ">= 1");
+  if (!(dropout >= 0 && dropout < 1)) throw ConfigError("planner.dropout", "[0, 1)");
+}
+
+nlohmann::json PlannerModelConfig::ToJson() const {
+  return {{"vocab_size", vocab_size},         {"max_tokens", max_tokens},
+          {"embedding_dim", embedding_dim},   {"d_model", d_model},
+          {"num_heads", num_heads},           {"text_layers", text_layers},
+          {"graph_layers", graph_layers},     {"ff_dim", ff_dim},
+          {"max_step_id", max_step_id},       {"dropout", dropout},
+          {"feature_offset", feature_offset}, {"feature_count", feature_count},
+          {"input_dropout", input_dropout}};
+}
+
+PlannerModelConfig PlannerModelConfig::FromJson(const nlohmann::json& j, const std::string& file) {
+  PlannerModelConfig c;
+  c.vocab_size = GetInt(j, "vocab_size", file);
+  c.max_tokens = GetInt(j, "max_tokens", file);
+  c.embedding_dim = GetInt(j, "embedding_dim", file);
+  c.d_model = GetInt(j, "d_model", file);
+  c.num_heads = GetInt(j, "num_heads", file);
+  c.text_layers = GetInt(j, "text_layers", file);
+  c.graph_layers = GetInt(j, "graph_layers", file);
+  c.ff_dim = GetInt(j, "ff_dim", file);
+  c.max_step_id = GetInt(j, "max_step_id", file);
+  c.dropout = j.value("dropout", 0.0f);
+  c.feature_offset = j.value("feature_offset", 0);
+  c.feature_count = j.value("feature_count", 0);
+  c.input_dropout = j.value("input_dropout", 0.0f);
+  try {
+    c.Validate();
+  } catch (const ConfigError& e) {
+    ThrowInput(file, "config", e.what());
+  }
+  return c;
+}
+
+AttentionImpl::AttentionImpl(int d_model, int h) : heads(h) {
+  wq = register_module("wq", nn::Linear(d_model, d_model));
+  wk = register_module("wk", nn::Linear(d_model, d_model));
+  wv = register_module("wv", nn::Linear(d_model, d_model));
+  wo = register_module("wo", nn::Linear(d_model, d_model));
+}
+
+torch::Tensor AttentionImpl::forward(const torch::Tensor& q_in, const torch::Tensor& kv,
+                                     const torch::Tensor& key_valid, const torch::Tensor& bias) {
+  const int64_t b = q_in.size(0), nq = q_in.size(1), nk = kv.size(1), d = q_in.size(2);
+  const int64_t dh = d / heads;
+  auto split = [&](const torch::Tensor& x, int64_t n) {
+    return x.view({b, n, heads, dh}).transpose(1, 2);  // [B, H, n, dh]
+  };
+  const auto q = split(wq->forward(q_in), nq);
+  const auto k = split(wk->forward(kv), nk);
+  const auto v = split(wv->forward(kv), nk);
+  auto scores = torch::matmul(q, k.transpose(2, 3)) / std::sqrt(static_cast<double>(dh));
+  if (bias.defined()) scores = scores + bias;
+  scores = scores.masked_fill(key_valid.logical_not().view({b, 1, 1, nk}), -1e9);
+  const auto att = torch::softmax(scores, -1);
+  const auto out = torch::matmul(att, v).transpose(1, 2).reshape({b, nq, d});
+  return wo->forward(out);
+}
+
+GraphLayerImpl::GraphLayerImpl(const PlannerModelConfig& c) {
+  cross = register_module("cross", Attention(c.d_model, c.num_heads));
+  self = register_module("self", Attention(c.d_model, c.num_heads));
+  dist_bias = register_module("dist_bias", nn::Linear(1, c.num_heads));
+  ff1 = register_module("ff1", nn::Linear(c.d_model, c.ff_dim));
+  ff2 = register_module("ff2", nn::Linear(c.ff_dim, c.d_model));
+  ln1 = register_module("ln1", nn::LayerNorm(nn::LayerNormOptions({c.d_model})));
+  ln2 = register_module("ln2", nn::LayerNorm(nn::LayerNormOptions({c.d_model})));
+  ln3 = register_module("ln3", nn::LayerNorm(nn::LayerNormOptions({c.d_model})));
+  drop = register_module("drop", nn::Dropout(c.dropout));
+}
+
+torch::Tensor GraphLayerImpl::forward(torch::Tensor x, const torch::Tensor& node_valid,
+                                      const torch::Tensor& text, const torch::Tensor& text_valid,
+                                      const torch::Tensor& dist) {
+  x = ln1->forward(x + drop->forward(cross->forward(x, text, text_valid)));
+  // [B, N, N, 1] -> [B, N, N, H] -> [B, H, N, N]
+  const auto bias = dist_bias->forward((dist / 10.0).unsqueeze(-1)).permute({0, 3, 1, 2});
+  x = ln2->forward(x + drop->forward(self->forward(x, x, node_valid, bias)));
+  const auto f = ff2->forward(drop->forward(torch::gelu(ff1->forward(x))));
+  return ln3->forward(x + drop->forward(f));
+}
+
+PlannerNetImpl::PlannerNetImpl(const PlannerModelConfig& c) : config(c) {
+  const int d = c.d_model;
+  tok_emb = register_module("tok_emb", nn::Embedding(c.vocab_size, d));
+  tok_pos = register_module("tok_pos", nn::Embedding(c.max_tokens, d));
+  text_ln = register_module("text_ln", nn::LayerNorm(nn::LayerNormOptions({d})));
+  nn::TransformerEncoderLayerOptions layer(d, c.num_heads);
+  layer.dim_feedforward(c.ff_dim).dropout(c.dropout).activation(torch::kGELU);
+  text = register_module(
+      "text", nn::TransformerEncoder(nn::TransformerEncoderOptions(layer, c.text_layers)));
+  emb_proj = register_module("emb_proj", nn::Linear(c.input_dim(), d));
+  emb_ln = register_module("emb_ln", nn::LayerNorm(nn::LayerNormOptions({d})));
+  pos_proj = register_module("pos_proj", nn::Linear(kPlannerPositionFeatures, d));
+  step_emb = register_module("step_emb", nn::Embedding(c.max_step_id + 1, d));
+  type_emb = register_module("type_emb", nn::Embedding(3, d));
+  node_ln = register_module("node_ln", nn::LayerNorm(nn::LayerNormOptions({d})));
+  layers = register_module("layers", nn::ModuleList());
+  for (int i = 0; i < c.graph_layers; ++i) layers->push_back(GraphLayer(c));
+  head1 = register_module("head1", nn::Linear(d, d));
+  head2 = register_module("head2", nn::Linear(d, 1));
+}
+
+torch::Tensor PlannerNetImpl::EncodeText(const torch::Tensor& tokens, const torch::Tensor& valid) {
+  const int64_t l = tokens.size(1);
+  const auto positions = torch::arange(l, torch::kLong).unsqueeze(0);
+  auto x = text_ln->forward(tok_emb->forward(tokens) + tok_pos->forward(positions));
+  x = text->forward(x.transpose(0, 1), {}, valid.logical_not());  // [L, B, D]
+  return x.transpose(0, 1);
+}
+
+torch::Tensor PlannerNetImpl::ScoreNodes(const PlannerBatch& b, const torch::Tensor& text_in,
+                                         const torch::Tensor& text_valid) {
+  auto t = text_in;
+  auto tv = text_valid;
+  if (t.size(0) == 1 && b.emb.size(0) > 1) {
+    t = t.expand({b.emb.size(0), -1, -1});
+    tv = tv.expand({b.emb.size(0), -1});
+  }
+  auto emb = b.emb;
+  if (config.input_dropout > 0) emb = torch::dropout(emb, config.input_dropout, is_training());
+  auto x = emb_ln->forward(emb_proj->forward(emb)) + pos_proj->forward(b.pos) +
+           step_emb->forward(b.step) + type_emb->forward(b.type);
+  x = node_ln->forward(x);
+  for (const auto& m : *layers) {
+    x = m->as<GraphLayer>()->forward(x, b.node_valid, t, tv, b.dist);
+  }
+  auto logits = head2->forward(torch::gelu(head1->forward(x))).squeeze(-1);
+  return logits.masked_fill(b.selectable.logical_not(), kMaskedLogit);
+}
+
+PlannerBatch MakePlannerBatch(const std::vector<const PlannerSample*>& samples,
+                              const PlannerModelConfig& c, bool with_tokens) {
+  const int64_t bsz = static_cast<int64_t>(samples.size());
+  SAFEVLN_CHECK(bsz > 0);
+  int64_t n = 1, l = 1;
+  std::vector<std::vector<int>> toks(samples.size());
+  for (size_t i = 0; i < samples.size(); ++i) {
+    samples[i]->CheckConsistent();
+    n = std::max<int64_t>(n, samples[i]->num_nodes());
+    if (with_tokens) {
+      toks[i] = TrimTokens(samples[i]->tokens, c.max_tokens);
+      if (toks[i].empty()) toks[i].push_back(kUnk);
+      l = std::max<int64_t>(l, static_cast<int64_t>(toks[i].size()));
+    }
+  }
+  PlannerBatch b;
+  b.tokens = torch::zeros({bsz, l}, torch::kLong);
+  b.text_valid = torch::zeros({bsz, l}, torch::kBool);
+  const int in_dim = c.input_dim();
+  b.emb = torch::zeros({bsz, n, in_dim});
+  b.pos = torch::zeros({bsz, n, kPlannerPositionFeatures});
+  b.step = torch::zeros({bsz, n}, torch::kLong);
+  b.type = torch::zeros({bsz, n}, torch::kLong);
+  b.node_valid = torch::zeros({bsz, n}, torch::kBool);
+  b.selectable = torch::zeros({bsz, n}, torch::kBool);
+  b.dist = torch::zeros({bsz, n, n});
+  b.best = torch::full({bsz}, -1, torch::kLong);
+  b.second = torch::full({bsz}, -1, torch::kLong);
+  auto tok = b.tokens.accessor<int64_t, 2>();
+  auto tv = b.text_valid.accessor<bool, 2>();
+  auto step = b.step.accessor<int64_t, 2>();
+  auto type = b.type.accessor<int64_t, 2>();
+  auto nv = b.node_valid.accessor<bool, 2>();
+  auto sel = b.selectable.accessor<bool, 2>();
+  for (int64_t i = 0; i < bsz; ++i) {
+    const PlannerSample& s = *samples[static_cast<size_t>(i)];
+    for (size_t k = 0; k < toks[i].size(); ++k) {
+      const int id = toks[i][k];
+      tok[i][static_cast<int64_t>(k)] = id >= 0 && id < c.vocab_size ? id : kUnk;
+      tv[i][static_cast<int64_t>(k)] = true;
+    }
+    const int m = s.num_nodes();
+    float* emb = b.emb[i].data_ptr<float>();
+    float* pos = b.pos[i].data_ptr<float>();
+    float* dist = b.dist[i].data_ptr<float>();
+    for (int j = 0; j < m; ++j) {
+      const auto& e = s.node_embeddings[j];
+      SAFEVLN_CHECK(e.empty() || static_cast<int>(e.size()) == c.embedding_dim);
+      if (!e.empty()) {
+        std::memcpy(emb + j * in_dim, e.data() + c.feature_offset, sizeof(float) * in_dim);
+      }
+      std::memcpy(pos + j * kPlannerPositionFeatures, s.position_features[j].data(),
+                  sizeof(float) * kPlannerPositionFeatures);
+      step[i][j] = std::clamp(s.step_ids[j], 0, c.max_step_id);
+      type[i][j] = j == 0 ? 0 : s.step_ids[j] > 0 ? 1 : 2;
+      nv[i][j] = true;
+      sel[i][j] = s.selectable[j] != 0;
+      for (int k = 0; k < m; ++k) {
+        const float d = s.pair_distances[static_cast<size_t>(j) * m + k];
+        dist[j * n + k] = std::isfinite(d) ? std::min(d, 100.0f) : 100.0f;
+      }
+    }
+    b.best[i] = s.best;
+    b.second[i] = s.second;
+  }
+  return b;
+}
+
+torch::Tensor PlannerLossTensor(const torch::Tensor& logits, const PlannerBatch& b,
+                                const PlannerLossConfig& c) {
+  const auto logp = torch::log_softmax(logits, 1);
+  auto term = [&](const torch::Tensor& idx) {
+    const auto ok =
+        (idx >= 0).logical_and(b.selectable.gather(1, idx.clamp_min(0).unsqueeze(1)).squeeze(1));
+    const auto lp = logp.gather(1, idx.clamp_min(0).unsqueeze(1)).squeeze(1);
+    return torch::where(ok, lp, torch::zeros_like(lp));
+  };
+  return -(c.lambda1 * term(b.best) + c.lambda2 * term(b.second));
+}
+
+PlannerModel::PlannerModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+PlannerModel::PlannerModel(PlannerModel&&) noexcept = default;
+PlannerModel& PlannerModel::operator=(PlannerModel&&) noexcept = default;
+PlannerModel::~PlannerModel() = default;
+
+PlannerModel PlannerModel::Create(const PlannerModelConfig& config, uint64_t seed) {
+  config.Validate();
+  torch::manual_seed(seed);
+  auto impl = std::make_unique<Impl>();
+  impl->config = config;
+  impl->net = PlannerNet(config);
+  impl->net->eval();
+  return PlannerModel(std::move(impl));
+}
+
+void PlannerModel::Save(const std::string& path, const nlohmann::json& meta) const {
+  torch::serialize::OutputArchive archive;
+  impl_->net->save(archive);
+  std::ostringstream blob;
+  archive.save_to(blob);
+  const std::string header =
+      nlohmann::json{{"config", impl_->config.ToJson()}, {"meta", meta}}.dump();
+  std::string bytes(kCkptMagic, sizeof(kCkptMagic));
+  const uint32_t v = kCkptVersion, n = static_cast<uint32_t>(header.size());
+  bytes.append(reinterpret_cast<const char*>(&v), 4);
+  bytes.append(reinterpret_cast<const char*>(&n), 4);
+  bytes += header;
+  bytes += blob.str();
+  WriteFileAtomic(path, bytes);
+}
+
+PlannerModel PlannerModel::Load(const std::string& path) {
+  const std::string bytes = ReadFileBytes(path);
+  if (bytes.size() < 16 || std::memcmp(bytes.data(), kCkptMagic, 8) != 0) {
+    ThrowInput(path, "magic", "not a safevln planner checkpoint");
+  }
+  uint32_t version = 0, n = 0;
+  std::memcpy(&version, bytes.data() + 8, 4);
+  std::memcpy(&n, bytes.data() + 12, 4);
+  if (version != kCkptVersion) ThrowInput(path, "version", "unsupported checkpoint version");
+  if (16 + static_cast<size_t>(n) > bytes.size()) ThrowInput(path, "header", "truncated");
+  const auto header = nlohmann::json::parse(bytes.substr(16, n), nullptr, false);
+  if (header.is_discarded() || !header.contains("config")) {
+    ThrowInput(path, "header", "invalid JSON");
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->config = PlannerModelConfig::FromJson(header["config"], path);
+  impl->meta = header.value("meta", nlohmann::json::object());
+  impl->net = PlannerNet(impl->config);
+  try {
+    torch::serialize::InputArchive archive;
+    std::istringstream in(bytes.substr(16 + n));
+    archive.load_from(in);
+    impl->net->load(archive);
+  } catch (const c10::Error& e) {
+    ThrowInput(path, "weights", std::string("cannot load: ") + e.what_without_backtrace());
+  }
+  impl->net->eval();
+  return PlannerModel(std::move(impl));
+}
+
+EncodedInstruction PlannerModel::EncodeInstruction(const std::vector<int>& tokens) const {
+  c10::InferenceMode guard;
+  PlannerSample s;
+  s.tokens = tokens;
+  s.node_embeddings.resize(1);
+  s.position_features.resize(1);
+  s.step_ids = {0};
+  s.selectable = {1};
+  s.pair_distances = {0.0f};
+  const PlannerBatch b = MakePlannerBatch({&s}, impl_->config);
+  auto enc = std::make_shared<EncodedInstruction::Impl>();
+  enc->text = impl_->net->EncodeText(b.tokens, b.text_valid);
+  enc->valid = b.text_valid;
+  return EncodedInstruction(std::move(enc));
+}
+
+namespace {
+std::vector<float> Row(const torch::Tensor& logits, int64_t i, int n) {
+  const auto r = logits[i].contiguous();
+  const float* p = r.data_ptr<float>();
+  return std::vector<float>(p, p + n);
+}
+}  // namespace
+
+std::vector<float> PlannerModel::Score(const PlannerSample& sample,
+                                       const EncodedInstruction& text) const {
+  c10::InferenceMode guard;
+  const PlannerBatch b = MakePlannerBatch({&sample}, impl_->config, false);
+  const auto logits = impl_->net->ScoreNodes(b, text.impl().text, text.impl().valid);
+  return Row(logits, 0, sample.num_nodes());
+}
+
+std::vector<float> PlannerModel::Score(const PlannerSample& sample) const {
+  return ScoreBatch({&sample}).front();
+}
+
+std::vector<std::vector<float>> PlannerModel::ScoreBatch(
+    const std::vector<const PlannerSample*>& samples) const {
+  c10::InferenceMode guard;
+  std::vector<std::vector<float>> out;
+  if (samples.empty()) return out;
+  const PlannerBatch b = MakePlannerBatch(samples, impl_->config);
+  const auto logits = impl_->net->forward(b);
+  for (size_t i = 0; i < samples.size(); ++i) {
+    out.push_back(Row(logits, static_cast<int64_t>(i), samples[i]->num_nodes()));
+  }
+  return out;
+}
+
+const PlannerModelConfig& PlannerModel::config() const { return impl_->config; }
+const nlohmann::json& PlannerModel::meta() const { return impl_->meta; }
+int64_t PlannerModel::NumParameters() const {
+  int64_t n = 0;
+  for (const auto& p : impl_->net->parameters()) n += p.numel();
+  return n;
+}
+
+}  // namespace safevln

@@ -1,0 +1,191 @@
+// Imitation-learning updates of the planner on stored samples.
+#include "safevln/nn/planner_train.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "planner_net.h"
+#include "safevln/core/check.h"
+#include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
+#include "safevln/core/progress.h"
+#include "safevln/core/rng.h"
+
+namespace safevln {
+
+void PlannerLossConfig::Validate() const {
+  if (!(lambda1 >= 0 && std::isfinite(lambda1))) throw ConfigError("loss.lambda1", ">= 0");
+  if (!(lambda2 >= 0 && std::isfinite(lambda2))) throw ConfigError("loss.lambda2", ">= 0");
+  if (lambda1 + lambda2 <= 0) throw ConfigError("loss.lambda1", "lambda1 + lambda2 > 0");
+}
+
+void PlannerOptimConfig::Validate() const {
+  loss.Validate();
+  if (batch_size < 1) throw ConfigError("train.batch_size", ">= 1");
+  if (!(lr > 0)) throw ConfigError("train.lr", "> 0");
+  if (!(weight_decay >= 0)) throw ConfigError("train.weight_decay", ">= 0");
+}
+
+double PlannerLoss(const std::vector<float>& logits, const PlannerSample& s,
+                   const PlannerLossConfig& c) {
+  SAFEVLN_CHECK(static_cast<int>(logits.size()) == s.num_nodes());
+  double mx = -1e300;
+  for (int i = 0; i < s.num_nodes(); ++i) {
+    if (s.selectable[i]) mx = std::max(mx, static_cast<double>(logits[i]));
+  }
+  double z = 0;
+  for (int i = 0; i < s.num_nodes(); ++i) {
+    if (s.selectable[i]) z += std::exp(logits[i] - mx);
+  }
+  auto logp = [&](int i) { return logits[i] - mx - std::log(z); };
+  double loss = 0;
+  if (s.best >= 0 && s.selectable[s.best]) loss -= c.lambda1 * logp(s.best);
+  if (s.second >= 0 && s.selectable[s.second]) loss -= c.lambda2 * logp(s.second);
+  return loss;
+}
+
+struct PlannerTrainer::Impl {
+  PlannerModel* model = nullptr;
+  PlannerOptimConfig config;
+  std::unique_ptr<torch::optim::AdamW> opt;
+};
+
+PlannerTrainer::PlannerTrainer(PlannerModel* model, const PlannerOptimConfig& config)
+    : impl_(std::make_unique<Impl>()) {
+  SAFEVLN_CHECK(model != nullptr);
+  config.Validate();
+  impl_->model = model;
+  impl_->config = config;
+  impl_->opt = std::make_unique<torch::optim::AdamW>(
+      model->impl().net->parameters(),
+      torch::optim::AdamWOptions(config.lr).weight_decay(config.weight_decay));
+}
+
+PlannerTrainer::~PlannerTrainer() = default;
+
+namespace {
+
+std::vector<const PlannerSample*> Labelled(const std::vector<PlannerSample>& samples) {
+  std::vector<const PlannerSample*> out;
+  for (const auto& s : samples) {
+    if (s.best >= 0 && s.selectable[s.best]) out.push_back(&s);
+  }
+  return out;
+}
+
+// Shuffled, then sorted by node count within windows of 16 batches so that batches carry
+// little padding; batch order shuffled again.
+std::vector<const PlannerSample*> BucketedOrder(std::vector<const PlannerSample*> v, int bs,
+                                                uint64_t seed) {
+  Rng rng(seed);
+  for (size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[rng.UniformInt(i)]);
+  const size_t window = static_cast<size_t>(bs) * 16;
+  for (size_t k = 0; k < v.size(); k += window) {
+    std::stable_sort(v.begin() + static_cast<long>(k),
+                     v.begin() + static_cast<long>(std::min(v.size(), k + window)),
+                     [](const PlannerSample* a, const PlannerSample* b) {
+                       return a->num_nodes() < b->num_nodes();
+                     });
+  }
+  std::vector<std::vector<const PlannerSample*>> batches;
+  for (size_t k = 0; k < v.size(); k += static_cast<size_t>(bs)) {
+    batches.emplace_back(v.begin() + static_cast<long>(k),
+                         v.begin() + static_cast<long>(std::min(v.size(), k + bs)));
+  }
+  for (size_t i = batches.size(); i > 1; --i) std::swap(batches[i - 1], batches[rng.UniformInt(i)]);
+  std::vector<const PlannerSample*> out;
+  for (const auto& b : batches) out.insert(out.end(), b.begin(), b.end());
+  return out;
+}
+
+int64_t Correct(const torch::Tensor& logits, const PlannerBatch& b) {
+  return logits.argmax(1).eq(b.best).sum().item<int64_t>();
+}
+
+}  // namespace
+
+PlannerEpochStats PlannerTrainer::TrainEpoch(const std::vector<PlannerSample>& samples,
+                                             uint64_t seed, bool progress) {
+  auto& net = impl_->model->impl().net;
+  const auto& mc = impl_->model->config();
+  const std::vector<const PlannerSample*> order =
+      BucketedOrder(Labelled(samples), impl_->config.batch_size, seed);
+  torch::manual_seed(DeriveSeed(seed, 7));
+  net->train();
+  PlannerEpochStats st;
+  double loss_sum = 0;
+  int64_t correct = 0;
+  const size_t bs = static_cast<size_t>(impl_->config.batch_size);
+  ProgressBar bar("planner epoch", order.size(), progress);
+  for (size_t k = 0; k < order.size(); k += bs) {
+    const std::vector<const PlannerSample*> batch(
+        order.begin() + static_cast<long>(k),
+        order.begin() + static_cast<long>(std::min(order.size(), k + bs)));
+    const PlannerBatch b = MakePlannerBatch(batch, mc);
+    const auto logits = net->forward(b);
+    const auto per = PlannerLossTensor(logits, b, impl_->config.loss);
+    const auto loss = per.mean();
+    impl_->opt->zero_grad();
+    loss.backward();
+    if (impl_->config.grad_clip > 0) {
+      torch::nn::utils::clip_grad_norm_(net->parameters(), impl_->config.grad_clip);
+    }
+    impl_->opt->step();
+    loss_sum += per.sum().item<double>();
+    correct += Correct(logits.detach(), b);
+    st.samples += static_cast<int>(batch.size());
+    char note[64];
+    std::snprintf(note, sizeof(note), "loss %.3f", loss_sum / std::max(1, st.samples));
+    bar.Advance(batch.size(), note);
+  }
+  bar.Finish();
+  net->eval();
+  st.loss = st.samples ? loss_sum / st.samples : 0.0;
+  st.accuracy = st.samples ? static_cast<double>(correct) / st.samples : 0.0;
+  return st;
+}
+
+PlannerEpochStats PlannerTrainer::Evaluate(const std::vector<PlannerSample>& samples) const {
+  c10::InferenceMode guard;
+  auto& net = impl_->model->impl().net;
+  const std::vector<const PlannerSample*> all = Labelled(samples);
+  PlannerEpochStats st;
+  double loss_sum = 0;
+  int64_t correct = 0;
+  const size_t bs = 64;
+  for (size_t k = 0; k < all.size(); k += bs) {
+    const std::vector<const PlannerSample*> batch(
+        all.begin() + static_cast<long>(k),
+        all.begin() + static_cast<long>(std::min(all.size(), k + bs)));
+    const PlannerBatch b = MakePlannerBatch(batch, impl_->model->config());
+    const auto logits = net->forward(b);
+    loss_sum += PlannerLossTensor(logits, b, impl_->config.loss).sum().item<double>();
+    correct += Correct(logits, b);
+    st.samples += static_cast<int>(batch.size());
+  }
+  st.loss = st.samples ? loss_sum / st.samples : 0.0;
+  st.accuracy = st.samples ? static_cast<double>(correct) / st.samples : 0.0;
+  return st;
+}
+
+void PlannerTrainer::SaveState(const std::string& path) const {
+  torch::serialize::OutputArchive archive;
+  impl_->opt->save(archive);
+  std::ostringstream blob;
+  archive.save_to(blob);
+  WriteFileAtomic(path, blob.str());
+}
+
+void PlannerTrainer::LoadState(const std::string& path) {
+  try {
+    torch::serialize::InputArchive archive;
+    std::istringstream in(ReadFileBytes(path));
+    archive.load_from(in);
+    impl_->opt->load(archive);
+  } catch (const c10::Error& e) {
+    ThrowInput(path, "optimizer", std::string("cannot load: ") + e.what_without_backtrace());
+  }
+}
+
+}  // namespace safevln

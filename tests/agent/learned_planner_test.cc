@@ -1,0 +1,188 @@
+// The learned planner adapter: samples from the graph, masking through the agent, a full
+// episode with small random models, and deterministic teacher-labelled rollouts.
+#include "safevln/agent/learned_planner.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "agent_fixtures.h"
+#include "safevln/agent/planner_training.h"
+#include "safevln/core/file_io.h"
+#include "safevln/navmesh/navmesh.h"
+#include "safevln/scene/loader.h"
+
+namespace safevln {
+namespace {
+
+using agent_test::AddSolid;
+using agent_test::Box;
+using agent_test::PointGoalEpisode;
+using agent_test::RunEpisode;
+
+LearnedAgentModels SmallModels(uint64_t seed) {
+  SetTorchThreads(1);
+  WaypointModelConfig wc;
+  wc.input_resolution = 16;
+  wc.encoder_channels = {4, 8};
+  wc.embedding_dim = 8;
+  wc.d_model = 16;
+  wc.num_heads = 2;
+  wc.ff_dim = 16;
+  RgbEncoderConfig rc;
+  rc.input_resolution = 16;
+  rc.channels = {4, 8};
+  rc.embedding_dim = 8;
+  rc.object_classes = {"table"};
+  rc.room_types = {"kitchen", "office"};
+  LearnedAgentModels m;
+  m.depth = std::make_shared<const WaypointPredictor>(WaypointPredictor::Create(wc, seed));
+  m.rgb = std::make_shared<const RgbEncoder>(RgbEncoder::Create(rc, seed));
+  PlannerModelConfig pc;
+  pc.vocab_size = 30;
+  pc.embedding_dim = m.view_feature_dim();
+  pc.d_model = 16;
+  pc.num_heads = 2;
+  pc.text_layers = 1;
+  pc.graph_layers = 1;
+  pc.ff_dim = 32;
+  m.planner = std::make_shared<const PlannerModel>(PlannerModel::Create(pc, seed));
+  return m;
+}
+
+Mesh TwoRooms() {
+  Mesh m = agent_test::Room(-4, -3, 4, 3);
+  AddSolid(&m, Box(-0.1f, 0, -3, 0.1f, 2.5f, 1.5f), "wall");  // a door gap at z in (1.5, 3)
+  AddSolid(&m, Box(-3, 0, -2.5f, -2.5f, 0.8f, -2), "table");
+  return m;
+}
+
+Episode WithInstruction(Episode e) {
+  e.instruction.instruction_tokens = {4, 9, 2, 17, 5, 0, 0, 0};
+  return e;
+}
+
+TEST(PlannerSampleFromInput, CopiesTheGraphNodes) {
+  TopoGraph g;
+  g.UpdateCurrent(Vec3f(0, 0, 0), {1.0f, 2.0f}, 0);
+  g.AddCandidates({{Vec3f(2, 0, 0), {3.0f, 4.0f}}, {Vec3f(0, 0, -2), {5.0f, 6.0f}}}, 0);
+  g.UpdateCurrent(Vec3f(2.1f, 0, 0), {7.0f, 8.0f}, 1);  // absorbs the first ghost
+  g.AddCandidates({{Vec3f(4, 0, 0), {9.0f, 9.0f}}}, 1);
+  const int blocked = g.GhostIds().back();
+  g.BlockGhost(blocked);
+  const std::vector<int> tokens = {3, 4, 0};
+  const PlannerInput in = BuildPlannerInput(g, Vec3f(2.1f, 0, 0), 0.0f, 1, &tokens);
+  const PlannerSample s = PlannerSampleFromInput(in);
+  ASSERT_EQ(s.num_nodes(), static_cast<int>(in.nodes.size()));
+  EXPECT_TRUE(s.node_embeddings[0].empty());  // STOP
+  for (int i = 1; i < s.num_nodes(); ++i) {
+    EXPECT_EQ(s.node_embeddings[i], g.node(in.nodes[i].graph_id).embedding);
+    EXPECT_EQ(s.step_ids[i], in.nodes[i].step_id);
+    EXPECT_EQ(s.selectable[i] != 0, in.nodes[i].selectable);
+    EXPECT_EQ(s.position_features[i], in.nodes[i].position_features);
+  }
+  EXPECT_EQ(s.pair_distances, in.pair_distances);
+  EXPECT_EQ(s.tokens, tokens);
+  EXPECT_EQ(s.selectable[in.IndexOfGraphNode(blocked)], 0);
+}
+
+TEST(LearnedPlanner, VisitedAndBlockedNodesAreMaskedAndNeverRanked) {
+  const LearnedAgentModels m = SmallModels(1);
+  TopoGraph g;
+  const std::vector<float> emb(m.view_feature_dim(), 0.5f);
+  g.UpdateCurrent(Vec3f(0, 0, 0), emb, 0);
+  g.AddCandidates({{Vec3f(2, 0, 0), emb}, {Vec3f(0, 0, 2), emb}, {Vec3f(-2, 0, 0), emb}}, 0);
+  g.UpdateCurrent(Vec3f(2, 0, 0), emb, 1);
+  g.BlockGhost(g.GhostIds().front());
+  const std::vector<int> tokens = {4, 5, 6};
+  const PlannerInput in = BuildPlannerInput(g, Vec3f(2, 0, 0), 0.0f, 1, &tokens);
+  LearnedPlanner p(m.planner);
+  const auto logits = p.Score(in);
+  ASSERT_EQ(logits.size(), in.nodes.size());
+  for (size_t i = 0; i < in.nodes.size(); ++i) {
+    if (!in.nodes[i].selectable) {
+      EXPECT_EQ(logits[i], kMaskedLogit);
+    }
+  }
+  for (int i : RankSelectable(logits, in)) EXPECT_TRUE(in.nodes[i].selectable);
+}
+
+TEST(LearnedEtpNavAgent, RunsAnEpisodeDeterministically) {
+  const LearnedAgentModels m = SmallModels(2);
+  SimConfig sc;
+  ConfigureSimForLearnedAgent(m, &sc);
+  EXPECT_EQ(sc.panorama.rgb_resolution, 16);
+  EXPECT_TRUE(sc.panorama.modalities & kModalityRgb);
+  const Mesh mesh = TwoRooms();
+  Simulator sim(mesh, NavMesh::Build(mesh), sc);
+  const Episode e = WithInstruction(PointGoalEpisode(Vec3f(-2, 0, 0), 0.0f, Vec3f(2, 0, 0)));
+  EtpNavConfig cfg;
+  auto a = MakeLearnedEtpNavAgent(cfg, m);
+  const auto r1 = RunEpisode(sim, *a, e, 7);
+  EXPECT_EQ(r1.stats["planner"], "learned");
+  EXPECT_GE(r1.stats["planning_steps"].get<int>(), 1);
+  const int view_dim = m.view_feature_dim();
+  for (int id : a->graph().VisitedIds()) {
+    EXPECT_EQ(static_cast<int>(a->graph().node(id).embedding.size()), view_dim);
+  }
+  auto b = MakeLearnedEtpNavAgent(cfg, m);
+  const auto r2 = RunEpisode(sim, *b, e, 7);
+  EXPECT_EQ(r1.positions, r2.positions);
+}
+
+class RolloutTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = ::testing::TempDir() + "/planner_rollout";
+    MakeDirs(dir_);
+    const Mesh mesh = TwoRooms();
+    SavePly(mesh, dir_ + "/two_rooms.ply");
+    NavMesh::Build(mesh).Save(dir_ + "/two_rooms.navmesh");
+    for (int i = 0; i < 4; ++i) {
+      Episode e = WithInstruction(
+          PointGoalEpisode(Vec3f(-2.0f, 0, -1.0f + 0.5f * i), 0.3f * i, Vec3f(2.5f, 0, -1.0f), i));
+      e.scene_id = "two_rooms.ply";
+      episodes_.push_back(e);
+    }
+    sim_.panorama.render.num_threads = 1;
+  }
+  std::string dir_;
+  std::vector<Episode> episodes_;
+  SimConfig sim_;
+};
+
+TEST_F(RolloutTest, TeacherRolloutsAreLabelledAndDeterministic) {
+  const LearnedAgentModels m = SmallModels(3);
+  ConfigureSimForLearnedAgent(m, &sim_);
+  EtpNavConfig agent;
+  agent.track_occupancy = false;
+  PlannerRolloutConfig rc;
+  rc.progress = false;
+  RolloutStats st;
+  const auto a = CollectPlannerSamples(episodes_, dir_, m, agent, sim_, rc, &st);
+  ASSERT_FALSE(a.empty());
+  EXPECT_EQ(st.episodes, 4);
+  EXPECT_EQ(st.teacher_steps, 1.0);
+  EXPECT_EQ(st.success_rate, 1.0);  // the teacher reaches a goal in the next room
+  for (const auto& s : a) {
+    ASSERT_GE(s.best, 0);
+    EXPECT_TRUE(s.selectable[s.best]);
+    EXPECT_EQ(s.tokens, episodes_[0].instruction.instruction_tokens);
+  }
+  rc.threads = 1;
+  const auto b = CollectPlannerSamples(episodes_, dir_, m, agent, sim_, rc);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].node_embeddings, b[i].node_embeddings);
+    EXPECT_EQ(a[i].best, b[i].best);
+    EXPECT_EQ(a[i].second, b[i].second);
+  }
+  // The model's own actions still get teacher labels.
+  rc.teacher_prob = 0.0;
+  const auto c = CollectPlannerSamples(episodes_, dir_, m, agent, sim_, rc, &st);
+  EXPECT_EQ(st.teacher_steps, 0.0);
+  for (const auto& s : c) EXPECT_GE(s.best, 0);
+}
+
+}  // namespace
+}  // namespace safevln
