@@ -5,6 +5,8 @@
 #include "eval_args.h"
 #include "safevln/agent/etpnav_agent.h"
 #include "safevln/agent/learned_planner.h"
+#include "safevln/eval/waypoint_eval.h"
+#include "safevln/nn/waypoint_model.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/eval/episode_viz.h"
@@ -38,6 +40,12 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
       ->capture_default_str();
   c->add_option("--agent-model", a.etpnav.agent_model,
                 "etpnav: learned planner model directory (default models/agent)");
+  c->add_option("--waypoints", a.etpnav.waypoints,
+                "etpnav: waypoint source: learned | geometric | auto (learned when "
+                "models/waypoint exists)")
+      ->capture_default_str();
+  c->add_option("--waypoint-model", a.etpnav.waypoint_model,
+                "etpnav: waypoint predictor checkpoint or TorchScript file");
   c->add_flag("--build-navmesh", a.run.build_navmesh,
               "Build navmeshes from the meshes instead of loading .navmesh files");
   c->add_option("--split", a.split, "Split of the benchmark in --data-dir")->capture_default_str();
@@ -129,6 +137,22 @@ EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
 
 }  // namespace
 
+// The learned predictor is shared read-only by all workers (inference is const).
+HeatmapPredictorFactory WaypointSourceFromArgs(const EtpNavArgs& e) {
+  if (e.waypoints != "auto" && e.waypoints != "learned" && e.waypoints != "geometric") {
+    ThrowInput("", "--waypoints",
+               "unknown value '" + e.waypoints + "' (expected learned, geometric or auto)");
+  }
+  const bool learned =
+      e.waypoints == "learned" ||
+      (e.waypoints == "auto" && (!e.waypoint_model.empty() || FileExists(DefaultWaypointModelPath())));
+  if (!learned) return {};
+  const std::shared_ptr<const WaypointPredictor> model = LoadWaypointModel(e.waypoint_model);
+  return [model]() -> std::unique_ptr<HeatmapPredictor> {
+    return std::make_unique<LearnedHeatmapPredictor>(model, true);
+  };
+}
+
 AgentFactory AgentByName(EvalArgs& a) {
   if (a.agent != "etpnav") {
     if (!MakeBaselineAgent(a.agent)) {
@@ -145,15 +169,18 @@ AgentFactory AgentByName(EvalArgs& a) {
   }
   const std::string dir = a.etpnav.agent_model.empty() ? DefaultAgentModelDir()
                                                        : a.etpnav.agent_model;
+  const HeatmapPredictorFactory waypoints = WaypointSourceFromArgs(a.etpnav);
+  SetTorchThreads(1);  // the runner parallelises over episodes
   if (planner == "learned" || (planner == "auto" && LearnedAgentModelsExist(dir))) {
     const LearnedAgentModels models = LoadLearnedAgentModels(dir);
     ConfigureSimForLearnedAgent(models, &a.run.sim);
-    SetTorchThreads(1);  // the runner parallelises over episodes
-    return [config, models]() -> std::unique_ptr<NavigationAgent> {
-      return MakeLearnedEtpNavAgent(config, models);
+    return [config, models, waypoints]() -> std::unique_ptr<NavigationAgent> {
+      return MakeLearnedEtpNavAgent(config, models, waypoints);
     };
   }
-  return [config]() -> std::unique_ptr<NavigationAgent> { return MakeEtpNavAgent(config); };
+  return [config, waypoints]() -> std::unique_ptr<NavigationAgent> {
+    return MakeEtpNavAgent(config, {}, waypoints);
+  };
 }
 
 namespace {

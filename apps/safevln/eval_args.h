@@ -24,6 +24,8 @@ struct EtpNavArgs {
   // learned | teacher | auto (= learned when the model directory holds the models).
   std::string planner = "auto";
   std::string agent_model;  // learned planner models (default: DefaultAgentModelDir())
+  std::string waypoints = "auto";  // learned | geometric | auto (learned when the model exists)
+  std::string waypoint_model;      // default: DefaultWaypointModelPath()
 };
 
 struct EvalArgs {
