@@ -58,6 +58,8 @@ EpisodeResult RunOne(Simulator& sim, NavigationAgent& agent, const Episode& e,
   sim.Reset(e.start_position, e.start_rotation);
   agent.Reset(sim, {&e, DeriveSeed(cfg.seed, static_cast<uint64_t>(e.episode_id))});
   r.trace.positions.push_back(sim.state().position);
+  // After the agent's Reset, which removes the previous episode's dynamic obstacles.
+  r.trace.initial_geodesic_m = sim.navmesh().GeodesicDistance(e.start_position, e.goals.front().position);
   while (!sim.episode_over()) {
     const Action a = agent.Act(sim);
     const StepResult s = sim.Step(a);

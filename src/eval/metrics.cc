@@ -51,8 +51,10 @@ EpisodeMetrics ComputeEpisodeMetrics(const EpisodeTrace& trace, const NavMesh& n
                                      const MetricsConfig& config) {
   SAFEVLN_CHECK(!trace.positions.empty());
   EpisodeMetrics m;
-  const double d0 = navmesh.GeodesicDistance(trace.positions.front(), goal);
-  double last = d0;
+  const double d0 = trace.initial_geodesic_m >= 0
+                        ? trace.initial_geodesic_m
+                        : navmesh.GeodesicDistance(trace.positions.front(), goal);
+  double last = navmesh.GeodesicDistance(trace.positions.front(), goal);
   for (size_t i = 0; i < trace.positions.size(); ++i) {
     // The reference recomputes the distance only when the agent moved.
     if (i > 0 && trace.positions[i] != trace.positions[i - 1]) {
@@ -66,7 +68,7 @@ EpisodeMetrics ComputeEpisodeMetrics(const EpisodeTrace& trace, const NavMesh& n
   m.distance_to_goal =
       std::isfinite(last) ? last : (trace.positions.back() - goal).cast<double>().norm();
   m.success = trace.called_stop && last < config.success_distance_m ? 1 : 0;
-  m.spl = m.success * d0 / std::max(d0, m.path_length);
+  m.spl = m.success > 0 && std::isfinite(d0) ? d0 / std::max(d0, m.path_length) : 0.0;
   if (!reference.empty()) {
     const double dtw = DtwDistance(Deduplicate(trace.positions), Deduplicate(reference));
     m.ndtw = std::exp(-dtw / (config.dtw_threshold_m * Deduplicate(reference).size()));

@@ -106,3 +106,31 @@ TEST(Metrics, DisconnectedFinalPositionFallsBackToEuclideanAndFails) {
 
 }  // namespace
 }  // namespace safevln
+
+namespace safevln {
+namespace {
+
+TEST(Metrics, SplUsesTheResetGeodesicAndIsNeverNan) {
+  Mesh m;
+  const uint32_t mat = m.AddMaterial("floor", Vec3f(0.5f, 0.5f, 0.5f));
+  Aabb b;
+  b.Extend({-5, -0.1f, -5});
+  b.Extend({5, 0, 5});
+  m.AddBox(b, mat, {0, m.ClassId("floor"), 0});
+  const NavMesh nav = NavMesh::Build(m);
+  EpisodeTrace t;
+  const Vec3f start = *nav.Snap({0, 0, 0});
+  t.positions = {start, start + Vec3f(0, 0, -0.25f), start + Vec3f(0, 0, -0.25f)};
+  t.collided = {false, false};
+  t.called_stop = true;
+  const Vec3f goal = start + Vec3f(0, 0, -1);
+  t.initial_geodesic_m = 2.0;  // e.g. measured before an obstacle lengthened the route
+  EXPECT_NEAR(ComputeEpisodeMetrics(t, nav, goal, {}).spl, 1.0, 1e-6);  // 2 / max(2, 0.25)
+  t.initial_geodesic_m = INFINITY;
+  const EpisodeMetrics r = ComputeEpisodeMetrics(t, nav, goal, {});
+  EXPECT_EQ(r.success, 1);
+  EXPECT_EQ(r.spl, 0);
+}
+
+}  // namespace
+}  // namespace safevln

@@ -20,6 +20,9 @@ struct EpisodeTrace {
   std::vector<Vec3f> positions;  // start pose first, then one entry per action
   std::vector<bool> collided;    // one entry per action
   bool called_stop = false;
+  // Geodesic start -> goal at reset (SPL's d0), measured before any dynamic obstacle appeared;
+  // negative = measure it from positions.front() on the navmesh given to the metrics.
+  double initial_geodesic_m = -1;
 };
 
 struct EpisodeMetrics {
