@@ -6,6 +6,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "checkpoint.h"
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
@@ -272,47 +273,19 @@ PlannerModel PlannerModel::Create(const PlannerModelConfig& config, uint64_t see
 }
 
 void PlannerModel::Save(const std::string& path, const nlohmann::json& meta) const {
-  torch::serialize::OutputArchive archive;
-  impl_->net->save(archive);
-  std::ostringstream blob;
-  archive.save_to(blob);
-  const std::string header =
-      nlohmann::json{{"config", impl_->config.ToJson()}, {"meta", meta}}.dump();
-  std::string bytes(kCkptMagic, sizeof(kCkptMagic));
-  const uint32_t v = kCkptVersion, n = static_cast<uint32_t>(header.size());
-  bytes.append(reinterpret_cast<const char*>(&v), 4);
-  bytes.append(reinterpret_cast<const char*>(&n), 4);
-  bytes += header;
-  bytes += blob.str();
-  WriteFileAtomic(path, bytes);
+  nn_internal::SaveCheckpoint(path, kCkptMagic, kCkptVersion, impl_->config.ToJson(), meta,
+                              *impl_->net);
 }
 
 PlannerModel PlannerModel::Load(const std::string& path) {
   const std::string bytes = ReadFileBytes(path);
-  if (bytes.size() < 16 || std::memcmp(bytes.data(), kCkptMagic, 8) != 0) {
-    ThrowInput(path, "magic", "not a safevln planner checkpoint");
-  }
-  uint32_t version = 0, n = 0;
-  std::memcpy(&version, bytes.data() + 8, 4);
-  std::memcpy(&n, bytes.data() + 12, 4);
-  if (version != kCkptVersion) ThrowInput(path, "version", "unsupported checkpoint version");
-  if (16 + static_cast<size_t>(n) > bytes.size()) ThrowInput(path, "header", "truncated");
-  const auto header = nlohmann::json::parse(bytes.substr(16, n), nullptr, false);
-  if (header.is_discarded() || !header.contains("config")) {
-    ThrowInput(path, "header", "invalid JSON");
-  }
+  const nn_internal::CheckpointContents ckpt = nn_internal::ParseCheckpoint(
+      path, bytes, kCkptMagic, kCkptVersion, "not a safevln planner checkpoint");
   auto impl = std::make_unique<Impl>();
-  impl->config = PlannerModelConfig::FromJson(header["config"], path);
-  impl->meta = header.value("meta", nlohmann::json::object());
+  impl->config = PlannerModelConfig::FromJson(ckpt.config, path);
+  impl->meta = ckpt.meta;
   impl->net = PlannerNet(impl->config);
-  try {
-    torch::serialize::InputArchive archive;
-    std::istringstream in(bytes.substr(16 + n));
-    archive.load_from(in);
-    impl->net->load(archive);
-  } catch (const c10::Error& e) {
-    ThrowInput(path, "weights", std::string("cannot load: ") + e.what_without_backtrace());
-  }
+  nn_internal::LoadWeights(path, ckpt.weights, *impl->net);
   impl->net->eval();
   return PlannerModel(std::move(impl));
 }

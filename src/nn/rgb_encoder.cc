@@ -9,6 +9,7 @@
 #include <optional>
 #include <sstream>
 
+#include "checkpoint.h"
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
@@ -173,19 +174,8 @@ RgbEncoder RgbEncoder::Create(const RgbEncoderConfig& config, uint64_t seed) {
 
 void RgbEncoder::Save(const std::string& path, const nlohmann::json& meta) const {
   SAFEVLN_CHECK(!impl_->script);
-  torch::serialize::OutputArchive archive;
-  impl_->net->save(archive);
-  std::ostringstream blob;
-  archive.save_to(blob);
-  const std::string header =
-      nlohmann::json{{"config", impl_->config.ToJson()}, {"meta", meta}}.dump();
-  std::string bytes(kCkptMagic, sizeof(kCkptMagic));
-  const uint32_t v = kCkptVersion, n = static_cast<uint32_t>(header.size());
-  bytes.append(reinterpret_cast<const char*>(&v), 4);
-  bytes.append(reinterpret_cast<const char*>(&n), 4);
-  bytes += header;
-  bytes += blob.str();
-  WriteFileAtomic(path, bytes);
+  nn_internal::SaveCheckpoint(path, kCkptMagic, kCkptVersion, impl_->config.ToJson(), meta,
+                              *impl_->net);
 }
 
 namespace {
@@ -220,31 +210,15 @@ RgbEncoder RgbEncoder::Load(const std::string& path) {
   if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] == 'K') {
     return RgbEncoder(std::make_unique<Impl>(LoadScript(path, bytes)));
   }
-  if (bytes.size() < 16 || std::memcmp(bytes.data(), kCkptMagic, 8) != 0) {
-    ThrowInput(path, "magic", "neither a safevln RGB encoder checkpoint nor a TorchScript zip");
-  }
-  uint32_t version = 0, n = 0;
-  std::memcpy(&version, bytes.data() + 8, 4);
-  std::memcpy(&n, bytes.data() + 12, 4);
-  if (version != kCkptVersion) ThrowInput(path, "version", "unsupported checkpoint version");
-  if (16 + static_cast<size_t>(n) > bytes.size()) ThrowInput(path, "header", "truncated");
-  const auto header = nlohmann::json::parse(bytes.substr(16, n), nullptr, false);
-  if (header.is_discarded() || !header.contains("config")) {
-    ThrowInput(path, "header", "invalid JSON");
-  }
+  const nn_internal::CheckpointContents ckpt = nn_internal::ParseCheckpoint(
+      path, bytes, kCkptMagic, kCkptVersion,
+      "neither a safevln RGB encoder checkpoint nor a TorchScript zip");
   auto impl = std::make_unique<Impl>();
-  impl->config = RgbEncoderConfig::FromJson(header["config"], path);
+  impl->config = RgbEncoderConfig::FromJson(ckpt.config, path);
   impl->feature_dim = impl->config.feature_dim();
-  impl->meta = header.value("meta", nlohmann::json::object());
+  impl->meta = ckpt.meta;
   impl->net = RgbNet(impl->config);
-  try {
-    torch::serialize::InputArchive archive;
-    std::istringstream in(bytes.substr(16 + n));
-    archive.load_from(in);
-    impl->net->load(archive);
-  } catch (const c10::Error& e) {
-    ThrowInput(path, "weights", std::string("cannot load: ") + e.what_without_backtrace());
-  }
+  nn_internal::LoadWeights(path, ckpt.weights, *impl->net);
   impl->net->eval();
   return RgbEncoder(std::move(impl));
 }

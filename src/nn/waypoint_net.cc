@@ -8,6 +8,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "checkpoint.h"
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
@@ -50,10 +51,14 @@ void WaypointModelConfig::Validate() const {
 }
 
 nlohmann::json WaypointModelConfig::ToJson() const {
-  return {{"input_resolution", input_resolution}, {"encoder_channels", encoder_channels},
-          {"embedding_dim", embedding_dim},       {"d_model", d_model},
-          {"num_layers", num_layers},             {"num_heads", num_heads},
-          {"ff_dim", ff_dim},                     {"neighbour_radius", neighbour_radius},
+  return {{"input_resolution", input_resolution},
+          {"encoder_channels", encoder_channels},
+          {"embedding_dim", embedding_dim},
+          {"d_model", d_model},
+          {"num_layers", num_layers},
+          {"num_heads", num_heads},
+          {"ff_dim", ff_dim},
+          {"neighbour_radius", neighbour_radius},
           {"dropout", dropout}};
 }
 
@@ -85,8 +90,8 @@ DepthEncoderImpl::DepthEncoderImpl(const WaypointModelConfig& c) {
   int in = 1, size = c.input_resolution;
   for (size_t i = 0; i < c.encoder_channels.size(); ++i) {
     const int k = i == 0 ? 5 : 3;
-    convs->push_back(nn::Conv2d(nn::Conv2dOptions(in, c.encoder_channels[i], k)
-                                    .stride(2).padding(k / 2)));
+    convs->push_back(
+        nn::Conv2d(nn::Conv2dOptions(in, c.encoder_channels[i], k).stride(2).padding(k / 2)));
     convs->push_back(nn::ReLU());
     in = c.encoder_channels[i];
     size = (size + 1) / 2;
@@ -102,8 +107,8 @@ torch::Tensor DepthEncoderImpl::forward(torch::Tensor x) {
 WaypointNetImpl::WaypointNetImpl(const WaypointModelConfig& c) : config(c) {
   constexpr int kViews = WaypointPredictor::kNumViews;
   encoder = register_module("encoder", DepthEncoder(c));
-  pretrain_head = register_module(
-      "pretrain_head", nn::Linear(c.embedding_dim, WaypointPredictor::kPretrainBins));
+  pretrain_head = register_module("pretrain_head",
+                                  nn::Linear(c.embedding_dim, WaypointPredictor::kPretrainBins));
   input_proj = register_module("input_proj", nn::Linear(c.embedding_dim + 2, c.d_model));
   nn::TransformerEncoderLayerOptions layer(c.d_model, c.num_heads);
   layer.dim_feedforward(c.ff_dim).dropout(c.dropout);
@@ -136,7 +141,7 @@ torch::Tensor WaypointNetImpl::Embed(const torch::Tensor& depth) {
 torch::Tensor WaypointNetImpl::Predict(const torch::Tensor& embeddings) {
   const int64_t b = embeddings.size(0), v = embeddings.size(1);
   auto tokens = torch::cat({embeddings, orientation.unsqueeze(0).expand({b, v, 2})}, 2);
-  auto x = input_proj->forward(tokens).transpose(0, 1);  // [V, B, D]
+  auto x = input_proj->forward(tokens).transpose(0, 1);    // [V, B, D]
   x = transformer->forward(x, attn_mask).transpose(0, 1);  // [B, V, D]
   auto raw = head->forward(x).reshape({b, PolarGrid::kNumHeadings, PolarGrid::kNumRanges});
   // Raw row 10i + j is view i's local row j, centred (30 i + 3 (j - 5)) deg clockwise, i.e.
@@ -199,19 +204,8 @@ WaypointPredictor WaypointPredictor::Create(const WaypointModelConfig& config, u
 
 void WaypointPredictor::Save(const std::string& path, const nlohmann::json& meta) const {
   SAFEVLN_CHECK(!impl_->script);
-  torch::serialize::OutputArchive archive;
-  impl_->net->save(archive);
-  std::ostringstream blob;
-  archive.save_to(blob);
-  const std::string header =
-      nlohmann::json{{"config", impl_->config.ToJson()}, {"meta", meta}}.dump();
-  std::string bytes(kCkptMagic, sizeof(kCkptMagic));
-  const uint32_t v = kCkptVersion, n = static_cast<uint32_t>(header.size());
-  bytes.append(reinterpret_cast<const char*>(&v), 4);
-  bytes.append(reinterpret_cast<const char*>(&n), 4);
-  bytes += header;
-  bytes += blob.str();
-  WriteFileAtomic(path, bytes);
+  nn_internal::SaveCheckpoint(path, kCkptMagic, kCkptVersion, impl_->config.ToJson(), meta,
+                              *impl_->net);
 }
 
 WaypointPredictor WaypointPredictor::Load(const std::string& path) {
@@ -231,29 +225,13 @@ WaypointPredictor WaypointPredictor::Load(const std::string& path) {
     }
     return WaypointPredictor(std::move(impl));
   }
-  if (bytes.size() < 16 || std::memcmp(bytes.data(), kCkptMagic, 8) != 0) {
-    ThrowInput(path, "magic", "neither a safevln waypoint checkpoint nor a TorchScript zip");
-  }
-  uint32_t version = 0, n = 0;
-  std::memcpy(&version, bytes.data() + 8, 4);
-  std::memcpy(&n, bytes.data() + 12, 4);
-  if (version != kCkptVersion) ThrowInput(path, "version", "unsupported checkpoint version");
-  if (16 + static_cast<size_t>(n) > bytes.size()) ThrowInput(path, "header", "truncated");
-  const auto header = nlohmann::json::parse(bytes.substr(16, n), nullptr, false);
-  if (header.is_discarded() || !header.contains("config")) {
-    ThrowInput(path, "header", "invalid JSON");
-  }
-  impl->config = WaypointModelConfig::FromJson(header["config"], path);
-  impl->meta = header.value("meta", nlohmann::json::object());
+  const nn_internal::CheckpointContents ckpt =
+      nn_internal::ParseCheckpoint(path, bytes, kCkptMagic, kCkptVersion,
+                                   "neither a safevln waypoint checkpoint nor a TorchScript zip");
+  impl->config = WaypointModelConfig::FromJson(ckpt.config, path);
+  impl->meta = ckpt.meta;
   impl->net = WaypointNet(impl->config);
-  try {
-    torch::serialize::InputArchive archive;
-    std::istringstream in(bytes.substr(16 + n));
-    archive.load_from(in);
-    impl->net->load(archive);
-  } catch (const c10::Error& e) {
-    ThrowInput(path, "weights", std::string("cannot load: ") + e.what_without_backtrace());
-  }
+  nn_internal::LoadWeights(path, ckpt.weights, *impl->net);
   impl->net->eval();
   return WaypointPredictor(std::move(impl));
 }

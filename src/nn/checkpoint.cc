@@ -1,0 +1,57 @@
+#include "checkpoint.h"
+
+#include <cstring>
+#include <sstream>
+
+#include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
+
+namespace safevln::nn_internal {
+
+void SaveCheckpoint(const std::string& path, const char (&magic)[8], uint32_t version,
+                    const nlohmann::json& config, const nlohmann::json& meta,
+                    const torch::nn::Module& net) {
+  torch::serialize::OutputArchive archive;
+  net.save(archive);
+  std::ostringstream blob;
+  archive.save_to(blob);
+  const std::string header = nlohmann::json{{"config", config}, {"meta", meta}}.dump();
+  std::string bytes(magic, sizeof(magic));
+  const uint32_t n = static_cast<uint32_t>(header.size());
+  bytes.append(reinterpret_cast<const char*>(&version), 4);
+  bytes.append(reinterpret_cast<const char*>(&n), 4);
+  bytes += header;
+  bytes += blob.str();
+  WriteFileAtomic(path, bytes);
+}
+
+CheckpointContents ParseCheckpoint(const std::string& path, const std::string& bytes,
+                                   const char (&magic)[8], uint32_t version,
+                                   const std::string& expected) {
+  if (bytes.size() < 16 || std::memcmp(bytes.data(), magic, 8) != 0) {
+    ThrowInput(path, "magic", expected);
+  }
+  uint32_t file_version = 0, n = 0;
+  std::memcpy(&file_version, bytes.data() + 8, 4);
+  std::memcpy(&n, bytes.data() + 12, 4);
+  if (file_version != version) ThrowInput(path, "version", "unsupported checkpoint version");
+  if (16 + static_cast<size_t>(n) > bytes.size()) ThrowInput(path, "header", "truncated");
+  const auto header = nlohmann::json::parse(bytes.substr(16, n), nullptr, false);
+  if (header.is_discarded() || !header.contains("config")) {
+    ThrowInput(path, "header", "invalid JSON");
+  }
+  return {header["config"], header.value("meta", nlohmann::json::object()), bytes.substr(16 + n)};
+}
+
+void LoadWeights(const std::string& path, const std::string& weights, torch::nn::Module& net) {
+  try {
+    torch::serialize::InputArchive archive;
+    std::istringstream in(weights);
+    archive.load_from(in);
+    net.load(archive);
+  } catch (const c10::Error& e) {
+    ThrowInput(path, "weights", std::string("cannot load: ") + e.what_without_backtrace());
+  }
+}
+
+}  // namespace safevln::nn_internal

@@ -1,0 +1,33 @@
+// Internal: the container shared by every safevln checkpoint (waypoint predictor, planner, RGB
+// encoder): 8-byte magic, uint32 version, uint32 header length, a JSON header {config, meta},
+// then the LibTorch archive of the module's parameters and buffers.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace safevln::nn_internal {
+
+void SaveCheckpoint(const std::string& path, const char (&magic)[8], uint32_t version,
+                    const nlohmann::json& config, const nlohmann::json& meta,
+                    const torch::nn::Module& net);
+
+struct CheckpointContents {
+  nlohmann::json config;
+  nlohmann::json meta;
+  std::string weights;  // the LibTorch archive
+};
+
+// Throws InputError(path, ...) on a wrong magic (`expected` says what the file should be), an
+// unsupported version, truncation or an invalid header.
+CheckpointContents ParseCheckpoint(const std::string& path, const std::string& bytes,
+                                   const char (&magic)[8], uint32_t version,
+                                   const std::string& expected);
+
+// Loads `weights` into `net`; throws InputError(path, "weights", ...) on mismatch.
+void LoadWeights(const std::string& path, const std::string& weights, torch::nn::Module& net);
+
+}  // namespace safevln::nn_internal
