@@ -13,35 +13,28 @@ namespace {
 
 constexpr float kW = 20.0f, kD = 15.0f, kT = 0.1f, kH = 2.5f, kDoor = 1.0f;
 
-Aabb Box(float x0, float y0, float z0, float x1, float y1, float z1) {
-  Aabb b;
-  b.Extend(Vec3f(x0, y0, z0));
-  b.Extend(Vec3f(x1, y1, z1));
-  return b;
-}
-
 // Wall of thickness kT centred on x = x, spanning z0..z1, with a doorway centred at door_z.
 void WallAlongZ(Mesh* m, float x, float z0, float z1, float door_z) {
   const float a = door_z - kDoor / 2, b = door_z + kDoor / 2;
-  m->AddBox(Box(x - kT / 2, 0, z0, x + kT / 2, kH, a), 0, {});
-  m->AddBox(Box(x - kT / 2, 0, b, x + kT / 2, kH, z1), 0, {});
+  m->AddBox(Aabb::Of(x - kT / 2, 0, z0, x + kT / 2, kH, a), 0, {});
+  m->AddBox(Aabb::Of(x - kT / 2, 0, b, x + kT / 2, kH, z1), 0, {});
 }
 
 void WallAlongX(Mesh* m, float z, float x0, float x1, float door_x) {
   const float a = door_x - kDoor / 2, b = door_x + kDoor / 2;
-  m->AddBox(Box(x0, 0, z - kT / 2, a, kH, z + kT / 2), 0, {});
-  m->AddBox(Box(b, 0, z - kT / 2, x1, kH, z + kT / 2), 0, {});
+  m->AddBox(Aabb::Of(x0, 0, z - kT / 2, a, kH, z + kT / 2), 0, {});
+  m->AddBox(Aabb::Of(b, 0, z - kT / 2, x1, kH, z + kT / 2), 0, {});
 }
 
 // 5 x 2 rooms of 4 x 7.5 m; every room has a table and a bed-sized box.
 Mesh House() {
   Mesh m;
   m.AddMaterial("grey", Vec3f(0.7f, 0.7f, 0.7f));
-  m.AddBox(Box(-kT, -0.2f, -kT, kW + kT, 0, kD + kT), 0, {});
-  m.AddBox(Box(-kT, 0, -kT, kW + kT, kH, 0), 0, {});
-  m.AddBox(Box(-kT, 0, kD, kW + kT, kH, kD + kT), 0, {});
-  m.AddBox(Box(-kT, 0, 0, 0, kH, kD), 0, {});
-  m.AddBox(Box(kW, 0, 0, kW + kT, kH, kD), 0, {});
+  m.AddBox(Aabb::Of(-kT, -0.2f, -kT, kW + kT, 0, kD + kT), 0, {});
+  m.AddBox(Aabb::Of(-kT, 0, -kT, kW + kT, kH, 0), 0, {});
+  m.AddBox(Aabb::Of(-kT, 0, kD, kW + kT, kH, kD + kT), 0, {});
+  m.AddBox(Aabb::Of(-kT, 0, 0, 0, kH, kD), 0, {});
+  m.AddBox(Aabb::Of(kW, 0, 0, kW + kT, kH, kD), 0, {});
   for (int c = 1; c < 5; ++c) {
     const float x = 4.0f * c;
     WallAlongZ(&m, x, 0, kD / 2, 2.0f + 0.5f * c);
@@ -49,11 +42,11 @@ Mesh House() {
   }
   for (int c = 0; c < 5; ++c) {
     const float x0 = 4.0f * c, x1 = x0 + 4.0f;
-    m.AddBox(Box(x0, 0, kD / 2 - kT / 2, x0 + 0.3f, kH, kD / 2 + kT / 2), 0, {});
+    m.AddBox(Aabb::Of(x0, 0, kD / 2 - kT / 2, x0 + 0.3f, kH, kD / 2 + kT / 2), 0, {});
     WallAlongX(&m, kD / 2, x0 + 0.3f, x1, x0 + 2.0f);
     for (float z0 : {0.0f, kD / 2}) {
-      m.AddBox(Box(x0 + 0.8f, 0, z0 + 3.0f, x0 + 2.0f, 0.75f, z0 + 3.8f), 0, {});  // table
-      m.AddBox(Box(x0 + 2.3f, 0, z0 + 5.0f, x0 + 3.8f, 0.5f, z0 + 7.0f), 0, {});   // bed
+      m.AddBox(Aabb::Of(x0 + 0.8f, 0, z0 + 3.0f, x0 + 2.0f, 0.75f, z0 + 3.8f), 0, {});  // table
+      m.AddBox(Aabb::Of(x0 + 2.3f, 0, z0 + 5.0f, x0 + 3.8f, 0.5f, z0 + 7.0f), 0, {});   // bed
     }
   }
   return m;

@@ -20,10 +20,9 @@ struct Fixture {
   Heatmap heatmap;
 
   Fixture() {
-    using testing::MakeBox;
-    const testing::BoxScene scene{MakeBox(-1.2f, 0.0f, -2.6f, 2.0f, 2.6f, 1.4f),
-                                  {MakeBox(-0.4f, 0.0f, -2.4f, 0.4f, 0.45f, -1.8f),
-                                   MakeBox(1.5f, 1.3f, -1.0f, 2.0f, 2.0f, 0.5f)}};
+    const testing::BoxScene scene{Aabb::Of(-1.2f, 0.0f, -2.6f, 2.0f, 2.6f, 1.4f),
+                                  {Aabb::Of(-0.4f, 0.0f, -2.4f, 0.4f, 0.45f, -1.8f),
+                                   Aabb::Of(1.5f, 1.3f, -1.0f, 2.0f, 2.0f, 0.5f)}};
     views = testing::RenderPanorama(scene, Vec3f(0.0f, 1.0f, 0.0f), 0.2f, geometry, 256, 256);
     Rng rng(1);
     double sum = 0.0;

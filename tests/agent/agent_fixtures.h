@@ -12,13 +12,6 @@
 namespace safevln {
 namespace agent_test {
 
-inline Aabb Box(float x0, float y0, float z0, float x1, float y1, float z1) {
-  Aabb b;
-  b.Extend(Vec3f(x0, y0, z0));
-  b.Extend(Vec3f(x1, y1, z1));
-  return b;
-}
-
 inline void AddSolid(Mesh* m, const Aabb& box, const char* cls) {
   if (m->materials.empty()) m->AddMaterial("grey", Vec3f(0.7f, 0.7f, 0.7f));
   TriangleLabel label;
@@ -30,11 +23,11 @@ inline void AddSolid(Mesh* m, const Aabb& box, const char* cls) {
 inline Mesh Room(float x0, float z0, float x1, float z1) {
   Mesh m;
   const float t = 0.1f, h = 2.5f;
-  AddSolid(&m, Box(x0 - t, -0.2f, z0 - t, x1 + t, 0.0f, z1 + t), "floor");
-  AddSolid(&m, Box(x0 - t, 0, z0 - t, x1 + t, h, z0), "wall");
-  AddSolid(&m, Box(x0 - t, 0, z1, x1 + t, h, z1 + t), "wall");
-  AddSolid(&m, Box(x0 - t, 0, z0, x0, h, z1), "wall");
-  AddSolid(&m, Box(x1, 0, z0, x1 + t, h, z1), "wall");
+  AddSolid(&m, Aabb::Of(x0 - t, -0.2f, z0 - t, x1 + t, 0.0f, z1 + t), "floor");
+  AddSolid(&m, Aabb::Of(x0 - t, 0, z0 - t, x1 + t, h, z0), "wall");
+  AddSolid(&m, Aabb::Of(x0 - t, 0, z1, x1 + t, h, z1 + t), "wall");
+  AddSolid(&m, Aabb::Of(x0 - t, 0, z0, x0, h, z1), "wall");
+  AddSolid(&m, Aabb::Of(x1, 0, z0, x1 + t, h, z1), "wall");
   return m;
 }
 

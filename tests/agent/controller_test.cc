@@ -11,7 +11,6 @@ namespace safevln {
 namespace {
 
 using agent_test::AddSolid;
-using agent_test::Box;
 using agent_test::Room;
 
 std::vector<Action> Drive(Simulator& sim, PathController& c, Rng& rng, int limit = 200) {
@@ -76,7 +75,7 @@ TEST(PathController, FollowsLegsThroughNodesAndTurnsRight) {
 class TryoutTest : public ::testing::Test {
  protected:
   TryoutTest() : room_(Room(-3, -3, 3, 3)) {
-    AddSolid(&room_, Box(-0.05f, 0, -0.05f, 0.05f, 2.5f, 0.05f), "pillar");
+    AddSolid(&room_, Aabb::Of(-0.05f, 0, -0.05f, 0.05f, 2.5f, 0.05f), "pillar");
     SimConfig cfg;
     cfg.allow_sliding = false;
     sim_ = std::make_unique<Simulator>(room_, NavMesh::Build(room_), cfg);

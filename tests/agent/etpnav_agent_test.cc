@@ -11,11 +11,10 @@ namespace safevln {
 namespace {
 
 using agent_test::AddSolid;
-using agent_test::Box;
 using agent_test::EpisodeRun;
 using agent_test::PointGoalEpisode;
-using agent_test::RunEpisode;
 using agent_test::Room;
+using agent_test::RunEpisode;
 
 // Test double: proposes fixed world points (those 0.5 .. 3 m from the agent) as one-hot
 // heatmap cells, reading the pose from the simulator.
@@ -60,7 +59,7 @@ EtpNavConfig Config(SafeVlnMode mode) {
 class ReselectionTest : public ::testing::Test {
  protected:
   ReselectionTest() : room_(Room(-4, -4, 4, 4)) {
-    AddSolid(&room_, Box(-1, 0, 0.3f, 1, 2.5f, 0.5f), "wall");
+    AddSolid(&room_, Aabb::Of(-1, 0, 0.3f, 1, 2.5f, 0.5f), "wall");
     sim_ = std::make_unique<Simulator>(room_, NavMesh::Build(room_));
     auto at = [&](float x, float z) { return *sim_->navmesh().Snap(Vec3f(x, 0, z)); };
     start_ = at(0, 2);
@@ -73,8 +72,7 @@ class ReselectionTest : public ::testing::Test {
   }
   EpisodeRun Run(const EtpNavConfig& config, std::unique_ptr<EtpNavAgent>* keep) {
     *keep = std::make_unique<EtpNavAgent>(config, std::make_unique<TeacherPlanner>(),
-                                          std::make_unique<ScriptedPredictor>(sim_.get(),
-                                                                              points_));
+                                          std::make_unique<ScriptedPredictor>(sim_.get(), points_));
     return RunEpisode(*sim_, **keep, episode_, 7);
   }
   Mesh room_;
@@ -130,8 +128,8 @@ TEST_F(ReselectionTest, ReselectionBlocksTheWaypointBehindTheWallAndTakesTheNext
   EXPECT_GT(n.collisions, 2 * r.collisions);
   EXPECT_LT(nc_with, nc_without);
   EXPECT_LE(r.collisions, 3);  // two colliding steps detect the stall
-  std::printf("N-C with re-selection %.3f (%d/%d), without %.3f (%d/%d)\n", nc_with,
-              r.collisions, r.steps, nc_without, n.collisions, n.steps);
+  std::printf("N-C with re-selection %.3f (%d/%d), without %.3f (%d/%d)\n", nc_with, r.collisions,
+              r.steps, nc_without, n.collisions, n.steps);
 }
 
 // Re-selection rule 4: the stall leaves the agent at the wall, 1.4 m from the node where it

@@ -11,26 +11,19 @@
 namespace safevln {
 namespace {
 
-Aabb Box(float x0, float y0, float z0, float x1, float y1, float z1) {
-  Aabb b;
-  b.Extend({x0, y0, z0});
-  b.Extend({x1, y1, z1});
-  return b;
-}
-
 // A 6 x 4 m room (x in [0, 6], z in [0, 4], walls 2.5 m) with a 1 m tall, 1.2 m wide box
 // at x [2.6, 3.4], z [1.4, 2.6]: right on the line from (1, 2) to (5, 2).
-const Aabb kObstacle = Box(2.6f, 0.0f, 1.4f, 3.4f, 1.0f, 2.6f);
+const Aabb kObstacle = Aabb::Of(2.6f, 0.0f, 1.4f, 3.4f, 1.0f, 2.6f);
 
 Mesh RoomWithBox() {
   Mesh m;
   const uint32_t mat = m.AddMaterial("grey", Vec3f(0.6f, 0.6f, 0.6f));
   const TriangleLabel label{};
-  m.AddBox(Box(-0.2f, -0.1f, -0.2f, 6.2f, 0.0f, 4.2f), mat, label);
-  m.AddBox(Box(-0.2f, 0, -0.2f, 0, 2.5f, 4.2f), mat, label);
-  m.AddBox(Box(6, 0, -0.2f, 6.2f, 2.5f, 4.2f), mat, label);
-  m.AddBox(Box(0, 0, -0.2f, 6, 2.5f, 0), mat, label);
-  m.AddBox(Box(0, 0, 4, 6, 2.5f, 4.2f), mat, label);
+  m.AddBox(Aabb::Of(-0.2f, -0.1f, -0.2f, 6.2f, 0.0f, 4.2f), mat, label);
+  m.AddBox(Aabb::Of(-0.2f, 0, -0.2f, 0, 2.5f, 4.2f), mat, label);
+  m.AddBox(Aabb::Of(6, 0, -0.2f, 6.2f, 2.5f, 4.2f), mat, label);
+  m.AddBox(Aabb::Of(0, 0, -0.2f, 6, 2.5f, 0), mat, label);
+  m.AddBox(Aabb::Of(0, 0, 4, 6, 2.5f, 4.2f), mat, label);
   m.AddBox(kObstacle, mat, label);
   return m;
 }

@@ -16,7 +16,6 @@ namespace safevln {
 namespace {
 
 using agent_test::AddSolid;
-using agent_test::Box;
 using agent_test::PointGoalEpisode;
 using agent_test::RunEpisode;
 
@@ -52,8 +51,8 @@ LearnedAgentModels SmallModels(uint64_t seed) {
 
 Mesh TwoRooms() {
   Mesh m = agent_test::Room(-4, -3, 4, 3);
-  AddSolid(&m, Box(-0.1f, 0, -3, 0.1f, 2.5f, 1.5f), "wall");  // a door gap at z in (1.5, 3)
-  AddSolid(&m, Box(-3, 0, -2.5f, -2.5f, 0.8f, -2), "table");
+  AddSolid(&m, Aabb::Of(-0.1f, 0, -3, 0.1f, 2.5f, 1.5f), "wall");  // a door gap at z in (1.5, 3)
+  AddSolid(&m, Aabb::Of(-3, 0, -2.5f, -2.5f, 0.8f, -2), "table");
   return m;
 }
 

@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 
 #include "agent_fixtures.h"
-#include "safevln/core/file_io.h"
 #include "safevln/agent/etpnav_agent.h"
+#include "safevln/core/file_io.h"
 #include "safevln/eval/episode_runner.h"
 #include "safevln/eval/waypoint_collision.h"
 #include "safevln/scene/loader.h"
@@ -41,8 +41,8 @@ TEST(RunStats, AggregateHoldsTheMeanOfEveryNumericAgentStat) {
   }
   RunConfig cfg;
   cfg.progress = false;
-  const RunResult run = RunEpisodes(file, nullptr, {dir},
-                                    [] { return std::make_unique<StatAgent>(); }, cfg);
+  const RunResult run = RunEpisodes(
+      file, nullptr, {dir}, [] { return std::make_unique<StatAgent>(); }, cfg);
   ASSERT_EQ(run.episodes.size(), 4u);
   EXPECT_DOUBLE_EQ(run.agent_means.at("value"), 1.5);
   EXPECT_DOUBLE_EQ(run.agent_means.at("only_even"), 10.0);  // (0 + 20) / 2 episodes
@@ -65,10 +65,13 @@ TEST(SafetyTable, DynamicRunsReportTheirSrAsDcSr) {
   EpisodeMetrics m;
   m.success = 0.5;
   m.collision_rate = 0.1;
-  const std::string t = SafetyTable(
-      {{"static", m, {{"waypoint_collision", 0.2}, {"occupied_proportion", 0.3},
-                      {"reselections", 1.25}, {"decision_ms_median", 4.0}}},
-       {"dynamic", m, {{"dynamic_probability", 0.1}}}});
+  const std::string t = SafetyTable({{"static",
+                                      m,
+                                      {{"waypoint_collision", 0.2},
+                                       {"occupied_proportion", 0.3},
+                                       {"reselections", 1.25},
+                                       {"decision_ms_median", 4.0}}},
+                                     {"dynamic", m, {{"dynamic_probability", 0.1}}}});
   EXPECT_NE(t.find("| static | 50.0 | 20.0 | 10.0 | - | 30.0 | 1.25 | 4.0 |"), std::string::npos)
       << t;
   EXPECT_NE(t.find("| dynamic | - | - | 10.0 | 50.0 | - | - | - |"), std::string::npos) << t;
@@ -78,7 +81,7 @@ TEST(SafetyTable, DynamicRunsReportTheirSrAsDcSr) {
 // cannot depend on eval, which depends on it).
 TEST(RunStats, AgentWaypointCollisionMatchesTheEvalClassifier) {
   Mesh room = agent_test::Room(-3, -3, 3, 3);
-  agent_test::AddSolid(&room, agent_test::Box(-0.5f, 0, -1.5f, 0.5f, 0.6f, -0.8f), "table");
+  agent_test::AddSolid(&room, Aabb::Of(-0.5f, 0, -1.5f, 0.5f, 0.6f, -0.8f), "table");
   Simulator sim(room, NavMesh::Build(room));
   const Vec3f start = *sim.navmesh().Snap(Vec3f(0, 0, 1));
   const Episode e = agent_test::PointGoalEpisode(start, 0.0f, *sim.navmesh().Snap(Vec3f(2, 0, -2)));

@@ -13,17 +13,16 @@ namespace {
 TEST(GeometricWaypoints, CandidatesSitShortOfTheFreeRangeInTheMostOpenDirection) {
   GeometricHeatmapPredictor pred;
   std::vector<float> free(PolarGrid::kNumHeadings, 0.8f);  // too close everywhere ...
-  for (int a = 20; a <= 40; ++a) free[a] = 10.0f;            // ... but an opening at 60-120 deg cw
-  for (int a = 80; a <= 95; ++a) free[a] = 2.0f;             // and a shorter one
+  for (int a = 20; a <= 40; ++a) free[a] = 10.0f;          // ... but an opening at 60-120 deg cw
+  for (int a = 80; a <= 95; ++a) free[a] = 2.0f;           // and a shorter one
   const Heatmap h = pred.HeatmapFromRanges(free);
   EXPECT_NEAR(h.Sum(), 1.0f, 1e-5);
   for (int d = 0; d < PolarGrid::kNumRanges; ++d) EXPECT_EQ(h.at(0, d), 0.0f);
   const auto c = ExtractCandidates(h, Vec3f::Zero(), 0.0f);
   ASSERT_FALSE(c.empty());
   // The best pick lies in the wide opening, at max range 3.25 - 0.5 margin = 2.75 m.
-  const auto best = std::max_element(c.begin(), c.end(), [](const auto& x, const auto& y) {
-    return x.score < y.score;
-  });
+  const auto best = std::max_element(
+      c.begin(), c.end(), [](const auto& x, const auto& y) { return x.score < y.score; });
   EXPECT_GE(best->heading_bin, 24);
   EXPECT_LE(best->heading_bin, 36);
   EXPECT_FLOAT_EQ(best->distance_m, 2.75f);
@@ -40,8 +39,8 @@ TEST(GeometricWaypoints, RenderedRoomGivesNavigableCandidates) {
   sim.Reset(start, QuatFromYaw(0.3f));
   GeometricHeatmapPredictor pred;
   const Panorama pano = sim.Observe();
-  const WaypointProposal p = ProposeWaypoints(pred, pano, sim.config().panorama, start, 0.3f,
-                                              nullptr);
+  const WaypointProposal p =
+      ProposeWaypoints(pred, pano, sim.config().panorama, start, 0.3f, nullptr);
   ASSERT_GE(p.candidates.size(), 3u);
   ASSERT_EQ(p.view_embeddings.size(), 12u);
   EXPECT_EQ(p.view_embeddings[0].size(), 16u);
@@ -54,8 +53,8 @@ TEST(GeometricWaypoints, RenderedRoomGivesNavigableCandidates) {
 TEST(ViewFacing, MapsRelativeHeadingsToClockwiseViews) {
   PanoramaConfig rig;
   EXPECT_EQ(ViewFacing(0.0f, rig), 0);
-  EXPECT_EQ(ViewFacing(static_cast<float>(DegToRad(-30)), rig), 1);   // 30 deg right
-  EXPECT_EQ(ViewFacing(static_cast<float>(DegToRad(90)), rig), 9);    // left = 270 cw
+  EXPECT_EQ(ViewFacing(static_cast<float>(DegToRad(-30)), rig), 1);  // 30 deg right
+  EXPECT_EQ(ViewFacing(static_cast<float>(DegToRad(90)), rig), 9);   // left = 270 cw
   EXPECT_EQ(ViewFacing(static_cast<float>(DegToRad(359)), rig), 0);
 }
 
@@ -63,7 +62,7 @@ TEST(ViewFacing, MapsRelativeHeadingsToClockwiseViews) {
 class TeacherTest : public ::testing::Test {
  protected:
   TeacherTest() : room_(agent_test::Room(-4, -4, 4, 4)) {
-    agent_test::AddSolid(&room_, agent_test::Box(-4, 0, -0.1f, 2, 2.5f, 0.1f), "wall");
+    agent_test::AddSolid(&room_, Aabb::Of(-4, 0, -0.1f, 2, 2.5f, 0.1f), "wall");
     nav_ = std::make_unique<NavMesh>(NavMesh::Build(room_));
     goal_ = *nav_->Snap(Vec3f(-3, 0, -2));
   }

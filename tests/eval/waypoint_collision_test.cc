@@ -7,13 +7,6 @@
 namespace safevln {
 namespace {
 
-Aabb Box(float x0, float y0, float z0, float x1, float y1, float z1) {
-  Aabb b;
-  b.Extend({x0, y0, z0});
-  b.Extend({x1, y1, z1});
-  return b;
-}
-
 // 6 x 4 m room (x [0, 6], z [0, 4]) with a 1 m tall table-like box at x [2.6, 3.4],
 // z [1.4, 2.6]; the agent stands at (1, 2) facing +x (yaw -90 deg), the box 1.6 m ahead.
 struct Fixture {
@@ -26,12 +19,12 @@ struct Fixture {
     Mesh m;
     const uint32_t mat = m.AddMaterial("grey", Vec3f(0.6f, 0.6f, 0.6f));
     const TriangleLabel label{};
-    m.AddBox(Box(-0.2f, -0.1f, -0.2f, 6.2f, 0.0f, 4.2f), mat, label);
-    m.AddBox(Box(-0.2f, 0, -0.2f, 0, 2.5f, 4.2f), mat, label);
-    m.AddBox(Box(6, 0, -0.2f, 6.2f, 2.5f, 4.2f), mat, label);
-    m.AddBox(Box(0, 0, -0.2f, 6, 2.5f, 0), mat, label);
-    m.AddBox(Box(0, 0, 4, 6, 2.5f, 4.2f), mat, label);
-    m.AddBox(Box(2.6f, 0.0f, 1.4f, 3.4f, 1.0f, 2.6f), mat, label);
+    m.AddBox(Aabb::Of(-0.2f, -0.1f, -0.2f, 6.2f, 0.0f, 4.2f), mat, label);
+    m.AddBox(Aabb::Of(-0.2f, 0, -0.2f, 0, 2.5f, 4.2f), mat, label);
+    m.AddBox(Aabb::Of(6, 0, -0.2f, 6.2f, 2.5f, 4.2f), mat, label);
+    m.AddBox(Aabb::Of(0, 0, -0.2f, 6, 2.5f, 0), mat, label);
+    m.AddBox(Aabb::Of(0, 0, 4, 6, 2.5f, 4.2f), mat, label);
+    m.AddBox(Aabb::Of(2.6f, 0.0f, 1.4f, 3.4f, 1.0f, 2.6f), mat, label);
     return m;
   }
   Fixture() : mesh(MakeMesh()), nav(NavMesh::Build(mesh)) {

@@ -13,30 +13,23 @@
 namespace safevln {
 namespace {
 
-Aabb Box(float x0, float y0, float z0, float x1, float y1, float z1) {
-  Aabb b;
-  b.Extend({x0, y0, z0});
-  b.Extend({x1, y1, z1});
-  return b;
-}
-
 // Interior [-2.2, 2.6] x [-2.4, 1.9] (walls 0.2 m thick, 2.5 m tall) with a 0.8 m tall box at
 // x [0.7, 1.3], z [-1.6, -0.9]. The box is lower than the 1.25 m camera, so its whole top
 // face is seen and its footprint is fully observed.
 struct Room {
   float x0 = -2.2f, x1 = 2.6f, z0 = -2.4f, z1 = 1.9f;
-  Aabb box = Box(0.7f, 0.0f, -1.6f, 1.3f, 0.8f, -0.9f);
+  Aabb box = Aabb::Of(0.7f, 0.0f, -1.6f, 1.3f, 0.8f, -0.9f);
 
   Mesh MakeMesh() const {
     Mesh m;
     const uint32_t mat = m.AddMaterial("grey", Vec3f(0.6f, 0.6f, 0.6f));
     const TriangleLabel label{};
     const float t = 0.2f, h = 2.5f;
-    m.AddBox(Box(x0 - t, -0.1f, z0 - t, x1 + t, 0.0f, z1 + t), mat, label);
-    m.AddBox(Box(x0 - t, 0, z0 - t, x0, h, z1 + t), mat, label);
-    m.AddBox(Box(x1, 0, z0 - t, x1 + t, h, z1 + t), mat, label);
-    m.AddBox(Box(x0, 0, z0 - t, x1, h, z0), mat, label);
-    m.AddBox(Box(x0, 0, z1, x1, h, z1 + t), mat, label);
+    m.AddBox(Aabb::Of(x0 - t, -0.1f, z0 - t, x1 + t, 0.0f, z1 + t), mat, label);
+    m.AddBox(Aabb::Of(x0 - t, 0, z0 - t, x0, h, z1 + t), mat, label);
+    m.AddBox(Aabb::Of(x1, 0, z0 - t, x1 + t, h, z1 + t), mat, label);
+    m.AddBox(Aabb::Of(x0, 0, z0 - t, x1, h, z0), mat, label);
+    m.AddBox(Aabb::Of(x0, 0, z1, x1, h, z1 + t), mat, label);
     m.AddBox(box, mat, label);
     return m;
   }

@@ -11,13 +11,6 @@ namespace testing_fixtures {
 constexpr float kWallThickness = 0.1f;
 constexpr float kWallHeight = 2.5f;
 
-inline Aabb Box(float x0, float y0, float z0, float x1, float y1, float z1) {
-  Aabb b;
-  b.Extend(Vec3f(x0, y0, z0));
-  b.Extend(Vec3f(x1, y1, z1));
-  return b;
-}
-
 inline void AddSolid(Mesh* mesh, const Aabb& box, const char* cls) {
   if (mesh->materials.empty()) mesh->AddMaterial("grey", Vec3f(0.7f, 0.7f, 0.7f));
   TriangleLabel label;
@@ -28,16 +21,16 @@ inline void AddSolid(Mesh* mesh, const Aabb& box, const char* cls) {
 // Floor slab 0.2 m thick (one cell height, so the voxel grid's y origin is a cell below the
 // floor top) over [x0, x1] x [z0, z1].
 inline void AddFloor(Mesh* mesh, float x0, float z0, float x1, float z1) {
-  AddSolid(mesh, Box(x0, -0.2f, z0, x1, 0.0f, z1), "floor");
+  AddSolid(mesh, Aabb::Of(x0, -0.2f, z0, x1, 0.0f, z1), "floor");
 }
 
 // Walls enclosing the interior [x0, x1] x [z0, z1] (walls sit outside it).
 inline void AddRoomWalls(Mesh* mesh, float x0, float z0, float x1, float z1) {
   const float t = kWallThickness, h = kWallHeight;
-  AddSolid(mesh, Box(x0 - t, 0, z0 - t, x1 + t, h, z0), "wall");
-  AddSolid(mesh, Box(x0 - t, 0, z1, x1 + t, h, z1 + t), "wall");
-  AddSolid(mesh, Box(x0 - t, 0, z0, x0, h, z1), "wall");
-  AddSolid(mesh, Box(x1, 0, z0, x1 + t, h, z1), "wall");
+  AddSolid(mesh, Aabb::Of(x0 - t, 0, z0 - t, x1 + t, h, z0), "wall");
+  AddSolid(mesh, Aabb::Of(x0 - t, 0, z1, x1 + t, h, z1 + t), "wall");
+  AddSolid(mesh, Aabb::Of(x0 - t, 0, z0, x0, h, z1), "wall");
+  AddSolid(mesh, Aabb::Of(x1, 0, z0, x1 + t, h, z1), "wall");
 }
 
 // 10 x 10 m room centred at the origin with a 1 x 1 m pillar at its centre.
@@ -45,7 +38,7 @@ inline Mesh PillarRoom(bool with_pillar = true) {
   Mesh m;
   AddFloor(&m, -5.1f, -5.1f, 5.1f, 5.1f);
   AddRoomWalls(&m, -5, -5, 5, 5);
-  if (with_pillar) AddSolid(&m, Box(-0.5f, 0, -0.5f, 0.5f, kWallHeight, 0.5f), "pillar");
+  if (with_pillar) AddSolid(&m, Aabb::Of(-0.5f, 0, -0.5f, 0.5f, kWallHeight, 0.5f), "pillar");
   return m;
 }
 
@@ -69,16 +62,16 @@ inline Mesh CorridorRooms() {
   for (float sx : {-1.0f, 1.0f}) {
     const float xa = sx * 5.0f, xb = sx * 1.0f;  // outer / inner interior x of this room
     const float lo = std::min(xa, xb), hi = std::max(xa, xb);
-    AddSolid(&m, Box(lo - t, 0, -2 - t, hi + t, h, -2), "wall");
-    AddSolid(&m, Box(lo - t, 0, 2, hi + t, h, 2 + t), "wall");
-    AddSolid(&m, Box(xa, 0, -2, xa + sx * t, h, 2), "wall");  // outer wall
+    AddSolid(&m, Aabb::Of(lo - t, 0, -2 - t, hi + t, h, -2), "wall");
+    AddSolid(&m, Aabb::Of(lo - t, 0, 2, hi + t, h, 2 + t), "wall");
+    AddSolid(&m, Aabb::Of(xa, 0, -2, xa + sx * t, h, 2), "wall");  // outer wall
     // Inner wall with a 1 m doorway into the corridor.
-    AddSolid(&m, Box(xb, 0, -2, xb - sx * t, h, -0.5f), "wall");
-    AddSolid(&m, Box(xb, 0, 0.5f, xb - sx * t, h, 2), "wall");
+    AddSolid(&m, Aabb::Of(xb, 0, -2, xb - sx * t, h, -0.5f), "wall");
+    AddSolid(&m, Aabb::Of(xb, 0, 0.5f, xb - sx * t, h, 2), "wall");
   }
   // Corridor side walls between the rooms.
-  AddSolid(&m, Box(-1, 0, -0.5f - t, 1, h, -0.5f), "wall");
-  AddSolid(&m, Box(-1, 0, 0.5f, 1, h, 0.5f + t), "wall");
+  AddSolid(&m, Aabb::Of(-1, 0, -0.5f - t, 1, h, -0.5f), "wall");
+  AddSolid(&m, Aabb::Of(-1, 0, 0.5f, 1, h, 0.5f + t), "wall");
   return m;
 }
 

@@ -44,7 +44,7 @@ TEST(NavMeshObstacleTest, BoxMakesDetourAndRemovalRestores) {
   NavMesh nav = NavMesh::Build(testing_fixtures::PillarRoom());
   const Vec3f a(-3, 0, -3), b(3, 0, -3);
   ASSERT_NEAR(nav.GeodesicDistance(a, b), 6.0f, 1e-4f);
-  Aabb box = testing_fixtures::Box(-0.25f, 0, -4.0f, 0.25f, 1.0f, -2.0f);
+  Aabb box = Aabb::Of(-0.25f, 0, -4.0f, 0.25f, 1.0f, -2.0f);
   const int id = nav.AddObstacle(NavObstacle::Box(box));
   // Around the inflated box (corners (+-0.35, -4.1) / (+-0.35, -1.9)): via the z = -1.9 side.
   const float detour = 2.0f * std::hypot(2.65f, 1.1f) + 0.7f;

@@ -13,7 +13,6 @@
 namespace safevln {
 namespace {
 
-using testing_fixtures::Box;
 using testing_fixtures::CorridorRooms;
 using testing_fixtures::PillarRoom;
 using testing_fixtures::TwoRooms;
@@ -106,9 +105,9 @@ TEST(NavMeshTest, SnapAndIsNavigable) {
   EXPECT_NEAR(nav.Snap(floor)->z(), 2.0f, 1e-5f);
   EXPECT_LE(std::abs(nav.Snap(floor)->y()), 0.2f + 1e-4f);  // at most one cell height above
   EXPECT_TRUE(nav.IsNavigable(floor));
-  EXPECT_FALSE(nav.IsNavigable(Vec3f(2, 1.0f, 2)));    // 1 m above the floor
-  EXPECT_FALSE(nav.IsNavigable(Vec3f(0, 0, 0)));       // inside the pillar
-  EXPECT_FALSE(nav.IsNavigable(Vec3f(4.97f, 0, 0)));   // within the agent radius of a wall
+  EXPECT_FALSE(nav.IsNavigable(Vec3f(2, 1.0f, 2)));      // 1 m above the floor
+  EXPECT_FALSE(nav.IsNavigable(Vec3f(0, 0, 0)));         // inside the pillar
+  EXPECT_FALSE(nav.IsNavigable(Vec3f(4.97f, 0, 0)));     // within the agent radius of a wall
   EXPECT_FALSE(nav.Snap(Vec3f(30, 0, 30)).has_value());  // beyond the search box
   EXPECT_EQ(nav.IslandOf(Vec3f(30, 0, 30)), -1);
 }
@@ -125,7 +124,7 @@ TEST(NavMeshTest, DistanceToClosestObstacle) {
 
 TEST(NavMeshTest, FurnitureIsNotNavigableFloorIs) {
   Mesh mesh = PillarRoom(false);
-  testing_fixtures::AddSolid(&mesh, Box(1.5f, 0, 1.5f, 2.5f, 0.8f, 2.1f), "table");
+  testing_fixtures::AddSolid(&mesh, Aabb::Of(1.5f, 0, 1.5f, 2.5f, 0.8f, 2.1f), "table");
   const NavMesh nav = NavMesh::Build(mesh);
   EXPECT_FALSE(nav.IsNavigable(Vec3f(2.0f, 0.0f, 1.8f)));  // inside, at floor level
   EXPECT_FALSE(nav.IsNavigable(Vec3f(2.0f, 0.4f, 1.8f)));  // inside, mid-height
@@ -157,8 +156,8 @@ TEST(NavMeshTest, TryStepIntoWallSlides) {
   const Vec3f p = *nav.Snap(Vec3f(4.7f, 0, 0));
   const Vec3f e = p + Vec3f(0.4f, 0, -0.3f);  // diagonally into the wall at x = 5
   const Vec3f f = nav.TryStep(p, e);
-  EXPECT_NEAR(f.x(), 4.9f, 0.03f);         // stopped at the eroded boundary
-  EXPECT_NEAR(f.z(), e.z(), 1e-3f);        // kept the tangential motion: sliding
+  EXPECT_NEAR(f.x(), 4.9f, 0.03f);   // stopped at the eroded boundary
+  EXPECT_NEAR(f.z(), e.z(), 1e-3f);  // kept the tangential motion: sliding
   EXPECT_TRUE(StepCollided(p, e, f));
   EXPECT_TRUE(nav.IsNavigable(f));
 }
@@ -198,7 +197,7 @@ TEST(NavMeshTest, TwoRoomsAreTwoIslands) {
 
 TEST(NavMeshTest, NoFloorThrowsInputError) {
   Mesh wall;
-  testing_fixtures::AddSolid(&wall, Box(0, 0, 0, 0, 2.5f, 4), "wall");  // zero-thickness wall
+  testing_fixtures::AddSolid(&wall, Aabb::Of(0, 0, 0, 0, 2.5f, 4), "wall");  // zero-thickness wall
   try {
     NavMesh::Build(wall);
     FAIL() << "expected InputError";

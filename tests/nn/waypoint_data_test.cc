@@ -1,34 +1,28 @@
 // Waypoint targets, obstacle ranges and the sample cache (torch-free).
+#include "safevln/nn/waypoint_data.h"
+
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/navmesh/navmesh.h"
-#include "safevln/nn/waypoint_data.h"
 
 namespace safevln {
 namespace {
-
-Aabb Box(float x0, float y0, float z0, float x1, float y1, float z1) {
-  Aabb b;
-  b.Extend(Vec3f(x0, y0, z0));
-  b.Extend(Vec3f(x1, y1, z1));
-  return b;
-}
 
 // A 4 m x 4 m room (inner faces of the walls at |x|, |z| = 2) centred on the origin.
 Mesh SquareRoom() {
   Mesh m;
   const uint32_t mat = m.AddMaterial("grey", Vec3f(0.6f, 0.6f, 0.6f));
-  m.AddBox(Box(-2.2f, -0.1f, -2.2f, 2.2f, 0.0f, 2.2f), mat, {});
-  m.AddBox(Box(2.0f, 0.0f, -2.2f, 2.2f, 2.5f, 2.2f), mat, {});
-  m.AddBox(Box(-2.2f, 0.0f, -2.2f, -2.0f, 2.5f, 2.2f), mat, {});
-  m.AddBox(Box(-2.0f, 0.0f, 2.0f, 2.0f, 2.5f, 2.2f), mat, {});
-  m.AddBox(Box(-2.0f, 0.0f, -2.2f, 2.0f, 2.5f, -2.0f), mat, {});
+  m.AddBox(Aabb::Of(-2.2f, -0.1f, -2.2f, 2.2f, 0.0f, 2.2f), mat, {});
+  m.AddBox(Aabb::Of(2.0f, 0.0f, -2.2f, 2.2f, 2.5f, 2.2f), mat, {});
+  m.AddBox(Aabb::Of(-2.2f, 0.0f, -2.2f, -2.0f, 2.5f, 2.2f), mat, {});
+  m.AddBox(Aabb::Of(-2.0f, 0.0f, 2.0f, 2.0f, 2.5f, 2.2f), mat, {});
+  m.AddBox(Aabb::Of(-2.0f, 0.0f, -2.2f, 2.0f, 2.5f, -2.0f), mat, {});
   return m;
 }
 

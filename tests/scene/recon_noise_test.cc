@@ -6,8 +6,8 @@
 #include <cstring>
 #include <map>
 #include <set>
-#include <utility>
 #include <tuple>
+#include <utility>
 
 #include "safevln/core/error.h"
 #include "safevln/navmesh/navmesh.h"
@@ -15,13 +15,6 @@
 
 namespace safevln {
 namespace {
-
-Aabb Box(float x0, float y0, float z0, float x1, float y1, float z1) {
-  Aabb b;
-  b.Extend(Vec3f(x0, y0, z0));
-  b.Extend(Vec3f(x1, y1, z1));
-  return b;
-}
 
 void AddQuadFloor(Mesh& m, float x0, float z0, float x1, float z1) {
   const uint32_t b = static_cast<uint32_t>(m.vertices.size());
@@ -40,10 +33,10 @@ Mesh Room() {
   m.AddMaterial("grey", Vec3f(0.7f, 0.7f, 0.7f));
   AddQuadFloor(m, 0, 0, 8, 6);
   const int32_t wall = m.ClassId("wall");
-  m.AddBox(Box(-0.1f, 0, -0.1f, 8.1f, 2.5f, 0), 0, {101, wall, 0});
-  m.AddBox(Box(-0.1f, 0, 6, 8.1f, 2.5f, 6.1f), 0, {102, wall, 0});
-  m.AddBox(Box(-0.1f, 0, 0, 0, 2.5f, 6), 0, {103, wall, 0});
-  m.AddBox(Box(8, 0, 0, 8.1f, 2.5f, 6), 0, {104, wall, 0});
+  m.AddBox(Aabb::Of(-0.1f, 0, -0.1f, 8.1f, 2.5f, 0), 0, {101, wall, 0});
+  m.AddBox(Aabb::Of(-0.1f, 0, 6, 8.1f, 2.5f, 6.1f), 0, {102, wall, 0});
+  m.AddBox(Aabb::Of(-0.1f, 0, 0, 0, 2.5f, 6), 0, {103, wall, 0});
+  m.AddBox(Aabb::Of(8, 0, 0, 8.1f, 2.5f, 6), 0, {104, wall, 0});
   return m;
 }
 
@@ -75,7 +68,8 @@ double ClassArea(const Mesh& m, const std::string& cls, bool invert = false) {
     if (is == invert) continue;
     const auto& tri = m.triangles[t];
     a += 0.5 * (m.vertices[tri[1]] - m.vertices[tri[0]])
-                   .cross(m.vertices[tri[2]] - m.vertices[tri[0]]).norm();
+                   .cross(m.vertices[tri[2]] - m.vertices[tri[0]])
+                   .norm();
   }
   return a;
 }
@@ -130,7 +124,7 @@ TEST(ReconNoise, JitterHasTheConfiguredSigmaAndKeepsSharedCornersTogether) {
 TEST(ReconNoise, TessellationKeepsTheSurfaceAndBoundsEdges) {
   Mesh m;
   m.AddMaterial("grey", Vec3f(0.7f, 0.7f, 0.7f));
-  const Aabb slab = Box(0, 0, 0, 3.0f, 0.07f, 1.3f);
+  const Aabb slab = Aabb::Of(0, 0, 0, 3.0f, 0.07f, 1.3f);
   m.AddBox(slab, 0, {7, m.ClassId("slab"), -1});
   ReconNoiseConfig c;
   c.max_edge_m = 0.1f;
@@ -143,12 +137,10 @@ TEST(ReconNoise, TessellationKeepsTheSurfaceAndBoundsEdges) {
       const Vec3f& a = out.vertices[t[k]];
       ASSERT_LE((a - out.vertices[t[(k + 1) % 3]]).norm(), std::sqrt(2.0f) * c.max_edge_m);
       // Every vertex stays on one of the box faces.
-      const bool on_face = std::abs(a.x() - slab.min.x()) < 1e-5f ||
-                           std::abs(a.x() - slab.max.x()) < 1e-5f ||
-                           std::abs(a.y() - slab.min.y()) < 1e-5f ||
-                           std::abs(a.y() - slab.max.y()) < 1e-5f ||
-                           std::abs(a.z() - slab.min.z()) < 1e-5f ||
-                           std::abs(a.z() - slab.max.z()) < 1e-5f;
+      const bool on_face =
+          std::abs(a.x() - slab.min.x()) < 1e-5f || std::abs(a.x() - slab.max.x()) < 1e-5f ||
+          std::abs(a.y() - slab.min.y()) < 1e-5f || std::abs(a.y() - slab.max.y()) < 1e-5f ||
+          std::abs(a.z() - slab.min.z()) < 1e-5f || std::abs(a.z() - slab.max.z()) < 1e-5f;
       ASSERT_TRUE(on_face) << a.transpose();
     }
   }
@@ -156,7 +148,8 @@ TEST(ReconNoise, TessellationKeepsTheSurfaceAndBoundsEdges) {
   double volume = 0;
   for (const auto& t : out.triangles) {
     volume += out.vertices[t[0]].cast<double>().dot(
-                  out.vertices[t[1]].cast<double>().cross(out.vertices[t[2]].cast<double>())) / 6;
+                  out.vertices[t[1]].cast<double>().cross(out.vertices[t[2]].cast<double>())) /
+              6;
   }
   EXPECT_NEAR(volume, 3.0 * 0.07 * 1.3, 1e-4);
   // Rows and pieces overshoot by less than one each: the 3 x 1.3 m faces need about
@@ -167,7 +160,7 @@ TEST(ReconNoise, TessellationKeepsTheSurfaceAndBoundsEdges) {
   // give 4 * 2 * 31^2 = 7688 triangles): about 2 x 30 per long face triangle.
   Mesh rod;
   rod.AddMaterial("grey", Vec3f(0.7f, 0.7f, 0.7f));
-  rod.AddBox(Box(0, 0, 0, 3.0f, 0.02f, 0.02f), 0, {8, rod.ClassId("rod"), -1});
+  rod.AddBox(Aabb::Of(0, 0, 0, 3.0f, 0.02f, 0.02f), 0, {8, rod.ClassId("rod"), -1});
   Rng rng2(2);
   EXPECT_LE(ApplyReconstructionNoise(rod, c, rng2).NumTriangles(), 8u * 2 * 31 + 4);
 }
@@ -206,10 +199,10 @@ TEST(ReconNoise, SmallFloorHoles) {
 
 TEST(ReconNoise, ThinPartsDisappearBigPartsStay) {
   Mesh m = Room();
-  m.AddBox(Box(2, 0, 2, 3, 0.8f, 3), 0, {200, m.ClassId("cabinet"), 0});
+  m.AddBox(Aabb::Of(2, 0, 2, 3, 0.8f, 3), 0, {200, m.ClassId("cabinet"), 0});
   m.AddCylinder(Vec3f(5, 0, 3), 0.015f, 1.6f, 8, 0, {201, m.ClassId("lamp pole"), 0});
-  m.AddBox(Box(1, 0.5f, 4, 2.2f, 0.53f, 4.03f), 0, {202, m.ClassId("rail"), 0});
-  m.AddBox(Box(4, 0.4f, 4, 5, 0.42f, 5), 0, {203, m.ClassId("shelf board"), 0});  // thin plate
+  m.AddBox(Aabb::Of(1, 0.5f, 4, 2.2f, 0.53f, 4.03f), 0, {202, m.ClassId("rail"), 0});
+  m.AddBox(Aabb::Of(4, 0.4f, 4, 5, 0.42f, 5), 0, {203, m.ClassId("shelf board"), 0});  // thin plate
   ReconNoiseConfig c;
   c.thin_drop_probability = 1.0f;
   Rng rng(5);
@@ -279,8 +272,8 @@ TEST(ReconNoise, PresetsKeepLabelsAndStayNavigable) {
     labels.emplace(l.instance_id, house.class_names[l.class_id], l.room_id);
   }
   const NavMesh clean = NavMesh::Build(house);
-  for (ReconNoiseLevel level : {ReconNoiseLevel::kLow, ReconNoiseLevel::kMedium,
-                                ReconNoiseLevel::kHigh}) {
+  for (ReconNoiseLevel level :
+       {ReconNoiseLevel::kLow, ReconNoiseLevel::kMedium, ReconNoiseLevel::kHigh}) {
     Rng rng(21);
     ReconNoiseStats s;
     const Mesh out = ApplyReconstructionNoise(house, ReconNoiseConfig::ForLevel(level), rng, &s);
@@ -295,19 +288,20 @@ TEST(ReconNoise, PresetsKeepLabelsAndStayNavigable) {
     // Floor holes and fragments only nibble at the walkable area.
     EXPECT_GT(nav.NavigableArea(), 0.75 * clean.NavigableArea()) << name;
     EXPECT_LT(nav.NavigableArea(), 1.1 * clean.NavigableArea()) << name;
-    std::printf("%s: %zu -> %zu triangles (%zu tessellated), %zu thin parts, %zu fragments, "
-                "navigable %.1f m2 (clean %.1f), %d islands (clean %d)\n",
-                name, s.triangles_in, s.triangles_out, s.triangles_tessellated,
-                s.thin_parts_removed, s.fragments, nav.NavigableArea(), clean.NavigableArea(),
-                nav.NumIslands(), clean.NumIslands());
+    std::printf(
+        "%s: %zu -> %zu triangles (%zu tessellated), %zu thin parts, %zu fragments, "
+        "navigable %.1f m2 (clean %.1f), %d islands (clean %d)\n",
+        name, s.triangles_in, s.triangles_out, s.triangles_tessellated, s.thin_parts_removed,
+        s.fragments, nav.NavigableArea(), clean.NavigableArea(), nav.NumIslands(),
+        clean.NumIslands());
   }
 }
 
 TEST(ReconNoise, ConfigValidation) {
   EXPECT_EQ(ParseReconNoiseLevel("medium"), ReconNoiseLevel::kMedium);
   EXPECT_THROW(ParseReconNoiseLevel("extreme"), ConfigError);
-  for (ReconNoiseLevel l : {ReconNoiseLevel::kNone, ReconNoiseLevel::kLow,
-                            ReconNoiseLevel::kMedium, ReconNoiseLevel::kHigh}) {
+  for (ReconNoiseLevel l : {ReconNoiseLevel::kNone, ReconNoiseLevel::kLow, ReconNoiseLevel::kMedium,
+                            ReconNoiseLevel::kHigh}) {
     EXPECT_NO_THROW(ReconNoiseConfig::ForLevel(l).Validate());
     EXPECT_EQ(ParseReconNoiseLevel(ReconNoiseLevelName(l)), l);
   }

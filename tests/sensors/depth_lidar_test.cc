@@ -14,14 +14,13 @@ namespace {
 
 using testing::AnalyticRange;
 using testing::BoxScene;
-using testing::MakeBox;
 using testing::RenderPanorama;
 
 constexpr double kDeg = kPi / 180.0;
 
 // Room of 3.2 x 3.0 m, agent off-centre so that all four wall distances differ:
 // ahead (-z) 1.6 m, behind 1.4 m, right (+x) 2.0 m, left 1.2 m.
-BoxScene SmallRoom() { return {MakeBox(-1.2f, 0.0f, -1.6f, 2.0f, 2.6f, 1.4f), {}}; }
+BoxScene SmallRoom() { return {Aabb::Of(-1.2f, 0.0f, -1.6f, 2.0f, 2.6f, 1.4f), {}}; }
 
 // Angular distance (rad) from CCW beam angle phi to the nearest vertical room edge.
 double DistanceToCorner(const BoxScene& s, const Vec3f& cam, float yaw, double phi) {
@@ -86,7 +85,7 @@ TEST(SimulateLidar2D, OddImageSizeAndNonStandardRig) {
 }
 
 TEST(SimulateLidar2D, LongRoomBeyondMaxRangeIsNoReturnUnlessRangeRaised) {
-  const BoxScene room{MakeBox(-4.0f, 0.0f, -5.0f, 4.0f, 2.6f, 5.0f), {}};
+  const BoxScene room{Aabb::Of(-4.0f, 0.0f, -5.0f, 4.0f, 2.6f, 5.0f), {}};
   const PanoramaGeometry g = PanoramaGeometry::Standard12(1.0f);
   const auto views = RenderPanorama(room, Vec3f(0.0f, 1.0f, 0.0f), 0.0f, g, 128, 128);
   const LaserScan near = SimulateLidar2D(views, g);
@@ -118,8 +117,8 @@ TEST(SimulateLidar2D, ConstantZDepthGivesZOverCosAzimuth) {
 // range). Table top from 2.5 to 3.4 m: the near edge (elevation -12.4 deg) is below the fan,
 // the top surface is seen from 2.765 m.
 BoxScene TableRoom(float near_z, float far_z) {
-  return {MakeBox(-2.0f, 0.0f, -4.5f, 2.0f, 2.6f, 4.0f),
-          {MakeBox(-0.4f, 0.0f, -far_z, 0.4f, 0.45f, -near_z)}};
+  return {Aabb::Of(-2.0f, 0.0f, -4.5f, 2.0f, 2.6f, 4.0f),
+          {Aabb::Of(-0.4f, 0.0f, -far_z, 0.4f, 0.45f, -near_z)}};
 }
 
 TEST(SimulateLidar, CoffeeTableInvisibleIn2DVisibleIn3DAtOneMetre) {
@@ -165,8 +164,8 @@ TEST(SimulateLidar, CoffeeTableNearerThanTheFanEdgeIsMissedByBoth) {
 
 // Wall cabinet 1.3 .. 2.0 m high, 0.4 m deep, hung on the wall 1.6 m ahead.
 BoxScene CabinetRoom() {
-  return {MakeBox(-2.0f, 0.0f, -1.6f, 2.0f, 2.6f, 3.0f),
-          {MakeBox(-0.5f, 1.3f, -1.6f, 0.5f, 2.0f, -1.2f)}};
+  return {Aabb::Of(-2.0f, 0.0f, -1.6f, 2.0f, 2.6f, 3.0f),
+          {Aabb::Of(-0.5f, 1.3f, -1.6f, 0.5f, 2.0f, -1.2f)}};
 }
 
 TEST(SimulateLidar2D, WallCabinetSeenAtOneAndAHalfMetresNotAtOne) {

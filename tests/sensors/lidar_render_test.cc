@@ -16,13 +16,6 @@ namespace {
 
 constexpr double kDeg = kPi / 180.0;
 
-Aabb Box(float x0, float y0, float z0, float x1, float y1, float z1) {
-  Aabb b;
-  b.Extend({x0, y0, z0});
-  b.Extend({x1, y1, z1});
-  return b;
-}
-
 // Interior x [-2, 2], z [-3.6, 3.6], walls 2.6 m tall (no ceiling). Optional furniture:
 //  - a coffee table 0.45 m tall at x [-0.3, 0.3], z [-3.5, -2.92]: its front face is 2.92 m
 //    straight ahead of the origin, inside the band 2.765 .. 3 m where a 3-D LiDAR at 1.0 m
@@ -34,12 +27,13 @@ struct Room {
 
   explicit Room(bool table, bool cabinet) {
     const float t = 0.2f, h = 2.6f;
-    solids = {Box(-2 - t, 0, -3.6f - t, -2, h, 3.6f + t), Box(2, 0, -3.6f - t, 2 + t, h, 3.6f + t),
-              Box(-2, 0, -3.6f - t, 2, h, -3.6f), Box(-2, 0, 3.6f, 2, h, 3.6f + t)};
-    if (table) solids.push_back(Box(-0.3f, 0.0f, -3.5f, 0.3f, 0.45f, -2.92f));
-    if (cabinet) solids.push_back(Box(1.6f, 1.3f, -0.5f, 2.0f, 2.0f, 0.5f));
+    solids = {Aabb::Of(-2 - t, 0, -3.6f - t, -2, h, 3.6f + t),
+              Aabb::Of(2, 0, -3.6f - t, 2 + t, h, 3.6f + t),
+              Aabb::Of(-2, 0, -3.6f - t, 2, h, -3.6f), Aabb::Of(-2, 0, 3.6f, 2, h, 3.6f + t)};
+    if (table) solids.push_back(Aabb::Of(-0.3f, 0.0f, -3.5f, 0.3f, 0.45f, -2.92f));
+    if (cabinet) solids.push_back(Aabb::Of(1.6f, 1.3f, -0.5f, 2.0f, 2.0f, 0.5f));
     const uint32_t mat = mesh.AddMaterial("grey", Vec3f(0.6f, 0.6f, 0.6f));
-    mesh.AddBox(Box(-2 - t, -0.1f, -3.6f - t, 2 + t, 0.0f, 3.6f + t), mat, TriangleLabel{});
+    mesh.AddBox(Aabb::Of(-2 - t, -0.1f, -3.6f - t, 2 + t, 0.0f, 3.6f + t), mat, TriangleLabel{});
     for (const Aabb& b : solids) mesh.AddBox(b, mat, TriangleLabel{});
   }
 

@@ -77,11 +77,4 @@ inline float AnalyticRange(const BoxScene& scene, const Vec3f& cam, float agent_
   return RayHit(scene, cam, Vec3f(-std::sin(t), 0.0f, -std::cos(t)));
 }
 
-inline Aabb MakeBox(float x0, float y0, float z0, float x1, float y1, float z1) {
-  Aabb b;
-  b.Extend(Vec3f(x0, y0, z0));
-  b.Extend(Vec3f(x1, y1, z1));
-  return b;
-}
-
 }  // namespace safevln::testing

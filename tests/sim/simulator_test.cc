@@ -17,17 +17,11 @@ Mesh BoxRoom() {
   Mesh m;
   const uint32_t mat = m.AddMaterial("grey", Vec3f(0.6f, 0.6f, 0.6f));
   const TriangleLabel floor{0, m.ClassId("floor"), 0}, wall{1, m.ClassId("wall"), -1};
-  auto box = [](float x0, float y0, float z0, float x1, float y1, float z1) {
-    Aabb b;
-    b.Extend({x0, y0, z0});
-    b.Extend({x1, y1, z1});
-    return b;
-  };
-  m.AddBox(box(-0.2f, -0.1f, -0.2f, 6.2f, 0.0f, 4.2f), mat, floor);
-  m.AddBox(box(-0.2f, 0, -0.2f, 0, 2.5f, 4.2f), mat, wall);
-  m.AddBox(box(6, 0, -0.2f, 6.2f, 2.5f, 4.2f), mat, wall);
-  m.AddBox(box(0, 0, -0.2f, 6, 2.5f, 0), mat, wall);
-  m.AddBox(box(0, 0, 4, 6, 2.5f, 4.2f), mat, wall);
+  m.AddBox(Aabb::Of(-0.2f, -0.1f, -0.2f, 6.2f, 0.0f, 4.2f), mat, floor);
+  m.AddBox(Aabb::Of(-0.2f, 0, -0.2f, 0, 2.5f, 4.2f), mat, wall);
+  m.AddBox(Aabb::Of(6, 0, -0.2f, 6.2f, 2.5f, 4.2f), mat, wall);
+  m.AddBox(Aabb::Of(0, 0, -0.2f, 6, 2.5f, 0), mat, wall);
+  m.AddBox(Aabb::Of(0, 0, 4, 6, 2.5f, 4.2f), mat, wall);
   return m;
 }
 

@@ -47,6 +47,13 @@ struct Aabb {
     min = min.cwiseMin(p);
     max = max.cwiseMax(p);
   }
+  // The box spanned by two opposite corners (in any order).
+  static Aabb Of(float x0, float y0, float z0, float x1, float y1, float z1) {
+    Aabb b;
+    b.Extend(Vec3f(x0, y0, z0));
+    b.Extend(Vec3f(x1, y1, z1));
+    return b;
+  }
   bool Empty() const { return !(min.x() <= max.x()); }
   Vec3f Size() const { return Empty() ? Vec3f::Zero() : Vec3f(max - min); }
 };
