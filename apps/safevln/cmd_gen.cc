@@ -34,7 +34,10 @@ void RunBenchmark(GenArgs& a) {
   BenchmarkConfig c = a.config;
   c.progress = !a.quiet;
   if (a.no_tiny) c.tiny = false;
-  if (a.tiny_only) c.houses_train = c.houses_val_unseen = c.houses_test = 0, c.tiny = true;
+  if (a.tiny_only) {
+    c.houses_train = c.houses_val_unseen = c.houses_test = c.houses_train_aug = 0;
+    c.tiny = true;
+  }
   const BenchmarkSummary s = GenerateBenchmark(c);
   std::printf("%-11s %7s %13s %9s %10s %8s %7s\n", "split", "scenes", "trajectories", "episodes",
               "oracle SR", "geo (m)", "words");
@@ -105,6 +108,12 @@ CommandRegistrar reg(55, [](CLI::App& app) {
   bench->add_option("--paths-unseen", c.paths_per_house_unseen, "paths per val_unseen / test house")
       ->capture_default_str();
   bench->add_option("--paths-tiny", c.paths_tiny, "paths of the tiny split")->capture_default_str();
+  bench
+      ->add_option("--houses-train-aug", c.houses_train_aug,
+                   "extra training houses (split train_aug; other splits unchanged)")
+      ->capture_default_str();
+  bench->add_option("--paths-train-aug", c.paths_per_house_train_aug, "paths per train_aug house")
+      ->capture_default_str();
   bench->add_option("--threads", c.threads, "houses generated in parallel (output unchanged)")
       ->capture_default_str();
   bench->add_flag("--tiny-only", a->tiny_only, "write only the tiny split");

@@ -1,9 +1,11 @@
 // `safevln train agent`: RGB encoder pretraining + imitation learning of the learned planner,
-// validation SR/SPL on val_unseen episodes, export to models/agent/ with a manifest.
+// validation SR/SPL on a validation split (default val_seen, so that val_unseen stays untouched
+// by checkpoint selection), export to models/agent/ with a manifest.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <set>
 
 #include "command_registry.h"
 #include "safevln/agent/planner_training.h"
@@ -13,6 +15,7 @@
 #include "safevln/data/episode.h"
 #include "safevln/eval/episode_runner.h"
 #include "safevln/eval/metrics.h"
+#include "safevln/eval/waypoint_eval.h"
 #include "safevln/nn/rgb_data.h"
 #include "safevln/nn/waypoint_model.h"
 
@@ -27,6 +30,10 @@ struct TrainAgentArgs {
   RgbDataConfig rgb_data;
   RgbTrainConfig rgb_train;
   PlannerTrainConfig train;
+  std::string train_splits = "train";  // comma-separated, e.g. train,train_aug
+  std::string val_split = "val_seen";
+  std::string waypoints = "learned";  // rollout and validation waypoint source
+  std::string waypoint_model;         // default: DefaultWaypointModelPath()
   int val_episodes = 60;
   int max_train_episodes = 0;  // 0 = all (smaller for smoke runs)
   int rgb_max_houses = 0;
@@ -91,22 +98,70 @@ std::shared_ptr<const RgbEncoder> PretrainRgb(const TrainAgentArgs& a) {
   return std::make_shared<const RgbEncoder>(std::move(enc));
 }
 
-// SR/SPL (and the other metrics) of the learned agent on the first `n` val_unseen episodes.
-PlannerValidator MakeValidator(const TrainAgentArgs& a, const EtpNavConfig& agent) {
-  auto eps =
-      std::make_shared<EpisodeFile>(ReadEpisodes(a.data_dir + "/val_unseen/val_unseen.json.gz"));
+std::string SplitFile(const std::string& data_dir, const std::string& split) {
+  return data_dir + "/" + split + "/" + split + ".json.gz";
+}
+
+// The episodes of every split in `splits` (comma-separated); the vocab is the first split's.
+EpisodeFile ReadTrainSplits(const std::string& data_dir, const std::string& splits) {
+  EpisodeFile all;
+  bool first = true;
+  std::string rest = splits;
+  while (!rest.empty()) {
+    const size_t comma = rest.find(',');
+    const std::string split = rest.substr(0, comma);
+    rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+    const std::string file = SplitFile(data_dir, split);
+    if (split.empty() || !FileExists(file)) {
+      ThrowInput(file, "--train-splits", "split '" + split + "' not found under --data-dir");
+    }
+    EpisodeFile f = ReadEpisodes(file);
+    if (first) all.vocab = f.vocab;
+    first = false;
+    for (Episode& e : f.episodes) all.episodes.push_back(std::move(e));
+  }
+  std::set<int> ids;
+  for (const Episode& e : all.episodes) {
+    if (!ids.insert(e.episode_id).second) {
+      ThrowInput(splits, "episode_id",
+                 "id " + std::to_string(e.episode_id) + " occurs in two train splits");
+    }
+  }
+  return all;
+}
+
+// Rollout and validation waypoints: the learned predictor (as `safevln eval` uses by default)
+// or, when empty, the geometric one.
+HeatmapPredictorFactory RolloutWaypoints(const TrainAgentArgs& a) {
+  if (a.waypoints == "geometric") return {};
+  if (a.waypoints != "learned") {
+    ThrowInput("", "--waypoints",
+               "unknown value '" + a.waypoints + "' (expected learned or geometric)");
+  }
+  const std::shared_ptr<const WaypointPredictor> model = LoadWaypointModel(a.waypoint_model);
+  return [model]() -> std::unique_ptr<HeatmapPredictor> {
+    return std::make_unique<LearnedHeatmapPredictor>(model, true);
+  };
+}
+
+// SR/SPL (and the other metrics) of the learned agent on the first `n` validation episodes.
+PlannerValidator MakeValidator(const TrainAgentArgs& a, const EtpNavConfig& agent,
+                               const HeatmapPredictorFactory& waypoints) {
+  const std::string file = SplitFile(a.data_dir, a.val_split);
+  if (!FileExists(file)) ThrowInput(file, "--val-split", "split not found under --data-dir");
+  auto eps = std::make_shared<EpisodeFile>(ReadEpisodes(file));
   const int n = a.val_episodes;
   const std::string dir = a.data_dir;
   const int threads = a.train.threads;
-  return [eps, n, dir, threads, agent](const LearnedAgentModels& m) {
+  return [eps, n, dir, threads, agent, waypoints](const LearnedAgentModels& m) {
     RunConfig rc;
     rc.num_threads = threads;
     rc.max_episodes = n;
     rc.progress = false;
     ConfigureSimForLearnedAgent(m, &rc.sim);
     const RunResult run = RunEpisodes(
-        *eps, nullptr, SceneResolver{dir}, [agent, m] { return MakeLearnedEtpNavAgent(agent, m); },
-        rc);
+        *eps, nullptr, SceneResolver{dir},
+        [agent, m, waypoints] { return MakeLearnedEtpNavAgent(agent, m, waypoints); }, rc);
     nlohmann::json j;
     for (const std::string& name : MetricNames()) j[name] = MetricValue(run.mean, name);
     j["episodes"] = run.episodes.size();
@@ -142,7 +197,9 @@ void Export(const TrainAgentArgs& a, const PlannerTrainResult& r, const std::str
                  {"train", a.train.ToJson()},
                  {"depth_encoder_source", depth_path},
                  {"validation",
-                  {{"split", "val_unseen"}, {"episodes", a.val_episodes}, {"metrics", best_val}}},
+                  {{"split", a.val_split}, {"episodes", a.val_episodes}, {"metrics", best_val}}},
+                 {"train_splits", a.train_splits},
+                 {"waypoints", a.waypoints},
                  {"train_seconds", seconds},
                  {"log", r.log}});
   std::printf("exported %s/{%s,%s,%s,manifest.json}\n", d.c_str(), kPlannerFile, kRgbEncoderFile,
@@ -196,7 +253,19 @@ void AddTrainAgent(CLI::App& app) {
   c->add_option("--reuse-buffers", a->train.reuse_buffers_dir,
                 "Load buffer_<round>.bin from DIR instead of rolling out (same encoders)");
   c->add_option("--val-episodes", a->val_episodes,
-                "val_unseen episodes validated per round (0 = none)")
+                "Validation episodes per round (0 = none); they select best.ckpt")
+      ->capture_default_str();
+  c->add_option("--val-split", a->val_split, "Validation split")->capture_default_str();
+  c->add_option("--train-splits", a->train_splits,
+                "Comma-separated training splits, e.g. train,train_aug")
+      ->capture_default_str();
+  c->add_option("--waypoints", a->waypoints,
+                "Waypoint source of rollouts and validation: learned | geometric")
+      ->capture_default_str();
+  c->add_option("--waypoint-model", a->waypoint_model,
+                "Waypoint predictor checkpoint (default: models/waypoint/waypoint.ckpt)");
+  c->add_option("--first-round-epochs", a->train.first_round_epochs,
+                "Epochs of round 1 (0 = --epochs-per-round)")
       ->capture_default_str();
   c->add_option("--max-train-episodes", a->max_train_episodes,
                 "Only the first N train episodes by id (0 = all)")
@@ -219,9 +288,7 @@ void AddTrainAgent(CLI::App& app) {
     a->train.progress = !a->no_progress;
     a->rgb_train.seed = a->train.seed;
     a->rgb_data.seed = a->train.seed;
-    const std::string train_file = a->data_dir + "/train/train.json.gz";
-    if (!FileExists(train_file)) ThrowInput(train_file, "--data-dir", "train split not found");
-    EpisodeFile train_eps = ReadEpisodes(train_file);
+    EpisodeFile train_eps = ReadTrainSplits(a->data_dir, a->train_splits);
     if (a->max_train_episodes > 0 &&
         a->max_train_episodes < static_cast<int>(train_eps.episodes.size())) {
       std::sort(train_eps.episodes.begin(), train_eps.episodes.end(),
@@ -245,7 +312,10 @@ void AddTrainAgent(CLI::App& app) {
     }
     EtpNavConfig agent;
     agent.track_occupancy = false;
-    const PlannerValidator validate = a->val_episodes > 0 ? MakeValidator(*a, agent) : nullptr;
+    a->train.waypoints = RolloutWaypoints(*a);
+    a->train.waypoint_source = a->waypoints;
+    const PlannerValidator validate =
+        a->val_episodes > 0 ? MakeValidator(*a, agent, a->train.waypoints) : nullptr;
     const PlannerTrainResult r =
         TrainLearnedPlanner(train_eps, a->data_dir, enc, agent, SimConfig(), a->train, validate);
     std::printf("planner training: %zu rounds logged, %.0f s; best %s\n", r.log.size(), r.seconds,

@@ -85,9 +85,10 @@ EpisodeOutcome RollOut(Simulator& sim, const Episode& e, const LearnedAgentModel
                                                   DeriveSeed(seed, 3), &out.samples,
                                                   &out.teacher_steps);
       },
-      [&] {
-        return std::make_unique<ViewFeaturePredictor>(std::make_unique<GeometricHeatmapPredictor>(),
-                                                      models);
+      [&]() -> std::unique_ptr<HeatmapPredictor> {
+        std::unique_ptr<HeatmapPredictor> base =
+            cfg.waypoints ? cfg.waypoints() : std::make_unique<GeometricHeatmapPredictor>();
+        return std::make_unique<ViewFeaturePredictor>(std::move(base), models);
       });
   sim.Reset(e.start_position, e.start_rotation);
   agent->Reset(sim, {&e, seed});
@@ -177,6 +178,7 @@ void PlannerTrainConfig::Validate() const {
   optim.Validate();
   if (rounds < 1) throw ConfigError("train.rounds", ">= 1");
   if (epochs_per_round < 1) throw ConfigError("train.epochs_per_round", ">= 1");
+  if (first_round_epochs < 0) throw ConfigError("train.first_round_epochs", ">= 0");
   if (episodes_per_round < 0) throw ConfigError("train.episodes_per_round", ">= 0");
   if (!(teacher_prob_start >= 0 && teacher_prob_start <= 1)) {
     throw ConfigError("train.teacher_prob", "[0, 1]");
@@ -199,6 +201,8 @@ nlohmann::json PlannerTrainConfig::ToJson() const {
           {"grad_clip", optim.grad_clip},
           {"rounds", rounds},
           {"epochs_per_round", epochs_per_round},
+          {"first_round_epochs", first_round_epochs},
+          {"waypoints", waypoint_source},
           {"episodes_per_round", episodes_per_round},
           {"teacher_prob_start", teacher_prob_start},
           {"teacher_prob_decay", teacher_prob_decay},
@@ -291,6 +295,7 @@ PlannerTrainResult TrainLearnedPlanner(const EpisodeFile& train, const std::stri
     rc.seed = DeriveSeed(config.seed, 100 + static_cast<uint64_t>(round));
     rc.threads = config.threads;
     rc.progress = config.progress;
+    rc.waypoints = config.waypoints;
     const auto eps = RoundEpisodes(train, round == 0 ? 0 : config.episodes_per_round,
                                    DeriveSeed(config.seed, 200 + static_cast<uint64_t>(round)));
     SetTorchThreads(1);
@@ -307,7 +312,9 @@ PlannerTrainResult TrainLearnedPlanner(const EpisodeFile& train, const std::stri
 
     SetTorchThreads(config.torch_threads > 0 ? config.torch_threads : config.threads);
     nlohmann::json epochs = nlohmann::json::array();
-    for (int e = 0; e < config.epochs_per_round; ++e) {
+    const int num_epochs = round == 0 && config.first_round_epochs > 0 ? config.first_round_epochs
+                                                                   : config.epochs_per_round;
+    for (int e = 0; e < num_epochs; ++e) {
       const uint64_t seed = DeriveSeed(config.seed, 1000 + 100 * static_cast<uint64_t>(round) + e);
       const PlannerEpochStats es = trainer.TrainEpoch(buffer, seed, config.progress);
       epochs.push_back({{"loss", es.loss}, {"accuracy", es.accuracy}, {"samples", es.samples}});

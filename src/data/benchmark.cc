@@ -23,9 +23,11 @@ using benchmark_internal::SceneBundle;
 using benchmark_internal::Trajectory;
 using nlohmann::ordered_json;
 
-constexpr const char* kSplits[] = {"train", "val_seen", "val_unseen", "test", "tiny"};
-constexpr int kNumSplits = 5;
+constexpr const char* kSplits[] = {"train", "val_seen", "val_unseen", "test", "tiny", "train_aug"};
+constexpr int kNumSplits = 6;
+constexpr int kTrainAugSplit = 5;
 constexpr uint64_t kTinyHouseIndex = 1000000;
+constexpr uint64_t kAugHouseIndex = 2000000;
 constexpr uint64_t kPathStream = 2;
 
 struct HouseJob {
@@ -38,9 +40,9 @@ struct HouseResult {
   std::vector<std::pair<int, std::vector<Trajectory>>> splits;
 };
 
-std::string HouseName(int index) {
+std::string HouseName(const char* prefix, int index) {
   char buf[32];
-  std::snprintf(buf, sizeof(buf), "house_%03d", index);
+  std::snprintf(buf, sizeof(buf), "%s_%03d", prefix, index);
   return buf;
 }
 
@@ -50,7 +52,7 @@ std::vector<HouseJob> PlanHouses(const BenchmarkConfig& c) {
   auto add = [&](int n, std::vector<std::pair<int, int>> requests) {
     for (int k = 0; k < n; ++k, ++index) {
       jobs.push_back(
-          {HouseName(index), DeriveSeed(c.seed, static_cast<uint64_t>(index)), requests});
+          {HouseName("house", index), DeriveSeed(c.seed, static_cast<uint64_t>(index)), requests});
     }
   };
   add(c.houses_train, {{0, c.paths_per_house_train}, {1, c.paths_per_house_val_seen}});
@@ -58,6 +60,10 @@ std::vector<HouseJob> PlanHouses(const BenchmarkConfig& c) {
   add(c.houses_test, {{3, c.paths_per_house_unseen}});
   if (c.tiny)
     jobs.push_back({"tiny_000", DeriveSeed(c.seed, kTinyHouseIndex), {{4, c.paths_tiny}}});
+  for (int k = 0; k < c.houses_train_aug; ++k) {
+    jobs.push_back({HouseName("aug", k), DeriveSeed(c.seed, kAugHouseIndex + static_cast<uint64_t>(k)),
+                    {{kTrainAugSplit, c.paths_per_house_train_aug}}});
+  }
   return jobs;
 }
 
@@ -118,11 +124,11 @@ struct SplitOutput {
 
 void BenchmarkConfig::Validate() const {
   if (out_dir.empty()) throw ConfigError("benchmark.out_dir", "must not be empty");
-  if (houses_train < 0 || houses_val_unseen < 0 || houses_test < 0) {
+  if (houses_train < 0 || houses_val_unseen < 0 || houses_test < 0 || houses_train_aug < 0) {
     throw ConfigError("benchmark.houses", "counts must be >= 0");
   }
   if (paths_per_house_train < 0 || paths_per_house_val_seen < 0 || paths_per_house_unseen < 0 ||
-      paths_tiny < 0) {
+      paths_tiny < 0 || paths_per_house_train_aug < 0) {
     throw ConfigError("benchmark.paths_per_house", "counts must be >= 0");
   }
   if (instructions_per_path < 1)
@@ -151,6 +157,8 @@ ordered_json BenchmarkConfigToJson(const BenchmarkConfig& c) {
   j["houses_val_unseen"] = c.houses_val_unseen;
   j["houses_test"] = c.houses_test;
   j["tiny"] = c.tiny;
+  j["houses_train_aug"] = c.houses_train_aug;
+  j["paths_per_house_train_aug"] = c.paths_per_house_train_aug;
   j["paths_per_house_train"] = c.paths_per_house_train;
   j["paths_per_house_val_seen"] = c.paths_per_house_val_seen;
   j["paths_per_house_unseen"] = c.paths_per_house_unseen;
@@ -230,7 +238,9 @@ BenchmarkSummary GenerateBenchmark(const BenchmarkConfig& cfg) {
     o.summary.name = kSplits[s];
     if (o.summary.scenes.empty()) continue;
     o.episodes.vocab = vocab;
-    int episode_id = 0, trajectory_id = 0;
+    int episode_id = s == kTrainAugSplit ? kTrainAugFirstEpisodeId - 1 : 0;
+    int trajectory_id = 0;
+    int num_episodes = 0;
     double geo = 0, words = 0;
     for (const Trajectory* t : by_split[static_cast<size_t>(s)]) {
       ++trajectory_id;
@@ -239,6 +249,7 @@ BenchmarkSummary GenerateBenchmark(const BenchmarkConfig& cfg) {
         const GeneratedInstruction& g = t->instructions[k];
         Episode e;
         e.episode_id = ++episode_id;
+        ++num_episodes;
         e.trajectory_id = trajectory_id;
         e.scene_id = BenchmarkSceneId(t->scene);
         e.start_position = t->reference.front();
@@ -256,9 +267,9 @@ BenchmarkSummary GenerateBenchmark(const BenchmarkConfig& cfg) {
       }
     }
     o.summary.trajectories = trajectory_id;
-    o.summary.episodes = episode_id;
-    o.summary.mean_geodesic_m = episode_id ? geo / episode_id : 0;
-    o.summary.mean_words = episode_id ? words / episode_id : 0;
+    o.summary.episodes = num_episodes;
+    o.summary.mean_geodesic_m = num_episodes ? geo / num_episodes : 0;
+    o.summary.mean_words = num_episodes ? words / num_episodes : 0;
     MakeDirs(cfg.out_dir + "/" + kSplits[s]);
     WriteEpisodes(BenchmarkSplitFile(cfg.out_dir, kSplits[s], ".json.gz"), o.episodes);
     WriteGroundTruth(BenchmarkSplitFile(cfg.out_dir, kSplits[s], "_gt.json.gz"), o.gt);

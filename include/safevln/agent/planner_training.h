@@ -24,6 +24,9 @@ namespace safevln {
 
 struct PlannerRolloutConfig {
   double teacher_prob = 1.0;  // per planning step: execute the teacher's choice
+  // Waypoint source of the rollouts (empty = GeometricHeatmapPredictor); training on the
+  // source used at evaluation avoids a train/test mismatch in the ghosts the planner sees.
+  HeatmapPredictorFactory waypoints;
   uint64_t seed = 1;
   int threads = 2;  // episodes in parallel (torch runs single-threaded per call)
   bool progress = true;
@@ -52,10 +55,13 @@ struct PlannerTrainConfig {
   PlannerOptimConfig optim;
   int rounds = 4;
   int epochs_per_round = 3;
+  int first_round_epochs = 0;  // epochs of round 1 (0 = epochs_per_round)
   int episodes_per_round = 0;       // 0 = all training episodes; else a seeded subset per round
   double teacher_prob_start = 1.0;  // round r uses start * decay^r
   double teacher_prob_decay = 0.5;
   bool mask = false;  // rollouts with Safe-VLN's occupancy mask fused into the waypoints
+  HeatmapPredictorFactory waypoints;  // rollout waypoint source (empty = geometric)
+  std::string waypoint_source = "geometric";  // its name, for config.json
   uint64_t seed = 1;
   int threads = 2;        // rollout workers
   int torch_threads = 0;  // training threads (0 = threads)

@@ -15,7 +15,9 @@
 // scene_id = "scenes/<name>/<name>.ply", relative to <out> (R2R-CE's "mp3d/<scan>/<scan>.glb" is
 // relative to its scene dataset root in the same way), so SceneName() gives <name>.
 // Splits: train (train houses), val_seen (train houses, paths not used in train), val_unseen and
-// test (held-out houses each), tiny (one separate house, for tests). Unlike R2R-CE's test split,
+// test (held-out houses each), tiny (one separate house, for tests), and the optional train_aug
+// (extra houses aug_NNN for training only, like ETPNav's augmented data; its episode ids start at
+// kTrainAugFirstEpisodeId so they never clash with train's). Unlike R2R-CE's test split,
 // ours keeps goals and ground truth. One instruction_vocab for every split: built with
 // BuildVocab() from the train instructions, or from all instructions when train is empty.
 // Deterministic: the same config gives byte-identical files, except manifest.json's "timing".
@@ -37,6 +39,8 @@
 
 namespace safevln {
 
+constexpr int kTrainAugFirstEpisodeId = 1000001;
+
 struct BenchmarkConfig {
   std::string out_dir = "data/benchmark";
   uint64_t seed = 1;
@@ -48,6 +52,10 @@ struct BenchmarkConfig {
   int paths_per_house_val_seen = 3;  // new paths in the train houses
   int paths_per_house_unseen = 15;   // val_unseen and test houses
   int paths_tiny = 4;
+  // Extra training houses (split train_aug). Each house is seeded independently of the others,
+  // so adding them leaves every other split byte-identical; the vocab stays train's.
+  int houses_train_aug = 0;
+  int paths_per_house_train_aug = 20;
   int instructions_per_path = 3;
   int min_edges = 4;
   int max_edges = 7;
