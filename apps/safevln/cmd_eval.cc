@@ -35,6 +35,9 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
       ->capture_default_str();
   c->add_option("--delta", a.etpnav.delta, "etpnav: mask weight in H* = norm(H + delta M)")
       ->capture_default_str();
+  c->add_option("--mask-clearance", a.etpnav.mask_clearance,
+                "etpnav: also mask cells within this many m of a LiDAR hit (0 = the paper's mask)")
+      ->capture_default_str();
   c->add_option("--planner", a.etpnav.planner,
                 "etpnav: learned | teacher | auto (learned when the agent model exists)")
       ->capture_default_str();
@@ -131,6 +134,10 @@ EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
   c.low_level = *controller;
   if (!(e.delta >= 0.0f)) ThrowInput("", "--delta", "must be >= 0");
   c.waypoints.delta = e.delta;
+  if (!(e.mask_clearance >= 0.0f && e.mask_clearance < 3.0f)) {
+    ThrowInput("", "--mask-clearance", "must be in [0, 3) m");
+  }
+  c.occupancy.mask.clearance_m = e.mask_clearance;
   c.Validate();
   return c;
 }
@@ -216,6 +223,7 @@ void AddEval(CLI::App& app) {
       full_meta["lidar"] = a->etpnav.lidar;
       full_meta["controller"] = a->etpnav.controller;
       full_meta["delta"] = a->etpnav.delta;
+      full_meta["mask_clearance"] = a->etpnav.mask_clearance;
       full_meta["planner"] = a->etpnav.planner;
     }
     WriteRunOutputs(dir, a->agent, run, full_meta);

@@ -243,7 +243,9 @@ void AddEvalWaypoint(CLI::App& app) {
   c->add_option("--waypoint-model", a->model,
                 "Checkpoint (.ckpt) or TorchScript (.pt); default models/waypoint/waypoint.ckpt");
   c->add_option("--predictor", a->predictors, "learned | geometric | both")->capture_default_str();
-  c->add_option("--mask", a->masks, "none|2d@1.0|2d@1.5|3d@1.0|3d@1.5|2d+3d (repeatable)")
+  c->add_option("--mask", a->masks,
+                "none|2d@1.0|2d@1.5|3d@1.0|3d@1.5|2d+3d, optionally with ,c=<clearance m> "
+                "(configuration-space mask); repeatable")
       ->capture_default_str();
   c->add_option("--noise", a->noise, "Reconstruction noise of the rendered mesh: none|low|"
                 "medium|high (repeatable)")->capture_default_str();

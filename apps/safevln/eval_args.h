@@ -21,6 +21,7 @@ struct EtpNavArgs {
   std::string lidar = "2d";           // 2d | 3d | 2d+3d (the LiDAR scans fused into the mask)
   std::string controller = "straight";  // straight | jps (the "ETPNav w/ JPS" row)
   float delta = 1e-4f;
+  float mask_clearance = 0.0f;  // m; > 0 = configuration-space mask
   // learned | teacher | auto (= learned when the model directory holds the models).
   std::string planner = "auto";
   std::string agent_model;  // learned planner models (default: DefaultAgentModelDir())

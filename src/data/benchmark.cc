@@ -222,7 +222,9 @@ BenchmarkSummary GenerateBenchmark(const BenchmarkConfig& cfg) {
     }
   }
   std::vector<std::string> train_texts, all_texts;
+  // train_aug never shapes the vocab, so adding it leaves every other split's bytes unchanged.
   for (int s = 0; s < kNumSplits; ++s) {
+    if (s == kTrainAugSplit) continue;
     for (const Trajectory* t : by_split[static_cast<size_t>(s)]) {
       for (const GeneratedInstruction& g : t->instructions) {
         (s == 0 ? train_texts : all_texts).push_back(g.text);

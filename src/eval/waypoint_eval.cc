@@ -33,13 +33,35 @@ float ParseHeight(const std::string& s, const std::string& text) {
   return h;
 }
 
+float ParseClearance(const std::string& s, const std::string& text) {
+  char* end = nullptr;
+  const float c = std::strtof(s.c_str(), &end);
+  if (s.empty() || *end != '\0' || !(c >= 0.0f && c < 3.0f)) {
+    throw ConfigError("mask", "bad clearance in '" + text + "' (expected e.g. 2d@1.0,c=0.15)");
+  }
+  return c;
+}
+
 }  // namespace
 
 MaskSpec ParseMaskSpec(const std::string& text) {
   MaskSpec m;
   m.name = text;
-  if (text == "none") return m;
-  std::string rest = text == "2d+3d" ? "2d@1.0+3d@1.0" : text;
+  std::string sensors = text;
+  const auto comma = text.find(',');
+  if (comma != std::string::npos) {
+    const std::string suffix = text.substr(comma + 1);
+    if (suffix.rfind("c=", 0) != 0) {
+      throw ConfigError("mask", "'" + text + "': the only suffix is ,c=<clearance m>");
+    }
+    m.clearance_m = ParseClearance(suffix.substr(2), text);
+    sensors = text.substr(0, comma);
+  }
+  if (sensors == "none") {
+    if (comma != std::string::npos) throw ConfigError("mask", "'" + text + "': none has no clearance");
+    return m;
+  }
+  std::string rest = sensors == "2d+3d" ? "2d@1.0+3d@1.0" : sensors;
   std::stringstream ss(rest);
   std::string part;
   while (std::getline(ss, part, '+')) {
@@ -235,6 +257,7 @@ std::vector<WaypointEvalRow> EvaluateWaypoints(const std::vector<WaypointHouse>&
       const MaskSpec& spec = config.masks[m];
       OccupancySensorConfig oc;
       oc.resolution = config.lidar_resolution;
+      oc.mask.clearance_m = spec.clearance_m;
       if (spec.use_2d) {
         oc.lidar_height_m = spec.height_2d_m;
         oc.use_2d = true;

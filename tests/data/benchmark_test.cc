@@ -271,6 +271,29 @@ TEST_F(TinyBenchmark, SameSeedGivesIdenticalBytesOtherSeedDiffers) {
   EXPECT_NE(a.at("tiny/tiny.json.gz"), c.at("tiny/tiny.json.gz"));
 }
 
+TEST_F(TinyBenchmark, TrainAugAddsHousesAndLeavesEverySplitUnchanged) {
+  const std::string dir = testing::ScratchDir("bench_aug");
+  BenchmarkConfig c = TinyConfig(dir, 7);
+  c.houses_train_aug = 1;
+  c.paths_per_house_train_aug = 2;
+  GenerateBenchmark(c);
+  const auto base = ReadTree(Root()), aug = ReadTree(dir);
+  for (const auto& [name, bytes] : base) {
+    if (name == "manifest.json") continue;
+    ASSERT_TRUE(aug.count(name)) << name;
+    EXPECT_TRUE(bytes == aug.at(name)) << name << " changed when train_aug was added";
+  }
+  EXPECT_TRUE(aug.count("scenes/aug_000/aug_000.navmesh"));
+  const EpisodeFile eps = ReadEpisodes(BenchmarkSplitFile(dir, "train_aug", ".json.gz"));
+  ASSERT_FALSE(eps.episodes.empty());
+  EXPECT_EQ(eps.vocab.word_list, Episodes().vocab.word_list);  // the vocab stays the base one
+  int expected_id = kTrainAugFirstEpisodeId;
+  for (const Episode& e : eps.episodes) {
+    EXPECT_EQ(e.episode_id, expected_id++);
+    EXPECT_EQ(SceneName(e), "aug_000");
+  }
+}
+
 TEST(SceneSemantics, JsonRoundTripAndGeometry) {
   Mesh m;
   const uint32_t mat = m.AddMaterial("x", Vec3f(0.5f, 0.5f, 0.5f));

@@ -46,6 +46,20 @@ TEST(ParseMaskSpec, AcceptsThePaperVariants) {
   EXPECT_THROW(ParseMaskSpec("2d+2d"), ConfigError);
 }
 
+TEST(ParseMaskSpec, ClearanceSuffix) {
+  EXPECT_FLOAT_EQ(ParseMaskSpec("2d@1.0").clearance_m, 0.0f);
+  const MaskSpec a = ParseMaskSpec("2d@1.0,c=0.25");
+  EXPECT_TRUE(a.use_2d && !a.use_3d);
+  EXPECT_FLOAT_EQ(a.height_2d_m, 1.0f);
+  EXPECT_FLOAT_EQ(a.clearance_m, 0.25f);
+  EXPECT_EQ(a.name, "2d@1.0,c=0.25");
+  EXPECT_FLOAT_EQ(ParseMaskSpec("2d+3d,c=0.1").clearance_m, 0.1f);
+  EXPECT_THROW(ParseMaskSpec("2d@1.0,c=-1"), ConfigError);
+  EXPECT_THROW(ParseMaskSpec("2d@1.0,c="), ConfigError);
+  EXPECT_THROW(ParseMaskSpec("2d@1.0,x=0.1"), ConfigError);
+  EXPECT_THROW(ParseMaskSpec("none,c=0.1"), ConfigError);
+}
+
 TEST(ScoreWaypoints, CollisionOpenSpaceAndDistances) {
   const NavMesh nav = NavMesh::Build(SquareRoom());
   const Vec3f c = *nav.Snap(Vec3f(0, 0, 0));

@@ -43,6 +43,56 @@ TEST(OccupancyMask, CellOccupiedExactlyWhenAtOrBeyondRange) {
   }
 }
 
+// Distance from the centre of cell (a, d) to the hit of row 0 at range r (law of cosines).
+double CellToHit(int a, int d, double r) {
+  const double rho = PolarGrid::RangeOfColumn(d), t = a * PolarGrid::kHeadingBinRad;
+  return std::sqrt(rho * rho + r * r - 2.0 * rho * r * std::cos(t));
+}
+
+TEST(OccupancyMask, ClearanceMarksExactlyTheCellsNearAHit) {
+  // One pole 2.0 m straight ahead (row 0). With clearance c the cells whose centre is within c
+  // of the hit are occupied as well, on row 0 and on the neighbouring rows, and nothing else.
+  LaserScan s = FullScan(kInf);
+  s.ranges[0] = 2.0f;
+  for (float c : {0.05f, 0.1f, 0.3f, 0.6f}) {
+    MaskConfig mc;
+    mc.clearance_m = c;
+    const PolarGrid m = OccupancyMask(s, mc);
+    int extra = 0;
+    for (int a = 0; a < 120; ++a) {
+      for (int d = 0; d < 12; ++d) {
+        const bool beyond = a == 0 && PolarGrid::RangeOfColumn(d) >= 2.0f;
+        const bool near = CellToHit(a, d, 2.0) < c;
+        EXPECT_EQ(m.at(a, d), beyond || near ? -1.0f : 0.0f) << "c " << c << " a " << a << " d " << d;
+        extra += !beyond && near;
+      }
+    }
+    // 0.05 m reaches no other cell centre (the nearest is 0.25 m away on row 0).
+    if (c == 0.05f) {
+      EXPECT_EQ(extra, 0);
+    }
+    if (c == 0.3f) {
+      EXPECT_GT(extra, 2);
+    }  // 1.75 m on row 0 and 2.0 m on rows 1, 2, 118, 119
+  }
+}
+
+TEST(OccupancyMask, ZeroClearanceIsThePapersMask) {
+  LaserScan s = FullScan(1.3f);
+  s.ranges[500] = 0.7f;
+  MaskConfig mc;
+  EXPECT_EQ(OccupancyMask(s, mc).data, OccupancyMask(s).data);
+  mc.clearance_m = 0.2f;
+  const PolarGrid inflated = OccupancyMask(s, mc);
+  const PolarGrid plain = OccupancyMask(s);
+  for (int i = 0; i < PolarGrid::kSize; ++i) {
+    if (plain.data[i] < 0.0f) {
+      EXPECT_EQ(inflated.data[i], -1.0f) << i;  // a superset
+    }
+  }
+  EXPECT_GT(OccupiedProportion(inflated), OccupiedProportion(plain));
+}
+
 TEST(OccupancyMask, CounterClockwiseBeamsLandInClockwiseRows) {
   // An obstacle 1.0 m to the LEFT (CCW +90 deg, beam 360) and 2.0 m at CCW +30 deg (beam 120):
   // clockwise rows 90 and 110. The mirrored rows (30, 10) stay free.

@@ -21,6 +21,7 @@ struct OccupancySensorConfig {
   bool use_3d = false;
   Lidar2DConfig lidar2d;
   Lidar3DConfig lidar3d;
+  MaskConfig mask;        // clearance_m > 0: configuration-space mask (occupancy_mask.h)
   void Validate() const;  // throws ConfigError
 };
 

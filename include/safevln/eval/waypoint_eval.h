@@ -23,8 +23,10 @@ struct MaskSpec {
   std::string name = "none";
   bool use_2d = false, use_3d = false;
   float height_2d_m = 1.0f, height_3d_m = 1.0f;
+  float clearance_m = 0.0f;  // suffix ",c=0.15": configuration-space mask (occupancy_mask.h)
   bool none() const { return !use_2d && !use_3d; }
 };
+// "none", "2d@1.0", "3d@1.5", "2d+3d", "2d@1.0+3d@1.5", each optionally with ",c=<metres>".
 MaskSpec ParseMaskSpec(const std::string& text);  // throws ConfigError(field "mask")
 
 struct WaypointMetrics {

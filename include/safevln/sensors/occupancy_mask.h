@@ -6,6 +6,11 @@
 // rows are clockwise: a beam at CCW angle phi falls into the row of clockwise angle -phi.
 // Bins whose beams are all "no return" are free (r = inf). Bins without any valid beam (e.g.
 // behind a 180 deg real scanner) are not masked: no measurement, no evidence of an obstacle.
+//
+// Deliberate extension (off by default, clearance_m = 0 is the paper's mask): a configuration-
+// space mask also marks a cell occupied when its centre lies within clearance_m of any row's
+// nearest hit point, so a waypoint where the agent's body (radius 0.1 m in Habitat) would
+// touch the wall, or that sits in the 0.25 m gap just in front of it, counts as occupied too.
 #pragma once
 
 #include <array>
@@ -19,6 +24,8 @@ namespace safevln {
 struct MaskConfig {
   // Yaw of the sensor heading relative to the agent heading, CCW positive.
   float sensor_yaw_offset_rad = 0.0f;
+  // Cells whose centre is closer than this to a hit point are occupied too (0 = paper).
+  float clearance_m = 0.0f;
 };
 
 struct HeadingRanges {
@@ -29,7 +36,7 @@ struct HeadingRanges {
 };
 
 HeadingRanges BinScanByHeading(const LaserScan& scan, const MaskConfig& config = {});
-PolarGrid MaskFromHeadingRanges(const HeadingRanges& ranges);
+PolarGrid MaskFromHeadingRanges(const HeadingRanges& ranges, float clearance_m = 0.0f);
 PolarGrid OccupancyMask(const LaserScan& scan, const MaskConfig& config = {});
 
 // M = norm(M_2D + M_3D). Masks are binary occupancy, so norm must keep that meaning:
