@@ -64,13 +64,37 @@ std::string CommandLine(const CLI::App* c) {
   return s;
 }
 
+// "train,train_aug" -> {"train", "train_aug"}; empty names are kept so callers can reject them.
+std::vector<std::string> SplitList(const std::string& splits) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = splits.find(',', start);
+    out.push_back(splits.substr(start, comma == std::string::npos ? comma : comma - start));
+    if (comma == std::string::npos) return out;
+    start = comma + 1;
+  }
+}
+
+// The RGB pretraining houses: every house of the training splits, at most `max_houses` (0 =
+// all) in split order.
+std::vector<RgbHouse> LoadRgbTrainHouses(const TrainAgentArgs& a) {
+  std::vector<RgbHouse> houses;
+  for (const std::string& split : SplitList(a.train_splits)) {
+    const int left = a.rgb_max_houses > 0 ? a.rgb_max_houses - static_cast<int>(houses.size()) : 0;
+    if (a.rgb_max_houses > 0 && left <= 0) break;
+    for (RgbHouse& h : LoadRgbHouses(a.data_dir, split, left)) houses.push_back(std::move(h));
+  }
+  return houses;
+}
+
 std::shared_ptr<const RgbEncoder> PretrainRgb(const TrainAgentArgs& a) {
   const std::string path = a.train.out_dir + "/rgb_encoder.ckpt";
   if (a.train.resume && FileExists(path)) {
     return std::make_shared<const RgbEncoder>(RgbEncoder::Load(path));
   }
   Stopwatch watch;
-  const auto train_houses = LoadRgbHouses(a.data_dir, "train", a.rgb_max_houses);
+  const auto train_houses = LoadRgbTrainHouses(a);
   const auto val_houses = LoadRgbHouses(a.data_dir, "val_unseen", 3);
   RgbEncoderConfig cfg;
   cfg.input_resolution = a.rgb_data.resolution;
@@ -106,11 +130,7 @@ std::string SplitFile(const std::string& data_dir, const std::string& split) {
 EpisodeFile ReadTrainSplits(const std::string& data_dir, const std::string& splits) {
   EpisodeFile all;
   bool first = true;
-  std::string rest = splits;
-  while (!rest.empty()) {
-    const size_t comma = rest.find(',');
-    const std::string split = rest.substr(0, comma);
-    rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+  for (const std::string& split : SplitList(splits)) {
     const std::string file = SplitFile(data_dir, split);
     if (split.empty() || !FileExists(file)) {
       ThrowInput(file, "--train-splits", "split '" + split + "' not found under --data-dir");
@@ -188,6 +208,11 @@ void Export(const TrainAgentArgs& a, const PlannerTrainResult& r, const std::str
   if (FileExists(a.data_dir + "/manifest.json")) {
     const auto m = ReadJsonFile(a.data_dir + "/manifest.json");
     if (m.contains("seed")) data["benchmark_seed"] = m["seed"];
+    // What `safevln gen benchmark` needs to rebuild the training houses.
+    for (const char* key : {"houses_train", "paths_per_house_train", "houses_train_aug",
+                            "paths_per_house_train_aug"}) {
+      if (m.contains("config") && m["config"].contains(key)) data[key] = m["config"][key];
+    }
   }
   WriteJsonFile(d + "/manifest.json",
                 {{"command", command},
@@ -270,7 +295,14 @@ void AddTrainAgent(CLI::App& app) {
   c->add_option("--max-train-episodes", a->max_train_episodes,
                 "Only the first N train episodes by id (0 = all)")
       ->capture_default_str();
-  c->add_option("--rgb-max-houses", a->rgb_max_houses, "RGB pretraining houses (0 = all)")
+  c->add_option("--rgb-max-houses", a->rgb_max_houses,
+                "RGB pretraining houses from the training splits (0 = all)")
+      ->capture_default_str();
+  c->add_option("--rgb-panoramas", a->rgb_data.panoramas_per_viewpoint,
+                "RGB pretraining panoramas per viewpoint (random yaws)")
+      ->capture_default_str();
+  c->add_option("--rgb-views", a->rgb_data.views_per_viewpoint,
+                "RGB pretraining views kept per panorama")
       ->capture_default_str();
   c->add_option("--seed", a->train.seed, "")->capture_default_str();
   c->add_option("--threads", a->train.threads, "Rollout and validation workers")
