@@ -1,5 +1,7 @@
 #include "safevln/agent/dynamic_obstacles.h"
 
+#include <cmath>
+
 #include "safevln/agent/controller.h"
 #include "safevln/core/error.h"
 
@@ -28,6 +30,7 @@ void DynamicObstacleInjector::Reset(Simulator& sim) {
     if (e.obstacle_id >= 0) sim.RemoveObstacle(e.obstacle_id);
   }
   events_.clear();
+  unreachable_skips_ = 0;
   if (config_.enabled && config_.mode == DynamicMode::kPhysical &&
       !sim.navmesh().CanEditObstacles()) {
     ThrowInput("", "--dynamic-mode",
@@ -51,8 +54,16 @@ std::optional<DynamicEvent> DynamicObstacleInjector::OnSelect(Simulator& sim, Rn
   e.position = waypoint;
   if (config_.mode == DynamicMode::kPhysical) {
     const Vec3f base = waypoint - Vec3f(0.0f, config_.base_drop_m, 0.0f);
+    const bool reachable_before =
+        std::isfinite(sim.navmesh().GeodesicDistance(agent_position, goal));
     e.obstacle_id = sim.AddObstacle(NavObstacle::Cylinder(base, config_.radius_m,
                                                           config_.height_m + config_.base_drop_m));
+    if (config_.keep_goal_reachable && reachable_before &&
+        !std::isfinite(sim.navmesh().GeodesicDistance(agent_position, goal))) {
+      sim.RemoveObstacle(e.obstacle_id);
+      ++unreachable_skips_;
+      return std::nullopt;
+    }
   }
   events_.push_back(e);
   return e;

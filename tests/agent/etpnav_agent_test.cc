@@ -267,6 +267,44 @@ TEST(DynamicObstacleInjector, NeverBlocksNearTheGoal) {
   EXPECT_TRUE(sim.navmesh().IsNavigable(wp));
 }
 
+// Two 3 x 3 m rooms joined by a 0.6 m door in the wall at z = 0 (door x in [-0.3, 0.3]).
+Mesh TwoRoomsWithDoor() {
+  Mesh m = Room(-1.5f, -3.0f, 1.5f, 3.0f);
+  AddSolid(&m, Aabb::Of(-1.5f, 0, -0.05f, -0.3f, 2.5f, 0.05f), "wall");
+  AddSolid(&m, Aabb::Of(0.3f, 0, -0.05f, 1.5f, 2.5f, 0.05f), "wall");
+  return m;
+}
+
+TEST(DynamicObstacleInjector, NeverCutsTheAgentOffFromTheGoal) {
+  const Mesh house = TwoRoomsWithDoor();
+  Simulator sim(house, NavMesh::Build(house));
+  const Vec3f agent = *sim.navmesh().Snap(Vec3f(0, 0, 2.0f));
+  const Vec3f goal = *sim.navmesh().Snap(Vec3f(0, 0, -2.5f));
+  const Vec3f door = *sim.navmesh().Snap(Vec3f(0, 0, 0.2f));
+  const Vec3f open = *sim.navmesh().Snap(Vec3f(-0.8f, 0, 1.0f));
+  ASSERT_TRUE(std::isfinite(sim.navmesh().GeodesicDistance(agent, goal)));
+  DynamicObstacleConfig c;
+  c.enabled = true;
+  c.probability = 1.0;
+  for (bool keep : {true, false}) {
+    c.keep_goal_reachable = keep;
+    DynamicObstacleInjector inj(c);
+    inj.Reset(sim);
+    Rng rng(1);
+    // A person in the doorway seals the goal room: with the guard the event does not fire and
+    // nothing is left in the scene.
+    EXPECT_EQ(inj.OnSelect(sim, rng, door, agent, goal).has_value(), !keep);
+    EXPECT_EQ(inj.unreachable_skips(), keep ? 1 : 0);
+    EXPECT_EQ(std::isfinite(sim.navmesh().GeodesicDistance(agent, goal)), keep);
+    inj.Reset(sim);
+    // In the open part of the room the goal stays reachable, so the event fires either way.
+    EXPECT_TRUE(inj.OnSelect(sim, rng, open, agent, goal).has_value());
+    EXPECT_FALSE(sim.navmesh().IsNavigable(open));
+    EXPECT_TRUE(std::isfinite(sim.navmesh().GeodesicDistance(agent, goal)));
+    inj.Reset(sim);
+  }
+}
+
 TEST(SafeVlnMode, ParsesItsNames) {
   for (const char* s : {"off", "mask", "reselect", "full"}) {
     ASSERT_TRUE(ParseSafeVlnMode(s));

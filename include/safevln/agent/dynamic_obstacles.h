@@ -31,6 +31,10 @@ struct DynamicObstacleConfig {
   // The cylinder base is sunk this far below the waypoint height (the navmesh surface lies up
   // to a cell height above the floor) so no gap shows under it.
   float base_drop_m = 0.2f;
+  // kPhysical: an obstacle that would cut the agent off from the goal (a person standing in
+  // the only doorway) is taken away again and the event does not fire. Otherwise the episode
+  // becomes impossible for any agent and D-C SR measures the obstacle, not the navigator.
+  bool keep_goal_reachable = true;
   void Validate() const;  // throws ConfigError
 };
 
@@ -50,11 +54,14 @@ class DynamicObstacleInjector {
                                        const Vec3f& agent_position, const Vec3f& goal);
 
   const std::vector<DynamicEvent>& events() const { return events_; }
+  // Events dropped by keep_goal_reachable in this episode.
+  int unreachable_skips() const { return unreachable_skips_; }
   const DynamicObstacleConfig& config() const { return config_; }
 
  private:
   DynamicObstacleConfig config_;
   std::vector<DynamicEvent> events_;
+  int unreachable_skips_ = 0;
 };
 
 }  // namespace safevln
