@@ -1,6 +1,7 @@
 // `safevln demo`: the main job. Without and with Safe-VLN, with and without 10 % dynamic
-// obstacles, on the first N val_unseen episodes of the default benchmark (generated on first
-// use); `--quick` runs the small simulator demo (panorama + oracle point-goal episodes).
+// obstacles, on the val_unseen episodes (all by default) of the default benchmark (generated
+// on first use); `--quick` runs the small simulator demo (panorama + oracle point-goal
+// episodes).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -43,8 +44,12 @@ DemoRun MakeRun(const DemoArgs& d, const std::string& safe_vln, double dynamic) 
   r.name = safe_vln + (dynamic > 0 ? "+dynamic" : "");
   r.factory = AgentByName(a);
   r.run = a.run;
-  r.meta = {{"agent", "etpnav"}, {"safe_vln", safe_vln}, {"dynamic", dynamic},
-            {"split", a.split}, {"max_episodes", a.run.max_episodes}, {"seed", a.run.seed},
+  r.meta = {{"agent", "etpnav"},
+            {"safe_vln", safe_vln},
+            {"dynamic", dynamic},
+            {"split", a.split},
+            {"max_episodes", a.run.max_episodes},
+            {"seed", a.run.seed},
             {"threads", a.run.num_threads}};
   return r;
 }
@@ -66,26 +71,31 @@ void RunMain(const DemoArgs& d) {
 void RunQuick(const DemoArgs& d) {
   const nlohmann::json report = RunDemo(d.quick_cfg, true);
   std::printf("%s\n", DemoTable(report).c_str());
-  std::printf("wrote %s/{metrics.json,metrics.csv,episodes.json,config.json,"
-              "house_topdown.png,panorama_*.png}\n", d.quick_cfg.out_dir.c_str());
+  std::printf(
+      "wrote %s/{metrics.json,metrics.csv,episodes.json,config.json,"
+      "house_topdown.png,panorama_*.png}\n",
+      d.quick_cfg.out_dir.c_str());
 }
 
 void AddDemo(CLI::App& app) {
   auto d = std::make_shared<DemoArgs>();
-  d->eval.run.max_episodes = 60;
+  d->eval.run.max_episodes = -1;  // all 360 val_unseen episodes: about 3 minutes on 2 cores
   d->eval.run.seed = 1;
   CLI::App* c = app.add_subcommand(
-      "demo", "The paper's comparison on the default benchmark: the ETPNav-style agent without "
-              "and with Safe-VLN (mask + re-selection), with and without dynamic obstacles; "
-              "prints the safety table and paired comparisons and writes trajectory PNGs");
+      "demo",
+      "The paper's comparison on the default benchmark: the ETPNav-style agent without "
+      "and with Safe-VLN (mask + re-selection), with and without dynamic obstacles; "
+      "prints the safety table and paired comparisons and writes trajectory PNGs");
   c->add_option("--split", d->eval.split, "Benchmark split")->capture_default_str();
   c->add_option("--data-dir", d->eval.data_dir, "Benchmark root (generated when missing)")
       ->capture_default_str();
   c->add_option("--max-episodes", d->eval.run.max_episodes, "First N episodes (by id); -1 = all")
       ->capture_default_str();
   c->add_option("--threads", d->eval.run.num_threads, "Worker threads")->capture_default_str();
-  c->add_option("--seed", d->eval.run.seed, "Seed (dynamic obstacles, tryout)")->capture_default_str();
-  c->add_option("--dynamic", d->dynamic, "Dynamic-obstacle probability of the dynamic runs (0 = skip)")
+  c->add_option("--seed", d->eval.run.seed, "Seed (dynamic obstacles, tryout)")
+      ->capture_default_str();
+  c->add_option("--dynamic", d->dynamic,
+                "Dynamic-obstacle probability of the dynamic runs (0 = skip)")
       ->capture_default_str();
   c->add_option("--out", d->demo.out_dir, "Output directory")->capture_default_str();
   c->add_option("--pictures", d->demo.pictures, "Episodes drawn as PNG")->capture_default_str();

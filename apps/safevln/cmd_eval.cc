@@ -5,11 +5,11 @@
 #include "eval_args.h"
 #include "safevln/agent/etpnav_agent.h"
 #include "safevln/agent/learned_planner.h"
-#include "safevln/eval/waypoint_eval.h"
-#include "safevln/nn/waypoint_model.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/eval/episode_viz.h"
+#include "safevln/eval/waypoint_eval.h"
+#include "safevln/nn/waypoint_model.h"
 
 namespace safevln::cli {
 
@@ -64,8 +64,9 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
   c->add_option("--threads", a.run.num_threads, "Worker threads")->capture_default_str();
   c->add_option("--seed", a.run.seed, "Seed of agent randomness")->capture_default_str();
   c->add_option("--max-episodes", a.run.max_episodes, "Only the first N episodes (by id)");
-  c->add_flag("--no-sliding", [&a](int64_t) { a.run.sim.allow_sliding = false; },
-              "Stop at walls instead of sliding (RxR-CE)");
+  c->add_flag(
+      "--no-sliding", [&a](int64_t) { a.run.sim.allow_sliding = false; },
+      "Stop at walls instead of sliding (RxR-CE)");
 }
 
 LoadedEpisodes LoadEvalEpisodes(const EvalArgs& a) {
@@ -82,8 +83,9 @@ LoadedEpisodes LoadEvalEpisodes(const EvalArgs& a) {
     out.source = a.data_dir + "/" + a.split + "/" + a.split + ".json.gz";
     out.scenes.scenes_dir = a.data_dir;
     if (!FileExists(out.source)) {
-      ThrowInput(out.source, "--split", "episode file not found; run `safevln gen benchmark --out " +
-                 a.data_dir + "` first or pass --episodes FILE --scenes-dir DIR");
+      ThrowInput(out.source, "--split",
+                 "episode file not found; run `safevln gen benchmark --out " + a.data_dir +
+                     "` first or pass --episodes FILE --scenes-dir DIR");
     }
     const std::string auto_gt = a.data_dir + "/" + a.split + "/" + a.split + "_gt.json.gz";
     if (gt_path.empty() && FileExists(auto_gt)) gt_path = auto_gt;
@@ -106,13 +108,13 @@ EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
   EtpNavConfig c;
   const auto mode = ParseSafeVlnMode(e.safe_vln);
   if (!mode) {
-    ThrowInput("", "--safe-vln", "unknown value '" + e.safe_vln +
-               "' (expected off, mask, reselect or full)");
+    ThrowInput("", "--safe-vln",
+               "unknown value '" + e.safe_vln + "' (expected off, mask, reselect or full)");
   }
   c.safe_vln = *mode;
   if (e.dynamic_mode != "physical" && e.dynamic_mode != "logical") {
-    ThrowInput("", "--dynamic-mode", "unknown value '" + e.dynamic_mode +
-               "' (expected physical or logical)");
+    ThrowInput("", "--dynamic-mode",
+               "unknown value '" + e.dynamic_mode + "' (expected physical or logical)");
   }
   c.dynamic.mode = e.dynamic_mode == "physical" ? DynamicMode::kPhysical : DynamicMode::kLogical;
   if (e.dynamic >= 0.0) {
@@ -131,8 +133,8 @@ EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
   c.occupancy.use_3d = e.lidar != "2d";
   const auto controller = ParseLowLevelController(e.controller);
   if (!controller) {
-    ThrowInput("", "--controller", "unknown value '" + e.controller +
-               "' (expected straight or jps)");
+    ThrowInput("", "--controller",
+               "unknown value '" + e.controller + "' (expected straight or jps)");
   }
   c.low_level = *controller;
   if (!(e.delta >= 0.0f)) ThrowInput("", "--delta", "must be >= 0");
@@ -154,9 +156,9 @@ HeatmapPredictorFactory WaypointSourceFromArgs(const EtpNavArgs& e) {
     ThrowInput("", "--waypoints",
                "unknown value '" + e.waypoints + "' (expected learned, geometric or auto)");
   }
-  const bool learned =
-      e.waypoints == "learned" ||
-      (e.waypoints == "auto" && (!e.waypoint_model.empty() || FileExists(DefaultWaypointModelPath())));
+  const bool learned = e.waypoints == "learned" ||
+                       (e.waypoints == "auto" &&
+                        (!e.waypoint_model.empty() || FileExists(DefaultWaypointModelPath())));
   if (!learned) return {};
   const std::shared_ptr<const WaypointPredictor> model = LoadWaypointModel(e.waypoint_model);
   return [model]() -> std::unique_ptr<HeatmapPredictor> {
@@ -167,8 +169,8 @@ HeatmapPredictorFactory WaypointSourceFromArgs(const EtpNavArgs& e) {
 AgentFactory AgentByName(EvalArgs& a) {
   if (a.agent != "etpnav") {
     if (!MakeBaselineAgent(a.agent)) {
-      ThrowInput("", "--agent", "unknown agent '" + a.agent +
-                 "' (expected oracle, random, forward or etpnav)");
+      ThrowInput("", "--agent",
+                 "unknown agent '" + a.agent + "' (expected oracle, random, forward or etpnav)");
     }
     return AgentByName(a.agent);
   }
@@ -178,8 +180,8 @@ AgentFactory AgentByName(EvalArgs& a) {
     ThrowInput("", "--planner",
                "unknown value '" + planner + "' (expected learned, teacher or auto)");
   }
-  const std::string dir = a.etpnav.agent_model.empty() ? DefaultAgentModelDir()
-                                                       : a.etpnav.agent_model;
+  const std::string dir =
+      a.etpnav.agent_model.empty() ? DefaultAgentModelDir() : a.etpnav.agent_model;
   const HeatmapPredictorFactory waypoints = WaypointSourceFromArgs(a.etpnav);
   SetTorchThreads(1);  // the runner parallelises over episodes
   if (planner == "learned" || (planner == "auto" && LearnedAgentModelsExist(dir))) {
@@ -209,12 +211,14 @@ void AddEval(CLI::App& app) {
     const AgentFactory factory = AgentByName(*a);
     const LoadedEpisodes eps = LoadEvalEpisodes(*a);
     a->run.progress = !*json;
-    const RunResult run = RunEpisodes(eps.file, eps.gt ? &*eps.gt : nullptr, eps.scenes, factory,
-                                      a->run);
+    const RunResult run =
+        RunEpisodes(eps.file, eps.gt ? &*eps.gt : nullptr, eps.scenes, factory, a->run);
     const std::string name = a->episodes.empty() ? a->split : "episodes";
     const std::string dir = out->empty() ? "out/eval/" + name + "_" + a->agent : *out;
-    const nlohmann::json meta = {{"agent", a->agent}, {"episodes_file", eps.source},
-                                 {"gt", eps.gt.has_value()}, {"seed", a->run.seed},
+    const nlohmann::json meta = {{"agent", a->agent},
+                                 {"episodes_file", eps.source},
+                                 {"gt", eps.gt.has_value()},
+                                 {"seed", a->run.seed},
                                  {"threads", a->run.num_threads},
                                  {"sliding", a->run.sim.allow_sliding},
                                  {"max_episodes", a->run.max_episodes}};
@@ -238,8 +242,8 @@ void AddEval(CLI::App& app) {
     }
     std::printf("%s\n", MetricsTable({{a->agent + " / " + name, run.mean}}).c_str());
     if (!run.agent_means.empty()) {
-      std::printf("%s\n", SafetyTable({{a->agent + " / " + name, run.mean, run.agent_means}})
-                               .c_str());
+      std::printf("%s\n",
+                  SafetyTable({{a->agent + " / " + name, run.mean, run.agent_means}}).c_str());
     }
     std::printf("%zu episodes in %.1f s on %d threads (%.1f episodes/s); wrote %s/\n",
                 run.episodes.size(), run.seconds, run.num_threads,
@@ -260,8 +264,8 @@ void AddVizEpisode(CLI::App& app) {
   c->callback([a, id, png] {
     const AgentFactory factory = AgentByName(*a);
     const LoadedEpisodes eps = LoadEvalEpisodes(*a);
-    const EpisodeResult r = VisualizeEpisode(eps.file, *id, eps.gt ? &*eps.gt : nullptr,
-                                             eps.scenes, factory, a->run, *png);
+    const EpisodeResult r = VisualizeEpisode(eps.file, *id, eps.gt ? &*eps.gt : nullptr, eps.scenes,
+                                             factory, a->run, *png);
     std::printf("episode %d (%s): success %.0f, NE %.2f m, TL %.2f m, %d collisions; wrote %s\n",
                 r.episode_id, a->agent.c_str(), r.metrics.success, r.metrics.distance_to_goal,
                 r.metrics.path_length, static_cast<int>(r.metrics.collisions), png->c_str());

@@ -62,9 +62,11 @@ nlohmann::json HouseSource(const HouseArgs& a, const std::string& split) {
     return j;
   }
   const bool train = split == "train";
-  return {{"generated", true}, {"split", train ? "train" : "val"},
+  return {{"generated", true},
+          {"split", train ? "train" : "val"},
           {"count", train ? a.houses_train : a.houses_val},
-          {"seed", DeriveSeed(a.house_seed, train ? 1 : 2)}, {"house_config", "default"}};
+          {"seed", DeriveSeed(a.house_seed, train ? 1 : 2)},
+          {"house_config", "default"}};
 }
 
 std::vector<WaypointHouse> LoadHouses(const HouseArgs& a, const std::string& split) {
@@ -74,8 +76,7 @@ std::vector<WaypointHouse> LoadHouses(const HouseArgs& a, const std::string& spl
   g.count = src["count"].get<int>();
   g.seed = src["seed"].get<uint64_t>();
   std::fprintf(stderr, "no benchmark split %s in %s: generating %d houses (seed %llu)\n",
-               split.c_str(), a.data_dir.c_str(), g.count,
-               static_cast<unsigned long long>(g.seed));
+               split.c_str(), a.data_dir.c_str(), g.count, static_cast<unsigned long long>(g.seed));
   return GenerateWaypointHouses(g);
 }
 
@@ -126,8 +127,7 @@ void AddTrainWaypoint(CLI::App& app) {
   AddHouseFlags(c, a->houses);
   WaypointTrainConfig& t = a->train;
   c->add_option("--out", t.out_dir, "Output directory")->capture_default_str();
-  c->add_option("--cache-dir", a->cache_dir, "Where sample caches are kept")
-      ->capture_default_str();
+  c->add_option("--cache-dir", a->cache_dir, "Where sample caches are kept")->capture_default_str();
   c->add_option("--epochs", t.epochs, "Predictor epochs")->capture_default_str();
   c->add_option("--pretrain-epochs", t.pretrain_epochs, "Depth-encoder pretraining epochs")
       ->capture_default_str();
@@ -135,8 +135,7 @@ void AddTrainWaypoint(CLI::App& app) {
   c->add_option("--lr", t.lr, "AdamW learning rate (cosine decay)")->capture_default_str();
   c->add_option("--seed", t.seed, "Seed (weights, data order)")->capture_default_str();
   c->add_option("--threads", t.threads, "Torch threads")->capture_default_str();
-  c->add_option("--resolution", a->data.resolution, "Depth view resolution")
-      ->capture_default_str();
+  c->add_option("--resolution", a->data.resolution, "Depth view resolution")->capture_default_str();
   c->add_option("--yaws", a->data.yaws_per_viewpoint, "Rendered yaws per viewpoint")
       ->capture_default_str();
   c->add_option("--jitter", a->data.jitter_m, "Viewpoint jitter (m) of extra yaws")
@@ -152,12 +151,14 @@ void AddTrainWaypoint(CLI::App& app) {
   c->add_option("--embedding", t.model.embedding_dim, "Depth embedding size")
       ->capture_default_str();
   c->add_flag("--freeze-encoder", t.freeze_encoder, "Freeze the pretrained depth encoder");
-  c->add_flag("--no-rotate", [a](int64_t) { a->train.rotate_augment = false; },
-              "No yaw augmentation by whole views");
+  c->add_flag(
+      "--no-rotate", [a](int64_t) { a->train.rotate_augment = false; },
+      "No yaw augmentation by whole views");
   c->add_option("--loss", a->loss, "mse (reference) | ce (soft-target cross-entropy)")
       ->capture_default_str();
   c->add_flag("--resume", t.resume, "Continue from <out>/state.json");
-  c->add_flag("--no-progress", [a](int64_t) { a->train.progress = false; }, "No progress bar");
+  c->add_flag(
+      "--no-progress", [a](int64_t) { a->train.progress = false; }, "No progress bar");
   c->add_option("--export", a->export_dir,
                 "Copy best.ckpt to DIR/waypoint.ckpt and write DIR/manifest.json");
   c->callback([a, c] {
@@ -184,8 +185,8 @@ void AddTrainWaypoint(CLI::App& app) {
     const WaypointDataset val_data = cache(val_split, vc);
     const auto val_houses = LoadHouses(a->houses, val_split);
     std::fprintf(stderr, "train samples %zu (%zu houses), val samples %zu (%zu houses)\n",
-                 train_data.samples.size(), train_data.house_names.size(),
-                 val_data.samples.size(), val_data.house_names.size());
+                 train_data.samples.size(), train_data.house_names.size(), val_data.samples.size(),
+                 val_data.house_names.size());
     const WaypointValidator validate = [&](const WaypointPredictor& m) {
       return ValidateOnDataset(m, val_data, val_houses).ToJson();
     };
@@ -247,8 +248,10 @@ void AddEvalWaypoint(CLI::App& app) {
                 "none|2d@1.0|2d@1.5|3d@1.0|3d@1.5|2d+3d, optionally with ,c=<clearance m> "
                 "(configuration-space mask); repeatable")
       ->capture_default_str();
-  c->add_option("--noise", a->noise, "Reconstruction noise of the rendered mesh: none|low|"
-                "medium|high (repeatable)")->capture_default_str();
+  c->add_option("--noise", a->noise,
+                "Reconstruction noise of the rendered mesh: none|low|"
+                "medium|high (repeatable)")
+      ->capture_default_str();
   c->add_option("--delta", a->delta, "Mask weight delta")->capture_default_str();
   c->add_flag("--sweep", a->sweep, "Sweep delta over 1e-6 .. 1e-2 (CSV + PNG in --out)");
   c->add_option("--out", a->out, "Output directory (CSV, JSON, PNG)")->capture_default_str();
@@ -261,7 +264,8 @@ void AddEvalWaypoint(CLI::App& app) {
     for (const auto& m : a->masks) cfg.masks.push_back(ParseMaskSpec(m));
     if (a->sweep) {
       cfg.deltas.clear();
-      for (int i = 0; i <= 8; ++i) cfg.deltas.push_back(static_cast<float>(std::pow(10.0, -6 + 0.5 * i)));
+      for (int i = 0; i <= 8; ++i)
+        cfg.deltas.push_back(static_cast<float>(std::pow(10.0, -6 + 0.5 * i)));
     } else {
       cfg.deltas = {a->delta};
     }
@@ -300,12 +304,12 @@ void AddEvalWaypoint(CLI::App& app) {
       // The paper's delta figure: W-C and target distance against delta, one line per
       // (predictor, mask, noise).
       std::vector<PlotSeries> wc, dist;
-      const uint8_t colours[6][3] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44},
-                                     {214, 39, 40}, {148, 103, 189}, {140, 86, 75}};
+      const uint8_t colours[6][3] = {{31, 119, 180}, {255, 127, 14},  {44, 160, 44},
+                                     {214, 39, 40},  {148, 103, 189}, {140, 86, 75}};
       for (size_t i = 0; i < rows.size(); i += cfg.deltas.size()) {
         PlotSeries s;
-        s.label = rows[i].predictor + " " + rows[i].mask + (rows[i].noise == "none" ? "" :
-                  " " + rows[i].noise);
+        s.label = rows[i].predictor + " " + rows[i].mask +
+                  (rows[i].noise == "none" ? "" : " " + rows[i].noise);
         const auto* col = colours[(i / cfg.deltas.size()) % 6];
         std::copy(col, col + 3, s.rgb);
         PlotSeries d = s;
@@ -334,8 +338,7 @@ void AddEvalWaypoint(CLI::App& app) {
       std::printf("%s\n", j.dump().c_str());
     } else {
       std::printf("%s", WaypointEvalTable(rows).c_str());
-      std::printf("%zu houses of %s; wrote %s/\n", houses.size(), a->split.c_str(),
-                  a->out.c_str());
+      std::printf("%zu houses of %s; wrote %s/\n", houses.size(), a->split.c_str(), a->out.c_str());
     }
     throw CLI::Success();  // `eval`'s own callback (episodes) must not run after us
   });

@@ -14,18 +14,18 @@ namespace safevln::cli {
 
 // Flags of `--agent etpnav`, parsed into EtpNavConfig by AgentByName.
 struct EtpNavArgs {
-  std::string safe_vln = "off";       // off | mask | reselect | full
-  double dynamic = -1.0;              // --dynamic P; < 0 = no dynamic obstacles
+  std::string safe_vln = "off";           // off | mask | reselect | full
+  double dynamic = -1.0;                  // --dynamic P; < 0 = no dynamic obstacles
   std::string dynamic_mode = "physical";  // physical | logical
   float lidar_height = 1.0f;
-  std::string lidar = "2d";           // 2d | 3d | 2d+3d (the LiDAR scans fused into the mask)
+  std::string lidar = "2d";             // 2d | 3d | 2d+3d (the LiDAR scans fused into the mask)
   std::string controller = "straight";  // straight | jps (the "ETPNav w/ JPS" row)
   float delta = 1e-4f;
   float mask_clearance = 0.0f;  // m; > 0 = configuration-space mask
   float stall_arrive = -1.0f;   // m; < 0 = the ReselectionConfig default
   // learned | teacher | auto (= learned when the model directory holds the models).
   std::string planner = "auto";
-  std::string agent_model;  // learned planner models (default: DefaultAgentModelDir())
+  std::string agent_model;         // learned planner models (default: DefaultAgentModelDir())
   std::string waypoints = "auto";  // learned | geometric | auto (learned when the model exists)
   std::string waypoint_model;      // default: DefaultWaypointModelPath()
 };

@@ -47,8 +47,8 @@ std::optional<DynamicEvent> DynamicObstacleInjector::OnSelect(Simulator& sim, Rn
   const bool fire = rng.Bernoulli(config_.probability);
   if (!fire) return std::nullopt;
   if ((waypoint - goal).norm() < config_.min_goal_distance_m) return std::nullopt;
-  const float keep_out = config_.radius_m + sim.navmesh().settings().agent_radius +
-                         config_.agent_clearance_m;
+  const float keep_out =
+      config_.radius_m + sim.navmesh().settings().agent_radius + config_.agent_clearance_m;
   if (PlanarDistance(waypoint, agent_position) < keep_out) return std::nullopt;
   DynamicEvent e;
   e.position = waypoint;
@@ -56,8 +56,8 @@ std::optional<DynamicEvent> DynamicObstacleInjector::OnSelect(Simulator& sim, Rn
     const Vec3f base = waypoint - Vec3f(0.0f, config_.base_drop_m, 0.0f);
     const bool reachable_before =
         std::isfinite(sim.navmesh().GeodesicDistance(agent_position, goal));
-    e.obstacle_id = sim.AddObstacle(NavObstacle::Cylinder(base, config_.radius_m,
-                                                          config_.height_m + config_.base_drop_m));
+    e.obstacle_id = sim.AddObstacle(
+        NavObstacle::Cylinder(base, config_.radius_m, config_.height_m + config_.base_drop_m));
     if (config_.keep_goal_reachable && reachable_before &&
         !std::isfinite(sim.navmesh().GeodesicDistance(agent_position, goal))) {
       sim.RemoveObstacle(e.obstacle_id);

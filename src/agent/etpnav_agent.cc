@@ -32,10 +32,14 @@ bool TryoutEnabled(TryoutMode m, const Simulator& sim) {
 
 const char* SafeVlnModeName(SafeVlnMode m) {
   switch (m) {
-    case SafeVlnMode::kOff: return "off";
-    case SafeVlnMode::kMask: return "mask";
-    case SafeVlnMode::kReselect: return "reselect";
-    case SafeVlnMode::kFull: return "full";
+    case SafeVlnMode::kOff:
+      return "off";
+    case SafeVlnMode::kMask:
+      return "mask";
+    case SafeVlnMode::kReselect:
+      return "reselect";
+    case SafeVlnMode::kFull:
+      return "full";
   }
   return "off";
 }
@@ -52,8 +56,8 @@ std::optional<LowLevelController> ParseLowLevelController(const std::string& s) 
 }
 
 std::optional<SafeVlnMode> ParseSafeVlnMode(const std::string& s) {
-  for (SafeVlnMode m : {SafeVlnMode::kOff, SafeVlnMode::kMask, SafeVlnMode::kReselect,
-                        SafeVlnMode::kFull}) {
+  for (SafeVlnMode m :
+       {SafeVlnMode::kOff, SafeVlnMode::kMask, SafeVlnMode::kReselect, SafeVlnMode::kFull}) {
     if (s == SafeVlnModeName(m)) return m;
   }
   return std::nullopt;
@@ -113,8 +117,7 @@ void EtpNavAgent::Reset(Simulator& sim, const EpisodeContext& ctx) {
     local.goal_radius_m = config_.jps.goal_radius_m;
     local.max_actions_per_leg = config_.jps.max_actions;
     controller_.SetLocalPlanner(
-        [this](const AgentState& now, const Vec3f& target) { return JpsAim(now, target); },
-        local);
+        [this](const AgentState& now, const Vec3f& target) { return JpsAim(now, target); }, local);
   }
   jps_ms_ = 0.0;
   stall_.Reset();
@@ -219,9 +222,8 @@ void EtpNavAgent::Decide(Simulator& sim) {
   Stopwatch watch;
   const bool fuse = MaskOn(config_.safe_vln);
   const PanoramaConfig& rig = sim.config().panorama;
-  const WaypointProposal prop = ProposeWaypoints(*predictor_, pano, rig, s.position, yaw,
-                                                 fuse && mask ? &*mask : nullptr,
-                                                 config_.waypoints);
+  const WaypointProposal prop = ProposeWaypoints(
+      *predictor_, pano, rig, s.position, yaw, fuse && mask ? &*mask : nullptr, config_.waypoints);
   graph_.UpdateCurrent(s.position, MeanEmbedding(prop.view_embeddings), planning_steps_);
   std::vector<CandidateObservation> obs;
   for (const WaypointCandidate& c : prop.candidates) {
@@ -274,7 +276,8 @@ void EtpNavAgent::Decide(Simulator& sim) {
   // Evaluation only (privileged navmesh), outside the timed section.
   if (!prop.candidates.empty()) {
     int bad = 0;
-    for (const WaypointCandidate& c : prop.candidates) bad += !sim.navmesh().IsNavigable(c.position);
+    for (const WaypointCandidate& c : prop.candidates)
+      bad += !sim.navmesh().IsNavigable(c.position);
     const double wc = static_cast<double>(bad) / prop.candidates.size();
     decisions_.back().waypoint_collision = wc;
     wc_sum_ += wc;
@@ -422,7 +425,7 @@ nlohmann::json EtpNavAgent::EpisodeStats() const {
   j["controller"] = LowLevelControllerName(config_.low_level);
   j["planner"] = planner_->Name();
   j["waypoints"] = predictor_->Name();
-  j["dynamic_mode"] = !config_.dynamic.enabled ? "none"
+  j["dynamic_mode"] = !config_.dynamic.enabled                         ? "none"
                       : config_.dynamic.mode == DynamicMode::kPhysical ? "physical"
                                                                        : "logical";
   return j;

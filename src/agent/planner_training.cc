@@ -313,7 +313,7 @@ PlannerTrainResult TrainLearnedPlanner(const EpisodeFile& train, const std::stri
     SetTorchThreads(config.torch_threads > 0 ? config.torch_threads : config.threads);
     nlohmann::json epochs = nlohmann::json::array();
     const int num_epochs = round == 0 && config.first_round_epochs > 0 ? config.first_round_epochs
-                                                                   : config.epochs_per_round;
+                                                                       : config.epochs_per_round;
     for (int e = 0; e < num_epochs; ++e) {
       const uint64_t seed = DeriveSeed(config.seed, 1000 + 100 * static_cast<uint64_t>(round) + e);
       const PlannerEpochStats es = trainer.TrainEpoch(buffer, seed, config.progress);

@@ -61,7 +61,8 @@ std::vector<HouseJob> PlanHouses(const BenchmarkConfig& c) {
   if (c.tiny)
     jobs.push_back({"tiny_000", DeriveSeed(c.seed, kTinyHouseIndex), {{4, c.paths_tiny}}});
   for (int k = 0; k < c.houses_train_aug; ++k) {
-    jobs.push_back({HouseName("aug", k), DeriveSeed(c.seed, kAugHouseIndex + static_cast<uint64_t>(k)),
+    jobs.push_back({HouseName("aug", k),
+                    DeriveSeed(c.seed, kAugHouseIndex + static_cast<uint64_t>(k)),
                     {{kTrainAugSplit, c.paths_per_house_train_aug}}});
   }
   return jobs;

@@ -58,7 +58,8 @@ MaskSpec ParseMaskSpec(const std::string& text) {
     sensors = text.substr(0, comma);
   }
   if (sensors == "none") {
-    if (comma != std::string::npos) throw ConfigError("mask", "'" + text + "': none has no clearance");
+    if (comma != std::string::npos)
+      throw ConfigError("mask", "'" + text + "': none has no clearance");
     return m;
   }
   std::string rest = sensors == "2d+3d" ? "2d@1.0+3d@1.0" : sensors;
@@ -82,10 +83,14 @@ MaskSpec ParseMaskSpec(const std::string& text) {
 }
 
 nlohmann::json WaypointMetrics::ToJson() const {
-  return {{"viewpoints", viewpoints}, {"candidates", candidates},
-          {"waypoint_collision", waypoint_collision}, {"open_space", open_space},
-          {"target_to_prediction_m", target_to_prediction_m}, {"chamfer_m", chamfer_m},
-          {"hausdorff_m", hausdorff_m}, {"p_o", p_o}};
+  return {{"viewpoints", viewpoints},
+          {"candidates", candidates},
+          {"waypoint_collision", waypoint_collision},
+          {"open_space", open_space},
+          {"target_to_prediction_m", target_to_prediction_m},
+          {"chamfer_m", chamfer_m},
+          {"hausdorff_m", hausdorff_m},
+          {"p_o", p_o}};
 }
 
 WaypointStepScore ScoreWaypoints(const NavMesh& navmesh, const Vec3f& floor, float yaw_rad,
@@ -172,10 +177,8 @@ Heatmap SoftmaxHeatmap(const PolarGrid& logits) {
   return h;
 }
 
-WaypointMetrics ValidateOnDataset(const WaypointPredictor& predictor,
-                                  const WaypointDataset& data,
-                                  const std::vector<WaypointHouse>& houses,
-                                  const NmsConfig& nms) {
+WaypointMetrics ValidateOnDataset(const WaypointPredictor& predictor, const WaypointDataset& data,
+                                  const std::vector<WaypointHouse>& houses, const NmsConfig& nms) {
   SAFEVLN_CHECK(houses.size() == data.house_names.size());
   WaypointMetricsMeter meter;
   constexpr size_t kBatch = 32;
@@ -186,10 +189,9 @@ WaypointMetrics ValidateOnDataset(const WaypointPredictor& predictor,
     const auto logits = predictor.PredictLogitsBatch(panos);
     for (size_t i = lo; i < hi; ++i) {
       const WaypointSample& s = data.samples[i];
-      const auto cands = ExtractCandidates(SoftmaxHeatmap(logits[i - lo]), s.floor, s.yaw_rad,
-                                           nms);
-      meter.Add(ScoreWaypoints(*houses[static_cast<size_t>(s.house)].navmesh, s.floor,
-                               s.yaw_rad, cands, s.targets, s.obstacle_range),
+      const auto cands = ExtractCandidates(SoftmaxHeatmap(logits[i - lo]), s.floor, s.yaw_rad, nms);
+      meter.Add(ScoreWaypoints(*houses[static_cast<size_t>(s.house)].navmesh, s.floor, s.yaw_rad,
+                               cands, s.targets, s.obstacle_range),
                 nullptr);
     }
   }
@@ -246,10 +248,10 @@ std::vector<WaypointEvalRow> EvaluateWaypoints(const std::vector<WaypointHouse>&
   for (size_t hi = 0; hi < houses.size(); ++hi) {
     const WaypointHouse& h = houses[hi];
     Rng noise_rng(DeriveSeed(config.seed, 7000 + hi));
-    const Mesh noisy = level == ReconNoiseLevel::kNone
-                           ? Mesh()
-                           : ApplyReconstructionNoise(h.mesh, ReconNoiseConfig::ForLevel(level),
-                                                      noise_rng);
+    const Mesh noisy =
+        level == ReconNoiseLevel::kNone
+            ? Mesh()
+            : ApplyReconstructionNoise(h.mesh, ReconNoiseConfig::ForLevel(level), noise_rng);
     const RayScene scene(level == ReconNoiseLevel::kNone ? h.mesh : noisy);
     // One sensor per (kind, height) so that "2d@1.0+3d@1.5" fuses two rigs.
     std::vector<std::unique_ptr<OccupancySensor>> s2d(nm), s3d(nm);
@@ -272,8 +274,8 @@ std::vector<WaypointEvalRow> EvaluateWaypoints(const std::vector<WaypointHouse>&
       }
     }
     const int nv = static_cast<int>(h.floor.size());
-    const int limit = config.max_viewpoints_per_house > 0
-                          ? std::min(nv, config.max_viewpoints_per_house) : nv;
+    const int limit =
+        config.max_viewpoints_per_house > 0 ? std::min(nv, config.max_viewpoints_per_house) : nv;
     for (int v = 0; v < limit; ++v) {
       bar.Advance();
       Rng rng(DeriveSeed(DeriveSeed(config.seed, hi), static_cast<uint64_t>(v)));

@@ -185,3 +185,24 @@ TEST_F(RolloutTest, TeacherRolloutsAreLabelledAndDeterministic) {
 
 }  // namespace
 }  // namespace safevln
+
+namespace safevln {
+namespace {
+
+// The committed models are what `safevln demo` loads: they must load together (the planner's
+// input size matches the encoders) and carry the manifest the brief asks for.
+TEST(ShippedAgentModels, LoadTogetherAndCarryAManifest) {
+  const std::string dir = std::string(SAFEVLN_SOURCE_DIR) + "/models/agent";
+  ASSERT_TRUE(LearnedAgentModelsExist(dir)) << dir;
+  const LearnedAgentModels m = LoadLearnedAgentModels(dir);
+  EXPECT_EQ(m.planner->config().embedding_dim, m.view_feature_dim());
+  for (const char* key : {"command", "seed", "data", "git_commit", "validation"}) {
+    EXPECT_TRUE(m.manifest.contains(key)) << key;
+  }
+  EXPECT_TRUE(m.manifest["validation"].contains("metrics"));
+  EXPECT_NE(m.manifest["command"].get<std::string>().find("safevln train agent"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace safevln

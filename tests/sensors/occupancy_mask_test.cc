@@ -63,7 +63,8 @@ TEST(OccupancyMask, ClearanceMarksExactlyTheCellsNearAHit) {
       for (int d = 0; d < 12; ++d) {
         const bool beyond = a == 0 && PolarGrid::RangeOfColumn(d) >= 2.0f;
         const bool near = CellToHit(a, d, 2.0) < c;
-        EXPECT_EQ(m.at(a, d), beyond || near ? -1.0f : 0.0f) << "c " << c << " a " << a << " d " << d;
+        EXPECT_EQ(m.at(a, d), beyond || near ? -1.0f : 0.0f)
+            << "c " << c << " a " << a << " d " << d;
         extra += !beyond && near;
       }
     }

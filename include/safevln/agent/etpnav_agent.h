@@ -148,8 +148,8 @@ class EtpNavAgent : public NavigationAgent {
   Mode mode_ = Mode::kDecide;
   bool stop_after_travel_ = false;
   int target_ghost_ = -1;
-  int target_front_ = -1;  // the front node the route to target_ghost_ passes
-  bool after_stall_ = false;  // the next GoToGhost follows a stall (rule 4)
+  int target_front_ = -1;       // the front node the route to target_ghost_ passes
+  bool after_stall_ = false;    // the next GoToGhost follows a stall (rule 4)
   bool logical_block_ = false;  // the current target failed logically (fires on its last leg)
   int stall_leg_ = -1;
   PlannerInput input_;

@@ -55,12 +55,12 @@ struct PlannerTrainConfig {
   PlannerOptimConfig optim;
   int rounds = 4;
   int epochs_per_round = 3;
-  int first_round_epochs = 0;  // epochs of round 1 (0 = epochs_per_round)
+  int first_round_epochs = 0;       // epochs of round 1 (0 = epochs_per_round)
   int episodes_per_round = 0;       // 0 = all training episodes; else a seeded subset per round
   double teacher_prob_start = 1.0;  // round r uses start * decay^r
   double teacher_prob_decay = 0.5;
   bool mask = false;  // rollouts with Safe-VLN's occupancy mask fused into the waypoints
-  HeatmapPredictorFactory waypoints;  // rollout waypoint source (empty = geometric)
+  HeatmapPredictorFactory waypoints;          // rollout waypoint source (empty = geometric)
   std::string waypoint_source = "geometric";  // its name, for config.json
   uint64_t seed = 1;
   int threads = 2;        // rollout workers

@@ -54,7 +54,7 @@ struct ReselectionConfig {
   // that appeared on the waypoint, or a waypoint just inside furniture); re-selecting from the
   // old node would walk away from it. 0 = off.
   float arrive_within_m = 0.0f;
-  void Validate() const;          // throws ConfigError
+  void Validate() const;  // throws ConfigError
 };
 
 class StallDetector {

@@ -31,12 +31,12 @@ MaskSpec ParseMaskSpec(const std::string& text);  // throws ConfigError(field "m
 
 struct WaypointMetrics {
   int viewpoints = 0;
-  double candidates = 0;              // mean per viewpoint
-  double waypoint_collision = 0;      // W-C: mean per viewpoint of the non-navigable fraction
-  double open_space = 0;              // mean per viewpoint of the open-space fraction
-  double target_to_prediction_m = 0;  // mean over targets of the distance to the nearest pick
+  double candidates = 0;                  // mean per viewpoint
+  double waypoint_collision = 0;          // W-C: mean per viewpoint of the non-navigable fraction
+  double open_space = 0;                  // mean per viewpoint of the open-space fraction
+  double target_to_prediction_m = 0;      // mean over targets of the distance to the nearest pick
   double chamfer_m = 0, hausdorff_m = 0;  // mean over viewpoints with targets and picks
-  double p_o = 0;                     // mean occupied proportion of the mask (0 without)
+  double p_o = 0;                         // mean occupied proportion of the mask (0 without)
   nlohmann::json ToJson() const;
 };
 
@@ -67,8 +67,7 @@ class WaypointMetricsMeter {
 
 // Training-time validation on cached samples (no mask): batched logits -> softmax -> NMS.
 // `houses` must be the houses the dataset was built from (same order as house_names).
-WaypointMetrics ValidateOnDataset(const WaypointPredictor& predictor,
-                                  const WaypointDataset& data,
+WaypointMetrics ValidateOnDataset(const WaypointPredictor& predictor, const WaypointDataset& data,
                                   const std::vector<WaypointHouse>& houses,
                                   const NmsConfig& nms = {});
 
@@ -97,7 +96,7 @@ struct WaypointEvalConfig {
   int depth_resolution = 64;   // predictor rig (camera 1.25 m)
   int lidar_resolution = 128;  // LiDAR rigs
   int render_threads = 2;
-  uint64_t seed = 1;  // agent yaw per viewpoint
+  uint64_t seed = 1;                 // agent yaw per viewpoint
   std::string recon_noise = "none";  // none|low|medium|high: render from a noisy mesh
   int max_viewpoints_per_house = 0;  // 0 = all
   bool progress = true;
