@@ -1,7 +1,7 @@
 // `safevln demo`: the main job. Without and with Safe-VLN, with and without 10 % dynamic
-// obstacles, on the val_unseen episodes (all by default) of the default benchmark (generated
-// on first use); `--quick` runs the small simulator demo (panorama + oracle point-goal
-// episodes).
+// obstacles, and Safe-VLN with the configuration-space mask (full-cspace), on the val_unseen
+// episodes (all by default) of the default benchmark (generated on first use); `--quick` runs
+// the small simulator demo (panorama + oracle point-goal episodes).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -20,6 +20,9 @@ struct DemoArgs {
   EvalArgs eval;
   SafeVlnDemoConfig demo;
   double dynamic = 0.1;
+  // The extra "full-cspace" run: Safe-VLN with the configuration-space mask (0 = skip it).
+  float cspace_clearance = 0.25f;
+  float cspace_delta = 0.01f;
   bool quick = false;
   DemoConfig quick_cfg;
 };
@@ -33,15 +36,20 @@ void EnsureBenchmark(const std::string& data_dir) {
   GenerateBenchmark(cfg);
 }
 
-DemoRun MakeRun(const DemoArgs& d, const std::string& safe_vln, double dynamic) {
+DemoRun MakeRun(const DemoArgs& d, const std::string& safe_vln, double dynamic,
+                float clearance = 0.0f) {
   EvalArgs a = d.eval;
   a.agent = "etpnav";
   a.etpnav.safe_vln = safe_vln;
   a.etpnav.dynamic = dynamic;
+  if (clearance > 0.0f) {
+    a.etpnav.mask_clearance = clearance;
+    a.etpnav.delta = d.cspace_delta;
+  }
   a.run.build_navmesh = dynamic > 0;  // physical obstacles are carved into a built navmesh
   a.run.progress = true;
   DemoRun r;
-  r.name = safe_vln + (dynamic > 0 ? "+dynamic" : "");
+  r.name = safe_vln + (dynamic > 0 ? "+dynamic" : "") + (clearance > 0.0f ? "-cspace" : "");
   r.factory = AgentByName(a);
   r.run = a.run;
   r.meta = {{"agent", "etpnav"},
@@ -50,7 +58,9 @@ DemoRun MakeRun(const DemoArgs& d, const std::string& safe_vln, double dynamic) 
             {"split", a.split},
             {"max_episodes", a.run.max_episodes},
             {"seed", a.run.seed},
-            {"threads", a.run.num_threads}};
+            {"threads", a.run.num_threads},
+            {"delta", a.etpnav.delta},
+            {"mask_clearance", a.etpnav.mask_clearance}};
   return r;
 }
 
@@ -62,6 +72,7 @@ void RunMain(const DemoArgs& d) {
     runs.push_back(MakeRun(d, "off", d.dynamic));
     runs.push_back(MakeRun(d, "full", d.dynamic));
   }
+  if (d.cspace_clearance > 0.0f) runs.push_back(MakeRun(d, "full", 0, d.cspace_clearance));
   std::string report;
   RunSafeVlnDemo(eps.file, eps.gt ? &*eps.gt : nullptr, eps.scenes, runs, d.demo, &report);
   std::printf("%s\nwrote %s/{table.md,summary.json,<run>/,episode_*.png}\n", report.c_str(),
@@ -79,13 +90,14 @@ void RunQuick(const DemoArgs& d) {
 
 void AddDemo(CLI::App& app) {
   auto d = std::make_shared<DemoArgs>();
-  d->eval.run.max_episodes = -1;  // all 360 val_unseen episodes: about 3 minutes on 2 cores
+  d->eval.run.max_episodes = -1;  // all 360 val_unseen episodes: about 2 minutes on 2 cores
   d->eval.run.seed = 1;
   CLI::App* c = app.add_subcommand(
       "demo",
       "The paper's comparison on the default benchmark: the ETPNav-style agent without "
-      "and with Safe-VLN (mask + re-selection), with and without dynamic obstacles; "
-      "prints the safety table and paired comparisons and writes trajectory PNGs");
+      "and with Safe-VLN (mask + re-selection), with and without dynamic obstacles, and "
+      "Safe-VLN with the configuration-space mask; prints the safety table and paired "
+      "comparisons and writes trajectory PNGs");
   c->add_option("--split", d->eval.split, "Benchmark split")->capture_default_str();
   c->add_option("--data-dir", d->eval.data_dir, "Benchmark root (generated when missing)")
       ->capture_default_str();
@@ -96,6 +108,12 @@ void AddDemo(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--dynamic", d->dynamic,
                 "Dynamic-obstacle probability of the dynamic runs (0 = skip)")
+      ->capture_default_str();
+  c->add_option("--cspace-clearance", d->cspace_clearance,
+                "Clearance (m) of the extra full-cspace run (configuration-space mask; 0 = "
+                "skip the run)")
+      ->capture_default_str();
+  c->add_option("--cspace-delta", d->cspace_delta, "Mask weight delta of the full-cspace run")
       ->capture_default_str();
   c->add_option("--out", d->demo.out_dir, "Output directory")->capture_default_str();
   c->add_option("--pictures", d->demo.pictures, "Episodes drawn as PNG")->capture_default_str();

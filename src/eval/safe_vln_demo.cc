@@ -67,8 +67,7 @@ nlohmann::json RunSafeVlnDemo(const EpisodeFile& episodes, const GroundTruth* gt
   }
   std::ostringstream md;
   md << SafetyTable(rows) << "\n" << MetricsTable(metric_rows);
-  Compare(results, config.baseline, config.safe, md, summary);
-  Compare(results, config.baseline_dynamic, config.safe_dynamic, md, summary);
+  for (const auto& [a, b] : config.comparisons) Compare(results, a, b, md, summary);
   auto sr = [&](const std::string& n) { return results.at(n).mean.success; };
   if (results.count(config.baseline) && results.count(config.baseline_dynamic) &&
       results.count(config.safe) && results.count(config.safe_dynamic)) {

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "safevln/eval/episode_runner.h"
@@ -21,10 +22,13 @@ struct DemoRun {
 struct SafeVlnDemoConfig {
   std::string out_dir = "out/demo";
   int pictures = 3;              // episodes drawn for the first two runs
-  std::string baseline = "off";  // run names compared pairwise
+  std::string baseline = "off";  // the dynamic-SR-drop line compares these four runs
   std::string safe = "full";
   std::string baseline_dynamic = "off+dynamic";
   std::string safe_dynamic = "full+dynamic";
+  // Run pairs compared with paired statistics (pairs naming a missing run are skipped).
+  std::vector<std::pair<std::string, std::string>> comparisons = {
+      {"off", "full"}, {"off+dynamic", "full+dynamic"}, {"off", "full-cspace"}};
 };
 
 // Runs every DemoRun on `episodes`, writes <out>/<run>/..., <out>/table.md, <out>/compare.md,
