@@ -12,6 +12,7 @@
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/progress.h"
+#include "safevln/data/benchmark.h"
 #include "safevln/data/episode.h"
 #include "safevln/eval/episode_runner.h"
 #include "safevln/eval/metrics.h"
@@ -123,7 +124,7 @@ std::shared_ptr<const RgbEncoder> PretrainRgb(const TrainAgentArgs& a) {
 }
 
 std::string SplitFile(const std::string& data_dir, const std::string& split) {
-  return data_dir + "/" + split + "/" + split + ".json.gz";
+  return BenchmarkSplitFile(data_dir, split, ".json.gz");
 }
 
 // The episodes of every split in `splits` (comma-separated); the vocab is the first split's.

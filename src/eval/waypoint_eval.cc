@@ -24,22 +24,16 @@ float Horizontal(const Vec3f& a, const Vec3f& b) {
   return std::hypot(a.x() - b.x(), a.z() - b.z());
 }
 
-float ParseHeight(const std::string& s, const std::string& text) {
+// A number in [lo, hi) from a mask spec; `what` names it in the error.
+float ParseSpecNumber(const std::string& s, const std::string& text, float lo, float hi,
+                      const char* what) {
   char* end = nullptr;
-  const float h = std::strtof(s.c_str(), &end);
-  if (s.empty() || *end != '\0' || !(h > 0.05f && h < 3.0f)) {
-    throw ConfigError("mask", "bad LiDAR height in '" + text + "' (expected e.g. 2d@1.0)");
+  const float v = std::strtof(s.c_str(), &end);
+  if (s.empty() || *end != '\0' || !(v >= lo && v < hi)) {
+    throw ConfigError("mask", std::string("bad ") + what + " in '" + text +
+                                  "' (expected e.g. 2d@1.0 or 2d@1.0,c=0.15)");
   }
-  return h;
-}
-
-float ParseClearance(const std::string& s, const std::string& text) {
-  char* end = nullptr;
-  const float c = std::strtof(s.c_str(), &end);
-  if (s.empty() || *end != '\0' || !(c >= 0.0f && c < 3.0f)) {
-    throw ConfigError("mask", "bad clearance in '" + text + "' (expected e.g. 2d@1.0,c=0.15)");
-  }
-  return c;
+  return v;
 }
 
 }  // namespace
@@ -54,7 +48,7 @@ MaskSpec ParseMaskSpec(const std::string& text) {
     if (suffix.rfind("c=", 0) != 0) {
       throw ConfigError("mask", "'" + text + "': the only suffix is ,c=<clearance m>");
     }
-    m.clearance_m = ParseClearance(suffix.substr(2), text);
+    m.clearance_m = ParseSpecNumber(suffix.substr(2), text, 0.0f, 3.0f, "clearance");
     sensors = text.substr(0, comma);
   }
   if (sensors == "none") {
@@ -68,7 +62,9 @@ MaskSpec ParseMaskSpec(const std::string& text) {
   while (std::getline(ss, part, '+')) {
     const auto at = part.find('@');
     const std::string kind = part.substr(0, at);
-    const float h = at == std::string::npos ? 1.0f : ParseHeight(part.substr(at + 1), text);
+    const float h = at == std::string::npos
+                        ? 1.0f
+                        : ParseSpecNumber(part.substr(at + 1), text, 0.05f, 3.0f, "LiDAR height");
     if (kind == "2d" && !m.use_2d) {
       m.use_2d = true;
       m.height_2d_m = h;
