@@ -276,6 +276,9 @@ void AddTrainAgent(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--input-dropout", a->train.model.input_dropout, "Dropout on node features")
       ->capture_default_str();
+  c->add_option("--dropout", a->train.model.dropout,
+                "Dropout inside the text and graph transformers (costs ~30 % per step)")
+      ->capture_default_str();
   c->add_option("--reuse-buffers", a->train.reuse_buffers_dir,
                 "Load buffer_<round>.bin from DIR instead of rolling out (same encoders)");
   c->add_option("--val-episodes", a->val_episodes,
