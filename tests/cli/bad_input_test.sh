@@ -49,6 +49,11 @@ expect_error "start_rotation" "$BIN" eval --episodes "$TMP/ep.json" --scenes-dir
 printf 'type octile\nheight 2\nwidth 3\nmap\n...\n..\n' > "$TMP/bad.map"
 printf 'version 1\n' > "$TMP/bad.scen"
 expect_error "bad.map" "$BIN" grid solve "$TMP/bad.map" "$TMP/bad.scen"
+# Bad option values name the option (no data needed: they fail before anything is loaded).
+expect_error "bad clearance" "$BIN" eval waypoint --data-dir "$TMP" --mask "2d@1.0,c=x" --out "$TMP/wp"
+expect_error "--mask-clearance" "$BIN" eval --agent etpnav --mask-clearance -1 --data-dir "$TMP"
+expect_error "train/train.json.gz: --train-splits" "$BIN" train agent --data-dir "$TMP" --train-splits train,bogus --out "$TMP/ta"
+expect_error "benchmark.houses" "$BIN" gen benchmark --houses-train-aug -1 --out "$TMP/gb"
 # No half-written outputs were left in the temp dir.
 if ls "$TMP" | grep -q '\.tmp\.'; then echo "FAIL: temp files left"; fail=1; fi
 exit $fail
