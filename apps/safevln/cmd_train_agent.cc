@@ -8,6 +8,7 @@
 #include <set>
 
 #include "command_registry.h"
+#include "run_manifest.h"
 #include "safevln/agent/planner_training.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
@@ -41,29 +42,6 @@ struct TrainAgentArgs {
   bool no_reselect_loss = false;
   bool no_progress = false;
 };
-
-std::string GitCommit() {
-  std::string out;
-  if (FILE* p = popen("git rev-parse HEAD 2>/dev/null", "r")) {
-    char buf[128];
-    while (std::fgets(buf, sizeof(buf), p)) out += buf;
-    pclose(p);
-  }
-  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
-  return out;
-}
-
-std::string CommandLine(const CLI::App* c) {
-  std::string s = "safevln train agent";
-  for (const CLI::Option* o : c->get_options()) {
-    if (o->count() == 0 || o->get_name() == "--help") continue;
-    s += " " + o->get_name();
-    for (const auto& r : o->results()) {
-      if (r != "true") s += " " + r;
-    }
-  }
-  return s;
-}
 
 // "train,train_aug" -> {"train", "train_aug"}; empty names are kept so callers can reject them.
 std::vector<std::string> SplitList(const std::string& splits) {
@@ -357,7 +335,7 @@ void AddTrainAgent(CLI::App& app) {
     std::printf("planner training: %zu rounds logged, %.0f s; best %s\n", r.log.size(), r.seconds,
                 r.best_path.c_str());
     if (!a->export_dir.empty() && FileExists(r.best_path)) {
-      Export(*a, r, rgb_path, depth_path, CommandLine(c), watch.Seconds());
+      Export(*a, r, rgb_path, depth_path, CommandLine(c, "safevln train agent"), watch.Seconds());
     }
   });
 }

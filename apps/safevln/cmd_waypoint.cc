@@ -7,6 +7,7 @@
 #include <string>
 
 #include "command_registry.h"
+#include "run_manifest.h"
 #include "safevln/agent/occupancy_sensor.h"
 #include "safevln/agent/waypoint_source.h"
 #include "safevln/core/error.h"
@@ -84,30 +85,6 @@ std::string HexHash(const std::string& s) {
   char buf[20];
   std::snprintf(buf, sizeof(buf), "%016zx", std::hash<std::string>{}(s));
   return buf;
-}
-
-std::string GitCommit() {
-  std::string out;
-  if (FILE* p = popen("git rev-parse HEAD 2>/dev/null", "r")) {
-    char buf[128];
-    while (std::fgets(buf, sizeof(buf), p)) out += buf;
-    pclose(p);
-  }
-  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
-  return out;
-}
-
-// The flags given to `c`, as a command line (for manifests).
-std::string CommandLine(const CLI::App* c) {
-  std::string s = "safevln train waypoint";
-  for (const CLI::Option* o : c->get_options()) {
-    if (o->count() == 0 || o->get_name() == "--help") continue;
-    s += " " + o->get_name();
-    for (const auto& r : o->results()) {
-      if (r != "true") s += " " + r;  // flags record "true"
-    }
-  }
-  return s;
 }
 
 struct TrainArgs {
@@ -199,7 +176,7 @@ void AddTrainWaypoint(CLI::App& app) {
       WriteFileAtomic(a->export_dir + "/waypoint.ckpt", ReadFileBytes(r.best_path));
       const nlohmann::json manifest = {
           {"model", "waypoint.ckpt"},
-          {"command", CommandLine(c)},
+          {"command", CommandLine(c, "safevln train waypoint")},
           {"seed", cfg.seed},
           {"train_config", cfg.ToJson()},
           {"data", {{"train", train_data.source}, {"val", val_data.source}}},
