@@ -51,6 +51,7 @@ if(SAFEVLN_BUILD_TESTS)
     add_executable(${name} ${T_SOURCES})
     target_compile_options(${name} PRIVATE ${SAFEVLN_WARNINGS})
     target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
     target_compile_definitions(${name} PRIVATE
       SAFEVLN_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
       SAFEVLN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

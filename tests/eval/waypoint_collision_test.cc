@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "safevln/core/error.h"
+#include "walled_room.h"
 
 namespace safevln {
 namespace {
@@ -16,15 +17,8 @@ struct Fixture {
   float yaw = static_cast<float>(-kPi / 2);
 
   static Mesh MakeMesh() {
-    Mesh m;
-    const uint32_t mat = m.AddMaterial("grey", Vec3f(0.6f, 0.6f, 0.6f));
-    const TriangleLabel label{};
-    m.AddBox(Aabb::Of(-0.2f, -0.1f, -0.2f, 6.2f, 0.0f, 4.2f), mat, label);
-    m.AddBox(Aabb::Of(-0.2f, 0, -0.2f, 0, 2.5f, 4.2f), mat, label);
-    m.AddBox(Aabb::Of(6, 0, -0.2f, 6.2f, 2.5f, 4.2f), mat, label);
-    m.AddBox(Aabb::Of(0, 0, -0.2f, 6, 2.5f, 0), mat, label);
-    m.AddBox(Aabb::Of(0, 0, 4, 6, 2.5f, 4.2f), mat, label);
-    m.AddBox(Aabb::Of(2.6f, 0.0f, 1.4f, 3.4f, 1.0f, 2.6f), mat, label);
+    Mesh m = test_support::WalledRoom(0.0f, 0.0f, 6.0f, 4.0f);
+    m.AddBox(Aabb::Of(2.6f, 0.0f, 1.4f, 3.4f, 1.0f, 2.6f), 0, TriangleLabel{});
     return m;
   }
   Fixture() : mesh(MakeMesh()), nav(NavMesh::Build(mesh)) {

@@ -10,21 +10,13 @@
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/navmesh/navmesh.h"
+#include "walled_room.h"
 
 namespace safevln {
 namespace {
 
 // A 4 m x 4 m room (inner faces of the walls at |x|, |z| = 2) centred on the origin.
-Mesh SquareRoom() {
-  Mesh m;
-  const uint32_t mat = m.AddMaterial("grey", Vec3f(0.6f, 0.6f, 0.6f));
-  m.AddBox(Aabb::Of(-2.2f, -0.1f, -2.2f, 2.2f, 0.0f, 2.2f), mat, {});
-  m.AddBox(Aabb::Of(2.0f, 0.0f, -2.2f, 2.2f, 2.5f, 2.2f), mat, {});
-  m.AddBox(Aabb::Of(-2.2f, 0.0f, -2.2f, -2.0f, 2.5f, 2.2f), mat, {});
-  m.AddBox(Aabb::Of(-2.0f, 0.0f, 2.0f, 2.0f, 2.5f, 2.2f), mat, {});
-  m.AddBox(Aabb::Of(-2.0f, 0.0f, -2.2f, 2.0f, 2.5f, -2.0f), mat, {});
-  return m;
-}
+Mesh SquareRoom() { return test_support::WalledRoom(-2.0f, -2.0f, 2.0f, 2.0f); }
 
 TEST(TargetHeatmap, GaussianAroundTheTargetCell) {
   std::array<float, PolarGrid::kNumHeadings> free;

@@ -7,20 +7,12 @@
 
 #include "safevln/core/error.h"
 #include "safevln/eval/waypoint_figures.h"
+#include "walled_room.h"
 
 namespace safevln {
 namespace {
 
-Mesh SquareRoom() {
-  Mesh m;
-  const uint32_t mat = m.AddMaterial("grey", Vec3f(0.6f, 0.6f, 0.6f));
-  m.AddBox(Aabb::Of(-2.2f, -0.1f, -2.2f, 2.2f, 0.0f, 2.2f), mat, {});
-  m.AddBox(Aabb::Of(2.0f, 0.0f, -2.2f, 2.2f, 2.5f, 2.2f), mat, {});
-  m.AddBox(Aabb::Of(-2.2f, 0.0f, -2.2f, -2.0f, 2.5f, 2.2f), mat, {});
-  m.AddBox(Aabb::Of(-2.0f, 0.0f, 2.0f, 2.0f, 2.5f, 2.2f), mat, {});
-  m.AddBox(Aabb::Of(-2.0f, 0.0f, -2.2f, 2.0f, 2.5f, -2.0f), mat, {});
-  return m;
-}
+Mesh SquareRoom() { return test_support::WalledRoom(-2.0f, -2.0f, 2.0f, 2.0f); }
 
 WaypointCandidate Cand(const Vec3f& agent, int heading, int range) {
   WaypointCandidate c;
