@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "safevln/core/byte_io.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/progress.h"
@@ -34,50 +35,6 @@ Vec3f DirectionOfRow(int row, float yaw_rad) {
   return Vec3f(static_cast<float>(-std::sin(yaw)), 0.0f, static_cast<float>(-std::cos(yaw)));
 }
 
-class Writer {
- public:
-  template <typename T>
-  void Put(const T& v) { Raw(&v, sizeof(T)); }
-  void Raw(const void* p, size_t n) { out_.append(static_cast<const char*>(p), n); }
-  void Str(const std::string& s) {
-    Put(static_cast<uint64_t>(s.size()));
-    Raw(s.data(), s.size());
-  }
-  std::string& bytes() { return out_; }
-
- private:
-  std::string out_;
-};
-
-class Reader {
- public:
-  Reader(const std::string& bytes, const std::string& path) : b_(bytes), path_(path) {}
-  template <typename T>
-  T Get() {
-    T v;
-    Raw(&v, sizeof(T));
-    return v;
-  }
-  void Raw(void* p, size_t n) {
-    if (pos_ + n > b_.size()) ThrowInput(path_, "cache", "truncated file");
-    std::memcpy(p, b_.data() + pos_, n);
-    pos_ += n;
-  }
-  std::string Str() {
-    const uint64_t n = Get<uint64_t>();
-    if (n > b_.size() - pos_) ThrowInput(path_, "cache", "truncated string");
-    std::string s = b_.substr(pos_, n);
-    pos_ += n;
-    return s;
-  }
-  bool AtEnd() const { return pos_ == b_.size(); }
-
- private:
-  const std::string& b_;
-  const std::string& path_;
-  size_t pos_ = 0;
-};
-
 }  // namespace
 
 void WaypointSampleConfig::Validate() const {
@@ -92,9 +49,13 @@ void WaypointSampleConfig::Validate() const {
 }
 
 nlohmann::json WaypointSampleConfig::ToJson() const {
-  return {{"resolution", resolution}, {"camera_height_m", camera_height_m},
-          {"yaws_per_viewpoint", yaws_per_viewpoint}, {"jitter_m", jitter_m},
-          {"min_target_m", min_target_m}, {"max_target_m", max_target_m}, {"seed", seed},
+  return {{"resolution", resolution},
+          {"camera_height_m", camera_height_m},
+          {"yaws_per_viewpoint", yaws_per_viewpoint},
+          {"jitter_m", jitter_m},
+          {"min_target_m", min_target_m},
+          {"max_target_m", max_target_m},
+          {"seed", seed},
           {"max_viewpoints_per_house", max_viewpoints_per_house}};
 }
 
@@ -179,8 +140,8 @@ WaypointDataset BuildWaypointDataset(const std::vector<WaypointHouse>& houses,
     data.house_names.push_back(h.name);
     const RayScene scene(h.mesh);
     const int nv = static_cast<int>(h.floor.size());
-    const int limit = config.max_viewpoints_per_house > 0
-                          ? std::min(nv, config.max_viewpoints_per_house) : nv;
+    const int limit =
+        config.max_viewpoints_per_house > 0 ? std::min(nv, config.max_viewpoints_per_house) : nv;
     for (int v = 0; v < nv; ++v) {
       bar.Advance();
       if (v >= limit) continue;
@@ -227,7 +188,7 @@ std::vector<ImageF> SampleDepthViews(const WaypointDataset& data, const Waypoint
 }
 
 void SaveWaypointCache(const std::string& path, const WaypointDataset& data) {
-  Writer w;
+  ByteWriter w;
   w.Raw(kCacheMagic, sizeof(kCacheMagic));
   w.Put(WaypointDataset::kCacheVersion);
   w.Str(data.source.dump());
@@ -254,7 +215,7 @@ void SaveWaypointCache(const std::string& path, const WaypointDataset& data) {
 
 WaypointDataset LoadWaypointCache(const std::string& path) {
   const std::string bytes = ReadFileBytes(path);
-  Reader r(bytes, path);
+  ByteReader r(bytes, path, "cache");
   char magic[8];
   r.Raw(magic, sizeof(magic));
   if (std::memcmp(magic, kCacheMagic, sizeof(magic)) != 0) {
@@ -262,8 +223,9 @@ WaypointDataset LoadWaypointCache(const std::string& path) {
   }
   const auto version = r.Get<uint32_t>();
   if (version != WaypointDataset::kCacheVersion) {
-    ThrowInput(path, "version", "expected " + std::to_string(WaypointDataset::kCacheVersion) +
-                                    ", found " + std::to_string(version));
+    ThrowInput(path, "version",
+               "expected " + std::to_string(WaypointDataset::kCacheVersion) + ", found " +
+                   std::to_string(version));
   }
   WaypointDataset d;
   d.source = nlohmann::json::parse(r.Str(), nullptr, false);
@@ -272,8 +234,8 @@ WaypointDataset LoadWaypointCache(const std::string& path) {
   const auto nh = r.Get<uint32_t>();
   for (uint32_t i = 0; i < nh; ++i) d.house_names.push_back(r.Str());
   const auto ns = r.Get<uint64_t>();
-  const size_t expect = static_cast<size_t>(WaypointDataset::kNumViews) * d.resolution *
-                        d.resolution;
+  const size_t expect =
+      static_cast<size_t>(WaypointDataset::kNumViews) * d.resolution * d.resolution;
   for (uint64_t i = 0; i < ns; ++i) {
     WaypointSample s;
     s.house = r.Get<int32_t>();
