@@ -69,6 +69,15 @@ void BM_OccupancyMask(benchmark::State& state) {
 }
 BENCHMARK(BM_OccupancyMask)->Unit(benchmark::kMicrosecond);
 
+// The configuration-space mask (clearance 0.25 m, as in the demo's full-cspace run).
+void BM_OccupancyMaskClearance(benchmark::State& state) {
+  const LaserScan scan = SimulateLidar2D(F().views, F().geometry);
+  MaskConfig config;
+  config.clearance_m = 0.25f;
+  for (auto _ : state) benchmark::DoNotOptimize(OccupancyMask(scan, config));
+}
+BENCHMARK(BM_OccupancyMaskClearance)->Unit(benchmark::kMicrosecond);
+
 void BM_FuseHeatmap(benchmark::State& state) {
   const PolarGrid mask = OccupancyMask(SimulateLidar2D(F().views, F().geometry));
   for (auto _ : state) benchmark::DoNotOptimize(FuseHeatmap(F().heatmap, mask));

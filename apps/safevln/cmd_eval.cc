@@ -35,9 +35,6 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
       ->capture_default_str();
   c->add_option("--delta", a.etpnav.delta, "etpnav: mask weight in H* = norm(H + delta M)")
       ->capture_default_str();
-  c->add_option("--stall-arrive", a.etpnav.stall_arrive,
-                "etpnav: a stall this close (m) to the waypoint counts as arriving (re-selection "
-                "rule 5; 0 = off; default: the built-in value)");
   c->add_option("--mask-clearance", a.etpnav.mask_clearance,
                 "etpnav: also mask cells within this many m of a LiDAR hit (0 = the paper's mask)")
       ->capture_default_str();
@@ -143,7 +140,6 @@ EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
     ThrowInput("", "--mask-clearance", "must be in [0, 3) m");
   }
   c.occupancy.mask.clearance_m = e.mask_clearance;
-  if (e.stall_arrive >= 0.0f) c.reselection.arrive_within_m = e.stall_arrive;
   c.Validate();
   return c;
 }
@@ -232,7 +228,6 @@ void AddEval(CLI::App& app) {
       full_meta["controller"] = a->etpnav.controller;
       full_meta["delta"] = a->etpnav.delta;
       full_meta["mask_clearance"] = a->etpnav.mask_clearance;
-      full_meta["stall_arrive"] = a->etpnav.stall_arrive;
       full_meta["planner"] = a->etpnav.planner;
     }
     WriteRunOutputs(dir, a->agent, run, full_meta);

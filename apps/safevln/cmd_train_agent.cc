@@ -101,16 +101,12 @@ std::shared_ptr<const RgbEncoder> PretrainRgb(const TrainAgentArgs& a) {
   return std::make_shared<const RgbEncoder>(std::move(enc));
 }
 
-std::string SplitFile(const std::string& data_dir, const std::string& split) {
-  return BenchmarkSplitFile(data_dir, split, ".json.gz");
-}
-
 // The episodes of every split in `splits` (comma-separated); the vocab is the first split's.
 EpisodeFile ReadTrainSplits(const std::string& data_dir, const std::string& splits) {
   EpisodeFile all;
   bool first = true;
   for (const std::string& split : SplitList(splits)) {
-    const std::string file = SplitFile(data_dir, split);
+    const std::string file = BenchmarkSplitFile(data_dir, split, ".json.gz");
     if (split.empty() || !FileExists(file)) {
       ThrowInput(file, "--train-splits", "split '" + split + "' not found under --data-dir");
     }
@@ -146,7 +142,7 @@ HeatmapPredictorFactory RolloutWaypoints(const TrainAgentArgs& a) {
 // SR/SPL (and the other metrics) of the learned agent on the first `n` validation episodes.
 PlannerValidator MakeValidator(const TrainAgentArgs& a, const EtpNavConfig& agent,
                                const HeatmapPredictorFactory& waypoints) {
-  const std::string file = SplitFile(a.data_dir, a.val_split);
+  const std::string file = BenchmarkSplitFile(a.data_dir, a.val_split, ".json.gz");
   if (!FileExists(file)) ThrowInput(file, "--val-split", "split not found under --data-dir");
   auto eps = std::make_shared<EpisodeFile>(ReadEpisodes(file));
   const int n = a.val_episodes;

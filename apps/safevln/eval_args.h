@@ -22,7 +22,6 @@ struct EtpNavArgs {
   std::string controller = "straight";  // straight | jps (the "ETPNav w/ JPS" row)
   float delta = 1e-4f;
   float mask_clearance = 0.0f;  // m; > 0 = configuration-space mask
-  float stall_arrive = -1.0f;   // m; < 0 = the ReselectionConfig default
   // learned | teacher | auto (= learned when the model directory holds the models).
   std::string planner = "auto";
   std::string agent_model;         // learned planner models (default: DefaultAgentModelDir())

@@ -135,7 +135,6 @@ void EtpNavAgent::Reset(Simulator& sim, const EpisodeContext& ctx) {
   tried_.clear();
   reselections_in_step_ = 0;
   planning_steps_ = reselections_ = stalls_ = blocked_ = nav_collisions_ = actions_ = 0;
-  stall_arrivals_ = 0;
   wc_sum_ = 0.0;
   wc_steps_ = 0;
   po_ = OccupiedProportionMeter();
@@ -191,13 +190,7 @@ bool EtpNavAgent::HandleFeedback(Simulator& sim) {
   ++stalls_;
   stall_.Reset();
   if (!ReselectOn(config_.safe_vln) || target_ghost_ < 0) return false;
-  const bool last_leg = fb.leg == controller_.num_legs() - 1;
   controller_.Abort();
-  if (last_leg && fb.distance_after <= config_.reselection.arrive_within_m) {
-    ++stall_arrivals_;
-    FinishTravel();
-    return true;
-  }
   OnWaypointFailed(sim, /*stall=*/true);
   return true;
 }
@@ -417,7 +410,6 @@ nlohmann::json EtpNavAgent::EpisodeStats() const {
   j["sensor_ms_median"] = Median(sensor_ms_);
   j["tryouts"] = controller_.tryouts();
   j["stalls"] = stalls_;
-  j["stall_arrivals"] = stall_arrivals_;
   j["blocked_waypoints"] = blocked_;
   j["navigation_collisions"] = nav_collisions_;
   j["dynamic_probability"] = config_.dynamic.enabled ? config_.dynamic.probability : 0.0;

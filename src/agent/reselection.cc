@@ -10,7 +10,6 @@ void ReselectionConfig::Validate() const {
   if (collision_window < 1) throw ConfigError("reselection.collision_window", "must be >= 1");
   if (!(min_gain_m >= 0.0f)) throw ConfigError("reselection.min_gain_m", "must be >= 0");
   if (stall_window < 1) throw ConfigError("reselection.stall_window", "must be >= 1");
-  if (!(arrive_within_m >= 0.0f)) throw ConfigError("reselection.arrive_within_m", "must be >= 0");
   if (!(return_after_stall_m >= 0.0f)) {
     throw ConfigError("reselection.return_after_stall_m", "must be >= 0");
   }

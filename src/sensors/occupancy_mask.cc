@@ -35,9 +35,9 @@ Point2 RowPoint(int a, float r) {
   return {static_cast<float>(r * std::cos(angle)), static_cast<float>(r * std::sin(angle))};
 }
 
-// Marks the cells within clearance_m of a row's nearest hit. Rows farther apart than the
-// clearance allows at the cell's range are skipped by the distance test itself; 1440 x 120
-// tests take ~0.1 ms.
+// Marks the cells within clearance_m of a row's nearest hit. Brute force over 1440 cells x
+// 120 hits: 93 us per mask (bench_safety BM_OccupancyMaskClearance), under 2 % of a decision
+// step, so no spatial pruning.
 void InflateByClearance(const HeadingRanges& ranges, float clearance_m, PolarGrid* mask) {
   std::vector<Point2> hits;
   for (int b = 0; b < PolarGrid::kNumHeadings; ++b) {

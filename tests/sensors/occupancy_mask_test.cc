@@ -81,8 +81,15 @@ TEST(OccupancyMask, ClearanceMarksExactlyTheCellsNearAHit) {
 TEST(OccupancyMask, ZeroClearanceIsThePapersMask) {
   LaserScan s = FullScan(1.3f);
   s.ranges[500] = 0.7f;
+  // Clearance 0: exactly the paper's at-or-beyond rule on the binned ranges.
+  const HeadingRanges hr = BinScanByHeading(s);
+  const PolarGrid paper = OccupancyMask(s);
+  for (int a = 0; a < 120; ++a) {
+    for (int d = 0; d < 12; ++d) {
+      EXPECT_EQ(paper.at(a, d), (d + 1) * 0.25f >= hr.range[a] ? -1.0f : 0.0f) << a << " " << d;
+    }
+  }
   MaskConfig mc;
-  EXPECT_EQ(OccupancyMask(s, mc).data, OccupancyMask(s).data);
   mc.clearance_m = 0.2f;
   const PolarGrid inflated = OccupancyMask(s, mc);
   const PolarGrid plain = OccupancyMask(s);

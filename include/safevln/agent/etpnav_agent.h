@@ -161,7 +161,6 @@ class EtpNavAgent : public NavigationAgent {
 
   // Episode statistics.
   int planning_steps_ = 0, reselections_ = 0, stalls_ = 0, blocked_ = 0, nav_collisions_ = 0;
-  int stall_arrivals_ = 0;  // rule 5
   int actions_ = 0;
   double wc_sum_ = 0.0;
   int wc_steps_ = 0;

@@ -49,11 +49,6 @@ struct ReselectionConfig {
   // is more than this far (m) from it, so the next leg starts where the graph edge does
   // (0 = go straight from the stall position).
   float return_after_stall_m = 0.5f;
-  // Rule 5: a stall on the last leg closer than this (m) to the waypoint counts as arriving
-  // there. The agent already stands about where the waypoint would have put it (an obstacle
-  // that appeared on the waypoint, or a waypoint just inside furniture); re-selecting from the
-  // old node would walk away from it. 0 = off.
-  float arrive_within_m = 0.0f;
   void Validate() const;  // throws ConfigError
 };
 
