@@ -132,6 +132,15 @@ std::vector<float> LearnedPlanner::Score(const PlannerInput& input) {
   return model_->Score(s, *text_);
 }
 
+HeatmapPredictorFactory LearnedWaypointSource(const LearnedAgentModels& models,
+                                              const HeatmapPredictorFactory& inner) {
+  return [models, inner]() -> std::unique_ptr<HeatmapPredictor> {
+    std::unique_ptr<HeatmapPredictor> base =
+        inner ? inner() : std::make_unique<GeometricHeatmapPredictor>();
+    return std::make_unique<ViewFeaturePredictor>(std::move(base), models);
+  };
+}
+
 std::unique_ptr<EtpNavAgent> MakeLearnedEtpNavAgent(const EtpNavConfig& config,
                                                     const LearnedAgentModels& models,
                                                     const HeatmapPredictorFactory& inner) {
@@ -139,11 +148,7 @@ std::unique_ptr<EtpNavAgent> MakeLearnedEtpNavAgent(const EtpNavConfig& config,
   auto planner = models.planner;
   return MakeEtpNavAgent(
       config, [planner] { return std::make_unique<LearnedPlanner>(planner); },
-      [models, inner]() -> std::unique_ptr<HeatmapPredictor> {
-        std::unique_ptr<HeatmapPredictor> base =
-            inner ? inner() : std::make_unique<GeometricHeatmapPredictor>();
-        return std::make_unique<ViewFeaturePredictor>(std::move(base), models);
-      });
+      LearnedWaypointSource(models, inner));
 }
 
 }  // namespace safevln

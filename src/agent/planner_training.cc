@@ -85,11 +85,7 @@ EpisodeOutcome RollOut(Simulator& sim, const Episode& e, const LearnedAgentModel
                                                   DeriveSeed(seed, 3), &out.samples,
                                                   &out.teacher_steps);
       },
-      [&]() -> std::unique_ptr<HeatmapPredictor> {
-        std::unique_ptr<HeatmapPredictor> base =
-            cfg.waypoints ? cfg.waypoints() : std::make_unique<GeometricHeatmapPredictor>();
-        return std::make_unique<ViewFeaturePredictor>(std::move(base), models);
-      });
+      LearnedWaypointSource(models, cfg.waypoints));
   sim.Reset(e.start_position, e.start_rotation);
   agent->Reset(sim, {&e, seed});
   while (!sim.episode_over()) sim.Step(agent->Act(sim));

@@ -80,6 +80,11 @@ class LearnedPlanner : public Planner {
   std::unique_ptr<EncodedInstruction> text_;
 };
 
+// The learned agent's waypoint source: `inner` (default: the geometric one) whose view
+// embeddings are replaced by the encoders' view features.
+HeatmapPredictorFactory LearnedWaypointSource(const LearnedAgentModels& models,
+                                              const HeatmapPredictorFactory& inner = {});
+
 // The ETPNav agent with the learned planner and view features around `inner` (default: the
 // geometric waypoint source). Call ConfigureSimForLearnedAgent on the simulator config.
 std::unique_ptr<EtpNavAgent> MakeLearnedEtpNavAgent(const EtpNavConfig& config,
