@@ -3,7 +3,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <limits>
 
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
@@ -16,10 +19,37 @@ int LearnedAgentModels::view_feature_dim() const {
   return depth->embedding_dim() + rgb->feature_dim();
 }
 
+std::vector<std::shared_ptr<const PlannerModel>> LearnedAgentModels::planners() const {
+  std::vector<std::shared_ptr<const PlannerModel>> all;
+  if (planner) all.push_back(planner);
+  all.insert(all.end(), ensemble.begin(), ensemble.end());
+  return all;
+}
+
+std::string EnsemblePlannerFile(int k) {
+  SAFEVLN_CHECK(k >= 2);
+  return "planner_" + std::to_string(k) + ".ckpt";
+}
+
 bool LearnedAgentModelsExist(const std::string& dir) {
   return FileExists(dir + "/" + kPlannerFile) && FileExists(dir + "/" + kRgbEncoderFile) &&
          FileExists(dir + "/" + kDepthEncoderFile);
 }
+
+namespace {
+
+std::shared_ptr<const PlannerModel> LoadMatchingPlanner(const std::string& path,
+                                                        int view_feature_dim) {
+  auto p = std::make_shared<const PlannerModel>(PlannerModel::Load(path));
+  if (p->config().embedding_dim != view_feature_dim) {
+    ThrowInput(path, "embedding_dim",
+               "planner expects " + std::to_string(p->config().embedding_dim) +
+                   " floats per node, the encoders give " + std::to_string(view_feature_dim));
+  }
+  return p;
+}
+
+}  // namespace
 
 LearnedAgentModels LoadLearnedAgentModels(const std::string& dir) {
   for (const char* f : {kPlannerFile, kRgbEncoderFile, kDepthEncoderFile}) {
@@ -34,11 +64,10 @@ LearnedAgentModels LoadLearnedAgentModels(const std::string& dir) {
     ThrowInput(dir + "/" + kDepthEncoderFile, "encode", "the depth model has no depth encoder");
   }
   m.rgb = std::make_shared<const RgbEncoder>(RgbEncoder::Load(dir + "/" + kRgbEncoderFile));
-  m.planner = std::make_shared<const PlannerModel>(PlannerModel::Load(dir + "/" + kPlannerFile));
-  if (m.planner->config().embedding_dim != m.view_feature_dim()) {
-    ThrowInput(dir + "/" + kPlannerFile, "embedding_dim",
-               "planner expects " + std::to_string(m.planner->config().embedding_dim) +
-                   " floats per node, the encoders give " + std::to_string(m.view_feature_dim()));
+  m.planner = LoadMatchingPlanner(dir + "/" + kPlannerFile, m.view_feature_dim());
+  for (int k = 2; FileExists(dir + "/" + EnsemblePlannerFile(k)); ++k) {
+    m.ensemble.push_back(
+        LoadMatchingPlanner(dir + "/" + EnsemblePlannerFile(k), m.view_feature_dim()));
   }
   if (FileExists(dir + "/manifest.json")) m.manifest = ReadJsonFile(dir + "/manifest.json");
   return m;
@@ -116,20 +145,57 @@ PlannerSample PlannerSampleFromInput(const PlannerInput& input) {
   return s;
 }
 
+std::vector<float> AverageLogProbabilities(const std::vector<std::vector<float>>& member_logits) {
+  SAFEVLN_CHECK(!member_logits.empty());
+  const size_t n = member_logits.front().size();
+  std::vector<float> mean(n, kMaskedLogit);
+  std::vector<double> sum(n, 0.0);
+  for (const std::vector<float>& logits : member_logits) {
+    SAFEVLN_CHECK(logits.size() == n);
+    double max_logit = -std::numeric_limits<double>::infinity();
+    for (float l : logits) {
+      if (l > kMaskedLogit) max_logit = std::max(max_logit, static_cast<double>(l));
+    }
+    double z = 0.0;
+    for (float l : logits) {
+      if (l > kMaskedLogit) z += std::exp(l - max_logit);
+    }
+    const double log_z = max_logit + std::log(z);
+    for (size_t i = 0; i < n; ++i) {
+      if (logits[i] > kMaskedLogit) sum[i] += logits[i] - log_z;
+    }
+  }
+  const double members = static_cast<double>(member_logits.size());
+  for (size_t i = 0; i < n; ++i) {
+    if (member_logits.front()[i] > kMaskedLogit) mean[i] = static_cast<float>(sum[i] / members);
+  }
+  return mean;
+}
+
 LearnedPlanner::LearnedPlanner(std::shared_ptr<const PlannerModel> model)
-    : model_(std::move(model)) {
-  SAFEVLN_CHECK(model_ != nullptr);
+    : LearnedPlanner(std::vector<std::shared_ptr<const PlannerModel>>{std::move(model)}) {}
+
+LearnedPlanner::LearnedPlanner(std::vector<std::shared_ptr<const PlannerModel>> members)
+    : members_(std::move(members)) {
+  SAFEVLN_CHECK(!members_.empty());
+  for (const auto& m : members_) SAFEVLN_CHECK(m != nullptr);
 }
 
 void LearnedPlanner::Reset(const Simulator&, const Episode& episode) {
-  text_ = std::make_unique<EncodedInstruction>(
-      model_->EncodeInstruction(episode.instruction.instruction_tokens));
+  texts_.clear();
+  for (const auto& m : members_) {
+    texts_.push_back(m->EncodeInstruction(episode.instruction.instruction_tokens));
+  }
 }
 
 std::vector<float> LearnedPlanner::Score(const PlannerInput& input) {
-  PlannerSample s = PlannerSampleFromInput(input);
-  if (!text_) return model_->Score(s);
-  return model_->Score(s, *text_);
+  const PlannerSample s = PlannerSampleFromInput(input);
+  std::vector<std::vector<float>> logits;
+  for (size_t k = 0; k < members_.size(); ++k) {
+    logits.push_back(texts_.empty() ? members_[k]->Score(s) : members_[k]->Score(s, texts_[k]));
+  }
+  if (logits.size() == 1) return logits.front();
+  return AverageLogProbabilities(logits);
 }
 
 HeatmapPredictorFactory LearnedWaypointSource(const LearnedAgentModels& models,
@@ -145,9 +211,9 @@ std::unique_ptr<EtpNavAgent> MakeLearnedEtpNavAgent(const EtpNavConfig& config,
                                                     const LearnedAgentModels& models,
                                                     const HeatmapPredictorFactory& inner) {
   SAFEVLN_CHECK(models.planner != nullptr);
-  auto planner = models.planner;
+  auto planners = models.planners();
   return MakeEtpNavAgent(
-      config, [planner] { return std::make_unique<LearnedPlanner>(planner); },
+      config, [planners] { return std::make_unique<LearnedPlanner>(planners); },
       LearnedWaypointSource(models, inner));
 }
 

@@ -4,10 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "agent_fixtures.h"
+#include "safevln/agent/planner_ensemble.h"
 #include "safevln/agent/planner_training.h"
+#include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/navmesh/navmesh.h"
 #include "safevln/scene/loader.h"
@@ -127,6 +130,90 @@ TEST(LearnedEtpNavAgent, RunsAnEpisodeDeterministically) {
   auto b = MakeLearnedEtpNavAgent(cfg, m);
   const auto r2 = RunEpisode(sim, *b, e, 7);
   EXPECT_EQ(r1.positions, r2.positions);
+}
+
+TEST(AverageLogProbabilities, IsTheMeanLogSoftmaxOverSelectableNodes) {
+  const float m = kMaskedLogit;
+  const std::vector<std::vector<float>> logits = {{0.0f, 1.0f, m, 2.0f}, {3.0f, 0.0f, m, 0.0f}};
+  const std::vector<float> mean = AverageLogProbabilities(logits);
+  ASSERT_EQ(mean.size(), 4u);
+  EXPECT_EQ(mean[2], kMaskedLogit);
+  for (int i : {0, 1, 3}) {
+    double expected = 0.0;
+    for (const auto& l : logits) {
+      const double z = std::exp(l[0]) + std::exp(l[1]) + std::exp(l[3]);
+      expected += 0.5 * (l[i] - std::log(z));
+    }
+    EXPECT_NEAR(mean[i], expected, 1e-5) << i;
+  }
+  // One member: its log-softmax, which ranks like the logits.
+  const std::vector<float> one = AverageLogProbabilities({logits[0]});
+  EXPECT_NEAR(one[3] - one[1], 1.0f, 1e-5);
+  EXPECT_NEAR(std::exp(one[0]) + std::exp(one[1]) + std::exp(one[3]), 1.0, 1e-5);
+}
+
+PlannerInput SmallGraphInput(const LearnedAgentModels& m, TopoGraph* g) {
+  const std::vector<float> emb(m.view_feature_dim(), 0.25f);
+  std::vector<float> other = emb;
+  other[0] = 0.9f;
+  g->UpdateCurrent(Vec3f(0, 0, 0), emb, 0);
+  g->AddCandidates({{Vec3f(2, 0, 0), emb}, {Vec3f(0, 0, 2), other}, {Vec3f(-2, 0, 0), emb}}, 0);
+  static const std::vector<int> tokens = {4, 5, 6};
+  return BuildPlannerInput(*g, Vec3f(0, 0, 0), 0.0f, 0, &tokens);
+}
+
+TEST(LearnedPlanner, AnEnsembleScoresTheMeanOfItsMembersLogProbabilities) {
+  const LearnedAgentModels a = SmallModels(1);
+  LearnedAgentModels b = SmallModels(1);
+  b.planner = SmallModels(2).planner;  // another planner on a's encoders (same config)
+  TopoGraph g;
+  const PlannerInput in = SmallGraphInput(a, &g);
+  LearnedPlanner pa(a.planner), pb(b.planner);
+  LearnedPlanner both(std::vector<std::shared_ptr<const PlannerModel>>{a.planner, b.planner});
+  const std::vector<float> expected = AverageLogProbabilities({pa.Score(in), pb.Score(in)});
+  EXPECT_EQ(both.Score(in), expected);
+  EXPECT_NE(pa.Score(in), pb.Score(in));  // the members really differ
+}
+
+TEST(PlannerEnsemble, WritesLoadsAndRejectsMembersWithOtherEncoders) {
+  const std::string root = ::testing::TempDir() + "/planner_ensemble";
+  const LearnedAgentModels a = SmallModels(1);
+  const auto save = [](const LearnedAgentModels& m, const std::string& dir) {
+    MakeDirs(dir);
+    m.planner->Save(dir + "/" + kPlannerFile);
+    m.rgb->Save(dir + "/" + kRgbEncoderFile);
+    m.depth->Save(dir + "/" + kDepthEncoderFile);
+  };
+  LearnedAgentModels b = a;
+  b.planner = SmallModels(2).planner;
+  save(a, root + "/a");
+  save(b, root + "/b");
+  save(SmallModels(3), root + "/other_encoders");
+  const std::string out = root + "/ens";
+  MakeDirs(out);
+  WriteFileAtomic(out + "/" + EnsemblePlannerFile(3), "stale");
+  EXPECT_EQ(WritePlannerEnsemble({root + "/a", root + "/b"}, out, {{"command", "test"}}), 2);
+  EXPECT_FALSE(FileExists(out + "/" + EnsemblePlannerFile(3)));
+  const LearnedAgentModels e = LoadLearnedAgentModels(out);
+  ASSERT_EQ(e.ensemble.size(), 1u);
+  EXPECT_EQ(e.planners().size(), 2u);
+  EXPECT_EQ(e.manifest["planners"], 2);
+  EXPECT_EQ(e.manifest["members"].size(), 2u);
+  TopoGraph g;
+  const PlannerInput in = SmallGraphInput(a, &g);
+  LearnedPlanner loaded(e.planners()), pa(a.planner), pb(b.planner);
+  EXPECT_EQ(loaded.Score(in), AverageLogProbabilities({pa.Score(in), pb.Score(in)}));
+
+  const std::string bad = root + "/bad";
+  try {
+    WritePlannerEnsemble({root + "/a", root + "/other_encoders"}, bad, {});
+    FAIL() << "members with other encoders were accepted";
+  } catch (const InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("other_encoders/rgb_encoder.ckpt"), std::string::npos)
+        << err.what();
+  }
+  EXPECT_FALSE(FileExists(bad + "/manifest.json"));
+  EXPECT_THROW(WritePlannerEnsemble({root + "/missing"}, bad, {}), InputError);
 }
 
 class RolloutTest : public ::testing::Test {

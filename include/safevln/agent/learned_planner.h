@@ -4,8 +4,11 @@
 //     features], so the graph's node embeddings (visited: mean over the 12 views, ghosts: the
 //     view facing them) are what the planner was trained on;
 //   - LearnedPlanner implements Planner: the instruction is encoded once in Reset(), Score()
-//     turns the PlannerInput into a PlannerSample and runs the graph transformer.
-// Model directory (models/agent/): planner.ckpt, rgb_encoder.ckpt (or a TorchScript module),
+//     turns the PlannerInput into a PlannerSample and runs the graph transformer. With several
+//     planners (an ensemble on the same encoders) it returns the mean of their log-softmax
+//     scores over the selectable nodes; one planner's raw logits pass through unchanged.
+// Model directory (models/agent/): planner.ckpt, optional ensemble members planner_2.ckpt,
+// planner_3.ckpt, ... (contiguous), rgb_encoder.ckpt (or a TorchScript module),
 // depth_encoder.ckpt (a waypoint predictor checkpoint; only its depth CNN is used) and
 // manifest.json.
 #pragma once
@@ -26,20 +29,26 @@ namespace safevln {
 
 struct LearnedAgentModels {
   std::shared_ptr<const PlannerModel> planner;  // null while collecting the first round
+  // More planners on the same view features (planner_2.ckpt, ...); scored with `planner`.
+  std::vector<std::shared_ptr<const PlannerModel>> ensemble;
   std::shared_ptr<const RgbEncoder> rgb;
   std::shared_ptr<const WaypointPredictor> depth;
   nlohmann::json manifest;  // {} when not loaded from a directory
   // Size of one view feature: depth embedding + RGB features.
   int view_feature_dim() const;
+  // planner followed by the ensemble members.
+  std::vector<std::shared_ptr<const PlannerModel>> planners() const;
 };
 
 constexpr const char* kPlannerFile = "planner.ckpt";
 constexpr const char* kRgbEncoderFile = "rgb_encoder.ckpt";
 constexpr const char* kDepthEncoderFile = "depth_encoder.ckpt";
+// File of ensemble member k >= 2: planner_<k>.ckpt.
+std::string EnsemblePlannerFile(int k);
 
-// Loads <dir>/{planner,rgb_encoder,depth_encoder}.ckpt (+ manifest.json when present). Throws
-// InputError naming a missing or bad file, or a planner whose embedding size does not match the
-// encoders.
+// Loads <dir>/{planner,rgb_encoder,depth_encoder}.ckpt, planner_2.ckpt ... while they exist,
+// and manifest.json when present. Throws InputError naming a missing or bad file, or a planner
+// whose embedding size does not match the encoders.
 LearnedAgentModels LoadLearnedAgentModels(const std::string& dir);
 bool LearnedAgentModelsExist(const std::string& dir);
 // First existing of $SAFEVLN_MODELS/agent, <exe dir>/../../models/agent, <exe dir>/../models/
@@ -68,16 +77,21 @@ class ViewFeaturePredictor : public HeatmapPredictor {
 // The planner's view of one planning step (labels unset).
 PlannerSample PlannerSampleFromInput(const PlannerInput& input);
 
+// Mean over members of log_softmax(logits) restricted to the selectable entries (others stay
+// kMaskedLogit). Every member must give the same number of logits.
+std::vector<float> AverageLogProbabilities(const std::vector<std::vector<float>>& member_logits);
+
 class LearnedPlanner : public Planner {
  public:
   explicit LearnedPlanner(std::shared_ptr<const PlannerModel> model);
+  explicit LearnedPlanner(std::vector<std::shared_ptr<const PlannerModel>> members);
   void Reset(const Simulator& sim, const Episode& episode) override;
   std::vector<float> Score(const PlannerInput& input) override;
   std::string Name() const override { return "learned"; }
 
  private:
-  std::shared_ptr<const PlannerModel> model_;
-  std::unique_ptr<EncodedInstruction> text_;
+  std::vector<std::shared_ptr<const PlannerModel>> members_;
+  std::vector<EncodedInstruction> texts_;  // one per member, after Reset()
 };
 
 // The learned agent's waypoint source: `inner` (default: the geometric one) whose view

@@ -1,0 +1,42 @@
+// `safevln train ensemble`: combine trained planners that share their encoders into one model
+// directory whose planners vote (mean log-probability) at every planning step.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <memory>
+
+#include "command_registry.h"
+#include "run_manifest.h"
+#include "safevln/agent/planner_ensemble.h"
+
+namespace safevln::cli {
+namespace {
+
+struct EnsembleArgs {
+  std::vector<std::string> members;
+  std::string out_dir;
+};
+
+void AddTrainEnsemble(CLI::App& app) {
+  auto a = std::make_shared<EnsembleArgs>();
+  CLI::App* train = GetOrAddSubcommand(app, "train", "Train learned components");
+  CLI::App* c = train->add_subcommand(
+      "ensemble",
+      "Combine agent model directories that share their encoders (e.g. planners trained with "
+      "--rgb-encoder and --reuse-buffers from one run) into one ensemble directory");
+  c->add_option("--members", a->members, "Model directories (exports of `train agent`), in order")
+      ->required()
+      ->delimiter(',');
+  c->add_option("--out", a->out_dir, "Output model directory, e.g. models/agent")->required();
+  c->callback([a, c] {
+    const nlohmann::json manifest = {{"command", CommandLine(c, "safevln train ensemble")},
+                                     {"git_commit", GitCommit()},
+                                     {"ensemble", "mean log-softmax over selectable nodes"}};
+    const int n = WritePlannerEnsemble(a->members, a->out_dir, manifest);
+    std::printf("wrote %s: %d planners on shared encoders\n", a->out_dir.c_str(), n);
+  });
+}
+
+const CommandRegistrar kTrainEnsemble(62, AddTrainEnsemble);
+
+}  // namespace
+}  // namespace safevln::cli
