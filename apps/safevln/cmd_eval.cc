@@ -229,6 +229,8 @@ void AddEval(CLI::App& app) {
       full_meta["delta"] = a->etpnav.delta;
       full_meta["mask_clearance"] = a->etpnav.mask_clearance;
       full_meta["planner"] = a->etpnav.planner;
+      full_meta["agent_model"] =
+          a->etpnav.agent_model.empty() ? DefaultAgentModelDir() : a->etpnav.agent_model;
     }
     WriteRunOutputs(dir, a->agent, run, full_meta);
     if (*json) {

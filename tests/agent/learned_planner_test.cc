@@ -277,18 +277,32 @@ namespace safevln {
 namespace {
 
 // The committed models are what `safevln demo` loads: they must load together (the planner's
-// input size matches the encoders) and carry the manifest the brief asks for.
+// input size matches the encoders) and carry the manifest the brief asks for. An ensemble's
+// manifest carries each member's training manifest.
+void ExpectTrainingManifest(const nlohmann::json& m) {
+  for (const char* key : {"command", "seed", "data", "git_commit", "validation"}) {
+    EXPECT_TRUE(m.contains(key)) << key;
+  }
+  EXPECT_TRUE(m["validation"].contains("metrics"));
+  EXPECT_NE(m["command"].get<std::string>().find("safevln train agent"), std::string::npos);
+}
+
 TEST(ShippedAgentModels, LoadTogetherAndCarryAManifest) {
   const std::string dir = std::string(SAFEVLN_SOURCE_DIR) + "/models/agent";
   ASSERT_TRUE(LearnedAgentModelsExist(dir)) << dir;
   const LearnedAgentModels m = LoadLearnedAgentModels(dir);
-  EXPECT_EQ(m.planner->config().embedding_dim, m.view_feature_dim());
-  for (const char* key : {"command", "seed", "data", "git_commit", "validation"}) {
-    EXPECT_TRUE(m.manifest.contains(key)) << key;
+  for (const auto& p : m.planners()) {
+    EXPECT_EQ(p->config().embedding_dim, m.view_feature_dim());
   }
-  EXPECT_TRUE(m.manifest["validation"].contains("metrics"));
-  EXPECT_NE(m.manifest["command"].get<std::string>().find("safevln train agent"),
+  if (!m.manifest.contains("members")) {
+    ExpectTrainingManifest(m.manifest);
+    return;
+  }
+  EXPECT_NE(m.manifest["command"].get<std::string>().find("safevln train ensemble"),
             std::string::npos);
+  EXPECT_TRUE(m.manifest.contains("git_commit"));
+  EXPECT_EQ(m.manifest["planners"].get<size_t>(), m.planners().size());
+  for (const auto& member : m.manifest["members"]) ExpectTrainingManifest(member["manifest"]);
 }
 
 }  // namespace

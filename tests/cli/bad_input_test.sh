@@ -54,6 +54,9 @@ expect_error "bad clearance" "$BIN" eval waypoint --data-dir "$TMP" --mask "2d@1
 expect_error "--mask-clearance" "$BIN" eval --agent etpnav --mask-clearance -1 --data-dir "$TMP"
 expect_error "train/train.json.gz: --train-splits" "$BIN" train agent --data-dir "$TMP" --train-splits train,bogus --out "$TMP/ta"
 expect_error "benchmark.houses" "$BIN" gen benchmark --houses-train-aug -1 --out "$TMP/gb"
+# An ensemble member that is not a model directory: named, and no ensemble is written.
+expect_error "$TMP/nomodel/planner.ckpt" "$BIN" train ensemble --members "$TMP/nomodel" --out "$TMP/ens"
+if [ -e "$TMP/ens/manifest.json" ]; then echo "FAIL: ensemble manifest written"; fail=1; fi
 # No half-written outputs were left in the temp dir.
 if ls "$TMP" | grep -q '\.tmp\.'; then echo "FAIL: temp files left"; fail=1; fi
 exit $fail
