@@ -7,6 +7,8 @@
 #include "command_registry.h"
 #include "run_manifest.h"
 #include "safevln/agent/planner_ensemble.h"
+#include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
 
 namespace safevln::cli {
 namespace {
@@ -14,6 +16,7 @@ namespace {
 struct EnsembleArgs {
   std::vector<std::string> members;
   std::string out_dir;
+  std::vector<std::string> metrics;  // metrics.json files of `safevln eval` runs of the result
 };
 
 void AddTrainEnsemble(CLI::App& app) {
@@ -27,10 +30,22 @@ void AddTrainEnsemble(CLI::App& app) {
       ->required()
       ->delimiter(',');
   c->add_option("--out", a->out_dir, "Output model directory, e.g. models/agent")->required();
+  c->add_option("--metrics", a->metrics,
+                "metrics.json of `safevln eval` runs of the ensemble (e.g. the val_seen run that "
+                "selected it), recorded under \"validation\" in the manifest")
+      ->check(CLI::ExistingFile);
   c->callback([a, c] {
-    const nlohmann::json manifest = {{"command", CommandLine(c, "safevln train ensemble")},
-                                     {"git_commit", GitCommit()},
-                                     {"ensemble", "mean log-softmax over selectable nodes"}};
+    nlohmann::json manifest = {{"command", CommandLine(c, "safevln train ensemble")},
+                               {"git_commit", GitCommit()},
+                               {"ensemble", "mean log-softmax over selectable nodes"}};
+    for (const std::string& f : a->metrics) {
+      const nlohmann::json m = ReadJsonFile(f);
+      if (!m.contains("aggregate") || !m.contains("meta")) {
+        ThrowInput(f, "aggregate", "expected the metrics.json of a `safevln eval` run");
+      }
+      manifest["validation"].push_back(
+          {{"file", f}, {"meta", m["meta"]}, {"metrics", m["aggregate"]}});
+    }
     const int n = WritePlannerEnsemble(a->members, a->out_dir, manifest);
     std::printf("wrote %s: %d planners on shared encoders\n", a->out_dir.c_str(), n);
   });

@@ -301,6 +301,8 @@ TEST(ShippedAgentModels, LoadTogetherAndCarryAManifest) {
   EXPECT_NE(m.manifest["command"].get<std::string>().find("safevln train ensemble"),
             std::string::npos);
   EXPECT_TRUE(m.manifest.contains("git_commit"));
+  ASSERT_TRUE(m.manifest.contains("validation"));  // the run that selected the ensemble
+  for (const auto& v : m.manifest["validation"]) EXPECT_TRUE(v["metrics"].contains("success"));
   EXPECT_EQ(m.manifest["planners"].get<size_t>(), m.planners().size());
   for (const auto& member : m.manifest["members"]) ExpectTrainingManifest(member["manifest"]);
 }
