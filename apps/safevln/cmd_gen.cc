@@ -36,6 +36,7 @@ void RunBenchmark(GenArgs& a) {
   if (a.no_tiny) c.tiny = false;
   if (a.tiny_only) {
     c.houses_train = c.houses_val_unseen = c.houses_test = c.houses_train_aug = 0;
+    c.houses_val_select = 0;
     c.tiny = true;
   }
   const BenchmarkSummary s = GenerateBenchmark(c);
@@ -113,6 +114,13 @@ CommandRegistrar reg(55, [](CLI::App& app) {
                    "extra training houses (split train_aug; other splits unchanged)")
       ->capture_default_str();
   bench->add_option("--paths-train-aug", c.paths_per_house_train_aug, "paths per train_aug house")
+      ->capture_default_str();
+  bench
+      ->add_option("--houses-select", c.houses_val_select,
+                   "held-out model-selection houses (split val_select, never in train_aug; other "
+                   "splits unchanged)")
+      ->capture_default_str();
+  bench->add_option("--paths-select", c.paths_per_house_val_select, "paths per val_select house")
       ->capture_default_str();
   bench->add_option("--threads", c.threads, "houses generated in parallel (output unchanged)")
       ->capture_default_str();

@@ -23,11 +23,14 @@ using benchmark_internal::SceneBundle;
 using benchmark_internal::Trajectory;
 using nlohmann::ordered_json;
 
-constexpr const char* kSplits[] = {"train", "val_seen", "val_unseen", "test", "tiny", "train_aug"};
-constexpr int kNumSplits = 6;
+constexpr const char* kSplits[] = {"train", "val_seen",  "val_unseen", "test",
+                                   "tiny",  "train_aug", "val_select"};
+constexpr int kNumSplits = 7;
 constexpr int kTrainAugSplit = 5;
+constexpr int kValSelectSplit = 6;
 constexpr uint64_t kTinyHouseIndex = 1000000;
 constexpr uint64_t kAugHouseIndex = 2000000;
+constexpr uint64_t kSelectHouseIndex = 3000000;
 constexpr uint64_t kPathStream = 2;
 
 struct HouseJob {
@@ -64,6 +67,12 @@ std::vector<HouseJob> PlanHouses(const BenchmarkConfig& c) {
     jobs.push_back({HouseName("aug", k),
                     DeriveSeed(c.seed, kAugHouseIndex + static_cast<uint64_t>(k)),
                     {{kTrainAugSplit, c.paths_per_house_train_aug}}});
+  }
+  // Seeded apart from the aug houses, so no --houses-train-aug count ever trains on them.
+  for (int k = 0; k < c.houses_val_select; ++k) {
+    jobs.push_back({HouseName("select", k),
+                    DeriveSeed(c.seed, kSelectHouseIndex + static_cast<uint64_t>(k)),
+                    {{kValSelectSplit, c.paths_per_house_val_select}}});
   }
   return jobs;
 }
@@ -125,11 +134,12 @@ struct SplitOutput {
 
 void BenchmarkConfig::Validate() const {
   if (out_dir.empty()) throw ConfigError("benchmark.out_dir", "must not be empty");
-  if (houses_train < 0 || houses_val_unseen < 0 || houses_test < 0 || houses_train_aug < 0) {
+  if (houses_train < 0 || houses_val_unseen < 0 || houses_test < 0 || houses_train_aug < 0 ||
+      houses_val_select < 0) {
     throw ConfigError("benchmark.houses", "counts must be >= 0");
   }
   if (paths_per_house_train < 0 || paths_per_house_val_seen < 0 || paths_per_house_unseen < 0 ||
-      paths_tiny < 0 || paths_per_house_train_aug < 0) {
+      paths_tiny < 0 || paths_per_house_train_aug < 0 || paths_per_house_val_select < 0) {
     throw ConfigError("benchmark.paths_per_house", "counts must be >= 0");
   }
   if (instructions_per_path < 1)
@@ -160,6 +170,8 @@ ordered_json BenchmarkConfigToJson(const BenchmarkConfig& c) {
   j["tiny"] = c.tiny;
   j["houses_train_aug"] = c.houses_train_aug;
   j["paths_per_house_train_aug"] = c.paths_per_house_train_aug;
+  j["houses_val_select"] = c.houses_val_select;
+  j["paths_per_house_val_select"] = c.paths_per_house_val_select;
   j["paths_per_house_train"] = c.paths_per_house_train;
   j["paths_per_house_val_seen"] = c.paths_per_house_val_seen;
   j["paths_per_house_unseen"] = c.paths_per_house_unseen;
@@ -223,9 +235,10 @@ BenchmarkSummary GenerateBenchmark(const BenchmarkConfig& cfg) {
     }
   }
   std::vector<std::string> train_texts, all_texts;
-  // train_aug never shapes the vocab, so adding it leaves every other split's bytes unchanged.
+  // train_aug and val_select never shape the vocab, so adding them leaves every other split's
+  // bytes unchanged.
   for (int s = 0; s < kNumSplits; ++s) {
-    if (s == kTrainAugSplit) continue;
+    if (s == kTrainAugSplit || s == kValSelectSplit) continue;
     for (const Trajectory* t : by_split[static_cast<size_t>(s)]) {
       for (const GeneratedInstruction& g : t->instructions) {
         (s == 0 ? train_texts : all_texts).push_back(g.text);
@@ -241,7 +254,9 @@ BenchmarkSummary GenerateBenchmark(const BenchmarkConfig& cfg) {
     o.summary.name = kSplits[s];
     if (o.summary.scenes.empty()) continue;
     o.episodes.vocab = vocab;
-    int episode_id = s == kTrainAugSplit ? kTrainAugFirstEpisodeId - 1 : 0;
+    int episode_id = s == kTrainAugSplit    ? kTrainAugFirstEpisodeId - 1
+                     : s == kValSelectSplit ? kValSelectFirstEpisodeId - 1
+                                            : 0;
     int trajectory_id = 0;
     int num_episodes = 0;
     double geo = 0, words = 0;

@@ -294,6 +294,42 @@ TEST_F(TinyBenchmark, TrainAugAddsHousesAndLeavesEverySplitUnchanged) {
   }
 }
 
+TEST_F(TinyBenchmark, ValSelectHousesAreSeededApartFromTrainAugAndChangeNothingElse) {
+  const std::string aug_dir = testing::ScratchDir("bench_sel_aug");
+  BenchmarkConfig aug = TinyConfig(aug_dir, 7);
+  aug.houses_train_aug = 1;
+  aug.paths_per_house_train_aug = 2;
+  GenerateBenchmark(aug);
+  const std::string dir = testing::ScratchDir("bench_sel");
+  BenchmarkConfig c = aug;
+  c.out_dir = dir;
+  c.houses_val_select = 1;
+  c.paths_per_house_val_select = 2;
+  GenerateBenchmark(c);
+  const auto without = ReadTree(aug_dir), with = ReadTree(dir);
+  for (const auto& [name, bytes] : without) {
+    if (name == "manifest.json") continue;
+    ASSERT_TRUE(with.count(name)) << name;
+    EXPECT_TRUE(bytes == with.at(name)) << name << " changed when val_select was added";
+  }
+  // A different house from aug_000: otherwise a model trained on train_aug would have seen it.
+  ASSERT_TRUE(with.count("scenes/select_000/select_000.ply"));
+  EXPECT_NE(with.at("scenes/select_000/select_000.ply"), with.at("scenes/aug_000/aug_000.ply"));
+  const EpisodeFile eps = ReadEpisodes(BenchmarkSplitFile(dir, "val_select", ".json.gz"));
+  ASSERT_FALSE(eps.episodes.empty());
+  EXPECT_EQ(eps.vocab.word_list, Episodes().vocab.word_list);
+  const GroundTruth gt = ReadGroundTruth(BenchmarkSplitFile(dir, "val_select", "_gt.json.gz"));
+  int expected_id = kValSelectFirstEpisodeId;
+  for (const Episode& e : eps.episodes) {
+    EXPECT_EQ(e.episode_id, expected_id++);
+    EXPECT_EQ(SceneName(e), "select_000");
+    EXPECT_TRUE(gt.count(e.episode_id)) << e.episode_id;
+  }
+  const nlohmann::json m = nlohmann::json::parse(with.at("manifest.json"));
+  EXPECT_EQ(m["config"]["houses_val_select"], 1);
+  EXPECT_EQ(m["splits"]["val_select"]["episodes"], static_cast<int>(eps.episodes.size()));
+}
+
 TEST(SceneSemantics, JsonRoundTripAndGeometry) {
   Mesh m;
   const uint32_t mat = m.AddMaterial("x", Vec3f(0.5f, 0.5f, 0.5f));

@@ -17,7 +17,9 @@
 // Splits: train (train houses), val_seen (train houses, paths not used in train), val_unseen and
 // test (held-out houses each), tiny (one separate house, for tests), and the optional train_aug
 // (extra houses aug_NNN for training only, like ETPNav's augmented data; its episode ids start at
-// kTrainAugFirstEpisodeId so they never clash with train's). Unlike R2R-CE's test split,
+// kTrainAugFirstEpisodeId so they never clash with train's) and val_select (extra held-out
+// houses select_NNN, seeded apart from every other house, for choosing models on unseen houses
+// without touching val_unseen; ids from kValSelectFirstEpisodeId). Unlike R2R-CE's test split,
 // ours keeps goals and ground truth. One instruction_vocab for every split: built with
 // BuildVocab() from the train instructions, or from all instructions when train is empty.
 // Deterministic: the same config gives byte-identical files, except manifest.json's "timing".
@@ -40,6 +42,7 @@
 namespace safevln {
 
 constexpr int kTrainAugFirstEpisodeId = 1000001;
+constexpr int kValSelectFirstEpisodeId = 2000001;
 
 struct BenchmarkConfig {
   std::string out_dir = "data/benchmark";
@@ -56,6 +59,10 @@ struct BenchmarkConfig {
   // so adding them leaves every other split byte-identical; the vocab stays train's.
   int houses_train_aug = 0;
   int paths_per_house_train_aug = 20;
+  // Held-out model-selection houses (split val_select), seeded apart from the train_aug houses,
+  // so they stay unseen whatever --houses-train-aug is; other splits stay byte-identical.
+  int houses_val_select = 0;
+  int paths_per_house_val_select = 8;
   int instructions_per_path = 3;
   int min_edges = 4;
   int max_edges = 7;
@@ -88,7 +95,9 @@ struct SplitSummary {
 };
 
 struct BenchmarkSummary {
-  std::vector<SplitSummary> splits;  // in the order train, val_seen, val_unseen, test, tiny
+  // In the order train, val_seen, val_unseen, test, tiny, train_aug, val_select (empty ones left
+  // out).
+  std::vector<SplitSummary> splits;
   int num_scenes = 0;
   int vocab_size = 0;
   double seconds = 0;
