@@ -48,6 +48,25 @@ std::map<std::string, std::string> ReadTree(const std::string& root) {
   return files;
 }
 
+// The tiny benchmark plus one train_aug house with 2 paths.
+BenchmarkConfig TinyConfigWithAug(const std::string& out) {
+  BenchmarkConfig c = TinyConfig(out, 7);
+  c.houses_train_aug = 1;
+  c.paths_per_house_train_aug = 2;
+  return c;
+}
+
+// Every file of `base` except manifest.json exists in `grown` with the same bytes.
+void ExpectEveryFileKept(const std::map<std::string, std::string>& base,
+                         const std::map<std::string, std::string>& grown,
+                         const std::string& added) {
+  for (const auto& [name, bytes] : base) {
+    if (name == "manifest.json") continue;
+    ASSERT_TRUE(grown.count(name)) << name;
+    EXPECT_TRUE(bytes == grown.at(name)) << name << " changed when " << added << " was added";
+  }
+}
+
 class TinyBenchmark : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -273,16 +292,9 @@ TEST_F(TinyBenchmark, SameSeedGivesIdenticalBytesOtherSeedDiffers) {
 
 TEST_F(TinyBenchmark, TrainAugAddsHousesAndLeavesEverySplitUnchanged) {
   const std::string dir = testing::ScratchDir("bench_aug");
-  BenchmarkConfig c = TinyConfig(dir, 7);
-  c.houses_train_aug = 1;
-  c.paths_per_house_train_aug = 2;
-  GenerateBenchmark(c);
-  const auto base = ReadTree(Root()), aug = ReadTree(dir);
-  for (const auto& [name, bytes] : base) {
-    if (name == "manifest.json") continue;
-    ASSERT_TRUE(aug.count(name)) << name;
-    EXPECT_TRUE(bytes == aug.at(name)) << name << " changed when train_aug was added";
-  }
+  GenerateBenchmark(TinyConfigWithAug(dir));
+  const auto aug = ReadTree(dir);
+  ExpectEveryFileKept(ReadTree(Root()), aug, "train_aug");
   EXPECT_TRUE(aug.count("scenes/aug_000/aug_000.navmesh"));
   const EpisodeFile eps = ReadEpisodes(BenchmarkSplitFile(dir, "train_aug", ".json.gz"));
   ASSERT_FALSE(eps.episodes.empty());
@@ -296,22 +308,14 @@ TEST_F(TinyBenchmark, TrainAugAddsHousesAndLeavesEverySplitUnchanged) {
 
 TEST_F(TinyBenchmark, ValSelectHousesAreSeededApartFromTrainAugAndChangeNothingElse) {
   const std::string aug_dir = testing::ScratchDir("bench_sel_aug");
-  BenchmarkConfig aug = TinyConfig(aug_dir, 7);
-  aug.houses_train_aug = 1;
-  aug.paths_per_house_train_aug = 2;
-  GenerateBenchmark(aug);
+  GenerateBenchmark(TinyConfigWithAug(aug_dir));
   const std::string dir = testing::ScratchDir("bench_sel");
-  BenchmarkConfig c = aug;
-  c.out_dir = dir;
+  BenchmarkConfig c = TinyConfigWithAug(dir);
   c.houses_val_select = 1;
   c.paths_per_house_val_select = 2;
   GenerateBenchmark(c);
-  const auto without = ReadTree(aug_dir), with = ReadTree(dir);
-  for (const auto& [name, bytes] : without) {
-    if (name == "manifest.json") continue;
-    ASSERT_TRUE(with.count(name)) << name;
-    EXPECT_TRUE(bytes == with.at(name)) << name << " changed when val_select was added";
-  }
+  const auto with = ReadTree(dir);
+  ExpectEveryFileKept(ReadTree(aug_dir), with, "val_select");
   // A different house from aug_000: otherwise a model trained on train_aug would have seen it.
   ASSERT_TRUE(with.count("scenes/select_000/select_000.ply"));
   EXPECT_NE(with.at("scenes/select_000/select_000.ply"), with.at("scenes/aug_000/aug_000.ply"));
