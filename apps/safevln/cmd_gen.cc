@@ -35,8 +35,8 @@ void RunBenchmark(GenArgs& a) {
   c.progress = !a.quiet;
   if (a.no_tiny) c.tiny = false;
   if (a.tiny_only) {
-    c.houses_train = c.houses_val_unseen = c.houses_test = c.houses_train_aug = 0;
-    c.houses_val_select = 0;
+    c.houses_train = c.houses_val_unseen = c.houses_test = c.houses_train_aug =
+        c.houses_val_select = 0;
     c.tiny = true;
   }
   const BenchmarkSummary s = GenerateBenchmark(c);

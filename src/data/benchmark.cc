@@ -33,6 +33,32 @@ constexpr uint64_t kAugHouseIndex = 2000000;
 constexpr uint64_t kSelectHouseIndex = 3000000;
 constexpr uint64_t kPathStream = 2;
 
+// Splits whose houses lie outside the main house stream: each has its own name prefix, seed
+// range and episode-id range, and none shapes the vocab, so adding one leaves every other
+// split byte-identical. val_select's seed range is apart from train_aug's, so no
+// --houses-train-aug count ever trains on a val_select house.
+struct ExtraSplit {
+  int split;
+  const char* house_prefix;
+  uint64_t first_house_index;
+  int first_episode_id;
+  int BenchmarkConfig::*houses;
+  int BenchmarkConfig::*paths_per_house;
+};
+constexpr ExtraSplit kExtraSplits[] = {
+    {kTrainAugSplit, "aug", kAugHouseIndex, kTrainAugFirstEpisodeId,
+     &BenchmarkConfig::houses_train_aug, &BenchmarkConfig::paths_per_house_train_aug},
+    {kValSelectSplit, "select", kSelectHouseIndex, kValSelectFirstEpisodeId,
+     &BenchmarkConfig::houses_val_select, &BenchmarkConfig::paths_per_house_val_select},
+};
+
+const ExtraSplit* FindExtraSplit(int split) {
+  for (const ExtraSplit& x : kExtraSplits) {
+    if (x.split == split) return &x;
+  }
+  return nullptr;
+}
+
 struct HouseJob {
   std::string name;
   uint64_t seed = 0;
@@ -63,16 +89,12 @@ std::vector<HouseJob> PlanHouses(const BenchmarkConfig& c) {
   add(c.houses_test, {{3, c.paths_per_house_unseen}});
   if (c.tiny)
     jobs.push_back({"tiny_000", DeriveSeed(c.seed, kTinyHouseIndex), {{4, c.paths_tiny}}});
-  for (int k = 0; k < c.houses_train_aug; ++k) {
-    jobs.push_back({HouseName("aug", k),
-                    DeriveSeed(c.seed, kAugHouseIndex + static_cast<uint64_t>(k)),
-                    {{kTrainAugSplit, c.paths_per_house_train_aug}}});
-  }
-  // Seeded apart from the aug houses, so no --houses-train-aug count ever trains on them.
-  for (int k = 0; k < c.houses_val_select; ++k) {
-    jobs.push_back({HouseName("select", k),
-                    DeriveSeed(c.seed, kSelectHouseIndex + static_cast<uint64_t>(k)),
-                    {{kValSelectSplit, c.paths_per_house_val_select}}});
+  for (const ExtraSplit& x : kExtraSplits) {
+    for (int k = 0; k < c.*x.houses; ++k) {
+      jobs.push_back({HouseName(x.house_prefix, k),
+                      DeriveSeed(c.seed, x.first_house_index + static_cast<uint64_t>(k)),
+                      {{x.split, c.*x.paths_per_house}}});
+    }
   }
   return jobs;
 }
@@ -235,10 +257,8 @@ BenchmarkSummary GenerateBenchmark(const BenchmarkConfig& cfg) {
     }
   }
   std::vector<std::string> train_texts, all_texts;
-  // train_aug and val_select never shape the vocab, so adding them leaves every other split's
-  // bytes unchanged.
   for (int s = 0; s < kNumSplits; ++s) {
-    if (s == kTrainAugSplit || s == kValSelectSplit) continue;
+    if (FindExtraSplit(s)) continue;
     for (const Trajectory* t : by_split[static_cast<size_t>(s)]) {
       for (const GeneratedInstruction& g : t->instructions) {
         (s == 0 ? train_texts : all_texts).push_back(g.text);
@@ -254,9 +274,8 @@ BenchmarkSummary GenerateBenchmark(const BenchmarkConfig& cfg) {
     o.summary.name = kSplits[s];
     if (o.summary.scenes.empty()) continue;
     o.episodes.vocab = vocab;
-    int episode_id = s == kTrainAugSplit    ? kTrainAugFirstEpisodeId - 1
-                     : s == kValSelectSplit ? kValSelectFirstEpisodeId - 1
-                                            : 0;
+    const ExtraSplit* extra = FindExtraSplit(s);
+    int episode_id = extra ? extra->first_episode_id - 1 : 0;
     int trajectory_id = 0;
     int num_episodes = 0;
     double geo = 0, words = 0;
