@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "command_registry.h"
 #include "eval_args.h"
@@ -20,6 +21,7 @@ struct DemoArgs {
   EvalArgs eval;
   SafeVlnDemoConfig demo;
   double dynamic = 0.1;
+  int dynamic_seeds = 2;  // seeds seed .. seed + n - 1 of the dynamic runs
   // The extra "full-cspace" run: Safe-VLN with the configuration-space mask (0 = skip it).
   float cspace_clearance = 0.25f;
   float cspace_delta = 0.01f;
@@ -36,9 +38,15 @@ void EnsureBenchmark(const std::string& data_dir) {
   GenerateBenchmark(cfg);
 }
 
+// The name of a dynamic run: the first seed keeps the plain name.
+std::string DynamicRunName(const std::string& safe_vln, int seed_index, uint64_t seed) {
+  return safe_vln + "+dynamic" + (seed_index == 0 ? "" : "-seed" + std::to_string(seed));
+}
+
 DemoRun MakeRun(const DemoArgs& d, const std::string& safe_vln, double dynamic,
-                float clearance = 0.0f) {
+                float clearance = 0.0f, int seed_index = 0) {
   EvalArgs a = d.eval;
+  a.run.seed += static_cast<uint64_t>(seed_index);
   a.agent = "etpnav";
   a.etpnav.safe_vln = safe_vln;
   a.etpnav.dynamic = dynamic;
@@ -49,7 +57,8 @@ DemoRun MakeRun(const DemoArgs& d, const std::string& safe_vln, double dynamic,
   a.run.build_navmesh = dynamic > 0;  // physical obstacles are carved into a built navmesh
   a.run.progress = true;
   DemoRun r;
-  r.name = safe_vln + (dynamic > 0 ? "+dynamic" : "") + (clearance > 0.0f ? "-cspace" : "");
+  r.name = dynamic > 0 ? DynamicRunName(safe_vln, seed_index, a.run.seed)
+                       : safe_vln + (clearance > 0.0f ? "-cspace" : "");
   r.factory = AgentByName(a);
   r.run = a.run;
   r.meta = {{"agent", "etpnav"},
@@ -68,13 +77,18 @@ void RunMain(const DemoArgs& d) {
   EnsureBenchmark(d.eval.data_dir);
   const LoadedEpisodes eps = LoadEvalEpisodes(d.eval);
   std::vector<DemoRun> runs = {MakeRun(d, "off", 0), MakeRun(d, "full", 0)};
-  if (d.dynamic > 0) {
-    runs.push_back(MakeRun(d, "off", d.dynamic));
-    runs.push_back(MakeRun(d, "full", d.dynamic));
+  SafeVlnDemoConfig demo = d.demo;
+  demo.baseline_dynamic.clear();
+  demo.safe_dynamic.clear();
+  for (int k = 0; d.dynamic > 0 && k < d.dynamic_seeds; ++k) {
+    runs.push_back(MakeRun(d, "off", d.dynamic, 0.0f, k));
+    demo.baseline_dynamic.push_back(runs.back().name);
+    runs.push_back(MakeRun(d, "full", d.dynamic, 0.0f, k));
+    demo.safe_dynamic.push_back(runs.back().name);
   }
   if (d.cspace_clearance > 0.0f) runs.push_back(MakeRun(d, "full", 0, d.cspace_clearance));
   std::string report;
-  RunSafeVlnDemo(eps.file, eps.gt ? &*eps.gt : nullptr, eps.scenes, runs, d.demo, &report);
+  RunSafeVlnDemo(eps.file, eps.gt ? &*eps.gt : nullptr, eps.scenes, runs, demo, &report);
   std::printf("%s\nwrote %s/{table.md,summary.json,<run>/,episode_*.png}\n", report.c_str(),
               d.demo.out_dir.c_str());
 }
@@ -109,6 +123,11 @@ void AddDemo(CLI::App& app) {
   c->add_option("--dynamic", d->dynamic,
                 "Dynamic-obstacle probability of the dynamic runs (0 = skip)")
       ->capture_default_str();
+  c->add_option("--dynamic-seeds", d->dynamic_seeds,
+                "Seeds of the dynamic runs (seed, seed + 1, ...): the SR drop is averaged over "
+                "them")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
   c->add_option("--cspace-clearance", d->cspace_clearance,
                 "Clearance (m) of the extra full-cspace run (configuration-space mask; 0 = "
                 "skip the run)")

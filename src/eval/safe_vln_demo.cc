@@ -13,7 +13,8 @@ namespace {
 
 nlohmann::json ResultsJson(const RunResult& run) {
   nlohmann::json j = nlohmann::json::object();
-  for (const EpisodeResult& e : run.episodes) j[std::to_string(e.episode_id)] = EpisodeResultJson(e);
+  for (const EpisodeResult& e : run.episodes)
+    j[std::to_string(e.episode_id)] = EpisodeResultJson(e);
   return j;
 }
 
@@ -46,6 +47,32 @@ void Compare(const std::map<std::string, RunResult>& runs, const std::string& a,
   summary["compare"][a + " vs " + b] = ComparisonJson(keep);
 }
 
+std::vector<nlohmann::json> PresentResults(const std::map<std::string, RunResult>& runs,
+                                           const std::vector<std::string>& names) {
+  std::vector<nlohmann::json> docs;
+  for (const std::string& n : names) {
+    if (runs.count(n)) docs.push_back(ResultsJson(runs.at(n)));
+  }
+  return docs;
+}
+
+// The SR drop that dynamic obstacles cause, without and with Safe-VLN, over every seed run.
+void DropTableFor(const std::map<std::string, RunResult>& runs, const SafeVlnDemoConfig& config,
+                  std::ostringstream& md, nlohmann::json& summary) {
+  const std::vector<nlohmann::json> dyn_a = PresentResults(runs, config.baseline_dynamic);
+  const std::vector<nlohmann::json> dyn_b = PresentResults(runs, config.safe_dynamic);
+  if (!runs.count(config.baseline) || !runs.count(config.safe) || dyn_a.empty() || dyn_b.empty()) {
+    return;
+  }
+  const DropComparison d =
+      CompareDrops("success", ResultsJson(runs.at(config.baseline)), dyn_a,
+                   ResultsJson(runs.at(config.safe)), dyn_b, {}, config.baseline, config.safe);
+  md << "\n### SR drop under dynamic obstacles: " << config.baseline << " (A) vs " << config.safe
+     << " (B)\n\n"
+     << DropTable(d, config.baseline, config.safe);
+  summary["dynamic_sr_drop"] = DropJson(d);
+}
+
 }  // namespace
 
 nlohmann::json RunSafeVlnDemo(const EpisodeFile& episodes, const GroundTruth* gt,
@@ -68,26 +95,15 @@ nlohmann::json RunSafeVlnDemo(const EpisodeFile& episodes, const GroundTruth* gt
   std::ostringstream md;
   md << SafetyTable(rows) << "\n" << MetricsTable(metric_rows);
   for (const auto& [a, b] : config.comparisons) Compare(results, a, b, md, summary);
-  auto sr = [&](const std::string& n) { return results.at(n).mean.success; };
-  if (results.count(config.baseline) && results.count(config.baseline_dynamic) &&
-      results.count(config.safe) && results.count(config.safe_dynamic)) {
-    const double drop_base = sr(config.baseline) - sr(config.baseline_dynamic);
-    const double drop_safe = sr(config.safe) - sr(config.safe_dynamic);
-    summary["dynamic_sr_drop"] = {{config.baseline, drop_base}, {config.safe, drop_safe}};
-    char buf[256];
-    std::snprintf(buf, sizeof(buf),
-                  "\nSR drop under dynamic obstacles: %s %.1f points, %s %.1f points.\n",
-                  config.baseline.c_str(), 100 * drop_base, config.safe.c_str(), 100 * drop_safe);
-    md << buf;
-  }
+  DropTableFor(results, config, md, summary);
   WriteFileAtomic(config.out_dir + "/table.md", md.str());
   // Pictures: the baseline's most colliding episodes, drawn for the first two runs.
   if (!runs.empty() && config.pictures > 0) {
     const std::vector<int> ids = MostColliding(results.at(runs[0].name), config.pictures);
     for (size_t k = 0; k < runs.size() && k < 2; ++k) {
       for (int id : ids) {
-        const std::string png = config.out_dir + "/episode_" + std::to_string(id) + "_" +
-                                runs[k].name + ".png";
+        const std::string png =
+            config.out_dir + "/episode_" + std::to_string(id) + "_" + runs[k].name + ".png";
         VisualizeEpisode(episodes, id, gt, scenes, runs[k].factory, runs[k].run, png);
         summary["pictures"].push_back(png);
       }

@@ -54,6 +54,11 @@ expect_error "bad clearance" "$BIN" eval waypoint --data-dir "$TMP" --mask "2d@1
 expect_error "--mask-clearance" "$BIN" eval --agent etpnav --mask-clearance -1 --data-dir "$TMP"
 expect_error "train/train.json.gz: --train-splits" "$BIN" train agent --data-dir "$TMP" --train-splits train,bogus --out "$TMP/ta"
 expect_error "benchmark.houses" "$BIN" gen benchmark --houses-train-aug -1 --out "$TMP/gb"
+# A drop comparison needs dynamic runs of both agents; a truncated results.json is named.
+printf '{"1": {"success": 1}}' > "$TMP/a.json"
+expect_error "--dynamic-b" "$BIN" compare "$TMP/a.json" "$TMP/a.json" --dynamic-a "$TMP/a.json"
+printf '{"1": {"succ' > "$TMP/cut.json"
+expect_error "cut.json" "$BIN" compare "$TMP/a.json" "$TMP/a.json" --dynamic-a "$TMP/cut.json" --dynamic-b "$TMP/a.json"
 # An ensemble member that is not a model directory: named, and no ensemble is written.
 expect_error "$TMP/nomodel/planner.ckpt" "$BIN" train ensemble --members "$TMP/nomodel" --out "$TMP/ens"
 if [ -e "$TMP/ens/manifest.json" ]; then echo "FAIL: ensemble manifest written"; fail=1; fi

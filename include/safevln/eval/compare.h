@@ -17,11 +17,11 @@ struct CompareConfig {
 
 struct MetricComparison {
   std::string metric;
-  size_t n = 0;          // paired episodes
+  size_t n = 0;  // paired episodes
   double mean_a = 0, mean_b = 0;
-  double diff = 0;       // mean of (b - a)
+  double diff = 0;  // mean of (b - a)
   double ci_low = 0, ci_high = 0;
-  double p_value = 1;    // two-sided, sign-flip permutation test on the paired differences
+  double p_value = 1;  // two-sided, sign-flip permutation test on the paired differences
 };
 
 // Paired values -> comparison. Deterministic for a seed.
@@ -35,6 +35,35 @@ std::vector<MetricComparison> CompareResults(const nlohmann::json& a, const nloh
                                              const CompareConfig& config,
                                              const std::string& name_a = "A",
                                              const std::string& name_b = "B");
+
+// How much a metric (default SR) drops when dynamic obstacles are added, for two agents A and B
+// on the same episodes, and whether B's drop is smaller. Per episode e the drop is
+// static(e) - mean over the dynamic runs of dynamic(e); several dynamic runs (seeds) of one
+// agent are averaged per episode, so the episode stays the resampling unit.
+struct DropComparison {
+  std::string metric;
+  size_t dynamic_runs_a = 0, dynamic_runs_b = 0;
+  // mean_a / mean_b = the drops of A and B, diff = drop B - drop A, with its paired CI and p.
+  MetricComparison drops;
+  double drop_a_ci_low = 0, drop_a_ci_high = 0;
+  double drop_b_ci_low = 0, drop_b_ci_high = 0;
+  // drop B / drop A and its percentile bootstrap CI. Resamples where A's drop is <= 0 count as
+  // +infinity (the ratio has no meaning there; +inf is the conservative side for "B drops
+  // less"), so an unbounded bound reads +inf. NaN when A's observed drop is <= 0.
+  double ratio = 0, ratio_ci_low = 0, ratio_ci_high = 0;
+};
+
+// Episodes are those present in every document. Throws InputError when there are none, when
+// a dynamic list is empty, or when a shared episode lacks the metric.
+DropComparison CompareDrops(const std::string& metric, const nlohmann::json& static_a,
+                            const std::vector<nlohmann::json>& dynamic_a,
+                            const nlohmann::json& static_b,
+                            const std::vector<nlohmann::json>& dynamic_b,
+                            const CompareConfig& config, const std::string& name_a = "A",
+                            const std::string& name_b = "B");
+std::string DropTable(const DropComparison& d, const std::string& name_a,
+                      const std::string& name_b);
+nlohmann::json DropJson(const DropComparison& d);
 
 std::string ComparisonTable(const std::vector<MetricComparison>& rows, const std::string& name_a,
                             const std::string& name_b);

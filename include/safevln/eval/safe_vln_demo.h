@@ -13,19 +13,21 @@
 namespace safevln {
 
 struct DemoRun {
-  std::string name;       // output sub-directory and table row
+  std::string name;  // output sub-directory and table row
   AgentFactory factory;
   RunConfig run;
-  nlohmann::json meta;    // recorded beside the outputs
+  nlohmann::json meta;  // recorded beside the outputs
 };
 
 struct SafeVlnDemoConfig {
   std::string out_dir = "out/demo";
-  int pictures = 3;              // episodes drawn for the first two runs
-  std::string baseline = "off";  // the dynamic-SR-drop line compares these four runs
+  int pictures = 3;  // episodes drawn for the first two runs
+  // The dynamic-SR-drop table compares these runs: the static baseline and Safe-VLN runs and
+  // their runs with dynamic obstacles (one per seed; missing runs are left out).
+  std::string baseline = "off";
   std::string safe = "full";
-  std::string baseline_dynamic = "off+dynamic";
-  std::string safe_dynamic = "full+dynamic";
+  std::vector<std::string> baseline_dynamic = {"off+dynamic"};
+  std::vector<std::string> safe_dynamic = {"full+dynamic"};
   // Run pairs compared with paired statistics (pairs naming a missing run are skipped).
   std::vector<std::pair<std::string, std::string>> comparisons = {
       {"off", "full"}, {"off+dynamic", "full+dynamic"}, {"off", "full-cspace"}};
