@@ -59,7 +59,8 @@ EpisodeResult RunOne(Simulator& sim, NavigationAgent& agent, const Episode& e,
   agent.Reset(sim, {&e, DeriveSeed(cfg.seed, static_cast<uint64_t>(e.episode_id))});
   r.trace.positions.push_back(sim.state().position);
   // After the agent's Reset, which removes the previous episode's dynamic obstacles.
-  r.trace.initial_geodesic_m = sim.navmesh().GeodesicDistance(e.start_position, e.goals.front().position);
+  r.trace.initial_geodesic_m =
+      sim.navmesh().GeodesicDistance(e.start_position, e.goals.front().position);
   while (!sim.episode_over()) {
     const Action a = agent.Act(sim);
     const StepResult s = sim.Step(a);
@@ -67,6 +68,7 @@ EpisodeResult RunOne(Simulator& sim, NavigationAgent& agent, const Episode& e,
     r.trace.collided.push_back(s.collided);
     r.trace.called_stop = a == Action::kStop;
   }
+  r.trace.obstacles = sim.Obstacles();
   r.metrics = ComputeEpisodeMetrics(r.trace, sim.navmesh(), e.goals.front().position,
                                     ReferenceFor(e, gt), cfg.metrics);
   r.agent_stats = agent.EpisodeStats();
@@ -104,12 +106,14 @@ RunResult RunEpisodes(const EpisodeFile& file, const GroundTruth* gt, const Scen
   std::vector<WorkItem> items;
   for (const auto& [scene, idx] : by_scene) {
     if (!FileExists(scenes.MeshPath(scene))) {
-      ThrowInput(scenes.MeshPath(scene), "scene_id", "scene file not found (from episode " +
-                 std::to_string(sorted[idx.front()]->episode_id) + "; check --scenes-dir)");
+      ThrowInput(scenes.MeshPath(scene), "scene_id",
+                 "scene file not found (from episode " +
+                     std::to_string(sorted[idx.front()]->episode_id) + "; check --scenes-dir)");
     }
     for (size_t k = 0; k < idx.size(); k += kEpisodesPerItem) {
-      items.push_back({scene, std::vector<size_t>(idx.begin() + k,
-                                                  idx.begin() + std::min(idx.size(), k + kEpisodesPerItem))});
+      items.push_back(
+          {scene, std::vector<size_t>(idx.begin() + k,
+                                      idx.begin() + std::min(idx.size(), k + kEpisodesPerItem))});
     }
   }
 
@@ -182,6 +186,12 @@ nlohmann::json EpisodeResultJson(const EpisodeResult& r) {
   for (const std::string& name : MetricNames()) j[name] = MetricValue(r.metrics, name);
   j["scene_id"] = r.scene_id;
   for (const auto& [k, v] : r.agent_stats.items()) j[k] = v;
+  for (const NavObstacle& o : r.trace.obstacles) {
+    if (o.shape != NavObstacle::Shape::kCylinder) continue;
+    const Vec3f& c = o.base_center;
+    j["dynamic_obstacles"].push_back(
+        {{"base_center", {c.x(), c.y(), c.z()}}, {"radius", o.radius}});
+  }
   return j;
 }
 
@@ -191,11 +201,10 @@ std::string MetricsTable(const std::vector<std::pair<std::string, EpisodeMetrics
     << "|---|---|---|---|---|---|---|---|---|---|\n";
   char buf[256];
   for (const auto& [name, m] : rows) {
-    std::snprintf(buf, sizeof(buf),
-                  "| %s | %.2f | %.2f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n",
-                  name.c_str(), m.path_length, m.distance_to_goal, 100 * m.oracle_success,
-                  100 * m.success, 100 * m.spl, 100 * m.ndtw, 100 * m.sdtw,
-                  100 * m.collision_rate, m.steps);
+    std::snprintf(
+        buf, sizeof(buf), "| %s | %.2f | %.2f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n",
+        name.c_str(), m.path_length, m.distance_to_goal, 100 * m.oracle_success, 100 * m.success,
+        100 * m.spl, 100 * m.ndtw, 100 * m.sdtw, 100 * m.collision_rate, m.steps);
     s << buf;
   }
   s << "\nOSR, SR, SPL, nDTW, sDTW and N-C in %. *DTW is exact (the reference uses fastdtw).\n";
@@ -221,8 +230,8 @@ std::string SafetyTable(const std::vector<SafetyRow>& rows) {
     const std::string sr = buf;
     std::snprintf(buf, sizeof(buf), "%.1f", 100 * r.metrics.collision_rate);
     s << "| " << r.name << " | " << (dynamic ? "-" : sr) << " | "
-      << stat(r, "waypoint_collision", 100, "%.1f") << " | " << buf << " | "
-      << (dynamic ? sr : "-") << " | " << stat(r, "occupied_proportion", 100, "%.1f") << " | "
+      << stat(r, "waypoint_collision", 100, "%.1f") << " | " << buf << " | " << (dynamic ? sr : "-")
+      << " | " << stat(r, "occupied_proportion", 100, "%.1f") << " | "
       << stat(r, "reselections", 1, "%.2f") << " | " << stat(r, "decision_ms_median", 1, "%.1f")
       << " |\n";
   }
@@ -251,9 +260,13 @@ void WriteRunOutputs(const std::string& dir, const std::string& name, const RunR
   for (const auto& [k, v] : run.agent_means) {
     aggregate[aggregate.contains(k) ? "agent_" + k : k] = v;
   }
-  nlohmann::json summary = {{"name", name}, {"episodes", run.episodes.size()},
-                            {"aggregate", aggregate}, {"seconds", run.seconds},
-                            {"threads", run.num_threads}, {"dtw", "exact"}, {"meta", meta}};
+  nlohmann::json summary = {{"name", name},
+                            {"episodes", run.episodes.size()},
+                            {"aggregate", aggregate},
+                            {"seconds", run.seconds},
+                            {"threads", run.num_threads},
+                            {"dtw", "exact"},
+                            {"meta", meta}};
   WriteJsonFile(dir + "/results.json", results);
   WriteFileAtomic(dir + "/metrics.csv", csv.str());
   std::string table = MetricsTable({{name, run.mean}});

@@ -11,8 +11,8 @@ Vec3f Floor(const Vec3f& p, float floor_y) { return Vec3f(p.x(), floor_y, p.z())
 }  // namespace
 
 TopDownMap DrawEpisodeMap(const RayScene& scene, const NavMesh& navmesh, const Mesh& mesh,
-                          const Episode& episode, const NavGraph& graph,
-                          const EpisodeTrace& trace, float metres_per_pixel) {
+                          const Episode& episode, const NavGraph& graph, const EpisodeTrace& trace,
+                          float metres_per_pixel) {
   // Cut the view just above the episode's floor so other storeys do not hide it.
   Aabb bounds = mesh.Bounds();
   const float floor_y = episode.start_position.y();
@@ -21,17 +21,24 @@ TopDownMap DrawEpisodeMap(const RayScene& scene, const NavMesh& navmesh, const M
   static const uint8_t kGraph[3] = {140, 140, 140}, kRef[3] = {40, 90, 230};
   static const uint8_t kPath[3] = {250, 150, 20}, kHit[3] = {220, 0, 0};
   static const uint8_t kStart[3] = {20, 160, 40}, kGoal[3] = {40, 40, 220};
+  static const uint8_t kObstacle[3] = {200, 0, 200};
   for (const Viewpoint& v : graph.viewpoints) {
     for (int j : v.unobstructed) {
       DrawPolyline(map, {Floor(v.position, floor_y), Floor(graph.viewpoints[j].position, floor_y)},
                    kGraph, 1);
     }
   }
-  for (const Viewpoint& v : graph.viewpoints) DrawDisc(map, Floor(v.position, floor_y), 2.5f, kGraph);
+  for (const Viewpoint& v : graph.viewpoints)
+    DrawDisc(map, Floor(v.position, floor_y), 2.5f, kGraph);
   DrawPolyline(map, episode.reference_path, kRef, 2);
   DrawPolyline(map, trace.positions, kPath, 2);
   for (size_t i = 0; i < trace.collided.size(); ++i) {
     if (trace.collided[i]) DrawDisc(map, trace.positions[i + 1], 3.0f, kHit);
+  }
+  for (const NavObstacle& o : trace.obstacles) {
+    if (o.shape == NavObstacle::Shape::kCylinder) {
+      DrawDisc(map, o.base_center, o.radius / metres_per_pixel, kObstacle);
+    }
   }
   DrawDisc(map, episode.start_position, 5.0f, kStart);
   if (!episode.goals.empty()) DrawDisc(map, episode.goals.front().position, 5.0f, kGoal);
@@ -63,7 +70,8 @@ EpisodeResult VisualizeEpisode(const EpisodeFile& file, int episode_id, const Gr
                              ? ReadNavGraph(stem + "_connectivity.json")
                              : NavGraph();
   const RayScene scene(mesh);
-  WritePng(png_path, DrawEpisodeMap(scene, nav, mesh, *episode, graph, run.episodes[0].trace).image);
+  WritePng(png_path,
+           DrawEpisodeMap(scene, nav, mesh, *episode, graph, run.episodes[0].trace).image);
   return run.episodes[0];
 }
 

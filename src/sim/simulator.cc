@@ -8,10 +8,14 @@ namespace safevln {
 
 const char* ActionName(Action a) {
   switch (a) {
-    case Action::kStop: return "STOP";
-    case Action::kMoveForward: return "MOVE_FORWARD";
-    case Action::kTurnLeft: return "TURN_LEFT";
-    case Action::kTurnRight: return "TURN_RIGHT";
+    case Action::kStop:
+      return "STOP";
+    case Action::kMoveForward:
+      return "MOVE_FORWARD";
+    case Action::kTurnLeft:
+      return "TURN_LEFT";
+    case Action::kTurnRight:
+      return "TURN_RIGHT";
   }
   return "?";
 }
@@ -104,12 +108,22 @@ int Simulator::AddObstacle(const NavObstacle& obstacle) {
   ObstacleIds ids;
   ids.nav = navmesh_.AddObstacle(obstacle);
   if (ids.nav < 0) {
-    ThrowInput("", "obstacle", "this navmesh was loaded from a file without its source mesh, "
+    ThrowInput("", "obstacle",
+               "this navmesh was loaded from a file without its source mesh, "
                "so dynamic obstacles cannot be carved into it");
   }
   ids.ray = ray_scene_->AddObstacle(ObstacleMesh(obstacle));
+  ids.shape = obstacle;
   obstacles_.push_back(ids);
   return static_cast<int>(obstacles_.size() - 1);
+}
+
+std::vector<NavObstacle> Simulator::Obstacles() const {
+  std::vector<NavObstacle> out;
+  for (const auto& o : obstacles_) {
+    if (o) out.push_back(o->shape);
+  }
+  return out;
 }
 
 bool Simulator::RemoveObstacle(int id) {

@@ -45,7 +45,8 @@ class RunnerTest : public ::testing::Test {
     cfg.num_threads = threads;
     cfg.progress = false;
     cfg.seed = 3;
-    return RunEpisodes(file_, nullptr, {*dir_}, [agent] { return MakeBaselineAgent(agent); }, cfg);
+    return RunEpisodes(
+        file_, nullptr, {*dir_}, [agent] { return MakeBaselineAgent(agent); }, cfg);
   }
   static std::string* dir_;
   static EpisodeFile file_;
@@ -88,7 +89,8 @@ TEST_F(RunnerTest, MissingSceneNamesTheFile) {
   RunConfig cfg;
   cfg.progress = false;
   try {
-    RunEpisodes(broken, nullptr, {*dir_}, [] { return MakeBaselineAgent("oracle"); }, cfg);
+    RunEpisodes(
+        broken, nullptr, {*dir_}, [] { return MakeBaselineAgent("oracle"); }, cfg);
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(e.file().find("scenes/missing.ply"), std::string::npos);
@@ -107,6 +109,38 @@ TEST_F(RunnerTest, OutputsAreWrittenAndComplete) {
   }
   const nlohmann::json m = ReadJsonFile(out + "/metrics.json");
   EXPECT_DOUBLE_EQ(m["aggregate"]["success"].get<double>(), r.mean.success);
+}
+
+// Puts a person-sized cylinder 1 m from the start (removing its previous one) and stops.
+class ObstacleAgent : public NavigationAgent {
+ public:
+  void Reset(Simulator& sim, const EpisodeContext&) override {
+    if (id_ >= 0) sim.RemoveObstacle(id_);
+    id_ =
+        sim.AddObstacle(NavObstacle::Cylinder(sim.state().position + Vec3f(1, 0, 0), 0.25f, 1.7f));
+  }
+  Action Act(Simulator&) override { return Action::kStop; }
+
+ private:
+  int id_ = -1;
+};
+
+TEST_F(RunnerTest, DynamicObstaclesStandingAtTheEndAreRecorded) {
+  RunConfig cfg;
+  cfg.num_threads = 1;
+  cfg.progress = false;
+  const RunResult r = RunEpisodes(
+      file_, nullptr, {*dir_}, [] { return std::make_unique<ObstacleAgent>(); }, cfg);
+  for (const EpisodeResult& e : r.episodes) {
+    ASSERT_FALSE(e.trace.obstacles.empty());
+    const NavObstacle& o = e.trace.obstacles.back();
+    EXPECT_EQ(o.base_center, e.trace.positions.front() + Vec3f(1, 0, 0));
+    const nlohmann::json j = EpisodeResultJson(e)["dynamic_obstacles"].back();
+    EXPECT_FLOAT_EQ(j["radius"].get<float>(), 0.25f);
+    EXPECT_FLOAT_EQ(j["base_center"][0].get<float>(), o.base_center.x());
+  }
+  // Agents without obstacles add no field.
+  EXPECT_FALSE(EpisodeResultJson(Run("oracle", 1).episodes[0]).contains("dynamic_obstacles"));
 }
 
 }  // namespace

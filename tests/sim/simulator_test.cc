@@ -113,6 +113,9 @@ TEST(Simulator, DynamicObstacleBlocksStepsAndAppearsInDepth) {
   sim.Reset(start, facing_x);
   const float far_depth = sim.Observe().depth[0].at(128, 128);
   const int id = sim.AddObstacle(NavObstacle::Cylinder(Vec3f(2.3f, 0, 2), 0.3f, 1.8f));
+  ASSERT_EQ(sim.Obstacles().size(), 1u);
+  EXPECT_EQ(sim.Obstacles()[0].base_center, Vec3f(2.3f, 0, 2));
+  EXPECT_EQ(sim.Obstacles()[0].radius, 0.3f);
   const float near_depth = sim.Observe().depth[0].at(128, 128);
   // Wall at x = 6 is 5 m away; the cylinder surface is 1.0 m away.
   EXPECT_NEAR(far_depth * 10, 5.0f, 0.02f);
@@ -123,6 +126,7 @@ TEST(Simulator, DynamicObstacleBlocksStepsAndAppearsInDepth) {
   EXPECT_LT(sim.state().position.x(), 2.3f - 0.3f);
   EXPECT_TRUE(sim.RemoveObstacle(id));
   EXPECT_FALSE(sim.RemoveObstacle(id));
+  EXPECT_TRUE(sim.Obstacles().empty());
   sim.Reset(start, facing_x);
   EXPECT_NEAR(sim.Observe().depth[0].at(128, 128), far_depth, 1e-6f);
   for (int i = 0; i < 6; ++i) EXPECT_FALSE(sim.Step(Action::kMoveForward).collided);

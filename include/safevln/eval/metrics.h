@@ -23,6 +23,7 @@ struct EpisodeTrace {
   // Geodesic start -> goal at reset (SPL's d0), measured before any dynamic obstacle appeared;
   // negative = measure it from positions.front() on the navmesh given to the metrics.
   double initial_geodesic_m = -1;
+  std::vector<NavObstacle> obstacles;  // dynamic obstacles standing when the episode ended
 };
 
 struct EpisodeMetrics {
@@ -33,8 +34,8 @@ struct EpisodeMetrics {
   double spl = 0;
   double ndtw = 0;
   double sdtw = 0;
-  double collisions = 0;        // number of colliding steps
-  double collision_rate = 0;    // N-C: colliding steps / steps
+  double collisions = 0;      // number of colliding steps
+  double collision_rate = 0;  // N-C: colliding steps / steps
   double steps = 0;
 };
 

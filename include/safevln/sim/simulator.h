@@ -24,7 +24,7 @@ struct SimConfig {
   double turn_angle_deg = 15.0;
   bool allow_sliding = true;  // R2R-CE slides along walls; RxR-CE does not
   int max_actions = 500;
-  PanoramaConfig panorama;    // rig used by Observe()
+  PanoramaConfig panorama;  // rig used by Observe()
   // Throws ConfigError naming the field.
   void Validate() const;
 };
@@ -73,6 +73,8 @@ class Simulator {
   // Dynamic obstacles: carved into the navmesh and attached to the ray scene. Returns an id.
   int AddObstacle(const NavObstacle& obstacle);
   bool RemoveObstacle(int id);
+  // The obstacles added and not removed, in the order they were added.
+  std::vector<NavObstacle> Obstacles() const;
 
   const AgentState& state() const { return state_; }
   int num_actions() const { return num_actions_; }
@@ -86,6 +88,7 @@ class Simulator {
   struct ObstacleIds {
     int nav = -1;
     int ray = -1;
+    NavObstacle shape;
   };
   SimConfig config_;
   NavMesh navmesh_;
