@@ -38,6 +38,10 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
   c->add_option("--mask-clearance", a.etpnav.mask_clearance,
                 "etpnav: also mask cells within this many m of a LiDAR hit (0 = the paper's mask)")
       ->capture_default_str();
+  c->add_option("--reselections-per-step", a.etpnav.reselections_per_step,
+                "etpnav: re-selections from the same scores after stalls within one planning "
+                "step; then (or at once with 0) the agent plans again where it stands")
+      ->capture_default_str();
   c->add_option("--planner", a.etpnav.planner,
                 "etpnav: learned | teacher | auto (learned when the agent model exists)")
       ->capture_default_str();
@@ -140,6 +144,8 @@ EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
     ThrowInput("", "--mask-clearance", "must be in [0, 3) m");
   }
   c.occupancy.mask.clearance_m = e.mask_clearance;
+  if (e.reselections_per_step < 0) ThrowInput("", "--reselections-per-step", "must be >= 0");
+  c.reselection.max_per_planning_step = e.reselections_per_step;
   c.Validate();
   return c;
 }
@@ -228,6 +234,7 @@ void AddEval(CLI::App& app) {
       full_meta["controller"] = a->etpnav.controller;
       full_meta["delta"] = a->etpnav.delta;
       full_meta["mask_clearance"] = a->etpnav.mask_clearance;
+      full_meta["reselections_per_step"] = a->etpnav.reselections_per_step;
       full_meta["planner"] = a->etpnav.planner;
       full_meta["agent_model"] =
           a->etpnav.agent_model.empty() ? DefaultAgentModelDir() : a->etpnav.agent_model;

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "safevln/agent/reselection.h"
 #include "safevln/data/episode.h"
 #include "safevln/data/ground_truth.h"
 #include "safevln/eval/episode_runner.h"
@@ -22,6 +23,8 @@ struct EtpNavArgs {
   std::string controller = "straight";  // straight | jps (the "ETPNav w/ JPS" row)
   float delta = 1e-4f;
   float mask_clearance = 0.0f;  // m; > 0 = configuration-space mask
+  // Re-selections after stalls within one planning step (0 = plan again where it stalled).
+  int reselections_per_step = ReselectionConfig().max_per_planning_step;
   // learned | teacher | auto (= learned when the model directory holds the models).
   std::string planner = "auto";
   std::string agent_model;         // learned planner models (default: DefaultAgentModelDir())

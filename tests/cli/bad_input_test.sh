@@ -52,6 +52,7 @@ expect_error "bad.map" "$BIN" grid solve "$TMP/bad.map" "$TMP/bad.scen"
 # Bad option values name the option (no data needed: they fail before anything is loaded).
 expect_error "bad clearance" "$BIN" eval waypoint --data-dir "$TMP" --mask "2d@1.0,c=x" --out "$TMP/wp"
 expect_error "--mask-clearance" "$BIN" eval --agent etpnav --mask-clearance -1 --data-dir "$TMP"
+expect_error "--reselections-per-step" "$BIN" eval --agent etpnav --reselections-per-step -1 --data-dir "$TMP"
 expect_error "train/train.json.gz: --train-splits" "$BIN" train agent --data-dir "$TMP" --train-splits train,bogus --out "$TMP/ta"
 expect_error "benchmark.houses" "$BIN" gen benchmark --houses-train-aug -1 --out "$TMP/gb"
 # A drop comparison needs dynamic runs of both agents; a truncated results.json is named.
