@@ -237,6 +237,10 @@ void AddTrainAgent(CLI::App& app) {
       ->capture_default_str();
   c->add_flag("--no-reselect-loss", a->no_reselect_loss, "lambda2 = 0 (ablation)");
   c->add_flag("--mask", a->train.mask, "Roll out with the occupancy mask fused (Safe-VLN mask)");
+  c->add_option("--dynamic", a->train.dynamic_probability,
+                "Roll out with physical dynamic obstacles at this probability per selected "
+                "waypoint (teacher labels see them; validation stays without)")
+      ->capture_default_str();
   c->add_option("--batch-size", a->train.optim.batch_size, "")->capture_default_str();
   c->add_option("--lr", a->train.optim.lr, "")->capture_default_str();
   c->add_option("--d-model", a->train.model.d_model, "")->capture_default_str();

@@ -130,7 +130,11 @@ std::vector<PlannerSample> CollectPlannerSamples(const std::vector<Episode>& epi
       for (size_t i = next++; i < items.size() && !error; i = next++) {
         const std::string mesh_path = scenes_dir + "/" + items[i].first;
         const Mesh mesh = LoadMesh(mesh_path);
-        Simulator s(mesh, NavMesh::Load(NavMeshPathOf(mesh_path)), sim);
+        // Physical dynamic obstacles are carved into a navmesh built from the mesh.
+        Simulator s(
+            mesh,
+            agent.dynamic.enabled ? NavMesh::Build(mesh) : NavMesh::Load(NavMeshPathOf(mesh_path)),
+            sim);
         for (size_t k : items[i].second) {
           outcomes[k] = RollOut(s, episodes[k], models, agent, config);
           bar.Advance();
@@ -182,6 +186,9 @@ void PlannerTrainConfig::Validate() const {
   if (!(teacher_prob_decay >= 0 && teacher_prob_decay <= 1)) {
     throw ConfigError("train.teacher_decay", "[0, 1]");
   }
+  if (!(dynamic_probability >= 0 && dynamic_probability <= 1)) {
+    throw ConfigError("train.dynamic", "[0, 1]");
+  }
   if (threads < 1) throw ConfigError("train.threads", ">= 1");
   if (torch_threads < 0) throw ConfigError("train.torch_threads", ">= 0");
   if (out_dir.empty()) throw ConfigError("train.out_dir", "non-empty");
@@ -203,6 +210,7 @@ nlohmann::json PlannerTrainConfig::ToJson() const {
           {"teacher_prob_start", teacher_prob_start},
           {"teacher_prob_decay", teacher_prob_decay},
           {"mask", mask},
+          {"dynamic", dynamic_probability},
           {"seed", seed},
           {"threads", threads},
           {"reuse_buffers", reuse_buffers_dir},
@@ -252,6 +260,11 @@ PlannerTrainResult TrainLearnedPlanner(const EpisodeFile& train, const std::stri
   EtpNavConfig agent = agent_in;
   agent.safe_vln = config.mask ? SafeVlnMode::kMask : SafeVlnMode::kOff;
   agent.track_occupancy = config.mask;  // p_o is not needed while collecting
+  if (config.dynamic_probability > 0) {
+    agent.dynamic.enabled = true;
+    agent.dynamic.probability = config.dynamic_probability;
+    agent.dynamic.mode = DynamicMode::kPhysical;
+  }
   SimConfig sim = sim_in;
   ConfigureSimForLearnedAgent(encoders, &sim);
   WriteJsonFile(dir + "/config.json", config.ToJson());

@@ -270,6 +270,34 @@ TEST_F(RolloutTest, TeacherRolloutsAreLabelledAndDeterministic) {
   for (const auto& s : c) EXPECT_GE(s.best, 0);
 }
 
+TEST_F(RolloutTest, DynamicObstacleRolloutsAreLabelledAndDeterministic) {
+  const LearnedAgentModels m = SmallModels(3);
+  ConfigureSimForLearnedAgent(m, &sim_);
+  EtpNavConfig agent;
+  agent.track_occupancy = false;
+  PlannerRolloutConfig rc;
+  rc.progress = false;
+  const auto clean = CollectPlannerSamples(episodes_, dir_, m, agent, sim_, rc);
+  // Every selection gets an obstacle (unless it is near the goal or cuts it off).
+  agent.dynamic.enabled = true;
+  agent.dynamic.probability = 1.0;
+  RolloutStats st;
+  const auto a = CollectPlannerSamples(episodes_, dir_, m, agent, sim_, rc, &st);
+  const auto b = CollectPlannerSamples(episodes_, dir_, m, agent, sim_, rc);
+  ASSERT_FALSE(a.empty());
+  ASSERT_EQ(a.size(), b.size());
+  bool differs = a.size() != clean.size();
+  for (size_t i = 0; i < a.size(); ++i) {
+    ASSERT_GE(a[i].best, 0);
+    EXPECT_TRUE(a[i].selectable[a[i].best]);
+    EXPECT_EQ(a[i].node_embeddings, b[i].node_embeddings);
+    EXPECT_EQ(a[i].best, b[i].best);
+    differs = differs || i >= clean.size() || a[i].node_embeddings != clean[i].node_embeddings;
+  }
+  // The person is in the panoramas, so the stored features are not those of the clean rollouts.
+  EXPECT_TRUE(differs);
+}
+
 }  // namespace
 }  // namespace safevln
 

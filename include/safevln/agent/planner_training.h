@@ -60,6 +60,10 @@ struct PlannerTrainConfig {
   double teacher_prob_start = 1.0;  // round r uses start * decay^r
   double teacher_prob_decay = 0.5;
   bool mask = false;  // rollouts with Safe-VLN's occupancy mask fused into the waypoints
+  // > 0: rollouts with physical dynamic obstacles at this probability per selected waypoint
+  // (navmeshes are then built from the meshes). The teacher's labels see the obstacles, so the
+  // planner learns what to do with a person in view. Validation runs stay without them.
+  double dynamic_probability = 0.0;
   HeatmapPredictorFactory waypoints;          // rollout waypoint source (empty = geometric)
   std::string waypoint_source = "geometric";  // its name, for config.json
   uint64_t seed = 1;
