@@ -1,6 +1,7 @@
 // `safevln compare A B`: paired comparison of two evaluation runs on the same episodes.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -17,9 +18,14 @@ std::string ResultsPath(const std::string& p) {
   return p.size() > 5 && p.compare(p.size() - 5, 5, ".json") == 0 ? p : p + "/results.json";
 }
 
-std::vector<nlohmann::json> ReadAll(const std::vector<std::string>& paths) {
-  std::vector<nlohmann::json> docs;
-  for (const std::string& p : paths) docs.push_back(ReadJsonFile(ResultsPath(p)));
+NamedResults Read(const std::string& run) {
+  const std::string path = ResultsPath(run);
+  return {path, ReadJsonFile(path)};
+}
+
+std::vector<NamedResults> ReadAll(const std::vector<std::string>& runs) {
+  std::vector<NamedResults> docs;
+  for (const std::string& r : runs) docs.push_back(Read(r));
   return docs;
 }
 
@@ -42,27 +48,32 @@ void AddCompare(CLI::App& app) {
                 "Runs of A's agent with dynamic obstacles (one per seed): adds the drop table "
                 "(A and B are then the static runs)");
   c->add_option("--dynamic-b", o->dynamic_b, "Runs of B's agent with dynamic obstacles");
-  c->add_option("--drop-metric", o->drop_metric, "Metric of the drop table")->capture_default_str();
+  c->add_option("--drop-metric", o->drop_metric,
+                "Metric of the drop table: success | oracle_success | spl | ndtw | sdtw")
+      ->capture_default_str();
   c->add_option("--bootstrap", o->cfg.bootstrap_samples, "Bootstrap resamples")
       ->capture_default_str();
   c->add_option("--permutations", o->cfg.permutation_samples, "Permutation samples")
       ->capture_default_str();
   c->add_option("--seed", o->cfg.seed, "Seed")->capture_default_str();
-  c->add_flag("--json", o->json, "Print one JSON object");
+  c->add_flag("--json", o->json,
+              "Print one JSON object: the paired comparisons keyed by metric; with "
+              "--dynamic-a/-b {\"paired\": ..., \"dynamic_drop\": ...}");
   c->callback([o] {
     if (o->dynamic_a.empty() != o->dynamic_b.empty()) {
-      throw ConfigError(o->dynamic_a.empty() ? "--dynamic-a" : "--dynamic-b",
-                        "dynamic runs for both A and B");
+      ThrowInput("", o->dynamic_a.empty() ? "--dynamic-a" : "--dynamic-b",
+                 "dynamic runs of both agents (one per seed), or of neither");
     }
-    const nlohmann::json a = ReadJsonFile(ResultsPath(o->a));
-    const nlohmann::json b = ReadJsonFile(ResultsPath(o->b));
-    const auto rows = CompareResults(a, b, o->cfg, o->a, o->b);
+    o->cfg.Validate();
+    const NamedResults a = Read(o->a);
+    const NamedResults b = Read(o->b);
+    const auto rows = CompareResults(a.results, b.results, o->cfg, a.name, b.name);
     nlohmann::json out = ComparisonJson(rows);
     std::string text = ComparisonTable(rows, "A", "B");
     if (!o->dynamic_a.empty()) {
-      const DropComparison d = CompareDrops(o->drop_metric, a, ReadAll(o->dynamic_a), b,
-                                            ReadAll(o->dynamic_b), o->cfg, o->a, o->b);
-      out["dynamic_drop"] = DropJson(d);
+      const DropComparison d =
+          CompareDrops(o->drop_metric, a, ReadAll(o->dynamic_a), b, ReadAll(o->dynamic_b), o->cfg);
+      out = {{"paired", out}, {"dynamic_drop", DropJson(d)}};
       text += "\n" + DropTable(d, "A", "B");
     }
     if (o->json) {

@@ -3,6 +3,7 @@
 // episodes (all by default) of the default benchmark (generated on first use); `--quick` runs
 // the small simulator demo (panorama + oracle point-goal episodes).
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -124,8 +125,8 @@ void AddDemo(CLI::App& app) {
                 "Dynamic-obstacle probability of the dynamic runs (0 = skip)")
       ->capture_default_str();
   c->add_option("--dynamic-seeds", d->dynamic_seeds,
-                "Seeds of the dynamic runs (seed, seed + 1, ...): the SR drop is averaged over "
-                "them")
+                "Number of seeds of the dynamic runs (--seed, --seed + 1, ...; runs after the "
+                "first are named <mode>+dynamic-seed<S>): the SR drop is averaged over them")
       ->capture_default_str()
       ->check(CLI::Range(1, 100));
   c->add_option("--cspace-clearance", d->cspace_clearance,

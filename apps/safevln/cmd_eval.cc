@@ -39,8 +39,9 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
                 "etpnav: also mask cells within this many m of a LiDAR hit (0 = the paper's mask)")
       ->capture_default_str();
   c->add_option("--reselections-per-step", a.etpnav.reselections_per_step,
-                "etpnav: re-selections from the same scores after stalls within one planning "
-                "step; then (or at once with 0) the agent plans again where it stands")
+                "etpnav, --safe-vln reselect|full: re-selections from the same scores within one "
+                "planning step after a stall or a logical dynamic failure; then (or at once "
+                "with 0) the agent plans again where it stands")
       ->capture_default_str();
   c->add_option("--planner", a.etpnav.planner,
                 "etpnav: learned | teacher | auto (learned when the agent model exists)")

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -22,6 +23,7 @@ double Mean(const std::vector<double>& v) {
 // Linear interpolation between order statistics; an infinite neighbour makes the result
 // infinite (no inf - inf).
 double Percentile(std::vector<double> v, double q) {
+  SAFEVLN_CHECK(!v.empty());
   std::sort(v.begin(), v.end());
   const double pos = q * static_cast<double>(v.size() - 1);
   const size_t lo = static_cast<size_t>(std::floor(pos));
@@ -47,6 +49,38 @@ std::vector<std::string> SharedIds(const std::vector<const nlohmann::json*>& doc
   return ids;
 }
 
+// Means of `samples` bootstrap resamples of paired series: every resample draws one set of
+// indices and applies it to every series, so statistics of different series stay paired.
+std::vector<std::vector<double>> BootstrapMeans(
+    const std::vector<const std::vector<double>*>& series, int samples, Rng& rng) {
+  const size_t n = series.front()->size();
+  std::vector<std::vector<double>> means(series.size(), std::vector<double>(samples));
+  std::vector<double> sums(series.size());
+  for (int k = 0; k < samples; ++k) {
+    std::fill(sums.begin(), sums.end(), 0.0);
+    for (size_t i = 0; i < n; ++i) {
+      const size_t j = rng.UniformInt(n);
+      for (size_t s = 0; s < series.size(); ++s) sums[s] += (*series[s])[j];
+    }
+    for (size_t s = 0; s < series.size(); ++s) means[s][k] = sums[s] / static_cast<double>(n);
+  }
+  return means;
+}
+
+// Two-sided sign-flip permutation test of mean(d) = 0: under H0 (no difference) each paired
+// difference is symmetric around 0.
+double SignFlipP(const std::vector<double>& d, int permutations, Rng& rng) {
+  const double observed = std::abs(Mean(d));
+  if (observed == 0) return 1.0;
+  int extreme = 0;
+  for (int k = 0; k < permutations; ++k) {
+    double s = 0;
+    for (double x : d) s += rng.Bernoulli(0.5) ? x : -x;
+    if (std::abs(s / static_cast<double>(d.size())) >= observed - 1e-12) ++extreme;
+  }
+  return (extreme + 1.0) / (permutations + 1.0);
+}
+
 double Value(const nlohmann::json& doc, const std::string& id, const std::string& metric,
              const std::string& name) {
   const nlohmann::json& rec = doc.at(id);
@@ -58,25 +92,35 @@ double Value(const nlohmann::json& doc, const std::string& id, const std::string
 
 // Per shared episode: static value - mean of the dynamic values.
 std::vector<double> PerEpisodeDrops(const std::vector<std::string>& ids, const std::string& metric,
-                                    const nlohmann::json& stat,
-                                    const std::vector<nlohmann::json>& dynamic,
-                                    const std::string& name) {
+                                    const NamedResults& stat,
+                                    const std::vector<NamedResults>& dynamic) {
   std::vector<double> drops;
   for (const std::string& id : ids) {
     double dyn = 0;
-    for (size_t k = 0; k < dynamic.size(); ++k) {
-      dyn += Value(dynamic[k], id, metric, name + " dynamic run " + std::to_string(k + 1));
-    }
-    drops.push_back(Value(stat, id, metric, name) - dyn / static_cast<double>(dynamic.size()));
+    for (const NamedResults& d : dynamic) dyn += Value(d.results, id, metric, d.name);
+    drops.push_back(Value(stat.results, id, metric, stat.name) -
+                    dyn / static_cast<double>(dynamic.size()));
   }
   return drops;
 }
 
+// Means of 0/1 episodes over seeds are fractions like 1/3, whose float sums leave ~1e-17
+// where the exact drop is 0: below this a drop counts as none.
+constexpr double kNoDrop = 1e-9;
+
+const char* const kDropMetrics[] = {"success", "oracle_success", "spl", "ndtw", "sdtw"};
+
 }  // namespace
+
+void CompareConfig::Validate() const {
+  if (bootstrap_samples < 1) throw ConfigError("compare.bootstrap_samples", ">= 1");
+  if (permutation_samples < 0) throw ConfigError("compare.permutation_samples", ">= 0");
+}
 
 MetricComparison ComparePaired(const std::string& metric, const std::vector<double>& a,
                                const std::vector<double>& b, const CompareConfig& config) {
   SAFEVLN_CHECK(a.size() == b.size());
+  config.Validate();
   MetricComparison c;
   c.metric = metric;
   c.n = a.size();
@@ -87,24 +131,10 @@ MetricComparison ComparePaired(const std::string& metric, const std::vector<doub
   c.mean_b = Mean(b);
   c.diff = Mean(d);
   Rng rng(MetricSeed(config, metric));
-  std::vector<double> boot(config.bootstrap_samples);
-  for (double& m : boot) {
-    double s = 0;
-    for (size_t i = 0; i < c.n; ++i) s += d[rng.UniformInt(c.n)];
-    m = s / static_cast<double>(c.n);
-  }
+  const std::vector<double> boot = BootstrapMeans({&d}, config.bootstrap_samples, rng).front();
   c.ci_low = Percentile(boot, 0.025);
   c.ci_high = Percentile(boot, 0.975);
-  // Under H0 (no difference) each paired difference is symmetric around 0: flip signs.
-  const double observed = std::abs(c.diff);
-  int extreme = 0;
-  for (int k = 0; k < config.permutation_samples; ++k) {
-    double s = 0;
-    for (double x : d) s += rng.Bernoulli(0.5) ? x : -x;
-    if (std::abs(s / static_cast<double>(c.n)) >= observed - 1e-12) ++extreme;
-  }
-  c.p_value = (extreme + 1.0) / (config.permutation_samples + 1.0);
-  if (observed == 0) c.p_value = 1.0;
+  c.p_value = SignFlipP(d, config.permutation_samples, rng);
   return c;
 }
 
@@ -126,7 +156,11 @@ std::vector<MetricComparison> CompareResults(const nlohmann::json& a, const nloh
   for (const std::string& m : metrics) {
     std::vector<double> va, vb;
     for (const std::string& id : ids) {
-      if (!a[id].contains(m) || !b[id].contains(m)) continue;
+      // NaN is stored as null: such episodes are left out of that metric, like missing ones.
+      if (!a[id].contains(m) || !b[id].contains(m) || !a[id][m].is_number() ||
+          !b[id][m].is_number()) {
+        continue;
+      }
       va.push_back(a[id][m].get<double>());
       vb.push_back(b[id][m].get<double>());
     }
@@ -135,49 +169,65 @@ std::vector<MetricComparison> CompareResults(const nlohmann::json& a, const nloh
   return out;
 }
 
-DropComparison CompareDrops(const std::string& metric, const nlohmann::json& static_a,
-                            const std::vector<nlohmann::json>& dynamic_a,
-                            const nlohmann::json& static_b,
-                            const std::vector<nlohmann::json>& dynamic_b,
-                            const CompareConfig& config, const std::string& name_a,
-                            const std::string& name_b) {
-  if (dynamic_a.empty()) ThrowInput(name_a, "dynamic runs", "at least one run with obstacles");
-  if (dynamic_b.empty()) ThrowInput(name_b, "dynamic runs", "at least one run with obstacles");
-  std::vector<const nlohmann::json*> docs = {&static_a, &static_b};
+DropComparison CompareDrops(const std::string& metric, const NamedResults& static_a,
+                            const std::vector<NamedResults>& dynamic_a,
+                            const NamedResults& static_b,
+                            const std::vector<NamedResults>& dynamic_b,
+                            const CompareConfig& config) {
+  config.Validate();
+  if (std::find(std::begin(kDropMetrics), std::end(kDropMetrics), metric) ==
+      std::end(kDropMetrics)) {
+    throw ConfigError("compare.drop_metric", "success, oracle_success, spl, ndtw or sdtw");
+  }
+  if (dynamic_a.empty()) {
+    ThrowInput(static_a.name, "dynamic runs", "at least one run of this agent with obstacles");
+  }
+  if (dynamic_b.empty()) {
+    ThrowInput(static_b.name, "dynamic runs", "at least one run of this agent with obstacles");
+  }
+  std::vector<const NamedResults*> docs = {&static_a, &static_b};
   for (const auto& d : dynamic_a) docs.push_back(&d);
   for (const auto& d : dynamic_b) docs.push_back(&d);
-  const std::vector<std::string> ids = SharedIds(docs);
-  if (ids.empty())
-    ThrowInput(name_b, "episode ids", "episodes shared with " + name_a + " and all dynamic runs");
+  std::vector<const nlohmann::json*> jsons;
+  for (const NamedResults* d : docs) {
+    jsons.push_back(&d->results);
+    if (SharedIds(jsons).empty()) {
+      ThrowInput(d->name, "episode ids", "episodes shared with the runs before it");
+    }
+  }
+  const std::vector<std::string> ids = SharedIds(jsons);
   DropComparison c;
   c.metric = metric;
   c.dynamic_runs_a = dynamic_a.size();
   c.dynamic_runs_b = dynamic_b.size();
-  const std::vector<double> da = PerEpisodeDrops(ids, metric, static_a, dynamic_a, name_a);
-  const std::vector<double> db = PerEpisodeDrops(ids, metric, static_b, dynamic_b, name_b);
-  c.drops = ComparePaired(metric + " drop", da, db, config);
-  const double inf = std::numeric_limits<double>::infinity();
-  c.ratio = c.drops.mean_a > 0 ? c.drops.mean_b / c.drops.mean_a
-                               : std::numeric_limits<double>::quiet_NaN();
-  Rng rng(MetricSeed(config, "ratio " + metric));
-  const size_t n = ids.size();
-  std::vector<double> boot_a(config.bootstrap_samples), boot_b(config.bootstrap_samples);
-  std::vector<double> boot_ratio(config.bootstrap_samples);
-  for (int k = 0; k < config.bootstrap_samples; ++k) {
-    double sa = 0, sb = 0;
-    for (size_t i = 0; i < n; ++i) {
-      const size_t j = rng.UniformInt(n);
-      sa += da[j];
-      sb += db[j];
-    }
-    boot_a[k] = sa / static_cast<double>(n);
-    boot_b[k] = sb / static_cast<double>(n);
-    boot_ratio[k] = boot_a[k] > 0 ? boot_b[k] / boot_a[k] : inf;
+  const std::vector<double> da = PerEpisodeDrops(ids, metric, static_a, dynamic_a);
+  const std::vector<double> db = PerEpisodeDrops(ids, metric, static_b, dynamic_b);
+  std::vector<double> d(ids.size());
+  for (size_t i = 0; i < d.size(); ++i) d[i] = db[i] - da[i];
+  MetricComparison& m = c.drops;
+  m.metric = metric + " drop";
+  m.n = ids.size();
+  m.mean_a = Mean(da);
+  m.mean_b = Mean(db);
+  m.diff = Mean(d);
+  auto ratio = [](double a, double b) {
+    return a > kNoDrop ? b / a : std::numeric_limits<double>::infinity();
+  };
+  c.ratio = m.mean_a > kNoDrop ? m.mean_b / m.mean_a : std::numeric_limits<double>::quiet_NaN();
+  Rng rng(MetricSeed(config, m.metric));
+  const auto boot = BootstrapMeans({&da, &db}, config.bootstrap_samples, rng);
+  std::vector<double> boot_diff(boot[0].size()), boot_ratio(boot[0].size());
+  for (size_t k = 0; k < boot_diff.size(); ++k) {
+    boot_diff[k] = boot[1][k] - boot[0][k];
+    boot_ratio[k] = ratio(boot[0][k], boot[1][k]);
   }
-  c.drop_a_ci_low = Percentile(boot_a, 0.025);
-  c.drop_a_ci_high = Percentile(boot_a, 0.975);
-  c.drop_b_ci_low = Percentile(boot_b, 0.025);
-  c.drop_b_ci_high = Percentile(boot_b, 0.975);
+  m.ci_low = Percentile(boot_diff, 0.025);
+  m.ci_high = Percentile(boot_diff, 0.975);
+  m.p_value = SignFlipP(d, config.permutation_samples, rng);
+  c.drop_a_ci_low = Percentile(boot[0], 0.025);
+  c.drop_a_ci_high = Percentile(boot[0], 0.975);
+  c.drop_b_ci_low = Percentile(boot[1], 0.025);
+  c.drop_b_ci_high = Percentile(boot[1], 0.975);
   c.ratio_ci_low = Percentile(boot_ratio, 0.025);
   c.ratio_ci_high = Percentile(boot_ratio, 0.975);
   return c;
@@ -205,8 +255,8 @@ std::string DropTable(const DropComparison& d, const std::string& name_a,
   s << buf
     << "\nDrop = static - dynamic per episode (dynamic runs averaged), in points; paired "
        "bootstrap CIs over episodes; p from a sign-flip permutation test on the per-episode "
-       "drop differences; ratio bounds of inf mean A's drop was <= 0 in over 2.5 % of "
-       "resamples.\n";
+       "drop differences; a ratio bound of inf means A's drop was <= 0 in at least 2.5 % "
+       "of the resamples.\n";
   return s.str();
 }
 
@@ -225,7 +275,8 @@ nlohmann::json DropJson(const DropComparison& d) {
           {"diff_ci95", {m.ci_low, m.ci_high}},
           {"p_value", m.p_value},
           {"ratio", num(d.ratio)},
-          {"ratio_ci95", {num(d.ratio_ci_low), num(d.ratio_ci_high)}}};
+          {"ratio_ci95", {num(d.ratio_ci_low), num(d.ratio_ci_high)}},
+          {"ratio_ci95_unbounded", std::isinf(d.ratio_ci_high)}};
 }
 
 std::string ComparisonTable(const std::vector<MetricComparison>& rows, const std::string& name_a,

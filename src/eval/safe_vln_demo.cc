@@ -13,8 +13,9 @@ namespace {
 
 nlohmann::json ResultsJson(const RunResult& run) {
   nlohmann::json j = nlohmann::json::object();
-  for (const EpisodeResult& e : run.episodes)
+  for (const EpisodeResult& e : run.episodes) {
     j[std::to_string(e.episode_id)] = EpisodeResultJson(e);
+  }
   return j;
 }
 
@@ -47,11 +48,11 @@ void Compare(const std::map<std::string, RunResult>& runs, const std::string& a,
   summary["compare"][a + " vs " + b] = ComparisonJson(keep);
 }
 
-std::vector<nlohmann::json> PresentResults(const std::map<std::string, RunResult>& runs,
-                                           const std::vector<std::string>& names) {
-  std::vector<nlohmann::json> docs;
+std::vector<NamedResults> PresentResults(const std::map<std::string, RunResult>& runs,
+                                         const std::vector<std::string>& names) {
+  std::vector<NamedResults> docs;
   for (const std::string& n : names) {
-    if (runs.count(n)) docs.push_back(ResultsJson(runs.at(n)));
+    if (runs.count(n)) docs.push_back({n, ResultsJson(runs.at(n))});
   }
   return docs;
 }
@@ -59,14 +60,14 @@ std::vector<nlohmann::json> PresentResults(const std::map<std::string, RunResult
 // The SR drop that dynamic obstacles cause, without and with Safe-VLN, over every seed run.
 void DropTableFor(const std::map<std::string, RunResult>& runs, const SafeVlnDemoConfig& config,
                   std::ostringstream& md, nlohmann::json& summary) {
-  const std::vector<nlohmann::json> dyn_a = PresentResults(runs, config.baseline_dynamic);
-  const std::vector<nlohmann::json> dyn_b = PresentResults(runs, config.safe_dynamic);
+  const std::vector<NamedResults> dyn_a = PresentResults(runs, config.baseline_dynamic);
+  const std::vector<NamedResults> dyn_b = PresentResults(runs, config.safe_dynamic);
   if (!runs.count(config.baseline) || !runs.count(config.safe) || dyn_a.empty() || dyn_b.empty()) {
     return;
   }
   const DropComparison d =
-      CompareDrops("success", ResultsJson(runs.at(config.baseline)), dyn_a,
-                   ResultsJson(runs.at(config.safe)), dyn_b, {}, config.baseline, config.safe);
+      CompareDrops("success", {config.baseline, ResultsJson(runs.at(config.baseline))}, dyn_a,
+                   {config.safe, ResultsJson(runs.at(config.safe))}, dyn_b, {});
   md << "\n### SR drop under dynamic obstacles: " << config.baseline << " (A) vs " << config.safe
      << " (B)\n\n"
      << DropTable(d, config.baseline, config.safe);

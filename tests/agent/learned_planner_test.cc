@@ -285,6 +285,7 @@ TEST_F(RolloutTest, DynamicObstacleRolloutsAreLabelledAndDeterministic) {
   const auto a = CollectPlannerSamples(episodes_, dir_, m, agent, sim_, rc, &st);
   const auto b = CollectPlannerSamples(episodes_, dir_, m, agent, sim_, rc);
   ASSERT_FALSE(a.empty());
+  EXPECT_EQ(st.episodes, 4);
   ASSERT_EQ(a.size(), b.size());
   bool differs = a.size() != clean.size();
   for (size_t i = 0; i < a.size(); ++i) {

@@ -63,20 +63,20 @@ TEST(Compare, ResultsMatchOnSharedEpisodeIds) {
   EXPECT_THROW(CompareResults(a, nlohmann::json{{"9", {{"success", 1}}}}, {}), InputError);
 }
 
-// {"<id>": {"success": v}} for ids 0 .. n-1, v[i] = value(i).
+// {"<id>": {"success": v}} for ids 0 .. n-1, v[i] = value(i), named `name`.
 template <typename F>
-nlohmann::json SuccessRun(int n, F value) {
+NamedResults SuccessRun(const std::string& name, int n, F value) {
   nlohmann::json j = nlohmann::json::object();
   for (int i = 0; i < n; ++i) j[std::to_string(i)] = {{"success", value(i)}};
-  return j;
+  return {name, j};
 }
 
 TEST(CompareDrops, DropsRatioAndDifferenceAreTheAnalyticValues) {
   const int n = 400;
-  const auto all = SuccessRun(n, [](int) { return 1.0; });
+  const auto all = SuccessRun("static", n, [](int) { return 1.0; });
   // A loses every 2nd episode to the obstacles, B every 4th: drops 0.5 and 0.25.
-  const auto dyn_a = SuccessRun(n, [](int i) { return i % 2 ? 1.0 : 0.0; });
-  const auto dyn_b = SuccessRun(n, [](int i) { return i % 4 ? 1.0 : 0.0; });
+  const auto dyn_a = SuccessRun("a", n, [](int i) { return i % 2 ? 1.0 : 0.0; });
+  const auto dyn_b = SuccessRun("b", n, [](int i) { return i % 4 ? 1.0 : 0.0; });
   const DropComparison d = CompareDrops("success", all, {dyn_a}, all, {dyn_b}, {});
   EXPECT_EQ(d.drops.n, static_cast<size_t>(n));
   EXPECT_DOUBLE_EQ(d.drops.mean_a, 0.5);
@@ -88,17 +88,19 @@ TEST(CompareDrops, DropsRatioAndDifferenceAreTheAnalyticValues) {
   EXPECT_LT(d.ratio_ci_high, 1.0);
   EXPECT_LT(d.drop_a_ci_low, 0.5);
   EXPECT_GT(d.drop_a_ci_high, 0.5);
+  EXPECT_LT(d.drops.ci_low, -0.25);
   EXPECT_LT(d.drops.ci_high, 0);
   EXPECT_LT(d.drops.p_value, 0.001);
+  EXPECT_FALSE(DropJson(d)["ratio_ci95_unbounded"].get<bool>());
 }
 
 TEST(CompareDrops, DynamicSeedsAreAveragedPerEpisode) {
   const int n = 100;
-  const auto all = SuccessRun(n, [](int) { return 1.0; });
+  const auto all = SuccessRun("static", n, [](int) { return 1.0; });
   // Seed 1 loses the even episodes, seed 2 the odd ones: every episode drops by 0.5, so the
   // bootstrap has nothing to resample and the interval collapses onto the value.
-  const auto even = SuccessRun(n, [](int i) { return i % 2 ? 1.0 : 0.0; });
-  const auto odd = SuccessRun(n, [](int i) { return i % 2 ? 0.0 : 1.0; });
+  const auto even = SuccessRun("even", n, [](int i) { return i % 2 ? 1.0 : 0.0; });
+  const auto odd = SuccessRun("odd", n, [](int i) { return i % 2 ? 0.0 : 1.0; });
   const DropComparison d = CompareDrops("success", all, {even, odd}, all, {even}, {});
   EXPECT_EQ(d.dynamic_runs_a, 2u);
   EXPECT_EQ(d.dynamic_runs_b, 1u);
@@ -106,27 +108,63 @@ TEST(CompareDrops, DynamicSeedsAreAveragedPerEpisode) {
   EXPECT_DOUBLE_EQ(d.drop_a_ci_low, 0.5);
   EXPECT_DOUBLE_EQ(d.drop_a_ci_high, 0.5);
   EXPECT_DOUBLE_EQ(d.drops.mean_b, 0.5);
-  EXPECT_EQ(d.drops.p_value, 1.0);
+  // B's drop varies by episode (0 or 1), so its interval does not collapse.
+  EXPECT_LT(d.drop_b_ci_low, 0.45);
+  EXPECT_GT(d.drop_b_ci_high, 0.55);
 }
 
 TEST(CompareDrops, NoBaselineDropGivesNoRatioAndAnUnboundedInterval) {
-  const auto all = SuccessRun(50, [](int) { return 1.0; });
-  const auto some = SuccessRun(50, [](int i) { return i % 5 ? 1.0 : 0.0; });
-  const DropComparison d = CompareDrops("success", all, {all}, all, {some}, {});
-  EXPECT_EQ(d.drops.mean_a, 0.0);
+  const auto all = SuccessRun("static", 50, [](int) { return 1.0; });
+  const auto some = SuccessRun("some", 50, [](int i) { return i % 5 ? 1.0 : 0.0; });
+  // Over three seeds A drops by +1/3 in the even episodes and -1/3 in the odd ones: exactly 0
+  // on average, a float rounding residue in the sums.
+  const auto stat = SuccessRun("static_a", 50, [](int i) { return i % 2 ? 0.0 : 1.0; });
+  const auto flip = SuccessRun("flip", 50, [](int i) { return i % 2 ? 1.0 : 0.0; });
+  const DropComparison d = CompareDrops("success", stat, {stat, stat, flip}, all, {some}, {});
+  EXPECT_NEAR(d.drops.mean_a, 0.0, 1e-12);
   EXPECT_TRUE(std::isnan(d.ratio));
   EXPECT_TRUE(std::isinf(d.ratio_ci_high));
-  EXPECT_TRUE(DropJson(d)["ratio"].is_null());
+  const nlohmann::json j = DropJson(d);
+  EXPECT_TRUE(j["ratio"].is_null());
+  EXPECT_TRUE(j["ratio_ci95_unbounded"].get<bool>());
 }
 
-TEST(CompareDrops, UsesSharedEpisodesAndRejectsMissingInput) {
-  const auto a = SuccessRun(10, [](int) { return 1.0; });
-  const auto dyn = SuccessRun(6, [](int) { return 0.0; });  // ids 0..5 only
+TEST(CompareDrops, ARareBaselineDropLeavesOnlyTheUpperBoundUnbounded) {
+  const int n = 50;
+  const auto all = SuccessRun("static", n, [](int) { return 1.0; });
+  // A loses 2 of 50 episodes: about 13 % of the resamples hold neither of them.
+  const auto dyn_a = SuccessRun("a", n, [](int i) { return i < 2 ? 0.0 : 1.0; });
+  const auto dyn_b = SuccessRun("b", n, [](int i) { return i < 1 ? 0.0 : 1.0; });
+  const DropComparison d = CompareDrops("success", all, {dyn_a}, all, {dyn_b}, {});
+  EXPECT_DOUBLE_EQ(d.ratio, 0.5);
+  EXPECT_TRUE(std::isfinite(d.ratio_ci_low));
+  EXPECT_GE(d.ratio_ci_low, 0.0);
+  EXPECT_TRUE(std::isinf(d.ratio_ci_high));
+}
+
+TEST(CompareDrops, UsesSharedEpisodesAndRejectsBadInputNamingTheRun) {
+  const auto a = SuccessRun("a.json", 10, [](int) { return 1.0; });
+  const auto dyn = SuccessRun("dyn.json", 6, [](int) { return 0.0; });  // ids 0..5 only
   EXPECT_EQ(CompareDrops("success", a, {dyn}, a, {dyn}, {}).drops.n, 6u);
-  EXPECT_THROW(CompareDrops("success", a, {}, a, {dyn}, {}), InputError);
-  EXPECT_THROW(CompareDrops("spl", a, {dyn}, a, {dyn}, {}), InputError);
-  EXPECT_THROW(CompareDrops("success", a, {nlohmann::json{{"x", {{"success", 1}}}}}, a, {dyn}, {}),
-               InputError);
+  auto file_of = [&](auto call) {
+    try {
+      call();
+    } catch (const InputError& e) {
+      return e.file();
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(file_of([&] { CompareDrops("success", a, {}, a, {dyn}, {}); }), "a.json");
+  const NamedResults other{"other.json", nlohmann::json{{"x", {{"success", 1}}}}};
+  EXPECT_EQ(file_of([&] { CompareDrops("success", a, {other}, a, {dyn}, {}); }), "other.json");
+  NamedResults no_metric = dyn;
+  no_metric.results["3"].erase("success");
+  EXPECT_EQ(file_of([&] { CompareDrops("success", a, {dyn}, a, {no_metric}, {}); }), "dyn.json");
+  // Only fractions where higher is better have a drop; bad resampling counts are rejected.
+  EXPECT_THROW(CompareDrops("steps_taken", a, {dyn}, a, {dyn}, {}), ConfigError);
+  CompareConfig zero;
+  zero.bootstrap_samples = 0;
+  EXPECT_THROW(CompareDrops("success", a, {dyn}, a, {dyn}, zero), ConfigError);
 }
 
 }  // namespace

@@ -132,7 +132,7 @@ TEST_F(RunnerTest, DynamicObstaclesStandingAtTheEndAreRecorded) {
   const RunResult r = RunEpisodes(
       file_, nullptr, {*dir_}, [] { return std::make_unique<ObstacleAgent>(); }, cfg);
   for (const EpisodeResult& e : r.episodes) {
-    ASSERT_FALSE(e.trace.obstacles.empty());
+    ASSERT_EQ(e.trace.obstacles.size(), 1u);  // the previous episode's was removed
     const NavObstacle& o = e.trace.obstacles.back();
     EXPECT_EQ(o.base_center, e.trace.positions.front() + Vec3f(1, 0, 0));
     const nlohmann::json j = EpisodeResultJson(e)["dynamic_obstacles"].back();

@@ -13,6 +13,7 @@ struct CompareConfig {
   int bootstrap_samples = 10000;
   int permutation_samples = 10000;
   uint64_t seed = 0;
+  void Validate() const;  // throws ConfigError
 };
 
 struct MetricComparison {
@@ -49,18 +50,26 @@ struct DropComparison {
   double drop_b_ci_low = 0, drop_b_ci_high = 0;
   // drop B / drop A and its percentile bootstrap CI. Resamples where A's drop is <= 0 count as
   // +infinity (the ratio has no meaning there; +inf is the conservative side for "B drops
-  // less"), so an unbounded bound reads +inf. NaN when A's observed drop is <= 0.
+  // less"), so an unbounded bound is +inf. NaN when A's observed drop is <= 0. In DropJson
+  // both become null; "ratio_ci95_unbounded" tells an unbounded upper bound apart.
   double ratio = 0, ratio_ci_low = 0, ratio_ci_high = 0;
 };
 
-// Episodes are those present in every document. Throws InputError when there are none, when
-// a dynamic list is empty, or when a shared episode lacks the metric.
-DropComparison CompareDrops(const std::string& metric, const nlohmann::json& static_a,
-                            const std::vector<nlohmann::json>& dynamic_a,
-                            const nlohmann::json& static_b,
-                            const std::vector<nlohmann::json>& dynamic_b,
-                            const CompareConfig& config, const std::string& name_a = "A",
-                            const std::string& name_b = "B");
+// A results.json document and the name errors give for it (its path, or a run name).
+struct NamedResults {
+  std::string name;
+  nlohmann::json results;
+};
+
+// `metric` is a fraction where higher is better (success, oracle_success, spl, ndtw, sdtw;
+// else ConfigError). Episodes are those present in every document. Throws InputError naming
+// the document when a dynamic list is empty, when a document shares no episode with the ones
+// before it, or when a shared episode lacks the metric.
+DropComparison CompareDrops(const std::string& metric, const NamedResults& static_a,
+                            const std::vector<NamedResults>& dynamic_a,
+                            const NamedResults& static_b,
+                            const std::vector<NamedResults>& dynamic_b,
+                            const CompareConfig& config);
 std::string DropTable(const DropComparison& d, const std::string& name_a,
                       const std::string& name_b);
 nlohmann::json DropJson(const DropComparison& d);
