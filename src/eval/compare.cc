@@ -38,15 +38,17 @@ uint64_t MetricSeed(const CompareConfig& config, const std::string& metric) {
   return DeriveSeed(config.seed, std::hash<std::string>{}(metric)&0xffffffff);
 }
 
-// Episode ids present in every document.
-std::vector<std::string> SharedIds(const std::vector<const nlohmann::json*>& docs) {
-  std::vector<std::string> ids;
-  for (const auto& [id, rec] : docs.front()->items()) {
-    bool all = true;
-    for (const nlohmann::json* d : docs) all = all && d->contains(id);
-    if (all) ids.push_back(id);
+// The episode ids of `ids` that `doc` also holds (all of doc's ids when `ids` is null).
+std::vector<std::string> SharedIds(const std::vector<std::string>* ids, const nlohmann::json& doc) {
+  std::vector<std::string> out;
+  if (!ids) {
+    for (const auto& [id, rec] : doc.items()) out.push_back(id);
+    return out;
   }
-  return ids;
+  for (const std::string& id : *ids) {
+    if (doc.contains(id)) out.push_back(id);
+  }
+  return out;
 }
 
 // Means of `samples` bootstrap resamples of paired series: every resample draws one set of
@@ -141,10 +143,8 @@ MetricComparison ComparePaired(const std::string& metric, const std::vector<doub
 std::vector<MetricComparison> CompareResults(const nlohmann::json& a, const nlohmann::json& b,
                                              const CompareConfig& config, const std::string& name_a,
                                              const std::string& name_b) {
-  std::vector<std::string> ids;
-  for (const auto& [id, rec] : a.items()) {
-    if (b.contains(id)) ids.push_back(id);
-  }
+  const std::vector<std::string> all_a = SharedIds(nullptr, a);
+  const std::vector<std::string> ids = SharedIds(&all_a, b);
   if (ids.empty()) ThrowInput(name_b, "episode ids", "no episode id is shared with " + name_a);
   std::set<std::string> metrics;
   for (const auto& [key, value] : a[ids.front()].items()) {
@@ -188,14 +188,12 @@ DropComparison CompareDrops(const std::string& metric, const NamedResults& stati
   std::vector<const NamedResults*> docs = {&static_a, &static_b};
   for (const auto& d : dynamic_a) docs.push_back(&d);
   for (const auto& d : dynamic_b) docs.push_back(&d);
-  std::vector<const nlohmann::json*> jsons;
-  for (const NamedResults* d : docs) {
-    jsons.push_back(&d->results);
-    if (SharedIds(jsons).empty()) {
-      ThrowInput(d->name, "episode ids", "episodes shared with the runs before it");
-    }
+  std::vector<std::string> ids;
+  for (size_t k = 0; k < docs.size(); ++k) {
+    ids = SharedIds(k == 0 ? nullptr : &ids, docs[k]->results);
+    if (ids.empty())
+      ThrowInput(docs[k]->name, "episode ids", "episodes shared with the runs before it");
   }
-  const std::vector<std::string> ids = SharedIds(jsons);
   DropComparison c;
   c.metric = metric;
   c.dynamic_runs_a = dynamic_a.size();

@@ -231,19 +231,22 @@ class RolloutTest : public ::testing::Test {
       episodes_.push_back(e);
     }
     sim_.panorama.render.num_threads = 1;
+    ConfigureSimForLearnedAgent(models_, &sim_);
+    agent_.track_occupancy = false;
+    rollout_.progress = false;
   }
   std::string dir_;
   std::vector<Episode> episodes_;
   SimConfig sim_;
+  const LearnedAgentModels models_ = SmallModels(3);
+  EtpNavConfig agent_;
+  PlannerRolloutConfig rollout_;
 };
 
 TEST_F(RolloutTest, TeacherRolloutsAreLabelledAndDeterministic) {
-  const LearnedAgentModels m = SmallModels(3);
-  ConfigureSimForLearnedAgent(m, &sim_);
-  EtpNavConfig agent;
-  agent.track_occupancy = false;
-  PlannerRolloutConfig rc;
-  rc.progress = false;
+  const LearnedAgentModels& m = models_;
+  EtpNavConfig& agent = agent_;
+  PlannerRolloutConfig& rc = rollout_;
   RolloutStats st;
   const auto a = CollectPlannerSamples(episodes_, dir_, m, agent, sim_, rc, &st);
   ASSERT_FALSE(a.empty());
@@ -271,12 +274,9 @@ TEST_F(RolloutTest, TeacherRolloutsAreLabelledAndDeterministic) {
 }
 
 TEST_F(RolloutTest, DynamicObstacleRolloutsAreLabelledAndDeterministic) {
-  const LearnedAgentModels m = SmallModels(3);
-  ConfigureSimForLearnedAgent(m, &sim_);
-  EtpNavConfig agent;
-  agent.track_occupancy = false;
-  PlannerRolloutConfig rc;
-  rc.progress = false;
+  const LearnedAgentModels& m = models_;
+  EtpNavConfig& agent = agent_;
+  PlannerRolloutConfig& rc = rollout_;
   const auto clean = CollectPlannerSamples(episodes_, dir_, m, agent, sim_, rc);
   // Every selection gets an obstacle (unless it is near the goal or cuts it off).
   agent.dynamic.enabled = true;
