@@ -1,5 +1,6 @@
-// `safevln train waypoint`, `safevln eval waypoint` and `safevln viz heatmap`: the learned
-// waypoint predictor (training, mask/delta evaluation, heatmap figures).
+// `safevln train waypoint`, `safevln calibrate waypoint`, `safevln eval waypoint` and
+// `safevln viz heatmap`: the learned waypoint predictor (training, logit-scale calibration,
+// mask/delta evaluation, heatmap figures).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <functional>
@@ -15,6 +16,7 @@
 #include "safevln/core/rng.h"
 #include "safevln/eval/waypoint_eval.h"
 #include "safevln/eval/waypoint_figures.h"
+#include "safevln/nn/waypoint_calibration.h"
 #include "safevln/nn/waypoint_data.h"
 #include "safevln/nn/waypoint_model.h"
 #include "safevln/nn/waypoint_train.h"
@@ -87,6 +89,18 @@ std::string HexHash(const std::string& s) {
   return buf;
 }
 
+// The rendered samples of a split, from `cache_dir` when built before with the same houses and
+// data config.
+WaypointDataset SampleCache(const HouseArgs& houses, const std::string& cache_dir,
+                            const std::string& split, const WaypointSampleConfig& dc,
+                            bool progress) {
+  MakeDirs(cache_dir);
+  const nlohmann::json src = {{"houses", HouseSource(houses, split)}, {"data", dc.ToJson()}};
+  const std::string path = cache_dir + "/" + split + "_" + HexHash(src.dump()) + ".bin";
+  return LoadOrBuildWaypointCache(
+      path, [&] { return LoadHouses(houses, split); }, dc, src, 2, progress);
+}
+
 struct TrainArgs {
   HouseArgs houses;
   WaypointTrainConfig train;
@@ -147,12 +161,8 @@ void AddTrainWaypoint(CLI::App& app) {
     }
     cfg.model.input_resolution = a->data.resolution;
     cfg.Validate();
-    MakeDirs(a->cache_dir);
-    auto cache = [&](const std::string& split, WaypointSampleConfig dc) {
-      const nlohmann::json src = {{"houses", HouseSource(a->houses, split)}, {"data", dc.ToJson()}};
-      const std::string path = a->cache_dir + "/" + split + "_" + HexHash(src.dump()) + ".bin";
-      return LoadOrBuildWaypointCache(
-          path, [&] { return LoadHouses(a->houses, split); }, dc, src, 2, cfg.progress);
+    auto cache = [&](const std::string& split, const WaypointSampleConfig& dc) {
+      return SampleCache(a->houses, a->cache_dir, split, dc, cfg.progress);
     };
     const WaypointDataset train_data = cache("train", a->data);
     WaypointSampleConfig vc = a->data;
@@ -191,6 +201,73 @@ void AddTrainWaypoint(CLI::App& app) {
   });
 }
 
+struct CalibrateArgs {
+  HouseArgs houses;
+  std::string model;
+  std::string out;
+  std::string split = "train";
+  std::string cache_dir = "out/cache/waypoint";
+  WaypointSampleConfig data;
+  bool progress = true;
+};
+
+// Fits the logit scale on rendered samples (FitLogitScale) and writes the model with it; when
+// the output directory holds a manifest.json, records the fit and the command there too.
+void RunCalibrateWaypoint(const CalibrateArgs& a, const CLI::App* c) {
+  if (a.out.empty()) ThrowInput("", "--out", "expected the output checkpoint path");
+  const std::string in = a.model.empty() ? DefaultWaypointModelPath() : a.model;
+  WaypointPredictor model = WaypointPredictor::Load(in);
+  WaypointSampleConfig dc = a.data;
+  dc.resolution = model.input_resolution();
+  const WaypointDataset data = SampleCache(a.houses, a.cache_dir, a.split, dc, a.progress);
+  const LogitCalibration fit = FitLogitScale(model, data);
+  model.set_logit_scale(static_cast<float>(fit.scale));
+  nlohmann::json calibration = {{"fit", fit.ToJson()},
+                                {"data", data.source},
+                                {"command", CommandLine(c, "safevln calibrate waypoint")},
+                                {"input_model", in},
+                                {"git_commit", GitCommit()}};
+  nlohmann::json meta = model.meta();
+  meta["calibration"] = calibration;
+  model.set_meta(meta);
+  const std::string dir = a.out.substr(0, a.out.find_last_of('/') + 1);
+  if (!dir.empty()) MakeDirs(dir);
+  model.Save(a.out);
+  const std::string manifest = (dir.empty() ? std::string("./") : dir) + "manifest.json";
+  if (FileExists(manifest)) {
+    nlohmann::json m = ReadJsonFile(manifest);
+    m["calibration"] = calibration;
+    WriteJsonFile(manifest, m);
+  }
+  std::printf(
+      "logit scale %.4f (bias %.4f) fitted on %lld %s panoramas; reference MSE %.4f raw -> "
+      "%.4f calibrated (R^2 %.3f); wrote %s%s\n",
+      fit.scale, fit.bias, static_cast<long long>(fit.samples), a.split.c_str(), fit.mse_raw,
+      fit.mse_fit, fit.r2, a.out.c_str(), FileExists(manifest) ? " and its manifest" : "");
+}
+
+void AddCalibrateWaypoint(CLI::App& app) {
+  auto a = std::make_shared<CalibrateArgs>();
+  a->data.yaws_per_viewpoint = 1;
+  a->data.jitter_m = 0;
+  CLI::App* cal = GetOrAddSubcommand(app, "calibrate", "Calibrate learned components");
+  CLI::App* c = cal->add_subcommand(
+      "waypoint",
+      "Fit the predictor's logit scale to the reference heatmap scale (what delta refers to)");
+  AddHouseFlags(c, a->houses);
+  c->add_option("--waypoint-model", a->model, "Checkpoint to calibrate (default: the shipped one)");
+  c->add_option("--out", a->out, "Calibrated checkpoint to write (may equal the input)")
+      ->required();
+  c->add_option("--split", a->split, "Benchmark split to fit on")->capture_default_str();
+  c->add_option("--cache-dir", a->cache_dir, "Where sample caches are kept")->capture_default_str();
+  c->add_option("--yaws", a->data.yaws_per_viewpoint, "Rendered yaws per viewpoint")
+      ->capture_default_str();
+  c->add_option("--seed", a->data.seed, "Seed of the rendered yaws")->capture_default_str();
+  c->add_flag(
+      "--no-progress", [a](int64_t) { a->progress = false; }, "No progress bar");
+  c->callback([a, c] { RunCalibrateWaypoint(*a, c); });
+}
+
 struct EvalWaypointArgs {
   HouseArgs houses;
   std::string split = "val_unseen";
@@ -204,6 +281,7 @@ struct EvalWaypointArgs {
   bool json = false;
   int max_viewpoints = 0;
   uint64_t seed = 1;
+  float logit_scale = 0;
 };
 
 void AddEvalWaypoint(CLI::App& app) {
@@ -235,6 +313,10 @@ void AddEvalWaypoint(CLI::App& app) {
   c->add_flag("--json", a->json, "Print the result as one JSON object");
   c->add_option("--max-viewpoints", a->max_viewpoints, "Viewpoints per house (0 = all)");
   c->add_option("--seed", a->seed, "Seed of the agent yaws")->capture_default_str();
+  c->add_option("--logit-scale", a->logit_scale,
+                "Multiply the learned predictor's raw logits by this (0 = the model's own "
+                "calibrated scale, `safevln calibrate waypoint`)")
+      ->capture_default_str();
   c->callback([a] {
     WaypointEvalConfig cfg;
     cfg.masks.clear();
@@ -253,7 +335,7 @@ void AddEvalWaypoint(CLI::App& app) {
     std::unique_ptr<HeatmapPredictor> learned, geometric;
     std::vector<NamedPredictor> preds;
     if (a->predictors == "learned" || a->predictors == "both") {
-      model = LoadWaypointModel(a->model);
+      model = LoadWaypointModel(a->model, a->logit_scale);
       cfg.depth_resolution = model->input_resolution();
       learned = std::make_unique<LearnedHeatmapPredictor>(model, false);
       preds.push_back({"learned", learned.get()});
@@ -276,6 +358,7 @@ void AddEvalWaypoint(CLI::App& app) {
     j["split"] = a->split;
     j["houses"] = houses.size();
     j["model"] = model ? (a->model.empty() ? DefaultWaypointModelPath() : a->model) : "";
+    if (model) j["logit_scale"] = model->config().logit_scale;
     WriteJsonFile(a->out + "/waypoint_eval.json", j);
     if (a->sweep) {
       // The paper's delta figure: W-C and target distance against delta, one line per
@@ -391,6 +474,7 @@ void AddVizHeatmap(CLI::App& app) {
 }
 
 const CommandRegistrar kTrain(60, AddTrainWaypoint);
+const CommandRegistrar kCalibrate(63, AddCalibrateWaypoint);
 const CommandRegistrar kEvalWaypoint(31, AddEvalWaypoint);
 const CommandRegistrar kVizHeatmap(71, AddVizHeatmap);
 

@@ -206,9 +206,15 @@ HeatmapPrediction LearnedHeatmapPredictor::Predict(const Panorama& panorama,
   return out;
 }
 
-std::shared_ptr<const WaypointPredictor> LoadWaypointModel(const std::string& path) {
+std::shared_ptr<const WaypointPredictor> LoadWaypointModel(const std::string& path,
+                                                           float logit_scale) {
+  if (!(logit_scale >= 0 && std::isfinite(logit_scale))) {
+    ThrowInput("", "--logit-scale", "expected a finite value >= 0 (0 = the model's own)");
+  }
   const std::string p = path.empty() ? DefaultWaypointModelPath() : path;
-  return std::make_shared<const WaypointPredictor>(WaypointPredictor::Load(p));
+  WaypointPredictor model = WaypointPredictor::Load(p);
+  if (logit_scale > 0) model.set_logit_scale(logit_scale);
+  return std::make_shared<const WaypointPredictor>(std::move(model));
 }
 
 void WaypointEvalConfig::Validate() const {

@@ -48,6 +48,9 @@ void WaypointModelConfig::Validate() const {
     throw ConfigError("model.neighbour_radius", "0..6");
   }
   if (!(dropout >= 0 && dropout < 1)) throw ConfigError("model.dropout", "[0, 1)");
+  if (!(logit_scale > 0 && std::isfinite(logit_scale))) {
+    throw ConfigError("model.logit_scale", "finite and > 0");
+  }
 }
 
 nlohmann::json WaypointModelConfig::ToJson() const {
@@ -59,7 +62,8 @@ nlohmann::json WaypointModelConfig::ToJson() const {
           {"num_heads", num_heads},
           {"ff_dim", ff_dim},
           {"neighbour_radius", neighbour_radius},
-          {"dropout", dropout}};
+          {"dropout", dropout},
+          {"logit_scale", logit_scale}};
 }
 
 WaypointModelConfig WaypointModelConfig::FromJson(const nlohmann::json& j,
@@ -77,6 +81,10 @@ WaypointModelConfig WaypointModelConfig::FromJson(const nlohmann::json& j,
   c.ff_dim = GetInt(j, "ff_dim", file);
   c.neighbour_radius = GetInt(j, "neighbour_radius", file);
   c.dropout = j.value("dropout", 0.0f);
+  if (j.contains("logit_scale") && !j["logit_scale"].is_number()) {
+    ThrowInput(file, "logit_scale", "expected a number");
+  }
+  c.logit_scale = j.value("logit_scale", 1.0f);
   try {
     c.Validate();
   } catch (const ConfigError& e) {
@@ -152,9 +160,9 @@ torch::Tensor WaypointNetImpl::Predict(const torch::Tensor& embeddings) {
 torch::Tensor WaypointPredictor::Impl::Forward(const torch::Tensor& depth) const {
   if (script) {
     std::vector<torch::jit::IValue> in{depth};
-    return script->forward(in).toTensor();
+    return script->forward(in).toTensor() * config.logit_scale;
   }
-  return net->forward(depth);
+  return net->forward(depth) * config.logit_scale;
 }
 
 torch::Tensor DepthViewsToTensor(const std::vector<ImageF>& views, int resolution) {
@@ -264,7 +272,7 @@ PolarGrid WaypointPredictor::Predict(const std::vector<ImageF>& depth_views,
     if (embeddings) *embeddings = EncodeDepth(depth_views);
   } else {
     const auto emb = impl_->net->Embed(depth);
-    logits = impl_->net->Predict(emb);
+    logits = impl_->net->Predict(emb) * impl_->config.logit_scale;
     if (embeddings) *embeddings = EmbeddingRows(emb[0]);
   }
   return LogitsToGrid(torch::softmax(logits[0].flatten(), 0));
@@ -304,6 +312,14 @@ int WaypointPredictor::embedding_dim() const {
 bool WaypointPredictor::is_torchscript() const { return impl_->script.has_value(); }
 const WaypointModelConfig& WaypointPredictor::config() const { return impl_->config; }
 const nlohmann::json& WaypointPredictor::meta() const { return impl_->meta; }
+void WaypointPredictor::set_meta(const nlohmann::json& meta) { impl_->meta = meta; }
+
+void WaypointPredictor::set_logit_scale(float scale) {
+  WaypointModelConfig c = impl_->config;
+  c.logit_scale = scale;
+  if (!(scale > 0 && std::isfinite(scale))) throw ConfigError("logit_scale", "finite and > 0");
+  impl_->config = c;
+}
 
 void SetTorchThreads(int threads) { torch::set_num_threads(std::max(1, threads)); }
 

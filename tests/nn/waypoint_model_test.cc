@@ -1,14 +1,16 @@
 // The waypoint network: output layout (neighbour attention + roll), checkpoints, TorchScript.
+#include "safevln/nn/waypoint_model.h"
+
 #include <gtest/gtest.h>
 #include <torch/script.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/rng.h"
-#include "safevln/nn/waypoint_model.h"
 
 namespace safevln {
 namespace {
@@ -89,6 +91,37 @@ TEST(WaypointPredictor, CheckpointRoundTrip) {
   WriteFileAtomic(path + ".bad", "garbage bytes here");
   EXPECT_THROW(WaypointPredictor::Load(path + ".bad"), InputError);
   EXPECT_THROW(WaypointPredictor::Load(path + ".missing"), InputError);
+}
+
+TEST(WaypointModelConfig, LogitScaleIsOptionalAndChecked) {
+  nlohmann::json j = Small(1).ToJson();
+  EXPECT_FLOAT_EQ(WaypointModelConfig::FromJson(j, "m.ckpt").logit_scale, 1.0f);
+  j["logit_scale"] = 2.5;
+  EXPECT_FLOAT_EQ(WaypointModelConfig::FromJson(j, "m.ckpt").logit_scale, 2.5f);
+  j.erase("logit_scale");  // checkpoints written before the field existed
+  EXPECT_FLOAT_EQ(WaypointModelConfig::FromJson(j, "m.ckpt").logit_scale, 1.0f);
+  j["logit_scale"] = "big";
+  EXPECT_THROW(WaypointModelConfig::FromJson(j, "m.ckpt"), InputError);
+  j["logit_scale"] = -1.0;
+  EXPECT_THROW(WaypointModelConfig::FromJson(j, "m.ckpt"), InputError);
+}
+
+TEST(WaypointPredictor, LogitScaleMultipliesLogitsAndSharpensTheSoftmax) {
+  auto p = WaypointPredictor::Create(Small(2), 5);
+  const auto views = RandomViews(16, 5);
+  const PolarGrid l1 = p.PredictLogits(views);
+  const PolarGrid h1 = p.Predict(views);
+  p.set_logit_scale(3.0f);
+  const PolarGrid l3 = p.PredictLogits(views);
+  const PolarGrid h3 = p.Predict(views);
+  EXPECT_NEAR(l3.at(11, 4), 3.0f * l1.at(11, 4), 1e-5);
+  EXPECT_NEAR(p.PredictLogitsBatch({views})[0].at(50, 2), 3.0f * l1.at(50, 2), 1e-5);
+  EXPECT_NEAR(h3.Sum(), 1.0f, 1e-4);
+  const auto argmax = [](const PolarGrid& g) {
+    return std::max_element(g.data.begin(), g.data.end()) - g.data.begin();
+  };
+  EXPECT_EQ(argmax(h3), argmax(h1));
+  EXPECT_GT(h3.data[argmax(h3)], h1.data[argmax(h1)]);
 }
 
 TEST(WaypointPredictor, LoadsATorchScriptModule) {

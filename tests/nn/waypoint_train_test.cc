@@ -1,10 +1,14 @@
-// Training: the loss goes down, the same seed gives the same run, --resume continues exactly.
+// Training: the loss goes down, the same seed gives the same run, --resume continues exactly;
+// the logit-scale calibration is the least-squares optimum of the reference loss.
+#include "safevln/nn/waypoint_train.h"
+
 #include <gtest/gtest.h>
 #include <malloc.h>
 
+#include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/rng.h"
-#include "safevln/nn/waypoint_train.h"
+#include "safevln/nn/waypoint_calibration.h"
 
 namespace safevln {
 namespace {
@@ -92,6 +96,86 @@ TEST(WaypointTrainSoft, CrossEntropyLossTrains) {
   const auto r = TrainWaypointPredictor(train, val, c);
   const auto& ep = r.log["epochs"];
   EXPECT_LT(ep[2]["train_loss"].get<double>(), ep[0]["train_loss"].get<double>());
+}
+
+TEST(LogitRegression, MatchesTheClosedFormOnSmallData) {
+  LogitRegression exact;  // t = 2.5 l + 1
+  for (double l : {0.0, 1.0, 2.0}) exact.Add(l, 2.5 * l + 1);
+  const LogitCalibration e = exact.Fit();
+  EXPECT_NEAR(e.scale, 2.5, 1e-12);
+  EXPECT_NEAR(e.bias, 1.0, 1e-12);
+  EXPECT_NEAR(e.mse_fit, 0.0, 1e-12);
+  EXPECT_NEAR(e.r2, 1.0, 1e-12);
+  EXPECT_NEAR(e.mse_raw, (1 + 6.25 + 16) / 3.0, 1e-12);  // (l - t)^2 = 1, 2.5^2, 4^2
+  EXPECT_EQ(e.cells, 3);
+
+  // (0,0) (1,2) (2,1) (3,3): var l = 1.25, cov = 1, var t = 1.25, so a = 0.8, b = 0.3,
+  // residuals -0.3 0.9 -0.9 0.3 (MSE 0.45), R^2 = 0.64.
+  LogitRegression noisy;
+  const double pts[4][2] = {{0, 0}, {1, 2}, {2, 1}, {3, 3}};
+  for (const auto& p : pts) noisy.Add(p[0], p[1]);
+  const LogitCalibration n = noisy.Fit();
+  EXPECT_NEAR(n.scale, 0.8, 1e-12);
+  EXPECT_NEAR(n.bias, 0.3, 1e-12);
+  EXPECT_NEAR(n.mse_fit, 0.45, 1e-12);
+  EXPECT_NEAR(n.r2, 0.64, 1e-12);
+
+  LogitRegression flat;
+  for (int i = 0; i < 4; ++i) flat.Add(2.0, i);
+  EXPECT_THROW(flat.Fit(), ConfigError);
+  LogitRegression falling;
+  for (int i = 0; i < 4; ++i) falling.Add(i, -i);
+  EXPECT_THROW(falling.Fit(), ConfigError);
+}
+
+// Mean squared error of scale * raw logits + bias against the CWP targets, computed directly.
+double ReferenceMse(const WaypointPredictor& m, const WaypointDataset& d, double scale,
+                    double bias) {
+  double sum = 0;
+  int64_t n = 0;
+  for (const WaypointSample& s : d.samples) {
+    const PolarGrid l = m.PredictLogits(SampleDepthViews(d, s));
+    const PolarGrid t = TargetHeatmap(s.targets, s.obstacle_range);
+    for (int k = 0; k < PolarGrid::kSize; ++k) {
+      const double r = scale * l.data[k] / m.config().logit_scale + bias - t.data[k];
+      sum += r * r;
+      ++n;
+    }
+  }
+  return sum / static_cast<double>(n);
+}
+
+TEST(WaypointCalibration, FitsTheReferenceLossOptimumOfACrossEntropyModel) {
+  const WaypointDataset train = Synthetic(32, 7), val = Synthetic(8, 8);
+  WaypointTrainConfig c = Config(testing::TempDir() + "/wp_cal");
+  c.loss = WaypointLoss::kSoftCrossEntropy;
+  c.pretrain_epochs = 0;
+  WaypointPredictor m = WaypointPredictor::Load(TrainWaypointPredictor(train, val, c).last_path);
+  const LogitCalibration fit = FitLogitScale(m, val);
+  EXPECT_EQ(fit.samples, 8);
+  EXPECT_EQ(fit.cells, 8 * PolarGrid::kSize);
+  EXPECT_GT(fit.r2, 0.0);
+  EXPECT_LE(fit.mse_fit, fit.mse_raw);
+  // The reported optimum is the directly measured error, and moving the scale makes it worse.
+  const double best = ReferenceMse(m, val, fit.scale, fit.bias);
+  EXPECT_NEAR(best, fit.mse_fit, 1e-4 * (1 + best));
+  EXPECT_GT(ReferenceMse(m, val, 1.1 * fit.scale, fit.bias), best);
+  EXPECT_GT(ReferenceMse(m, val, 0.9 * fit.scale, fit.bias), best);
+
+  // The fit reads raw logits whatever scale the model carries, and the scale only rescales.
+  const auto views = SampleDepthViews(val, val.samples[0]);
+  const PolarGrid raw = m.PredictLogits(views);
+  m.set_logit_scale(static_cast<float>(fit.scale));
+  EXPECT_NEAR(FitLogitScale(m, val).scale, fit.scale, 1e-4 * fit.scale);
+  const PolarGrid scaled = m.PredictLogits(views);
+  for (int k = 0; k < PolarGrid::kSize; ++k) {
+    EXPECT_NEAR(scaled.data[k], fit.scale * raw.data[k], 1e-4 * (1 + std::abs(scaled.data[k])));
+  }
+  const std::string path = testing::TempDir() + "/wp_cal/calibrated.ckpt";
+  m.Save(path);
+  EXPECT_FLOAT_EQ(WaypointPredictor::Load(path).config().logit_scale, fit.scale);
+  EXPECT_THROW(m.set_logit_scale(0.0f), ConfigError);
+  EXPECT_THROW(FitLogitScale(m, WaypointDataset{}), ConfigError);
 }
 
 }  // namespace

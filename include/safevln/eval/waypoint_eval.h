@@ -87,7 +87,9 @@ class LearnedHeatmapPredictor : public HeatmapPredictor {
   bool with_embeddings_;
 };
 // Loads `path`, or DefaultWaypointModelPath() when empty. Throws InputError naming the file.
-std::shared_ptr<const WaypointPredictor> LoadWaypointModel(const std::string& path = "");
+// `logit_scale` > 0 replaces the model's own (WaypointModelConfig::logit_scale); 0 keeps it.
+std::shared_ptr<const WaypointPredictor> LoadWaypointModel(const std::string& path = "",
+                                                           float logit_scale = 0);
 
 struct WaypointEvalConfig {
   std::vector<MaskSpec> masks = {MaskSpec{}};

@@ -23,16 +23,20 @@
 namespace safevln {
 
 struct WaypointModelConfig {
-  int input_resolution = 64;                        // depth views are resampled to R x R
+  int input_resolution = 64;                            // depth views are resampled to R x R
   std::vector<int> encoder_channels = {8, 16, 32, 32};  // stride-2 convs (first 5x5, then 3x3)
-  int embedding_dim = 128;   // per-view depth embedding (EncodeDepth)
+  int embedding_dim = 128;                              // per-view depth embedding (EncodeDepth)
   int d_model = 128;
   int num_layers = 2;
   int num_heads = 4;
   int ff_dim = 256;
   int neighbour_radius = 1;  // each view attends to views within this circular distance
   float dropout = 0.0f;      // costs ~30 % of a CPU training step (toolchain.md)
-  void Validate() const;     // throws ConfigError
+  // Output logits are multiplied by this before anything reads them (a temperature). NMS is
+  // invariant to it; it only sets the heatmap's scale against the mask's absolute delta
+  // (FitLogitScale, docs/waypoint.md). Optional in checkpoints (1 when absent).
+  float logit_scale = 1.0f;
+  void Validate() const;  // throws ConfigError
   nlohmann::json ToJson() const;
   // Throws InputError(file, field) on a missing or mistyped field.
   static WaypointModelConfig FromJson(const nlohmann::json& j, const std::string& file);
@@ -74,6 +78,9 @@ class WaypointPredictor {
   bool is_torchscript() const;
   const WaypointModelConfig& config() const;  // for TorchScript only input_resolution is real
   const nlohmann::json& meta() const;         // from the checkpoint ({} otherwise)
+  // Replaces the logit scale (also for TorchScript modules); throws ConfigError unless > 0.
+  void set_logit_scale(float scale);
+  void set_meta(const nlohmann::json& meta);
 
   struct Impl;  // defined in src/nn (torch); the trainer uses it
   Impl& impl() { return *impl_; }
