@@ -227,12 +227,11 @@ void RunCalibrateWaypoint(const CalibrateArgs& a, const CLI::App* c) {
                                 {"command", CommandLine(c, "safevln calibrate waypoint")},
                                 {"input_model", in},
                                 {"git_commit", GitCommit()}};
-  nlohmann::json meta = model.meta();
+  nlohmann::json meta = model.meta().is_object() ? model.meta() : nlohmann::json::object();
   meta["calibration"] = calibration;
-  model.set_meta(meta);
   const std::string dir = a.out.substr(0, a.out.find_last_of('/') + 1);
   if (!dir.empty()) MakeDirs(dir);
-  model.Save(a.out);
+  model.Save(a.out, meta);
   const std::string manifest = (dir.empty() ? std::string("./") : dir) + "manifest.json";
   if (FileExists(manifest)) {
     nlohmann::json m = ReadJsonFile(manifest);

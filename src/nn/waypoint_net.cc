@@ -312,7 +312,6 @@ int WaypointPredictor::embedding_dim() const {
 bool WaypointPredictor::is_torchscript() const { return impl_->script.has_value(); }
 const WaypointModelConfig& WaypointPredictor::config() const { return impl_->config; }
 const nlohmann::json& WaypointPredictor::meta() const { return impl_->meta; }
-void WaypointPredictor::set_meta(const nlohmann::json& meta) { impl_->meta = meta; }
 
 void WaypointPredictor::set_logit_scale(float scale) {
   WaypointModelConfig c = impl_->config;

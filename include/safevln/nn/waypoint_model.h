@@ -80,7 +80,6 @@ class WaypointPredictor {
   const nlohmann::json& meta() const;         // from the checkpoint ({} otherwise)
   // Replaces the logit scale (also for TorchScript modules); throws ConfigError unless > 0.
   void set_logit_scale(float scale);
-  void set_meta(const nlohmann::json& meta);
 
   struct Impl;  // defined in src/nn (torch); the trainer uses it
   Impl& impl() { return *impl_; }
