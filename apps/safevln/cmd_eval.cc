@@ -54,6 +54,9 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
       ->capture_default_str();
   c->add_option("--waypoint-model", a.etpnav.waypoint_model,
                 "etpnav: waypoint predictor checkpoint or TorchScript file");
+  c->add_option("--waypoint-logit-scale", a.etpnav.waypoint_logit_scale,
+                "etpnav: replace the waypoint predictor's logit scale (0 = the model's own; "
+                "for TorchScript modules use the scale `safevln calibrate waypoint` prints)");
   c->add_flag("--build-navmesh", a.run.build_navmesh,
               "Build navmeshes from the meshes instead of loading .navmesh files");
   c->add_option("--split", a.split, "Split of the benchmark in --data-dir")->capture_default_str();
@@ -163,7 +166,8 @@ HeatmapPredictorFactory WaypointSourceFromArgs(const EtpNavArgs& e) {
                        (e.waypoints == "auto" &&
                         (!e.waypoint_model.empty() || FileExists(DefaultWaypointModelPath())));
   if (!learned) return {};
-  const std::shared_ptr<const WaypointPredictor> model = LoadWaypointModel(e.waypoint_model);
+  const std::shared_ptr<const WaypointPredictor> model =
+      LoadWaypointModel(e.waypoint_model, e.waypoint_logit_scale);
   return [model]() -> std::unique_ptr<HeatmapPredictor> {
     return std::make_unique<LearnedHeatmapPredictor>(model, true);
   };

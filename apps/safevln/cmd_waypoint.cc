@@ -213,14 +213,31 @@ struct CalibrateArgs {
 
 // Fits the logit scale on rendered samples (FitLogitScale) and writes the model with it; when
 // the output directory holds a manifest.json, records the fit and the command there too.
+// A TorchScript module cannot be rewritten: its fitted scale is printed for
+// --waypoint-logit-scale / --logit-scale instead.
 void RunCalibrateWaypoint(const CalibrateArgs& a, const CLI::App* c) {
-  if (a.out.empty()) ThrowInput("", "--out", "expected the output checkpoint path");
   const std::string in = a.model.empty() ? DefaultWaypointModelPath() : a.model;
   WaypointPredictor model = WaypointPredictor::Load(in);
+  if (model.is_torchscript() && !a.out.empty()) {
+    ThrowInput(a.out, "--out",
+               "a TorchScript module is not rewritten; omit --out and pass the "
+               "printed scale as --waypoint-logit-scale");
+  }
+  if (!model.is_torchscript() && a.out.empty()) {
+    ThrowInput("", "--out", "expected the output checkpoint path");
+  }
   WaypointSampleConfig dc = a.data;
   dc.resolution = model.input_resolution();
   const WaypointDataset data = SampleCache(a.houses, a.cache_dir, a.split, dc, a.progress);
   const LogitCalibration fit = FitLogitScale(model, data);
+  if (model.is_torchscript()) {
+    std::printf(
+        "logit scale %.4f (R^2 %.3f, %lld %s panoramas): pass --waypoint-logit-scale %.4f "
+        "to eval/demo and --logit-scale %.4f to eval waypoint\n",
+        fit.scale, fit.r2, static_cast<long long>(fit.samples), a.split.c_str(), fit.scale,
+        fit.scale);
+    return;
+  }
   model.set_logit_scale(static_cast<float>(fit.scale));
   nlohmann::json calibration = {{"fit", fit.ToJson()},
                                 {"data", data.source},
@@ -255,8 +272,8 @@ void AddCalibrateWaypoint(CLI::App& app) {
       "Fit the predictor's logit scale to the reference heatmap scale (what delta refers to)");
   AddHouseFlags(c, a->houses);
   c->add_option("--waypoint-model", a->model, "Checkpoint to calibrate (default: the shipped one)");
-  c->add_option("--out", a->out, "Calibrated checkpoint to write (may equal the input)")
-      ->required();
+  c->add_option("--out", a->out,
+                "Calibrated checkpoint to write (may equal the input; not for TorchScript)");
   c->add_option("--split", a->split, "Benchmark split to fit on")->capture_default_str();
   c->add_option("--cache-dir", a->cache_dir, "Where sample caches are kept")->capture_default_str();
   c->add_option("--yaws", a->data.yaws_per_viewpoint, "Rendered yaws per viewpoint")

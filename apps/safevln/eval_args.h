@@ -30,6 +30,7 @@ struct EtpNavArgs {
   std::string agent_model;         // learned planner models (default: DefaultAgentModelDir())
   std::string waypoints = "auto";  // learned | geometric | auto (learned when the model exists)
   std::string waypoint_model;      // default: DefaultWaypointModelPath()
+  float waypoint_logit_scale = 0;  // > 0 replaces the model's logit scale (TorchScript modules)
 };
 
 struct EvalArgs {

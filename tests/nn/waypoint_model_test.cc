@@ -152,6 +152,10 @@ TEST(WaypointPredictor, LoadsATorchScriptModule) {
   }
   EXPECT_NEAR(p.Predict(views).Sum(), 1.0f, 1e-4);
   EXPECT_TRUE(p.EncodeDepth(views).empty());  // no encode() method
+  // A scale given by the user (--waypoint-logit-scale) applies to the module's logits too.
+  auto q = WaypointPredictor::Load(path);
+  q.set_logit_scale(0.5f);
+  EXPECT_NEAR(q.PredictLogits(views).at(13, 5), 0.5f * (2.0f * 0.05f + 13), 1e-5);
 }
 
 }  // namespace
