@@ -25,7 +25,7 @@ struct DemoArgs {
   int dynamic_seeds = 2;  // seeds seed .. seed + n - 1 of the dynamic runs
   // The extra "full-cspace" run: Safe-VLN with the configuration-space mask (0 = skip it).
   float cspace_clearance = 0.25f;
-  float cspace_delta = 1e-4f;
+  float cspace_delta = 0.01f;
   bool quick = false;
   DemoConfig quick_cfg;
 };

@@ -1,4 +1,5 @@
 // `safevln eval` and `safevln viz episode`: agents over R2R-CE episode files.
+#include <cmath>
 #include <cstdio>
 
 #include "command_registry.h"
@@ -158,6 +159,9 @@ EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
 
 // The learned predictor is shared read-only by all workers (inference is const).
 HeatmapPredictorFactory WaypointSourceFromArgs(const EtpNavArgs& e) {
+  if (!(e.waypoint_logit_scale >= 0 && std::isfinite(e.waypoint_logit_scale))) {
+    ThrowInput("", "--waypoint-logit-scale", "expected a finite value >= 0 (0 = the model's own)");
+  }
   if (e.waypoints != "auto" && e.waypoints != "learned" && e.waypoints != "geometric") {
     ThrowInput("", "--waypoints",
                "unknown value '" + e.waypoints + "' (expected learned, geometric or auto)");
@@ -243,6 +247,10 @@ void AddEval(CLI::App& app) {
       full_meta["planner"] = a->etpnav.planner;
       full_meta["agent_model"] =
           a->etpnav.agent_model.empty() ? DefaultAgentModelDir() : a->etpnav.agent_model;
+      full_meta["waypoints"] = a->etpnav.waypoints;
+      full_meta["waypoint_model"] =
+          a->etpnav.waypoint_model.empty() ? DefaultWaypointModelPath() : a->etpnav.waypoint_model;
+      full_meta["waypoint_logit_scale_override"] = a->etpnav.waypoint_logit_scale;
     }
     WriteRunOutputs(dir, a->agent, run, full_meta);
     if (*json) {

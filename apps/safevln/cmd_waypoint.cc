@@ -2,6 +2,7 @@
 // `safevln viz heatmap`: the learned waypoint predictor (training, logit-scale calibration,
 // mask/delta evaluation, heatmap figures).
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <memory>
@@ -205,61 +206,111 @@ struct CalibrateArgs {
   HouseArgs houses;
   std::string model;
   std::string out;
+  std::string method = "lsq";
+  std::string entropy_reference = "targets";
   std::string split = "train";
   std::string cache_dir = "out/cache/waypoint";
   WaypointSampleConfig data;
   bool progress = true;
 };
 
-// Fits the logit scale on rendered samples (FitLogitScale) and writes the model with it; when
-// the output directory holds a manifest.json, records the fit and the command there too.
-// A TorchScript module cannot be rewritten: its fitted scale is printed for
-// --waypoint-logit-scale / --logit-scale instead.
+std::string DirOf(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash + 1);
+}
+std::string BaseName(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+// Checks the flags before anything is rendered or written.
+void ValidateCalibrateArgs(const CalibrateArgs& a, bool torchscript) {
+  if (a.method != "lsq" && a.method != "entropy") {
+    ThrowInput("", "--method", "expected lsq or entropy");
+  }
+  if (torchscript && !a.out.empty()) {
+    ThrowInput(a.out, "--out",
+               "a TorchScript module is not rewritten; omit --out and pass the printed scale "
+               "as --waypoint-logit-scale (eval) or --logit-scale (eval waypoint)");
+  }
+  if (!torchscript && a.out.empty()) ThrowInput("", "--out", "expected the output checkpoint");
+}
+
+// The mean heatmap entropy the entropy method matches: of softmax(targets), or of a reference
+// model's heatmaps (at its own logit scale) on the same samples.
+double ReferenceEntropy(const CalibrateArgs& a, const WaypointDataset& data) {
+  if (a.entropy_reference == "targets") return MeanSoftmaxEntropy(DatasetTargets(data));
+  const WaypointPredictor ref = WaypointPredictor::Load(a.entropy_reference);
+  return MeanSoftmaxEntropy(RawDatasetLogits(ref, data), ref.config().logit_scale);
+}
+
+// The manifest beside --out when it describes that checkpoint (its "model" is the file name).
+std::string ManifestFor(const std::string& out) {
+  const std::string path = DirOf(out) + "/manifest.json";
+  if (!FileExists(path)) return "";
+  const nlohmann::json m = ReadJsonFile(path);
+  return m.value("model", std::string()) == BaseName(out) ? path : "";
+}
+
+// Fits the logit scale on rendered samples and writes the model with it (and the fit into the
+// checkpoint's metadata and its manifest). A TorchScript module is not rewritten: its scale is
+// printed for --waypoint-logit-scale / --logit-scale instead.
 void RunCalibrateWaypoint(const CalibrateArgs& a, const CLI::App* c) {
   const std::string in = a.model.empty() ? DefaultWaypointModelPath() : a.model;
   WaypointPredictor model = WaypointPredictor::Load(in);
-  if (model.is_torchscript() && !a.out.empty()) {
-    ThrowInput(a.out, "--out",
-               "a TorchScript module is not rewritten; omit --out and pass the "
-               "printed scale as --waypoint-logit-scale");
-  }
-  if (!model.is_torchscript() && a.out.empty()) {
-    ThrowInput("", "--out", "expected the output checkpoint path");
-  }
+  ValidateCalibrateArgs(a, model.is_torchscript());
+  if (!a.out.empty()) MakeDirs(DirOf(a.out));
+  const std::string manifest = a.out.empty() ? "" : ManifestFor(a.out);
   WaypointSampleConfig dc = a.data;
   dc.resolution = model.input_resolution();
   const WaypointDataset data = SampleCache(a.houses, a.cache_dir, a.split, dc, a.progress);
-  const LogitCalibration fit = FitLogitScale(model, data);
+  const std::vector<PolarGrid> raw = RawDatasetLogits(model, data);
+  LogitCalibration fit;
+  double entropy_scale = 0, entropy_nats = 0;
+  try {
+    fit = FitLogitScale(raw, DatasetTargets(data));
+    entropy_nats = ReferenceEntropy(a, data);
+    entropy_scale = EntropyMatchedScale(raw, entropy_nats);
+  } catch (const ConfigError& e) {
+    ThrowInput(in, "logits", e.what());
+  }
+  const double scale = a.method == "lsq" ? fit.scale : entropy_scale;
+  std::printf(
+      "%s on %lld %s panoramas: least-squares scale %.6g (bias %.4g, R^2 %.3f, "
+      "reference MSE %.4f raw, %.4f best affine fit); entropy-matched scale %.6g "
+      "(mean entropy %.4f nats of %s)\n",
+      in.c_str(), static_cast<long long>(fit.samples), a.split.c_str(), fit.scale, fit.bias, fit.r2,
+      fit.mse_raw, fit.mse_fit, entropy_scale, entropy_nats, a.entropy_reference.c_str());
   if (model.is_torchscript()) {
     std::printf(
-        "logit scale %.4f (R^2 %.3f, %lld %s panoramas): pass --waypoint-logit-scale %.4f "
-        "to eval/demo and --logit-scale %.4f to eval waypoint\n",
-        fit.scale, fit.r2, static_cast<long long>(fit.samples), a.split.c_str(), fit.scale,
-        fit.scale);
+        "%s scale %.6g: pass --waypoint-logit-scale %.6g to eval, --logit-scale %.6g to "
+        "eval waypoint\n",
+        a.method.c_str(), scale, scale, scale);
     return;
   }
-  model.set_logit_scale(static_cast<float>(fit.scale));
-  nlohmann::json calibration = {{"fit", fit.ToJson()},
-                                {"data", data.source},
-                                {"command", CommandLine(c, "safevln calibrate waypoint")},
-                                {"input_model", in},
-                                {"git_commit", GitCommit()}};
+  model.set_logit_scale(static_cast<float>(scale));
+  const nlohmann::json calibration = {
+      {"method", a.method},
+      {"scale", scale},
+      {"least_squares", fit.ToJson()},
+      {"entropy",
+       {{"scale", entropy_scale},
+        {"reference", a.entropy_reference},
+        {"mean_entropy_nats", entropy_nats}}},
+      {"data", data.source},
+      {"command", CommandLine(c, "safevln calibrate waypoint")},
+      {"input_model", a.model.empty() ? "(default) " + BaseName(in) : a.model},
+      {"git_commit", GitCommit()}};
   nlohmann::json meta = model.meta().is_object() ? model.meta() : nlohmann::json::object();
   meta["calibration"] = calibration;
-  const std::string dir = a.out.substr(0, a.out.find_last_of('/') + 1);
-  if (!dir.empty()) MakeDirs(dir);
+  nlohmann::json m = manifest.empty() ? nlohmann::json() : ReadJsonFile(manifest);
   model.Save(a.out, meta);
-  const std::string manifest = (dir.empty() ? std::string("./") : dir) + "manifest.json";
-  if (FileExists(manifest)) {
-    nlohmann::json m = ReadJsonFile(manifest);
+  if (!manifest.empty()) {
     m["calibration"] = calibration;
     WriteJsonFile(manifest, m);
   }
-  std::printf(
-      "logit scale %.4f (bias %.4f) fitted on %lld %s panoramas; reference MSE %.4f raw -> "
-      "%.4f calibrated (R^2 %.3f); wrote %s%s\n",
-      fit.scale, fit.bias, static_cast<long long>(fit.samples), a.split.c_str(), fit.mse_raw,
-      fit.mse_fit, fit.r2, a.out.c_str(), FileExists(manifest) ? " and its manifest" : "");
+  std::printf("%s scale %.6g; wrote %s%s\n", a.method.c_str(), scale, a.out.c_str(),
+              manifest.empty() ? "" : " and its manifest.json");
 }
 
 void AddCalibrateWaypoint(CLI::App& app) {
@@ -274,6 +325,13 @@ void AddCalibrateWaypoint(CLI::App& app) {
   c->add_option("--waypoint-model", a->model, "Checkpoint to calibrate (default: the shipped one)");
   c->add_option("--out", a->out,
                 "Calibrated checkpoint to write (may equal the input; not for TorchScript)");
+  c->add_option("--method", a->method,
+                "lsq: least-squares fit to the CWP targets (the reference's MSE loss); "
+                "entropy: match the mean heatmap entropy of --entropy-reference")
+      ->capture_default_str();
+  c->add_option("--entropy-reference", a->entropy_reference,
+                "targets (softmax of the CWP targets) or a reference model checkpoint")
+      ->capture_default_str();
   c->add_option("--split", a->split, "Benchmark split to fit on")->capture_default_str();
   c->add_option("--cache-dir", a->cache_dir, "Where sample caches are kept")->capture_default_str();
   c->add_option("--yaws", a->data.yaws_per_viewpoint, "Rendered yaws per viewpoint")
@@ -334,6 +392,9 @@ void AddEvalWaypoint(CLI::App& app) {
                 "calibrated scale, `safevln calibrate waypoint`)")
       ->capture_default_str();
   c->callback([a] {
+    if (!(a->logit_scale >= 0 && std::isfinite(a->logit_scale))) {
+      ThrowInput("", "--logit-scale", "expected a finite value >= 0 (0 = the model's own)");
+    }
     WaypointEvalConfig cfg;
     cfg.masks.clear();
     for (const auto& m : a->masks) cfg.masks.push_back(ParseMaskSpec(m));

@@ -209,7 +209,7 @@ HeatmapPrediction LearnedHeatmapPredictor::Predict(const Panorama& panorama,
 std::shared_ptr<const WaypointPredictor> LoadWaypointModel(const std::string& path,
                                                            float logit_scale) {
   if (!(logit_scale >= 0 && std::isfinite(logit_scale))) {
-    ThrowInput("", "--logit-scale", "expected a finite value >= 0 (0 = the model's own)");
+    throw ConfigError("logit_scale", "finite and >= 0 (0 = the model's own)");
   }
   const std::string p = path.empty() ? DefaultWaypointModelPath() : path;
   WaypointPredictor model = WaypointPredictor::Load(p);

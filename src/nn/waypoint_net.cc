@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 #include "checkpoint.h"
@@ -81,10 +82,13 @@ WaypointModelConfig WaypointModelConfig::FromJson(const nlohmann::json& j,
   c.ff_dim = GetInt(j, "ff_dim", file);
   c.neighbour_radius = GetInt(j, "neighbour_radius", file);
   c.dropout = j.value("dropout", 0.0f);
-  if (j.contains("logit_scale") && !j["logit_scale"].is_number()) {
-    ThrowInput(file, "logit_scale", "expected a number");
+  if (j.contains("logit_scale")) {
+    const double s = j["logit_scale"].is_number() ? j["logit_scale"].get<double>() : -1.0;
+    if (!(s > 0 && s <= std::numeric_limits<float>::max())) {
+      ThrowInput(file, "logit_scale", "expected a finite number > 0");
+    }
+    c.logit_scale = static_cast<float>(s);
   }
-  c.logit_scale = j.value("logit_scale", 1.0f);
   try {
     c.Validate();
   } catch (const ConfigError& e) {
@@ -160,9 +164,13 @@ torch::Tensor WaypointNetImpl::Predict(const torch::Tensor& embeddings) {
 torch::Tensor WaypointPredictor::Impl::Forward(const torch::Tensor& depth) const {
   if (script) {
     std::vector<torch::jit::IValue> in{depth};
-    return script->forward(in).toTensor() * config.logit_scale;
+    return Scaled(script->forward(in).toTensor());
   }
-  return net->forward(depth) * config.logit_scale;
+  return Scaled(net->forward(depth));
+}
+
+torch::Tensor WaypointPredictor::Impl::Scaled(const torch::Tensor& raw_logits) const {
+  return raw_logits * config.logit_scale;
 }
 
 torch::Tensor DepthViewsToTensor(const std::vector<ImageF>& views, int resolution) {
@@ -272,7 +280,7 @@ PolarGrid WaypointPredictor::Predict(const std::vector<ImageF>& depth_views,
     if (embeddings) *embeddings = EncodeDepth(depth_views);
   } else {
     const auto emb = impl_->net->Embed(depth);
-    logits = impl_->net->Predict(emb) * impl_->config.logit_scale;
+    logits = impl_->Scaled(impl_->net->Predict(emb));
     if (embeddings) *embeddings = EmbeddingRows(emb[0]);
   }
   return LogitsToGrid(torch::softmax(logits[0].flatten(), 0));
@@ -314,10 +322,10 @@ const WaypointModelConfig& WaypointPredictor::config() const { return impl_->con
 const nlohmann::json& WaypointPredictor::meta() const { return impl_->meta; }
 
 void WaypointPredictor::set_logit_scale(float scale) {
-  WaypointModelConfig c = impl_->config;
-  c.logit_scale = scale;
-  if (!(scale > 0 && std::isfinite(scale))) throw ConfigError("logit_scale", "finite and > 0");
-  impl_->config = c;
+  if (!(scale > 0 && std::isfinite(scale))) {
+    throw ConfigError("model.logit_scale", "finite and > 0");
+  }
+  impl_->config.logit_scale = scale;
 }
 
 void SetTorchThreads(int threads) { torch::set_num_threads(std::max(1, threads)); }

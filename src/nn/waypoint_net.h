@@ -43,9 +43,10 @@ TORCH_MODULE(WaypointNet);
 struct WaypointPredictor::Impl {
   WaypointModelConfig config;
   nlohmann::json meta;
-  mutable WaypointNet net{nullptr};  // our network, or
-  mutable std::optional<torch::jit::Module> script;  // a TorchScript module
-  torch::Tensor Forward(const torch::Tensor& depth) const;
+  mutable WaypointNet net{nullptr};                         // our network, or
+  mutable std::optional<torch::jit::Module> script;         // a TorchScript module
+  torch::Tensor Forward(const torch::Tensor& depth) const;  // logits, times config.logit_scale
+  torch::Tensor Scaled(const torch::Tensor& raw_logits) const;
 };
 
 // Depth views -> [1, 12, 1, R, R] (nearest-sampled to R).

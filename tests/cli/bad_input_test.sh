@@ -55,10 +55,16 @@ expect_error "--mask-clearance" "$BIN" eval --agent etpnav --mask-clearance -1 -
 expect_error "--reselections-per-step" "$BIN" eval --agent etpnav --reselections-per-step -1 --data-dir "$TMP"
 expect_error "train/train.json.gz: --train-splits" "$BIN" train agent --data-dir "$TMP" --train-splits train,bogus --out "$TMP/ta"
 expect_error "benchmark.houses" "$BIN" gen benchmark --houses-train-aug -1 --out "$TMP/gb"
-expect_error "--logit-scale" "$BIN" eval waypoint --data-dir "$TMP" --logit-scale -2 --out "$TMP/wp"
-# Calibrating a corrupt checkpoint names it and writes nothing.
+expect_error "<input>: --logit-scale" "$BIN" eval waypoint --data-dir "$TMP" --logit-scale -2 --out "$TMP/wp"
+expect_error "--waypoint-logit-scale" "$BIN" eval --agent etpnav --waypoints geometric --waypoint-logit-scale -1 --data-dir "$TMP"
+# Calibration: a corrupt checkpoint is named; bad flags fail before anything is rendered or
+# written (the shipped model is found beside the executable).
 printf 'not a checkpoint' > "$TMP/bad.ckpt"
 expect_error "bad.ckpt" "$BIN" calibrate waypoint --waypoint-model "$TMP/bad.ckpt" --data-dir "$TMP" --out "$TMP/cal/w.ckpt"
+expect_error "--method" "$BIN" calibrate waypoint --method bogus --data-dir "$TMP" --out "$TMP/cal/w.ckpt"
+expect_error "--out" "$BIN" calibrate waypoint --data-dir "$TMP"
+printf 'x' > "$TMP/plainfile"
+expect_error "plainfile" "$BIN" calibrate waypoint --data-dir "$TMP" --out "$TMP/plainfile/w.ckpt"
 if [ -e "$TMP/cal/w.ckpt" ]; then echo "FAIL: calibrate left $TMP/cal/w.ckpt"; fail=1; fi
 # A drop comparison needs dynamic runs of both agents; a truncated results.json is named.
 printf '{"1": {"success": 1}}' > "$TMP/a.json"

@@ -102,8 +102,15 @@ TEST(WaypointModelConfig, LogitScaleIsOptionalAndChecked) {
   EXPECT_FLOAT_EQ(WaypointModelConfig::FromJson(j, "m.ckpt").logit_scale, 1.0f);
   j["logit_scale"] = "big";
   EXPECT_THROW(WaypointModelConfig::FromJson(j, "m.ckpt"), InputError);
-  j["logit_scale"] = -1.0;
-  EXPECT_THROW(WaypointModelConfig::FromJson(j, "m.ckpt"), InputError);
+  for (double bad : {-1.0, 0.0, 1e39, static_cast<double>(NAN)}) {
+    j["logit_scale"] = bad;
+    try {
+      WaypointModelConfig::FromJson(j, "m.ckpt");
+      ADD_FAILURE() << bad;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("m.ckpt: logit_scale"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(WaypointPredictor, LogitScaleMultipliesLogitsAndSharpensTheSoftmax) {
@@ -117,6 +124,16 @@ TEST(WaypointPredictor, LogitScaleMultipliesLogitsAndSharpensTheSoftmax) {
   EXPECT_NEAR(l3.at(11, 4), 3.0f * l1.at(11, 4), 1e-5);
   EXPECT_NEAR(p.PredictLogitsBatch({views})[0].at(50, 2), 3.0f * l1.at(50, 2), 1e-5);
   EXPECT_NEAR(h3.Sum(), 1.0f, 1e-4);
+  // Predict (its own path, with embeddings) is softmax(3 l), cell by cell.
+  std::vector<std::vector<float>> emb;
+  const PolarGrid h3e = p.Predict(views, &emb);
+  double z = 0;
+  for (float v : l1.data) z += std::exp(3.0 * v);
+  for (int k = 0; k < PolarGrid::kSize; k += 37) {
+    EXPECT_NEAR(h3e.data[k], std::exp(3.0 * l1.data[k]) / z, 1e-6) << k;
+  }
+  EXPECT_EQ(h3e.data, h3.data);
+  EXPECT_EQ(emb, p.EncodeDepth(views));  // the embeddings are not scaled
   const auto argmax = [](const PolarGrid& g) {
     return std::max_element(g.data.begin(), g.data.end()) - g.data.begin();
   };

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <malloc.h>
 
+#include <cmath>
+
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/rng.h"
@@ -154,13 +156,15 @@ TEST(WaypointCalibration, FitsTheReferenceLossOptimumOfACrossEntropyModel) {
   const LogitCalibration fit = FitLogitScale(m, val);
   EXPECT_EQ(fit.samples, 8);
   EXPECT_EQ(fit.cells, 8 * PolarGrid::kSize);
-  EXPECT_GT(fit.r2, 0.0);
-  EXPECT_LE(fit.mse_fit, fit.mse_raw);
-  // The reported optimum is the directly measured error, and moving the scale makes it worse.
+  // Both reported errors are the directly measured ones, and moving the scale or the bias off
+  // the optimum makes the error larger.
+  EXPECT_NEAR(ReferenceMse(m, val, 1.0, 0.0), fit.mse_raw, 1e-4 * (1 + fit.mse_raw));
   const double best = ReferenceMse(m, val, fit.scale, fit.bias);
   EXPECT_NEAR(best, fit.mse_fit, 1e-4 * (1 + best));
   EXPECT_GT(ReferenceMse(m, val, 1.1 * fit.scale, fit.bias), best);
   EXPECT_GT(ReferenceMse(m, val, 0.9 * fit.scale, fit.bias), best);
+  EXPECT_GT(ReferenceMse(m, val, fit.scale, fit.bias + 0.1), best);
+  EXPECT_GT(ReferenceMse(m, val, fit.scale, fit.bias - 0.1), best);
 
   // The fit reads raw logits whatever scale the model carries, and the scale only rescales.
   const auto views = SampleDepthViews(val, val.samples[0]);
@@ -176,6 +180,28 @@ TEST(WaypointCalibration, FitsTheReferenceLossOptimumOfACrossEntropyModel) {
   EXPECT_FLOAT_EQ(WaypointPredictor::Load(path).config().logit_scale, fit.scale);
   EXPECT_THROW(m.set_logit_scale(0.0f), ConfigError);
   EXPECT_THROW(FitLogitScale(m, WaypointDataset{}), ConfigError);
+}
+
+// k of the 1440 cells at logit 1, the rest at 0: softmax(s l) puts q = e^s / (k e^s + n - k)
+// on each of the k cells and r = 1 / (k e^s + n - k) on the others.
+double TwoLevelEntropy(int k, double s) {
+  const double n = PolarGrid::kSize, z = k * std::exp(s) + n - k;
+  const double q = std::exp(s) / z, r = 1 / z;
+  return -(k * q * std::log(q) + (n - k) * r * std::log(r));
+}
+
+TEST(LogitEntropy, MatchesTheClosedFormAndInvertsIt) {
+  std::vector<PolarGrid> grids(2);
+  for (int i = 0; i < 10; ++i) grids[0].data[i] = 1.0f;
+  for (int i = 0; i < 40; ++i) grids[1].data[i] = 1.0f;
+  for (double s : {0.5, 2.0, 6.0}) {
+    const double want = 0.5 * (TwoLevelEntropy(10, s) + TwoLevelEntropy(40, s));
+    EXPECT_NEAR(MeanSoftmaxEntropy(grids, s), want, 1e-9) << s;
+    EXPECT_NEAR(EntropyMatchedScale(grids, want), s, 1e-6 * s) << s;
+  }
+  EXPECT_NEAR(MeanSoftmaxEntropy({PolarGrid{}}), std::log(1440.0), 1e-9);  // uniform
+  EXPECT_THROW(EntropyMatchedScale({PolarGrid{}}, 3.0), ConfigError);      // constant logits
+  EXPECT_THROW(EntropyMatchedScale(grids, 8.0), ConfigError);  // above the uniform entropy
 }
 
 }  // namespace

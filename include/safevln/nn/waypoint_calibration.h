@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "safevln/nn/waypoint_data.h"
 #include "safevln/nn/waypoint_model.h"
@@ -37,13 +38,32 @@ class LogitRegression {
   LogitCalibration Fit() const;
 
  private:
-  double n_ = 0, l_ = 0, t_ = 0, ll_ = 0, lt_ = 0, tt_ = 0;
+  double count_ = 0;
+  double sum_l_ = 0, sum_t_ = 0, sum_ll_ = 0, sum_lt_ = 0, sum_tt_ = 0;
 };
+
+// Raw logits (logit_scale 1) of every sample of `data`, in order.
+std::vector<PolarGrid> RawDatasetLogits(const WaypointPredictor& model,
+                                        const WaypointDataset& data);
+// The CWP targets (TargetHeatmap) of every sample of `data`, in order.
+std::vector<PolarGrid> DatasetTargets(const WaypointDataset& data,
+                                      const TargetHeatmapConfig& targets = {});
+
+// Mean over the grids of the entropy (nats) of softmax(scale * grid) over its 1440 cells.
+double MeanSoftmaxEntropy(const std::vector<PolarGrid>& logits, double scale = 1.0);
+// The scale s with MeanSoftmaxEntropy(logits, s) == entropy_nats: the rescaling that makes
+// the heatmaps as sharp on average as a reference's. Bisection on log s over [1e-4, 1e4]
+// (the mean entropy falls monotonically with s). Throws ConfigError when entropy_nats is not
+// reachable in that range (e.g. constant logits).
+double EntropyMatchedScale(const std::vector<PolarGrid>& logits, double entropy_nats);
 
 // Least-squares fit over every cell of every sample of `data` (targets: TargetHeatmap with
 // `targets`). The model's current logit_scale is ignored (the fit is on raw logits). Throws
 // ConfigError when the data is empty or the logits are constant.
 LogitCalibration FitLogitScale(const WaypointPredictor& model, const WaypointDataset& data,
                                const TargetHeatmapConfig& targets = {});
+// The same from precomputed raw logits and targets (equal sizes).
+LogitCalibration FitLogitScale(const std::vector<PolarGrid>& raw_logits,
+                               const std::vector<PolarGrid>& targets);
 
 }  // namespace safevln

@@ -32,9 +32,10 @@ struct WaypointModelConfig {
   int ff_dim = 256;
   int neighbour_radius = 1;  // each view attends to views within this circular distance
   float dropout = 0.0f;      // costs ~30 % of a CPU training step (toolchain.md)
-  // Output logits are multiplied by this before anything reads them (a temperature). NMS is
-  // invariant to it; it only sets the heatmap's scale against the mask's absolute delta
-  // (FitLogitScale, docs/waypoint.md). Optional in checkpoints (1 when absent).
+  // Output logits are multiplied by this before anything reads them (an inverse
+  // temperature). It keeps the ranking of cells (NMS picks the same unless cells underflow to
+  // 0), so it only sets the heatmap's sharpness against the mask's absolute delta
+  // (`safevln calibrate waypoint`, docs/waypoint.md). Optional in checkpoints (1 if absent).
   float logit_scale = 1.0f;
   void Validate() const;  // throws ConfigError
   nlohmann::json ToJson() const;
@@ -76,8 +77,9 @@ class WaypointPredictor {
   int input_resolution() const;
   int embedding_dim() const;
   bool is_torchscript() const;
-  const WaypointModelConfig& config() const;  // for TorchScript only input_resolution is real
-  const nlohmann::json& meta() const;         // from the checkpoint ({} otherwise)
+  // For TorchScript only input_resolution and logit_scale are real.
+  const WaypointModelConfig& config() const;
+  const nlohmann::json& meta() const;  // from the checkpoint ({} otherwise)
   // Replaces the logit scale (also for TorchScript modules); throws ConfigError unless > 0.
   void set_logit_scale(float scale);
 
