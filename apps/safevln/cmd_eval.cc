@@ -23,7 +23,8 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
                 "etpnav: probability that a selected waypoint becomes blocked (D-C SR runs; "
                 "the paper uses 0.1); off when not given");
   c->add_option("--dynamic-mode", a.etpnav.dynamic_mode,
-                "etpnav: physical (an obstacle appears) | logical (only marked unreachable)")
+                "etpnav: physical (an obstacle appears) | logical (only marked unreachable) | "
+                "invisible (physical, but no sensor sees it: a diagnostic)")
       ->capture_default_str();
   c->add_option("--lidar-height", a.etpnav.lidar_height, "etpnav: LiDAR height in m (1.0 / 1.5)")
       ->capture_default_str();
@@ -118,11 +119,13 @@ EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
                "unknown value '" + e.safe_vln + "' (expected off, mask, reselect or full)");
   }
   c.safe_vln = *mode;
-  if (e.dynamic_mode != "physical" && e.dynamic_mode != "logical") {
+  if (e.dynamic_mode != "physical" && e.dynamic_mode != "logical" &&
+      e.dynamic_mode != "invisible") {
     ThrowInput("", "--dynamic-mode",
-               "unknown value '" + e.dynamic_mode + "' (expected physical or logical)");
+               "unknown value '" + e.dynamic_mode + "' (expected physical, logical or invisible)");
   }
-  c.dynamic.mode = e.dynamic_mode == "physical" ? DynamicMode::kPhysical : DynamicMode::kLogical;
+  c.dynamic.mode = e.dynamic_mode == "logical" ? DynamicMode::kLogical : DynamicMode::kPhysical;
+  c.dynamic.visible = e.dynamic_mode != "invisible";
   if (e.dynamic >= 0.0) {
     if (e.dynamic > 1.0) ThrowInput("", "--dynamic", "must be a probability in [0, 1]");
     c.dynamic.enabled = e.dynamic > 0.0;

@@ -57,7 +57,8 @@ std::optional<DynamicEvent> DynamicObstacleInjector::OnSelect(Simulator& sim, Rn
     const bool reachable_before =
         std::isfinite(sim.navmesh().GeodesicDistance(agent_position, goal));
     e.obstacle_id = sim.AddObstacle(
-        NavObstacle::Cylinder(base, config_.radius_m, config_.height_m + config_.base_drop_m));
+        NavObstacle::Cylinder(base, config_.radius_m, config_.height_m + config_.base_drop_m),
+        config_.visible);
     if (config_.keep_goal_reachable && reachable_before &&
         !std::isfinite(sim.navmesh().GeodesicDistance(agent_position, goal))) {
       sim.RemoveObstacle(e.obstacle_id);

@@ -104,7 +104,7 @@ Mesh ObstacleMesh(const NavObstacle& obstacle) {
   return m;
 }
 
-int Simulator::AddObstacle(const NavObstacle& obstacle) {
+int Simulator::AddObstacle(const NavObstacle& obstacle, bool visible) {
   ObstacleIds ids;
   ids.nav = navmesh_.AddObstacle(obstacle);
   if (ids.nav < 0) {
@@ -112,7 +112,7 @@ int Simulator::AddObstacle(const NavObstacle& obstacle) {
                "this navmesh was loaded from a file without its source mesh, "
                "so dynamic obstacles cannot be carved into it");
   }
-  ids.ray = ray_scene_->AddObstacle(ObstacleMesh(obstacle));
+  if (visible) ids.ray = ray_scene_->AddObstacle(ObstacleMesh(obstacle));
   ids.shape = obstacle;
   obstacles_.push_back(ids);
   return static_cast<int>(obstacles_.size() - 1);
@@ -129,7 +129,7 @@ std::vector<NavObstacle> Simulator::Obstacles() const {
 bool Simulator::RemoveObstacle(int id) {
   if (id < 0 || id >= static_cast<int>(obstacles_.size()) || !obstacles_[id]) return false;
   navmesh_.RemoveObstacle(obstacles_[id]->nav);
-  ray_scene_->RemoveObstacle(obstacles_[id]->ray);
+  if (obstacles_[id]->ray >= 0) ray_scene_->RemoveObstacle(obstacles_[id]->ray);
   obstacles_[id].reset();
   return true;
 }

@@ -35,6 +35,9 @@ struct DynamicObstacleConfig {
   // the only doorway) is taken away again and the event does not fire. Otherwise the episode
   // becomes impossible for any agent and D-C SR measures the obstacle, not the navigator.
   bool keep_goal_reachable = true;
+  // kPhysical only. false: the obstacle blocks the navmesh but is not rendered, so neither
+  // the cameras nor the LiDAR see it (`--dynamic-mode invisible`, a diagnostic).
+  bool visible = true;
   void Validate() const;  // throws ConfigError
 };
 

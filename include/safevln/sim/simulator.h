@@ -71,7 +71,10 @@ class Simulator {
   Panorama ObserveAt(const AgentState& state);
 
   // Dynamic obstacles: carved into the navmesh and attached to the ray scene. Returns an id.
-  int AddObstacle(const NavObstacle& obstacle);
+  // `visible` = false leaves the ray scene alone: the obstacle blocks motion but no camera or
+  // LiDAR sees it (a diagnostic that separates what an obstacle does to perception from what
+  // it does to motion).
+  int AddObstacle(const NavObstacle& obstacle, bool visible = true);
   bool RemoveObstacle(int id);
   // The obstacles added and not removed, in the order they were added.
   std::vector<NavObstacle> Obstacles() const;
