@@ -10,10 +10,12 @@
 
 #include "command_registry.h"
 #include "eval_args.h"
+#include "safevln/agent/learned_planner.h"
 #include "safevln/core/file_io.h"
 #include "safevln/data/benchmark.h"
 #include "safevln/eval/demo.h"
 #include "safevln/eval/safe_vln_demo.h"
+#include "safevln/nn/waypoint_model.h"
 
 namespace safevln::cli {
 namespace {
@@ -70,7 +72,11 @@ DemoRun MakeRun(const DemoArgs& d, const std::string& safe_vln, double dynamic,
             {"seed", a.run.seed},
             {"threads", a.run.num_threads},
             {"delta", a.etpnav.delta},
-            {"mask_clearance", a.etpnav.mask_clearance}};
+            {"mask_clearance", a.etpnav.mask_clearance},
+            {"waypoint_model", a.etpnav.waypoint_model.empty() ? DefaultWaypointModelPath()
+                                                               : a.etpnav.waypoint_model},
+            {"agent_model",
+             a.etpnav.agent_model.empty() ? DefaultAgentModelDir() : a.etpnav.agent_model}};
   return r;
 }
 
