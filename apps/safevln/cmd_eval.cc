@@ -24,7 +24,8 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
                 "the paper uses 0.1); off when not given");
   c->add_option("--dynamic-mode", a.etpnav.dynamic_mode,
                 "etpnav: physical (an obstacle appears) | logical (only marked unreachable) | "
-                "invisible (physical, but no sensor sees it: a diagnostic)")
+                "invisible (physical, but no sensor sees it: a diagnostic; the teacher planner "
+                "still does)")
       ->capture_default_str();
   c->add_option("--lidar-height", a.etpnav.lidar_height, "etpnav: LiDAR height in m (1.0 / 1.5)")
       ->capture_default_str();

@@ -206,7 +206,7 @@ struct CalibrateArgs {
   HouseArgs houses;
   std::string model;
   std::string out;
-  std::string method = "lsq";
+  std::string method;
   std::string entropy_reference = "targets";
   std::string split = "train";
   std::string cache_dir = "out/cache/waypoint";
@@ -327,8 +327,9 @@ void AddCalibrateWaypoint(CLI::App& app) {
                 "Calibrated checkpoint to write (may equal the input; not for TorchScript)");
   c->add_option("--method", a->method,
                 "lsq: least-squares fit to the CWP targets (the reference's MSE loss); "
-                "entropy: match the mean heatmap entropy of --entropy-reference")
-      ->capture_default_str();
+                "entropy: match the mean heatmap entropy of --entropy-reference (the two can "
+                "disagree: docs/waypoint.md)")
+      ->required();
   c->add_option("--entropy-reference", a->entropy_reference,
                 "targets (softmax of the CWP targets) or a reference model checkpoint")
       ->capture_default_str();

@@ -17,7 +17,7 @@ namespace safevln::cli {
 struct EtpNavArgs {
   std::string safe_vln = "off";           // off | mask | reselect | full
   double dynamic = -1.0;                  // --dynamic P; < 0 = no dynamic obstacles
-  std::string dynamic_mode = "physical";  // physical | logical
+  std::string dynamic_mode = "physical";  // physical | logical | invisible
   float lidar_height = 1.0f;
   std::string lidar = "2d";             // 2d | 3d | 2d+3d (the LiDAR scans fused into the mask)
   std::string controller = "straight";  // straight | jps (the "ETPNav w/ JPS" row)

@@ -417,9 +417,10 @@ nlohmann::json EtpNavAgent::EpisodeStats() const {
   j["controller"] = LowLevelControllerName(config_.low_level);
   j["planner"] = planner_->Name();
   j["waypoints"] = predictor_->Name();
-  j["dynamic_mode"] = !config_.dynamic.enabled                         ? "none"
-                      : config_.dynamic.mode == DynamicMode::kPhysical ? "physical"
-                                                                       : "logical";
+  j["dynamic_mode"] = !config_.dynamic.enabled                        ? "none"
+                      : config_.dynamic.mode == DynamicMode::kLogical ? "logical"
+                      : config_.dynamic.visible                       ? "physical"
+                                                                      : "invisible";
   return j;
 }
 

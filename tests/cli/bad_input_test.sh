@@ -60,11 +60,11 @@ expect_error "--waypoint-logit-scale" "$BIN" eval --agent etpnav --waypoints geo
 # Calibration: a corrupt checkpoint is named; bad flags fail before anything is rendered or
 # written (the shipped model is found beside the executable).
 printf 'not a checkpoint' > "$TMP/bad.ckpt"
-expect_error "bad.ckpt" "$BIN" calibrate waypoint --waypoint-model "$TMP/bad.ckpt" --data-dir "$TMP" --out "$TMP/cal/w.ckpt"
+expect_error "bad.ckpt" "$BIN" calibrate waypoint --method lsq --waypoint-model "$TMP/bad.ckpt" --data-dir "$TMP" --out "$TMP/cal/w.ckpt"
 expect_error "--method" "$BIN" calibrate waypoint --method bogus --data-dir "$TMP" --out "$TMP/cal/w.ckpt"
-expect_error "--out" "$BIN" calibrate waypoint --data-dir "$TMP"
+expect_error "--out" "$BIN" calibrate waypoint --method lsq --data-dir "$TMP"
 printf 'x' > "$TMP/plainfile"
-expect_error "plainfile" "$BIN" calibrate waypoint --data-dir "$TMP" --out "$TMP/plainfile/w.ckpt"
+expect_error "plainfile" "$BIN" calibrate waypoint --method lsq --data-dir "$TMP" --out "$TMP/plainfile/w.ckpt"
 if [ -e "$TMP/cal/w.ckpt" ]; then echo "FAIL: calibrate left $TMP/cal/w.ckpt"; fail=1; fi
 # A drop comparison needs dynamic runs of both agents; a truncated results.json is named.
 printf '{"1": {"success": 1}}' > "$TMP/a.json"

@@ -141,12 +141,14 @@ TEST(Simulator, InvisibleObstacleBlocksStepsButNotDepth) {
   const float far_depth = sim.Observe().depth[0].at(128, 128);
   const int id = sim.AddObstacle(NavObstacle::Cylinder(Vec3f(2.3f, 0, 2), 0.3f, 1.8f), false);
   EXPECT_EQ(sim.Obstacles().size(), 1u);
+  EXPECT_EQ(sim.ray_scene().NumObstacles(), 0);
   EXPECT_EQ(sim.Observe().depth[0].at(128, 128), far_depth);  // the wall 5 m away
   bool collided = false;
   for (int i = 0; i < 6; ++i) collided |= sim.Step(Action::kMoveForward).collided;
   EXPECT_TRUE(collided);
   EXPECT_LT(sim.state().position.x(), 2.3f - 0.3f);
   EXPECT_TRUE(sim.RemoveObstacle(id));
+  EXPECT_FALSE(sim.RemoveObstacle(id));
   sim.Reset(start, facing_x);
   for (int i = 0; i < 6; ++i) EXPECT_FALSE(sim.Step(Action::kMoveForward).collided);
 }

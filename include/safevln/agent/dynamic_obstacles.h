@@ -1,7 +1,8 @@
 // Safe-VLN's dynamic collisions: with probability p the waypoint the agent selects becomes
 // blocked while the agent moves toward it.
 //   kPhysical: a person-sized cylinder (r 0.25 m, h 1.7 m) appears at the waypoint through
-//     Simulator::AddObstacle (rendering, LiDAR and navmesh) and stays until the next Reset.
+//     Simulator::AddObstacle (rendering, LiDAR and navmesh; navmesh only when `visible` is
+//     false) and stays until the next Reset.
 //   kLogical (the paper's protocol): no geometry; the waypoint is only flagged unreachable and
 //     the agent is told the move failed (it must re-plan).
 // No event is placed within min_goal_distance_m of the goal, nor where the cylinder would
@@ -36,7 +37,8 @@ struct DynamicObstacleConfig {
   // becomes impossible for any agent and D-C SR measures the obstacle, not the navigator.
   bool keep_goal_reachable = true;
   // kPhysical only. false: the obstacle blocks the navmesh but is not rendered, so neither
-  // the cameras nor the LiDAR see it (`--dynamic-mode invisible`, a diagnostic).
+  // the cameras nor the LiDAR see it (`--dynamic-mode invisible`, a diagnostic). The teacher
+  // planner, which reads geodesics on the navmesh, still knows about it.
   bool visible = true;
   void Validate() const;  // throws ConfigError
 };

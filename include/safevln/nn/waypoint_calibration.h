@@ -1,13 +1,11 @@
-// Calibration of the waypoint predictor's logit scale against the reference's heatmap scale.
-//
-// The occupancy mask removes a masked cell only when its probability is below delta
-// (H* = norm(H + delta M), design.md), so delta = 1e-4 has the paper's meaning only for a
-// heatmap on the reference predictor's scale: softmax of logits regressed (MSE) onto the
-// peak-10 CWP targets. A predictor trained with another loss (our soft-target cross-entropy)
-// ranks cells the same way at any positive scale but puts a different probability on them.
-// FitLogitScale finds the affine map a * logit + b that best regresses the CWP targets in the
-// least-squares sense, i.e. the reference's own loss restricted to rescaling our logits; the
-// bias cancels in the softmax, so only `scale` is kept (WaypointModelConfig::logit_scale).
+// Rescaling of the waypoint predictor's logits (WaypointModelConfig::logit_scale), which sets
+// how sharp its heatmap is against the mask's absolute delta (H* = norm(H + delta M)) without
+// changing any ranking. Two definitions of "the reference's scale", which can disagree
+// (docs/waypoint.md, "Heatmap scale and delta"):
+//   - least squares: the affine map a * logit + b that best regresses the peak-10 CWP targets
+//     (the reference's MSE loss restricted to rescaling); attenuated when the fit is poor;
+//   - entropy: the scale at which the mean heatmap entropy equals a reference's (the softmax
+//     of the targets, or a reference model's heatmaps).
 #pragma once
 
 #include <cstdint>
