@@ -491,6 +491,7 @@ struct VizHeatmapArgs {
   int house = 0, viewpoint = 0;
   float yaw_deg = 0;
   std::string out = "heatmap.png";
+  float logit_scale = 0;
 };
 
 void AddVizHeatmap(CLI::App& app) {
@@ -507,9 +508,15 @@ void AddVizHeatmap(CLI::App& app) {
   c->add_option("--viewpoint", a->viewpoint, "Viewpoint index")->capture_default_str();
   c->add_option("--yaw-deg", a->yaw_deg, "Agent yaw (deg, CCW)")->capture_default_str();
   c->add_option("--out", a->out, "PNG path")->capture_default_str();
+  c->add_option("--logit-scale", a->logit_scale,
+                "Multiply the predictor's raw logits by this (0 = the model's own)")
+      ->capture_default_str();
   c->callback([a] {
+    if (!(a->logit_scale >= 0 && std::isfinite(a->logit_scale))) {
+      ThrowInput("", "--logit-scale", "expected a finite value >= 0 (0 = the model's own)");
+    }
     const MaskSpec spec = ParseMaskSpec(a->mask);
-    const auto model = LoadWaypointModel(a->model);
+    const auto model = LoadWaypointModel(a->model, a->logit_scale);
     HouseArgs ha = a->houses;
     ha.max_houses = a->house + 1;
     const auto houses = LoadHouses(ha, a->split);
