@@ -161,11 +161,15 @@ EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
 
 }  // namespace
 
+void CheckLogitScaleFlag(float scale, const char* flag) {
+  if (!(scale >= 0 && std::isfinite(scale))) {
+    ThrowInput("", flag, "expected a finite value >= 0 (0 = the model's own)");
+  }
+}
+
 // The learned predictor is shared read-only by all workers (inference is const).
 HeatmapPredictorFactory WaypointSourceFromArgs(const EtpNavArgs& e) {
-  if (!(e.waypoint_logit_scale >= 0 && std::isfinite(e.waypoint_logit_scale))) {
-    ThrowInput("", "--waypoint-logit-scale", "expected a finite value >= 0 (0 = the model's own)");
-  }
+  CheckLogitScaleFlag(e.waypoint_logit_scale, "--waypoint-logit-scale");
   if (e.waypoints != "auto" && e.waypoints != "learned" && e.waypoints != "geometric") {
     ThrowInput("", "--waypoints",
                "unknown value '" + e.waypoints + "' (expected learned, geometric or auto)");

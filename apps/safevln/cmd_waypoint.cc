@@ -9,6 +9,7 @@
 #include <string>
 
 #include "command_registry.h"
+#include "eval_args.h"
 #include "run_manifest.h"
 #include "safevln/agent/occupancy_sensor.h"
 #include "safevln/agent/waypoint_source.h"
@@ -236,10 +237,11 @@ void ValidateCalibrateArgs(const CalibrateArgs& a, bool torchscript) {
   if (!torchscript && a.out.empty()) ThrowInput("", "--out", "expected the output checkpoint");
 }
 
-// The mean heatmap entropy the entropy method matches: of softmax(targets), or of a reference
-// model's heatmaps (at its own logit scale) on the same samples.
-double ReferenceEntropy(const CalibrateArgs& a, const WaypointDataset& data) {
-  if (a.entropy_reference == "targets") return MeanSoftmaxEntropy(DatasetTargets(data));
+// The mean heatmap entropy the entropy method matches: of softmax(targets) (`targets`, the
+// samples' CWP targets), or of a reference model's heatmaps (at its own logit scale).
+double ReferenceEntropy(const CalibrateArgs& a, const WaypointDataset& data,
+                        const std::vector<PolarGrid>& targets) {
+  if (a.entropy_reference == "targets") return MeanSoftmaxEntropy(targets);
   const WaypointPredictor ref = WaypointPredictor::Load(a.entropy_reference);
   return MeanSoftmaxEntropy(RawDatasetLogits(ref, data), ref.config().logit_scale);
 }
@@ -265,11 +267,12 @@ void RunCalibrateWaypoint(const CalibrateArgs& a, const CLI::App* c) {
   dc.resolution = model.input_resolution();
   const WaypointDataset data = SampleCache(a.houses, a.cache_dir, a.split, dc, a.progress);
   const std::vector<PolarGrid> raw = RawDatasetLogits(model, data);
+  const std::vector<PolarGrid> targets = DatasetTargets(data);
   LogitCalibration fit;
   double entropy_scale = 0, entropy_nats = 0;
   try {
-    fit = FitLogitScale(raw, DatasetTargets(data));
-    entropy_nats = ReferenceEntropy(a, data);
+    fit = FitLogitScale(raw, targets);
+    entropy_nats = ReferenceEntropy(a, data, targets);
     entropy_scale = EntropyMatchedScale(raw, entropy_nats);
   } catch (const ConfigError& e) {
     ThrowInput(in, "logits", e.what());
@@ -390,12 +393,10 @@ void AddEvalWaypoint(CLI::App& app) {
   c->add_option("--seed", a->seed, "Seed of the agent yaws")->capture_default_str();
   c->add_option("--logit-scale", a->logit_scale,
                 "Multiply the learned predictor's raw logits by this (0 = the model's own "
-                "calibrated scale, `safevln calibrate waypoint`)")
+                "scale, see `safevln calibrate waypoint`)")
       ->capture_default_str();
   c->callback([a] {
-    if (!(a->logit_scale >= 0 && std::isfinite(a->logit_scale))) {
-      ThrowInput("", "--logit-scale", "expected a finite value >= 0 (0 = the model's own)");
-    }
+    CheckLogitScaleFlag(a->logit_scale, "--logit-scale");
     WaypointEvalConfig cfg;
     cfg.masks.clear();
     for (const auto& m : a->masks) cfg.masks.push_back(ParseMaskSpec(m));
@@ -512,9 +513,7 @@ void AddVizHeatmap(CLI::App& app) {
                 "Multiply the predictor's raw logits by this (0 = the model's own)")
       ->capture_default_str();
   c->callback([a] {
-    if (!(a->logit_scale >= 0 && std::isfinite(a->logit_scale))) {
-      ThrowInput("", "--logit-scale", "expected a finite value >= 0 (0 = the model's own)");
-    }
+    CheckLogitScaleFlag(a->logit_scale, "--logit-scale");
     const MaskSpec spec = ParseMaskSpec(a->mask);
     const auto model = LoadWaypointModel(a->model, a->logit_scale);
     HouseArgs ha = a->houses;

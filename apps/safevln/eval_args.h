@@ -45,6 +45,9 @@ struct EvalArgs {
 };
 
 void AddEvalFlags(CLI::App* c, EvalArgs& a);
+// Throws InputError naming `flag` unless the logit-scale override `scale` is finite and >= 0
+// (0 = the model's own); for every command that takes one, before anything is loaded.
+void CheckLogitScaleFlag(float scale, const char* flag);
 
 struct LoadedEpisodes {
   EpisodeFile file;

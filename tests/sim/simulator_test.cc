@@ -104,53 +104,61 @@ TEST(Simulator, NonFiniteStartIsAnInputError) {
   EXPECT_THROW(sim.Reset(Vec3f(1, 0, 1), Quatf(0, 0, 0, 0)), InputError);
 }
 
-TEST(Simulator, DynamicObstacleBlocksStepsAndAppearsInDepth) {
-  const Mesh room = BoxRoom();
-  Simulator sim = MakeSim(room);
-  const Vec3f start = *sim.navmesh().Snap(Vec3f(1, 0, 2));
-  // Facing +x (yaw -90 deg): the obstacle stands 1 m ahead.
-  const Quatf facing_x = QuatFromYaw(static_cast<float>(-kPi / 2));
-  sim.Reset(start, facing_x);
-  const float far_depth = sim.Observe().depth[0].at(128, 128);
-  const int id = sim.AddObstacle(NavObstacle::Cylinder(Vec3f(2.3f, 0, 2), 0.3f, 1.8f));
-  ASSERT_EQ(sim.Obstacles().size(), 1u);
-  EXPECT_EQ(sim.Obstacles()[0].base_center, Vec3f(2.3f, 0, 2));
-  EXPECT_EQ(sim.Obstacles()[0].radius, 0.3f);
-  const float near_depth = sim.Observe().depth[0].at(128, 128);
-  // Wall at x = 6 is 5 m away; the cylinder surface is 1.0 m away.
+// The box room with the agent at (1, 0, 2) facing +x (yaw -90 deg), where a cylinder at
+// x = 2.3 stands 1 m ahead (its surface) and the wall at x = 6 is 5 m away.
+class ObstacleAhead : public testing::Test {
+ protected:
+  ObstacleAhead() : room_(BoxRoom()), sim_(MakeSim(room_)) {
+    start_ = *sim_.navmesh().Snap(Vec3f(1, 0, 2));
+    sim_.Reset(start_, facing_x_);
+  }
+  static NavObstacle Person() { return NavObstacle::Cylinder(Vec3f(2.3f, 0, 2), 0.3f, 1.8f); }
+  float CentreDepth() { return sim_.Observe().depth[0].at(128, 128); }
+  // Six forward steps from the current pose; true when any collided.
+  bool WalkCollides() {
+    bool collided = false;
+    for (int i = 0; i < 6; ++i) collided |= sim_.Step(Action::kMoveForward).collided;
+    return collided;
+  }
+  void ResetToStart() { sim_.Reset(start_, facing_x_); }
+
+  const Mesh room_;
+  Simulator sim_;
+  Vec3f start_;
+  const Quatf facing_x_ = QuatFromYaw(static_cast<float>(-kPi / 2));
+};
+
+TEST_F(ObstacleAhead, DynamicObstacleBlocksStepsAndAppearsInDepth) {
+  const float far_depth = CentreDepth();
+  const int id = sim_.AddObstacle(Person());
+  ASSERT_EQ(sim_.Obstacles().size(), 1u);
+  EXPECT_EQ(sim_.Obstacles()[0].base_center, Vec3f(2.3f, 0, 2));
+  EXPECT_EQ(sim_.Obstacles()[0].radius, 0.3f);
+  const float near_depth = CentreDepth();
   EXPECT_NEAR(far_depth * 10, 5.0f, 0.02f);
   EXPECT_NEAR(near_depth * 10, 1.0f, 0.02f);
-  bool collided = false;
-  for (int i = 0; i < 6; ++i) collided |= sim.Step(Action::kMoveForward).collided;
-  EXPECT_TRUE(collided);
-  EXPECT_LT(sim.state().position.x(), 2.3f - 0.3f);
-  EXPECT_TRUE(sim.RemoveObstacle(id));
-  EXPECT_FALSE(sim.RemoveObstacle(id));
-  EXPECT_TRUE(sim.Obstacles().empty());
-  sim.Reset(start, facing_x);
-  EXPECT_NEAR(sim.Observe().depth[0].at(128, 128), far_depth, 1e-6f);
-  for (int i = 0; i < 6; ++i) EXPECT_FALSE(sim.Step(Action::kMoveForward).collided);
+  EXPECT_TRUE(WalkCollides());
+  EXPECT_LT(sim_.state().position.x(), 2.3f - 0.3f);
+  EXPECT_TRUE(sim_.RemoveObstacle(id));
+  EXPECT_FALSE(sim_.RemoveObstacle(id));
+  EXPECT_TRUE(sim_.Obstacles().empty());
+  ResetToStart();
+  EXPECT_NEAR(CentreDepth(), far_depth, 1e-6f);
+  for (int i = 0; i < 6; ++i) EXPECT_FALSE(sim_.Step(Action::kMoveForward).collided);
 }
 
-TEST(Simulator, InvisibleObstacleBlocksStepsButNotDepth) {
-  const Mesh room = BoxRoom();
-  Simulator sim = MakeSim(room);
-  const Vec3f start = *sim.navmesh().Snap(Vec3f(1, 0, 2));
-  const Quatf facing_x = QuatFromYaw(static_cast<float>(-kPi / 2));
-  sim.Reset(start, facing_x);
-  const float far_depth = sim.Observe().depth[0].at(128, 128);
-  const int id = sim.AddObstacle(NavObstacle::Cylinder(Vec3f(2.3f, 0, 2), 0.3f, 1.8f), false);
-  EXPECT_EQ(sim.Obstacles().size(), 1u);
-  EXPECT_EQ(sim.ray_scene().NumObstacles(), 0);
-  EXPECT_EQ(sim.Observe().depth[0].at(128, 128), far_depth);  // the wall 5 m away
-  bool collided = false;
-  for (int i = 0; i < 6; ++i) collided |= sim.Step(Action::kMoveForward).collided;
-  EXPECT_TRUE(collided);
-  EXPECT_LT(sim.state().position.x(), 2.3f - 0.3f);
-  EXPECT_TRUE(sim.RemoveObstacle(id));
-  EXPECT_FALSE(sim.RemoveObstacle(id));
-  sim.Reset(start, facing_x);
-  for (int i = 0; i < 6; ++i) EXPECT_FALSE(sim.Step(Action::kMoveForward).collided);
+TEST_F(ObstacleAhead, InvisibleObstacleBlocksStepsButNotDepth) {
+  const float far_depth = CentreDepth();
+  const int id = sim_.AddObstacle(Person(), false);
+  EXPECT_EQ(sim_.Obstacles().size(), 1u);
+  EXPECT_EQ(sim_.ray_scene().NumObstacles(), 0);
+  EXPECT_EQ(CentreDepth(), far_depth);  // the wall 5 m away
+  EXPECT_TRUE(WalkCollides());
+  EXPECT_LT(sim_.state().position.x(), 2.3f - 0.3f);
+  EXPECT_TRUE(sim_.RemoveObstacle(id));
+  EXPECT_FALSE(sim_.RemoveObstacle(id));
+  ResetToStart();
+  for (int i = 0; i < 6; ++i) EXPECT_FALSE(sim_.Step(Action::kMoveForward).collided);
 }
 
 TEST(Simulator, SameActionsGiveBitIdenticalPosesAndImages) {
