@@ -46,6 +46,13 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
                 "planning step after a stall or a logical dynamic failure; then (or at once "
                 "with 0) the agent plans again where it stands")
       ->capture_default_str();
+  c->add_option("--detour-beyond", a.etpnav.detour_beyond,
+                "etpnav, --safe-vln reselect|full: after a stall on the leg into the ghost, first "
+                "try to get this many m beyond the ghost with the JPS local planner (0 = off)")
+      ->capture_default_str();
+  c->add_option("--detour-actions", a.etpnav.detour_actions,
+                "etpnav, with --detour-beyond: action budget of one detour (turns included)")
+      ->capture_default_str();
   c->add_option("--planner", a.etpnav.planner,
                 "etpnav: learned | teacher | auto (learned when the agent model exists)")
       ->capture_default_str();
@@ -155,6 +162,12 @@ EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
   c.occupancy.mask.clearance_m = e.mask_clearance;
   if (e.reselections_per_step < 0) ThrowInput("", "--reselections-per-step", "must be >= 0");
   c.reselection.max_per_planning_step = e.reselections_per_step;
+  if (!(e.detour_beyond >= 0.0f && e.detour_beyond <= 3.0f)) {
+    ThrowInput("", "--detour-beyond", "must be in [0, 3] m");
+  }
+  c.reselection.detour_beyond_m = e.detour_beyond;
+  if (e.detour_actions < 1) ThrowInput("", "--detour-actions", "must be >= 1");
+  c.reselection.detour_max_actions = e.detour_actions;
   c.Validate();
   return c;
 }

@@ -147,7 +147,9 @@ void AddTrainWaypoint(CLI::App& app) {
   c->add_flag(
       "--no-rotate", [a](int64_t) { a->train.rotate_augment = false; },
       "No yaw augmentation by whole views");
-  c->add_option("--loss", a->loss, "mse (reference) | ce (soft-target cross-entropy)")
+  c->add_option("--loss", a->loss,
+                "mse (reference) | ce (cross-entropy, targets normalised) | ce-softmax "
+                "(cross-entropy against softmax(targets))")
       ->capture_default_str();
   c->add_flag("--resume", t.resume, "Continue from <out>/state.json");
   c->add_flag(
@@ -158,8 +160,10 @@ void AddTrainWaypoint(CLI::App& app) {
     WaypointTrainConfig cfg = a->train;
     if (a->loss == "ce") {
       cfg.loss = WaypointLoss::kSoftCrossEntropy;
+    } else if (a->loss == "ce-softmax") {
+      cfg.loss = WaypointLoss::kSoftmaxCrossEntropy;
     } else if (a->loss != "mse") {
-      ThrowInput("", "--loss", "expected mse or ce");
+      ThrowInput("", "--loss", "expected mse, ce or ce-softmax");
     }
     cfg.model.input_resolution = a->data.resolution;
     cfg.Validate();

@@ -25,6 +25,8 @@ struct EtpNavArgs {
   float mask_clearance = 0.0f;  // m; > 0 = configuration-space mask
   // Re-selections after stalls within one planning step (0 = plan again where it stalled).
   int reselections_per_step = ReselectionConfig().max_per_planning_step;
+  float detour_beyond = ReselectionConfig().detour_beyond_m;  // m; > 0 = rule 5 on
+  int detour_actions = ReselectionConfig().detour_max_actions;
   // learned | teacher | auto (= learned when the model directory holds the models).
   std::string planner = "auto";
   std::string agent_model;         // learned planner models (default: DefaultAgentModelDir())

@@ -39,6 +39,13 @@ PathController::PathController(const ControllerConfig& config, bool tryout_enabl
 }
 
 void PathController::Start(const std::vector<Vec3f>& targets) {
+  Start(targets, default_aim_, default_local_);
+}
+
+void PathController::Start(const std::vector<Vec3f>& targets, LocalAimFn aim,
+                           const LocalPlannerConfig& config) {
+  aim_ = std::move(aim);
+  local_ = config;
   targets_ = targets;
   leg_ = 0;
   leg_started_ = false;
@@ -57,9 +64,11 @@ void PathController::Abort() {
 }
 
 void PathController::SetLocalPlanner(LocalAimFn aim, const LocalPlannerConfig& config) {
-  aim_ = std::move(aim);
-  local_ = config;
-  tryout_enabled_ = tryout_enabled_ && !aim_;
+  default_aim_ = std::move(aim);
+  default_local_ = config;
+  aim_ = default_aim_;
+  local_ = default_local_;
+  tryout_enabled_ = tryout_enabled_ && !default_aim_;
 }
 
 bool PathController::PlanLocalPiece(const AgentState& now) {
@@ -106,8 +115,8 @@ void PathController::StartLeg(const AgentState& now) {
 void PathController::StartProbe(int index, int from_offset_deg) {
   probe_ = index;
   const int to = side_ * kProbeOffsetsDeg[index];
-  for (Action a : TurnActions(static_cast<float>(DegToRad(to - from_offset_deg)),
-                              config_.turn_deg)) {
+  for (Action a :
+       TurnActions(static_cast<float>(DegToRad(to - from_offset_deg)), config_.turn_deg)) {
     queue_.push_back(a);
   }
   queue_.push_back(Action::kMoveForward);
@@ -144,8 +153,8 @@ bool PathController::Observe(const AgentState& now) {
   f.action = p.action;
   f.probe = p.probe;
   f.leg = p.leg;
-  const Vec3f& target = targets_.empty() ? now.position : targets_[std::min<size_t>(
-                                                             p.leg, targets_.size() - 1)];
+  const Vec3f& target =
+      targets_.empty() ? now.position : targets_[std::min<size_t>(p.leg, targets_.size() - 1)];
   f.distance_before = PlanarDistance(p.before.position, target);
   f.distance_after = PlanarDistance(now.position, target);
   if (p.action == Action::kMoveForward) {

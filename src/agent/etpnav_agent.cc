@@ -108,10 +108,15 @@ void EtpNavAgent::Reset(Simulator& sim, const EpisodeContext& ctx) {
   graph_.Clear();
   controller_ = PathController(config_.controller, TryoutEnabled(config_.controller.tryout, sim));
   jps_sim_ = &sim;
-  if (config_.low_level == LowLevelController::kJps) {
+  const bool detour = ReselectOn(config_.safe_vln) && config_.reselection.detour_beyond_m > 0.0f;
+  if (config_.low_level == LowLevelController::kJps || detour) {
     PanoramaConfig depth_rig = sim.config().panorama;
     depth_rig.modalities = kModalityDepth;
     jps_ = std::make_unique<JpsLocalPlanner>(depth_rig, config_.jps.grid);
+  } else {
+    jps_.reset();
+  }
+  if (config_.low_level == LowLevelController::kJps) {
     LocalPlannerConfig local;
     local.max_forward = config_.jps.max_forward_per_decision;
     local.goal_radius_m = config_.jps.goal_radius_m;
@@ -129,12 +134,14 @@ void EtpNavAgent::Reset(Simulator& sim, const EpisodeContext& ctx) {
   target_front_ = -1;
   after_stall_ = false;
   logical_block_ = false;
+  detouring_ = false;
   stall_leg_ = -1;
   stop_score_.clear();
   stop_order_.clear();
   tried_.clear();
   reselections_in_step_ = 0;
   planning_steps_ = reselections_ = stalls_ = blocked_ = nav_collisions_ = actions_ = 0;
+  detours_ = detours_reached_ = 0;
   wc_sum_ = 0.0;
   wc_steps_ = 0;
   po_ = OccupiedProportionMeter();
@@ -170,7 +177,7 @@ Action EtpNavAgent::Act(Simulator& sim) {
       ++actions_;
       return *a;
     }
-    FinishTravel();
+    FinishTravel(sim);
   }
   ++actions_;
   return Action::kStop;
@@ -190,8 +197,34 @@ bool EtpNavAgent::HandleFeedback(Simulator& sim) {
   ++stalls_;
   stall_.Reset();
   if (!ReselectOn(config_.safe_vln) || target_ghost_ < 0) return false;
+  const bool last_leg = fb.leg == controller_.num_legs() - 1;
   controller_.Abort();
+  if (!detouring_ && last_leg && StartDetour(sim)) return true;
+  detouring_ = false;
   OnWaypointFailed(sim, /*stall=*/true);
+  return true;
+}
+
+bool EtpNavAgent::StartDetour(const Simulator& sim) {
+  const ReselectionConfig& r = config_.reselection;
+  if (!(r.detour_beyond_m > 0.0f) || !jps_) return false;
+  const Vec3f& ghost = graph_.node(target_ghost_).position;
+  const Vec3f& at = sim.state().position;
+  const Vec3f along(ghost.x() - at.x(), 0.0f, ghost.z() - at.z());
+  const float n = along.norm();
+  if (n < 1e-3f) return false;
+  detour_target_ = ghost + along * (r.detour_beyond_m / n);
+  LocalPlannerConfig local;
+  local.max_forward = config_.jps.max_forward_per_decision;
+  local.goal_radius_m = r.detour_radius_m;
+  local.max_actions_per_leg = r.detour_max_actions;
+  controller_.Start(
+      {detour_target_},
+      [this](const AgentState& now, const Vec3f& target) { return JpsAim(now, target); }, local);
+  detouring_ = true;
+  ++detours_;
+  stall_.Reset();
+  stall_leg_ = -1;
   return true;
 }
 
@@ -309,6 +342,7 @@ std::vector<Vec3f> EtpNavAgent::LegsTo(int node_id, const Vec3f& position) const
 
 void EtpNavAgent::GoToGhost(Simulator& sim, int ghost_id) {
   target_ghost_ = ghost_id;
+  detouring_ = false;
   tried_.push_back(ghost_id);
   decisions_.back().targets.push_back(ghost_id);
   stop_after_travel_ = false;
@@ -349,6 +383,7 @@ void EtpNavAgent::StartStopReturn() {
   }
   target_ghost_ = -1;
   logical_block_ = false;
+  detouring_ = false;
   if (best < 0 || best == graph_.current()) {
     mode_ = Mode::kStopping;
     return;
@@ -385,10 +420,19 @@ void EtpNavAgent::OnWaypointFailed(Simulator& sim, bool stall) {
   mode_ = Mode::kDecide;
 }
 
-void EtpNavAgent::FinishTravel() {
+void EtpNavAgent::FinishTravel(Simulator& sim) {
   if (stop_after_travel_) {
     mode_ = Mode::kStopping;
     return;
+  }
+  if (detouring_) {
+    detouring_ = false;
+    const float off = PlanarDistance(sim.state().position, detour_target_);
+    if (!(off < config_.reselection.detour_radius_m)) {  // out of actions: rules 1-4
+      OnWaypointFailed(sim, /*stall=*/true);
+      return;
+    }
+    ++detours_reached_;
   }
   if (target_ghost_ >= 0) {
     const GraphNode& g = graph_.node(target_ghost_);
@@ -410,6 +454,8 @@ nlohmann::json EtpNavAgent::EpisodeStats() const {
   j["sensor_ms_median"] = Median(sensor_ms_);
   j["tryouts"] = controller_.tryouts();
   j["stalls"] = stalls_;
+  j["detours"] = detours_;
+  j["detours_reached"] = detours_reached_;
   j["blocked_waypoints"] = blocked_;
   j["navigation_collisions"] = nav_collisions_;
   j["dynamic_probability"] = config_.dynamic.enabled ? config_.dynamic.probability : 0.0;

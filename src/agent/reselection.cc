@@ -13,6 +13,11 @@ void ReselectionConfig::Validate() const {
   if (!(return_after_stall_m >= 0.0f)) {
     throw ConfigError("reselection.return_after_stall_m", "must be >= 0");
   }
+  if (!(detour_beyond_m >= 0.0f && detour_beyond_m <= 3.0f)) {
+    throw ConfigError("reselection.detour_beyond_m", "must be in [0, 3]");
+  }
+  if (!(detour_radius_m > 0.0f)) throw ConfigError("reselection.detour_radius_m", "must be > 0");
+  if (detour_max_actions < 1) throw ConfigError("reselection.detour_max_actions", "must be >= 1");
   if (max_per_planning_step < 0) {
     throw ConfigError("reselection.max_per_planning_step", "must be >= 0");
   }

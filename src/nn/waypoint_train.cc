@@ -65,6 +65,10 @@ Batch MakeBatch(const Tensors& t, const std::vector<int64_t>& idx, const std::ve
 torch::Tensor HeatmapLoss(const torch::Tensor& logits, const torch::Tensor& target,
                           WaypointLoss loss) {
   if (loss == WaypointLoss::kMse) return torch::mse_loss(logits, target);
+  if (loss == WaypointLoss::kSoftmaxCrossEntropy) {
+    const auto p = torch::softmax(target.flatten(1), 1);
+    return -(p * torch::log_softmax(logits.flatten(1), 1)).sum(1).mean();
+  }
   const auto flat_t = target.flatten(1);
   const auto sum = flat_t.sum(1, true);
   const auto has = (sum.squeeze(1) > 0).to(torch::kFloat32);
@@ -124,26 +128,53 @@ void WaypointTrainConfig::Validate() const {
   if (out_dir.empty()) throw ConfigError("train.out_dir", "non-empty");
 }
 
-nlohmann::json WaypointTrainConfig::ToJson() const {
-  return {{"model", model.ToJson()},
-          {"target", {{"sigma_heading_bins", target.sigma_heading_bins},
-                      {"sigma_range_bins", target.sigma_range_bins}, {"peak", target.peak}}},
-          {"loss", loss == WaypointLoss::kMse ? "mse" : "ce"},
-          {"epochs", epochs}, {"batch_size", batch_size}, {"lr", lr},
-          {"weight_decay", weight_decay}, {"pretrain_epochs", pretrain_epochs},
-          {"freeze_encoder", freeze_encoder}, {"rotate_augment", rotate_augment},
-          {"seed", seed}, {"threads", threads}};
+double HeatmapLossOf(const PolarGrid& logits, const PolarGrid& target, WaypointLoss loss) {
+  auto tensor = [](const PolarGrid& g) {
+    return torch::from_blob(const_cast<float*>(g.data.data()),
+                            {1, PolarGrid::kNumHeadings, PolarGrid::kNumRanges})
+        .to(torch::kFloat64);
+  };
+  return HeatmapLoss(tensor(logits), tensor(target), loss).item<double>();
 }
 
-WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train,
-                                           const WaypointDataset& val,
+const char* WaypointLossName(WaypointLoss loss) {
+  switch (loss) {
+    case WaypointLoss::kMse:
+      return "mse";
+    case WaypointLoss::kSoftCrossEntropy:
+      return "ce";
+    case WaypointLoss::kSoftmaxCrossEntropy:
+      return "ce-softmax";
+  }
+  return "?";
+}
+
+nlohmann::json WaypointTrainConfig::ToJson() const {
+  return {{"model", model.ToJson()},
+          {"target",
+           {{"sigma_heading_bins", target.sigma_heading_bins},
+            {"sigma_range_bins", target.sigma_range_bins},
+            {"peak", target.peak}}},
+          {"loss", WaypointLossName(loss)},
+          {"epochs", epochs},
+          {"batch_size", batch_size},
+          {"lr", lr},
+          {"weight_decay", weight_decay},
+          {"pretrain_epochs", pretrain_epochs},
+          {"freeze_encoder", freeze_encoder},
+          {"rotate_augment", rotate_augment},
+          {"seed", seed},
+          {"threads", threads}};
+}
+
+WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train, const WaypointDataset& val,
                                            const WaypointTrainConfig& config,
                                            const WaypointValidator& validate) {
   config.Validate();
   if (train.samples.empty()) throw ConfigError("train.data", "no training samples");
   if (train.resolution != config.model.input_resolution) {
-    throw ConfigError("model.input_resolution", "must equal the data resolution " +
-                                                    std::to_string(train.resolution));
+    throw ConfigError("model.input_resolution",
+                      "must equal the data resolution " + std::to_string(train.resolution));
   }
   Stopwatch total;
   torch::set_num_threads(config.threads);
@@ -211,8 +242,9 @@ WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train,
     live->train();
     if (!pretrain && config.freeze_encoder) live->encoder->eval();
     const size_t nb = (order.size() + config.batch_size - 1) / config.batch_size;
-    ProgressBar bar("epoch " + std::to_string(epoch + 1) + "/" + std::to_string(total_epochs) +
-                        " " + phase, nb, config.progress);
+    ProgressBar bar(
+        "epoch " + std::to_string(epoch + 1) + "/" + std::to_string(total_epochs) + " " + phase, nb,
+        config.progress);
     double loss_sum = 0;
     for (size_t b = 0; b < nb; ++b) {
       const size_t lo = b * config.batch_size, hi = std::min(order.size(), lo + config.batch_size);
@@ -259,9 +291,11 @@ WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train,
       }
       val_loss = sum / std::max<size_t>(1, count);
     }
-    nlohmann::json entry = {{"epoch", epoch + 1}, {"phase", phase},
+    nlohmann::json entry = {{"epoch", epoch + 1},
+                            {"phase", phase},
                             {"train_loss", loss_sum / std::max<size_t>(1, nb)},
-                            {"val_loss", val_loss}, {"lr", lr}};
+                            {"val_loss", val_loss},
+                            {"lr", lr}};
     double score = val_loss;
     if (!pretrain && validate) {
       entry["metrics"] = validate(model);
@@ -271,9 +305,10 @@ WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train,
     }
     entry["seconds"] = sw.Seconds();
     log["epochs"].push_back(entry);
-    const nlohmann::json meta = {{"epoch", epoch + 1}, {"phase", phase},
-                                 {"val_loss", val_loss}, {"metrics", entry.value("metrics",
-                                                                     nlohmann::json())}};
+    const nlohmann::json meta = {{"epoch", epoch + 1},
+                                 {"phase", phase},
+                                 {"val_loss", val_loss},
+                                 {"metrics", entry.value("metrics", nlohmann::json())}};
     model.Save(result.last_path, meta);
     WriteFileAtomic(optim_path, StreamToString([&](std::ostream& s) {
                       torch::serialize::OutputArchive a;
@@ -286,8 +321,8 @@ WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train,
     }
     WriteJsonFile(log_path, log);
     WriteJsonFile(state_path, {{"next_epoch", epoch + 1}, {"best", best}, {"phase", phase}});
-    std::fprintf(stderr, "epoch %d %s: train %.4f val %.4f%s (%.0f s)\n", epoch + 1,
-                 phase.c_str(), entry["train_loss"].get<double>(), val_loss,
+    std::fprintf(stderr, "epoch %d %s: train %.4f val %.4f%s (%.0f s)\n", epoch + 1, phase.c_str(),
+                 entry["train_loss"].get<double>(), val_loss,
                  entry.contains("metrics") ? (" " + entry["metrics"].dump()).c_str() : "",
                  sw.Seconds());
   }

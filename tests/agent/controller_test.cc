@@ -164,6 +164,35 @@ TEST_F(TryoutTest, JpsLocalPlannerGoesAroundThePillarWithoutCollisions) {
   EXPECT_GE(Count(a, Action::kTurnLeft) + Count(a, Action::kTurnRight), 2);  // a detour
 }
 
+// A local planner given to one Start() walks that path only; the next Start() is
+// rotate-then-forward again (the re-selection detour relies on this).
+TEST_F(TryoutTest, ALocalPlannerForOnePathOnly) {
+  sim_->Reset(start_, QuatFromYaw(0));
+  int plans = 0;
+  PathController c({}, false);
+  LocalPlannerConfig local;
+  local.goal_radius_m = 0.3f;
+  // A fixed aim 0.5 m ahead and 0.5 m left: every piece turns left first.
+  const LocalAimFn aim = [&](const AgentState&, const Vec3f&) -> std::optional<Vec2f> {
+    ++plans;
+    return Vec2f(-0.5f, 0.5f);
+  };
+  const Vec3f left = start_ + Vec3f(-1.0f, 0, 0);
+  c.Start({left}, aim, local);
+  Rng rng(1);
+  const std::vector<Action> a = Drive(*sim_, c, rng, 20);
+  EXPECT_GE(plans, 1);
+  ASSERT_FALSE(a.empty());
+  EXPECT_EQ(a.front(), Action::kTurnLeft);
+  EXPECT_EQ(c.num_legs(), 1);
+
+  plans = 0;
+  sim_->Reset(start_, QuatFromYaw(0));
+  c.Start({start_ + Vec3f(0, 0, -1.0f)});  // straight ahead, 4 steps, no planner
+  EXPECT_EQ(Drive(*sim_, c, rng), std::vector<Action>(4, Action::kMoveForward));
+  EXPECT_EQ(plans, 0);
+}
+
 TEST(ForwardCollided, MatchesTheReferenceRule) {
   EXPECT_FALSE(ForwardCollided(Vec3f(0, 0, 0), Vec3f(0, 0, -0.25f), 0.25f));
   EXPECT_TRUE(ForwardCollided(Vec3f(0, 0, 0), Vec3f(0, 0, -0.2f), 0.25f));

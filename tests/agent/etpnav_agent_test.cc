@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "agent_fixtures.h"
+#include "safevln/core/error.h"
 
 namespace safevln {
 namespace {
@@ -248,6 +249,84 @@ TEST_F(DynamicTest, LogicalEventOnlyMarksTheWaypoint) {
   ASSERT_FALSE(d.targets.empty());
   EXPECT_EQ(d.blocked, std::vector<int>{d.targets[0]});  // told the move failed
   EXPECT_TRUE(agent->graph().node(d.targets[0]).blocked);
+}
+
+// Re-selection rule 5: a person appears on the first ghost A, straight ahead, when the agent
+// selects it; the agent ends that leg beside the person (A counts as reached, as in ETPNav).
+// The ghost F near the goal, proposed only from within 3 m of it, lies behind the person, so
+// the leg to F runs into it.
+class DetourTest : public DynamicTest {
+ protected:
+  EpisodeRun Run(float beyond_m, std::unique_ptr<EtpNavAgent>* keep) {
+    EtpNavConfig c = Config(SafeVlnMode::kReselect);
+    c.dynamic.enabled = true;
+    c.dynamic.probability = 1.0;
+    c.reselection.detour_beyond_m = beyond_m;
+    const Vec3f a = *sim_->navmesh().Snap(Vec3f(0, 0, -0.5f));
+    const Vec3f f = *sim_->navmesh().Snap(Vec3f(0, 0, -2.5f));
+    goal_ = *sim_->navmesh().Snap(Vec3f(0, 0, -3.0f));
+    ep_ = PointGoalEpisode(start_, 0.0f, goal_);
+    *keep = std::make_unique<EtpNavAgent>(
+        c, std::make_unique<TeacherPlanner>(),
+        std::make_unique<ScriptedPredictor>(sim_.get(), std::vector<Vec3f>{a, f}));
+    return RunEpisode(*sim_, **keep, ep_, 3);
+  }
+  static int Blocked(const EtpNavAgent& agent) {
+    int n = 0;
+    for (const DecisionRecord& d : agent.decisions()) n += static_cast<int>(d.blocked.size());
+    return n;
+  }
+  Vec3f goal_;
+  Episode ep_;
+};
+
+TEST_F(DetourTest, AStallAtThePersonDetoursPastItAndCarriesOnAsPlanned) {
+  std::unique_ptr<EtpNavAgent> agent;
+  const EpisodeRun r = Run(0.5f, &agent);
+  ASSERT_GE(agent->dynamic().events().size(), 1u);
+  const Vec3f person = agent->dynamic().events()[0].position;
+  EXPECT_EQ(r.stats["stalls"].get<int>(), 1);
+  EXPECT_EQ(r.stats["detours"].get<int>(), 1);
+  EXPECT_EQ(r.stats["detours_reached"].get<int>(), 1);
+  // The detour replaced the stall's block and re-selection.
+  EXPECT_EQ(Blocked(*agent), 0);
+  EXPECT_EQ(r.stats["reselections"].get<int>(), 0);
+  // The agent got past the person without entering it, and stopped at the goal.
+  float closest = 1e9f;
+  bool past = false;
+  for (const Vec3f& p : r.positions) {
+    closest = std::min(closest, PlanarDistance(p, person));
+    past = past || p.z() < person.z() - 0.3f;
+  }
+  EXPECT_TRUE(past);
+  EXPECT_GT(closest, 0.25f);
+  EXPECT_TRUE(r.stopped);
+  EXPECT_LT(PlanarDistance(r.positions.back(), goal_), 1.0f);
+  std::printf("detour: %d steps, %d collisions, final distance %.2f m\n", r.steps, r.collisions,
+              PlanarDistance(r.positions.back(), goal_));
+
+  // Rule 5 off: the stall blocks F from that front, and the agent re-plans beside the person.
+  std::unique_ptr<EtpNavAgent> plain;
+  const EpisodeRun n = Run(0.0f, &plain);
+  EXPECT_EQ(n.stats["detours"].get<int>(), 0);
+  EXPECT_GE(n.stats["stalls"].get<int>(), 1);
+  EXPECT_GE(Blocked(*plain), 1);
+  std::printf("no detour: %d steps, %d collisions, final distance %.2f m\n", n.steps, n.collisions,
+              PlanarDistance(n.positions.back(), goal_));
+}
+
+TEST(ReselectionConfig, RejectsBadDetourSettings) {
+  ReselectionConfig c;
+  c.detour_beyond_m = -0.1f;
+  EXPECT_THROW(c.Validate(), ConfigError);
+  c.detour_beyond_m = 0.5f;
+  c.detour_radius_m = 0.0f;
+  EXPECT_THROW(c.Validate(), ConfigError);
+  c.detour_radius_m = 0.25f;
+  c.detour_max_actions = 0;
+  EXPECT_THROW(c.Validate(), ConfigError);
+  c.detour_max_actions = 16;
+  EXPECT_NO_THROW(c.Validate());
 }
 
 TEST(DynamicObstacleInjector, NeverBlocksNearTheGoal) {

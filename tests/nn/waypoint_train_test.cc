@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <malloc.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "safevln/core/error.h"
@@ -98,6 +100,58 @@ TEST(WaypointTrainSoft, CrossEntropyLossTrains) {
   const auto r = TrainWaypointPredictor(train, val, c);
   const auto& ep = r.log["epochs"];
   EXPECT_LT(ep[2]["train_loss"].get<double>(), ep[0]["train_loss"].get<double>());
+}
+
+TEST(WaypointTrainSoft, SoftmaxCrossEntropyLossTrains) {
+  const WaypointDataset train = Synthetic(32, 5), val = Synthetic(8, 6);
+  WaypointTrainConfig c = Config(testing::TempDir() + "/wp_cesm");
+  c.loss = WaypointLoss::kSoftmaxCrossEntropy;
+  c.pretrain_epochs = 0;
+  const auto r = TrainWaypointPredictor(train, val, c);
+  const auto& ep = r.log["epochs"];
+  EXPECT_LT(ep[2]["train_loss"].get<double>(), ep[0]["train_loss"].get<double>());
+  EXPECT_EQ(r.log["config"]["loss"], "ce-softmax");
+}
+
+// Entropy (nats) of softmax(t), computed in double.
+double SoftmaxEntropy(const PolarGrid& t) {
+  const double mx = *std::max_element(t.data.begin(), t.data.end());
+  double z = 0;
+  for (float v : t.data) z += std::exp(v - mx);
+  double h = 0;
+  for (float v : t.data) {
+    const double p = std::exp(v - mx) / z;
+    h -= p * std::log(p);
+  }
+  return h;
+}
+
+TEST(HeatmapLoss, EachLossAgainstItsDefinition) {
+  const std::array<float, PolarGrid::kNumHeadings> open = [] {
+    std::array<float, PolarGrid::kNumHeadings> r;
+    r.fill(3.25f);
+    return r;
+  }();
+  const PolarGrid t = TargetHeatmap({{0.5f, 1.5f}, {2.5f, 0.75f}}, open);
+  PolarGrid shifted = t, sharper = t, flatter = t;
+  for (int k = 0; k < PolarGrid::kSize; ++k) {
+    shifted.data[k] = t.data[k] + 3.0f;
+    sharper.data[k] = 2.0f * t.data[k];
+    flatter.data[k] = 0.5f * t.data[k];
+  }
+  // Cross-entropy against softmax(targets): the minimum is at logits = targets (up to a
+  // shift), where it equals the targets' softmax entropy.
+  const auto sm = WaypointLoss::kSoftmaxCrossEntropy;
+  const double h = SoftmaxEntropy(t);
+  EXPECT_NEAR(HeatmapLossOf(t, t, sm), h, 1e-9);
+  EXPECT_NEAR(HeatmapLossOf(shifted, t, sm), h, 1e-9);
+  EXPECT_GT(HeatmapLossOf(sharper, t, sm), h + 1e-3);
+  EXPECT_GT(HeatmapLossOf(flatter, t, sm), h + 1e-3);
+  // MSE on logits: a constant offset of 3 costs 9.
+  EXPECT_NEAR(HeatmapLossOf(shifted, t, WaypointLoss::kMse), 9.0, 1e-6);
+  // Normalised-target cross-entropy skips a target without mass.
+  EXPECT_EQ(HeatmapLossOf(t, PolarGrid{}, WaypointLoss::kSoftCrossEntropy), 0.0);
+  EXPECT_STREQ(WaypointLossName(sm), "ce-softmax");
 }
 
 TEST(LogitRegression, MatchesTheClosedFormOnSmallData) {

@@ -68,6 +68,9 @@ class PathController {
 
   // Replaces any running path by legs to `targets` in order.
   void Start(const std::vector<Vec3f>& targets);
+  // The same, but this path only is walked in local-planner mode with `aim` and `config`;
+  // the next Start(targets) returns to the mode SetLocalPlanner chose.
+  void Start(const std::vector<Vec3f>& targets, LocalAimFn aim, const LocalPlannerConfig& config);
   void Abort();
   // Switches to local-planner mode (empty `aim` = back to rotate-then-forward).
   void SetLocalPlanner(LocalAimFn aim, const LocalPlannerConfig& config = {});
@@ -107,8 +110,10 @@ class PathController {
   int side_ = 1;
   int probe_ = 0;
   int tryouts_ = 0;
-  LocalAimFn aim_;
+  LocalAimFn aim_;  // of the running path
   LocalPlannerConfig local_;
+  LocalAimFn default_aim_;  // SetLocalPlanner's
+  LocalPlannerConfig default_local_;
   int leg_actions_ = 0;
 
   struct Pending {

@@ -100,7 +100,8 @@ class EtpNavAgent : public NavigationAgent {
   void Reset(Simulator& sim, const EpisodeContext& context) override;
   Action Act(Simulator& sim) override;
   // waypoint_collision, occupied_proportion (when tracked), reselections, dynamic_events,
-  // planning_steps, decision_ms_median, sensor_ms_median, tryouts, stalls,
+  // planning_steps, decision_ms_median, sensor_ms_median, tryouts, stalls, detours,
+  // detours_reached,
   // blocked_waypoints, navigation_collisions, dynamic_probability (0 when off), and the
   // strings safe_vln, planner, waypoints, dynamic_mode.
   nlohmann::json EpisodeStats() const override;
@@ -124,9 +125,11 @@ class EtpNavAgent : public NavigationAgent {
   // Rule 3 of reselection.h: re-scores with the per-front blocks dropped when only STOP is
   // selectable; returns the new ranking (or `ranked` unchanged).
   std::vector<int> FallBackToBlocked(const Vec3f& position, float yaw, std::vector<int> ranked);
-  void FinishTravel();
+  void FinishTravel(Simulator& sim);
+  // Rule 5 of reselection.h after a stall on the last leg; false when it does not apply.
+  bool StartDetour(const Simulator& sim);
   std::vector<Vec3f> LegsTo(int node_id, const Vec3f& position) const;
-  // kJps: the aim point toward `target` from the JPS plan on the egocentric grid.
+  // kJps and detours: the aim point toward `target` from the JPS plan on the egocentric grid.
   std::optional<Vec2f> JpsAim(const AgentState& now, const Vec3f& target);
 
   EtpNavConfig config_;
@@ -138,7 +141,7 @@ class EtpNavAgent : public NavigationAgent {
   StallDetector stall_;
   DynamicObstacleInjector dynamic_;
   std::unique_ptr<JpsLocalPlanner> jps_;
-  Simulator* jps_sim_ = nullptr;  // the simulator of the running episode (kJps)
+  Simulator* jps_sim_ = nullptr;  // the simulator of the running episode (kJps, detours)
   Panorama jps_pano_;
   double jps_ms_ = 0.0;  // JPS time since the last decision
   Rng tryout_rng_, dynamic_rng_;
@@ -151,6 +154,8 @@ class EtpNavAgent : public NavigationAgent {
   int target_front_ = -1;       // the front node the route to target_ghost_ passes
   bool after_stall_ = false;    // the next GoToGhost follows a stall (rule 4)
   bool logical_block_ = false;  // the current target failed logically (fires on its last leg)
+  bool detouring_ = false;      // walking rule 5's detour to detour_target_
+  Vec3f detour_target_ = Vec3f::Zero();
   int stall_leg_ = -1;
   PlannerInput input_;
   std::vector<float> logits_;
@@ -161,6 +166,7 @@ class EtpNavAgent : public NavigationAgent {
 
   // Episode statistics.
   int planning_steps_ = 0, reselections_ = 0, stalls_ = 0, blocked_ = 0, nav_collisions_ = 0;
+  int detours_ = 0, detours_reached_ = 0;
   int actions_ = 0;
   double wc_sum_ = 0.0;
   int wc_steps_ = 0;

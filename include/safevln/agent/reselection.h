@@ -23,6 +23,11 @@
 //      dropped and the step is scored again (a dynamic-obstacle block stays).
 //   4. return_after_stall_m: the route to the re-selected ghost first walks back to the node
 //      where the agent decided, so the new leg does not start beside the obstacle.
+//   5. detour_beyond_m (off by default): a stall on the last leg (toward the ghost) first
+//      tries to get past what blocks it, with the JPS local planner on the egocentric depth
+//      grid, to the point that far beyond the ghost on the line from the agent; arriving
+//      there ends the travel as if the ghost was reached. Only when that fails do rules 1-4
+//      act. A person standing on the ghost is the case it is for.
 #pragma once
 
 #include <deque>
@@ -49,6 +54,11 @@ struct ReselectionConfig {
   // is more than this far (m) from it, so the next leg starts where the graph edge does
   // (0 = go straight from the stall position).
   float return_after_stall_m = 0.5f;
+  // Rule 5: > 0 turns the detour on. It ends within detour_radius_m of its point, or fails
+  // after detour_max_actions actions (turns included) or a stall of its own.
+  float detour_beyond_m = 0.0f;
+  float detour_radius_m = 0.5f;  // the graph's localisation radius
+  int detour_max_actions = 40;
   void Validate() const;  // throws ConfigError
 };
 

@@ -14,7 +14,12 @@
 
 namespace safevln {
 
-enum class WaypointLoss { kMse, kSoftCrossEntropy };
+// kMse: the reference (MSE on logits against the peak-10 CWP targets). kSoftCrossEntropy:
+// cross-entropy against the targets normalised to sum 1. kSoftmaxCrossEntropy: cross-entropy
+// against softmax(targets), the heatmap a perfect fit of the reference loss would give.
+enum class WaypointLoss { kMse, kSoftCrossEntropy, kSoftmaxCrossEntropy };
+
+const char* WaypointLossName(WaypointLoss loss);
 
 struct WaypointTrainConfig {
   WaypointModelConfig model;
@@ -38,22 +43,25 @@ struct WaypointTrainConfig {
   nlohmann::json ToJson() const;
 };
 
+// The training loss of one sample: `logits` and `target` (TargetHeatmap) as 120 x 12 grids.
+// kSoftCrossEntropy gives 0 for a target without any mass (such samples are skipped).
+double HeatmapLossOf(const PolarGrid& logits, const PolarGrid& target, WaypointLoss loss);
+
 // Called after every epoch with the current model; returns metrics for the log. The key
 // "target_to_prediction_m" (lower is better), when present, selects best.ckpt; otherwise the
 // validation loss does.
 using WaypointValidator = std::function<nlohmann::json(const WaypointPredictor&)>;
 
 struct WaypointTrainResult {
-  nlohmann::json log;       // also <out_dir>/train_log.json
-  std::string best_path;    // <out_dir>/best.ckpt
-  std::string last_path;    // <out_dir>/last.ckpt
+  nlohmann::json log;     // also <out_dir>/train_log.json
+  std::string best_path;  // <out_dir>/best.ckpt
+  std::string last_path;  // <out_dir>/last.ckpt
   double seconds = 0;
 };
 
 // Outputs in config.out_dir: last.ckpt (+ last_optim.pt, state.json) after every epoch,
 // best.ckpt, train_log.json, config.json. With resume, continues from state.json.
-WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train,
-                                           const WaypointDataset& val,
+WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train, const WaypointDataset& val,
                                            const WaypointTrainConfig& config,
                                            const WaypointValidator& validate = nullptr);
 
