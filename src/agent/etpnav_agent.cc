@@ -11,6 +11,9 @@ namespace safevln {
 namespace {
 
 constexpr int kMaxInnerLoops = 64;  // guards Act() against plans that issue no action
+// A stalled agent touches the obstacle, so the inflated grid walls it in: a detour plans
+// with the cells within 1 of the agent's cell free.
+constexpr int kDetourFreeCells = 1;
 
 double Ms(const Stopwatch& w) { return 1e3 * w.Seconds(); }
 
@@ -214,13 +217,17 @@ bool EtpNavAgent::StartDetour(const Simulator& sim) {
   const float n = along.norm();
   if (n < 1e-3f) return false;
   detour_target_ = ghost + along * (r.detour_beyond_m / n);
+  if (!FreePathTo(sim.state(), detour_target_)) return false;
   LocalPlannerConfig local;
   local.max_forward = config_.jps.max_forward_per_decision;
   local.goal_radius_m = r.detour_radius_m;
   local.max_actions_per_leg = r.detour_max_actions;
   controller_.Start(
       {detour_target_},
-      [this](const AgentState& now, const Vec3f& target) { return JpsAim(now, target); }, local);
+      [this](const AgentState& now, const Vec3f& target) {
+        return JpsAim(now, target, kDetourFreeCells);
+      },
+      local);
   detouring_ = true;
   ++detours_;
   stall_.Reset();
@@ -360,16 +367,35 @@ void EtpNavAgent::GoToGhost(Simulator& sim, int ghost_id) {
   mode_ = Mode::kTravel;
 }
 
-std::optional<Vec2f> EtpNavAgent::JpsAim(const AgentState& now, const Vec3f& target) {
-  Stopwatch watch;
-  const PanoramaConfig& rig = jps_sim_->config().panorama;
-  PanoramaConfig depth_rig = rig;
+const std::vector<ImageF>& EtpNavAgent::JpsDepth(const AgentState& now) {
+  PanoramaConfig depth_rig = jps_sim_->config().panorama;
   depth_rig.modalities = kModalityDepth;
   RenderPanorama(jps_sim_->ray_scene(), now.position, now.Yaw(), depth_rig, &jps_pano_);
+  return jps_pano_.depth;
+}
+
+std::optional<Vec2f> EtpNavAgent::JpsAim(const AgentState& now, const Vec3f& target,
+                                         int free_cells) {
+  Stopwatch watch;
   const Vec2f local = WorldToEgocentric(now.position, now.Yaw(), target);
-  const std::optional<Vec2f> aim = jps_->AimPoint(jps_pano_.depth, local, config_.jps.lookahead_m);
+  const std::optional<Vec2f> aim =
+      jps_->AimPoint(JpsDepth(now), local, config_.jps.lookahead_m, free_cells);
   jps_ms_ += Ms(watch);
   return aim;
+}
+
+bool EtpNavAgent::FreePathTo(const AgentState& now, const Vec3f& target) {
+  Stopwatch watch;
+  // A target beyond the grid is checked where the ray to it leaves the grid, so that a
+  // substituted goal means a blocked or unreachable one.
+  Vec2f local = WorldToEgocentric(now.position, now.Yaw(), target);
+  const OccupancyGrid& grid = jps_->grid();
+  const float limit = static_cast<float>((0.5 * grid.width() - 1.0) * grid.cell_size());
+  const float extent = std::max(std::fabs(local.x()), std::fabs(local.y()));
+  if (extent > limit) local *= limit / extent;
+  const auto plan = jps_->PlanTo(JpsDepth(now), local, kDetourFreeCells);
+  jps_ms_ += Ms(watch);
+  return plan && !plan->goal_substituted;
 }
 
 void EtpNavAgent::StartStopReturn() {

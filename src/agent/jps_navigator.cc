@@ -142,14 +142,21 @@ std::optional<Cell> JpsLocalPlanner::GoalCell(const Vec2f& target_local, bool* s
 }
 
 std::optional<JpsLocalPlanner::Plan> JpsLocalPlanner::PlanTo(const std::vector<ImageF>& depth,
-                                                             const Vec2f& target_local) {
+                                                             const Vec2f& target_local,
+                                                             int free_cells) {
   Stopwatch watch;
   builder_.Build(depth, &grid_);
   grid_us_ = 1e6 * watch.Seconds();
   watch.Reset();
   const Cell start = builder_.AgentCell();
   // The agent stands there, so the cell is free whatever the inflation says.
-  grid_.SetBlocked(start.x, start.y, false);
+  for (int dy = -free_cells; dy <= free_cells; ++dy) {
+    for (int dx = -free_cells; dx <= free_cells; ++dx) {
+      if (grid_.InBounds(start.x + dx, start.y + dy)) {
+        grid_.SetBlocked(start.x + dx, start.y + dy, false);
+      }
+    }
+  }
   Plan plan;
   std::optional<Cell> goal = GoalCell(target_local, &plan.goal_substituted);
   std::optional<Path> path;
@@ -174,8 +181,9 @@ std::optional<JpsLocalPlanner::Plan> JpsLocalPlanner::PlanTo(const std::vector<I
 }
 
 std::optional<Vec2f> JpsLocalPlanner::AimPoint(const std::vector<ImageF>& depth,
-                                               const Vec2f& target_local, float lookahead_m) {
-  const auto plan = PlanTo(depth, target_local);
+                                               const Vec2f& target_local, float lookahead_m,
+                                               int free_cells) {
+  const auto plan = PlanTo(depth, target_local, free_cells);
   if (!plan) return std::nullopt;
   return LookAhead(plan->waypoints, lookahead_m);
 }

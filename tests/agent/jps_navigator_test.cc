@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "safevln/agent/controller.h"
 #include "safevln/core/error.h"
 #include "safevln/navmesh/navmesh.h"
 #include "safevln/scene/house_generator.h"
@@ -143,6 +144,33 @@ TEST(JpsLocalPlanner, TargetInsideTheObstacleIsReplacedByTheNearestFreeCell) {
   EXPECT_NEAR(goal.x(), 0.0f, 0.2f);
   EXPECT_GT(goal.y(), 1.2f);
   EXPECT_LT(goal.y(), 1.6f);
+}
+
+// An agent pressed against a person-sized cylinder (as after a stall) stands inside its
+// inflated cells: with only its own cell free there is no plan, with the 3 x 3 around it free
+// the plan goes around the person to the far side.
+TEST(JpsLocalPlanner, FreeCellsLetAnAgentTouchingAPersonPlanPastIt) {
+  Mesh mesh = test_support::WalledRoom(0.0f, 0.0f, 6.0f, 4.0f);
+  const Vec3f person(3.0f, 0.0f, 2.0f);
+  mesh.AddCylinder(person, 0.25f, 1.7f, 24, 0, TriangleLabel{});
+  Simulator sim(mesh, NavMesh::Build(mesh));
+  sim.Reset(*sim.navmesh().Snap(Vec3f(1.0f, 0.0f, 2.0f)),
+            QuatFromYaw(static_cast<float>(-kPi / 2)));
+  NavigateStraight(sim, *sim.navmesh().Snap(Vec3f(5.0f, 0.0f, 2.0f)));  // stops at the person
+  const AgentState s = sim.state();
+  ASSERT_LT(PlanarDistance(s.position, person), 0.4f);
+  PanoramaConfig pano_cfg;
+  JpsLocalPlanner planner(pano_cfg);
+  const Panorama pano = RenderPanorama(sim.ray_scene(), s.position, s.Yaw(), pano_cfg);
+  const Vec2f beyond = WorldToEgocentric(s.position, s.Yaw(), Vec3f(3.6f, 0.0f, 2.0f));
+  EXPECT_FALSE(planner.PlanTo(pano.depth, beyond).has_value());
+  const auto plan = planner.PlanTo(pano.depth, beyond, 1);
+  ASSERT_TRUE(plan.has_value());
+  EXPECT_FALSE(plan->goal_substituted);
+  EXPECT_EQ(plan->waypoints.back(), beyond);
+  for (const Vec2f& w : plan->waypoints) {
+    EXPECT_GT(PlanarDistance(EgocentricToWorld(s.position, s.Yaw(), w), person), 0.25f);
+  }
 }
 
 TEST(TurnActions, RoundsToTheTurnAngle) {

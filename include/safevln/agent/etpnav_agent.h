@@ -129,8 +129,12 @@ class EtpNavAgent : public NavigationAgent {
   // Rule 5 of reselection.h after a stall on the last leg; false when it does not apply.
   bool StartDetour(const Simulator& sim);
   std::vector<Vec3f> LegsTo(int node_id, const Vec3f& position) const;
+  // The depth panorama the JPS grid is built from, rendered at `now` (into jps_pano_).
+  const std::vector<ImageF>& JpsDepth(const AgentState& now);
+  // Rule 5: the egocentric depth grid has a path to `target` itself (not to a substitute).
+  bool FreePathTo(const AgentState& now, const Vec3f& target);
   // kJps and detours: the aim point toward `target` from the JPS plan on the egocentric grid.
-  std::optional<Vec2f> JpsAim(const AgentState& now, const Vec3f& target);
+  std::optional<Vec2f> JpsAim(const AgentState& now, const Vec3f& target, int free_cells = 0);
 
   EtpNavConfig config_;
   std::unique_ptr<Planner> planner_;

@@ -65,12 +65,14 @@ class JpsLocalPlanner {
     bool goal_substituted = false;  // the target cell was blocked, outside or unreachable
   };
   // Builds the grid from `depth` and plans to `target_local` (egocentric metres); nullopt
-  // when no cell other than the agent's own is reachable.
-  std::optional<Plan> PlanTo(const std::vector<ImageF>& depth, const Vec2f& target_local);
+  // when no cell other than the agent's own is reachable. The agent's cell is free whatever
+  // the inflation says, and so are the cells within `free_cells` of it (Chebyshev).
+  std::optional<Plan> PlanTo(const std::vector<ImageF>& depth, const Vec2f& target_local,
+                             int free_cells = 0);
   // PlanTo, then the first path point at least `lookahead_m` from the agent (else the last):
   // where NavigateTo steers. nullopt when PlanTo finds no plan.
   std::optional<Vec2f> AimPoint(const std::vector<ImageF>& depth, const Vec2f& target_local,
-                                float lookahead_m);
+                                float lookahead_m, int free_cells = 0);
   const OccupancyGrid& grid() const { return grid_; }
   double last_grid_us() const { return grid_us_; }
   double last_plan_us() const { return plan_us_; }

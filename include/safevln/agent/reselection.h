@@ -25,7 +25,8 @@
 //      where the agent decided, so the new leg does not start beside the obstacle.
 //   5. detour_beyond_m (off by default): a stall on the last leg (toward the ghost) first
 //      tries to get past what blocks it, with the JPS local planner on the egocentric depth
-//      grid, to the point that far beyond the ghost on the line from the agent; arriving
+//      grid, to the point that far beyond the ghost on the line from the agent, when the grid
+//      shows a free path to that point (behind a wall it does not); arriving
 //      there ends the travel as if the ghost was reached. Only when that fails do rules 1-4
 //      act. A person standing on the ghost is the case it is for.
 #pragma once
