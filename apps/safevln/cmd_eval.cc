@@ -46,7 +46,7 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
                 "planning step after a stall or a logical dynamic failure; then (or at once "
                 "with 0) the agent plans again where it stands")
       ->capture_default_str();
-  c->add_option("--detour-beyond", a.etpnav.detour_beyond,
+  c->add_option("--detour-beyond", a.etpnav.detour_beyond_m,
                 "etpnav, --safe-vln reselect|full: after a stall on the leg into the ghost, first "
                 "try to get this many m beyond the ghost with the JPS local planner (0 = off)")
       ->capture_default_str();
@@ -162,10 +162,11 @@ EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
   c.occupancy.mask.clearance_m = e.mask_clearance;
   if (e.reselections_per_step < 0) ThrowInput("", "--reselections-per-step", "must be >= 0");
   c.reselection.max_per_planning_step = e.reselections_per_step;
-  if (!(e.detour_beyond >= 0.0f && e.detour_beyond <= 3.0f)) {
-    ThrowInput("", "--detour-beyond", "must be in [0, 3] m");
+  if (!(e.detour_beyond_m >= 0.0f && e.detour_beyond_m <= kMaxDetourBeyondM)) {
+    ThrowInput("", "--detour-beyond",
+               "must be in [0, 3] m (and 0 or >= 0.5 m, the arrival radius)");
   }
-  c.reselection.detour_beyond_m = e.detour_beyond;
+  c.reselection.detour_beyond_m = e.detour_beyond_m;
   if (e.detour_actions < 1) ThrowInput("", "--detour-actions", "must be >= 1");
   c.reselection.detour_max_actions = e.detour_actions;
   c.Validate();
@@ -265,6 +266,10 @@ void AddEval(CLI::App& app) {
       full_meta["delta"] = a->etpnav.delta;
       full_meta["mask_clearance"] = a->etpnav.mask_clearance;
       full_meta["reselections_per_step"] = a->etpnav.reselections_per_step;
+      if (a->etpnav.detour_beyond_m > 0.0f) {  // rule 5 on; default runs keep their metadata
+        full_meta["detour_beyond_m"] = a->etpnav.detour_beyond_m;
+        full_meta["detour_actions"] = a->etpnav.detour_actions;
+      }
       full_meta["planner"] = a->etpnav.planner;
       full_meta["agent_model"] =
           a->etpnav.agent_model.empty() ? DefaultAgentModelDir() : a->etpnav.agent_model;

@@ -25,7 +25,7 @@ struct EtpNavArgs {
   float mask_clearance = 0.0f;  // m; > 0 = configuration-space mask
   // Re-selections after stalls within one planning step (0 = plan again where it stalled).
   int reselections_per_step = ReselectionConfig().max_per_planning_step;
-  float detour_beyond = ReselectionConfig().detour_beyond_m;  // m; > 0 = rule 5 on
+  float detour_beyond_m = ReselectionConfig().detour_beyond_m;  // > 0 = rule 5 on
   int detour_actions = ReselectionConfig().detour_max_actions;
   // learned | teacher | auto (= learned when the model directory holds the models).
   std::string planner = "auto";

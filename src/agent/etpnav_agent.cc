@@ -111,8 +111,7 @@ void EtpNavAgent::Reset(Simulator& sim, const EpisodeContext& ctx) {
   graph_.Clear();
   controller_ = PathController(config_.controller, TryoutEnabled(config_.controller.tryout, sim));
   jps_sim_ = &sim;
-  const bool detour = ReselectOn(config_.safe_vln) && config_.reselection.detour_beyond_m > 0.0f;
-  if (config_.low_level == LowLevelController::kJps || detour) {
+  if (config_.low_level == LowLevelController::kJps || DetourOn()) {
     PanoramaConfig depth_rig = sim.config().panorama;
     depth_rig.modalities = kModalityDepth;
     jps_ = std::make_unique<JpsLocalPlanner>(depth_rig, config_.jps.grid);
@@ -120,12 +119,9 @@ void EtpNavAgent::Reset(Simulator& sim, const EpisodeContext& ctx) {
     jps_.reset();
   }
   if (config_.low_level == LowLevelController::kJps) {
-    LocalPlannerConfig local;
-    local.max_forward = config_.jps.max_forward_per_decision;
-    local.goal_radius_m = config_.jps.goal_radius_m;
-    local.max_actions_per_leg = config_.jps.max_actions;
     controller_.SetLocalPlanner(
-        [this](const AgentState& now, const Vec3f& target) { return JpsAim(now, target); }, local);
+        [this](const AgentState& now, const Vec3f& target) { return JpsAim(now, target); },
+        JpsLegConfig(config_.jps.goal_radius_m, config_.jps.max_actions));
   }
   jps_ms_ = 0.0;
   stall_.Reset();
@@ -208,9 +204,21 @@ bool EtpNavAgent::HandleFeedback(Simulator& sim) {
   return true;
 }
 
+bool EtpNavAgent::DetourOn() const {
+  return ReselectOn(config_.safe_vln) && config_.reselection.detour_beyond_m > 0.0f;
+}
+
+LocalPlannerConfig EtpNavAgent::JpsLegConfig(float goal_radius_m, int max_actions) const {
+  LocalPlannerConfig local;
+  local.max_forward = config_.jps.max_forward_per_decision;
+  local.goal_radius_m = goal_radius_m;
+  local.max_actions_per_leg = max_actions;
+  return local;
+}
+
 bool EtpNavAgent::StartDetour(const Simulator& sim) {
   const ReselectionConfig& r = config_.reselection;
-  if (!(r.detour_beyond_m > 0.0f) || !jps_) return false;
+  if (!DetourOn() || !jps_) return false;
   const Vec3f& ghost = graph_.node(target_ghost_).position;
   const Vec3f& at = sim.state().position;
   const Vec3f along(ghost.x() - at.x(), 0.0f, ghost.z() - at.z());
@@ -218,16 +226,12 @@ bool EtpNavAgent::StartDetour(const Simulator& sim) {
   if (n < 1e-3f) return false;
   detour_target_ = ghost + along * (r.detour_beyond_m / n);
   if (!FreePathTo(sim.state(), detour_target_)) return false;
-  LocalPlannerConfig local;
-  local.max_forward = config_.jps.max_forward_per_decision;
-  local.goal_radius_m = r.detour_radius_m;
-  local.max_actions_per_leg = r.detour_max_actions;
   controller_.Start(
       {detour_target_},
       [this](const AgentState& now, const Vec3f& target) {
         return JpsAim(now, target, kDetourFreeCells);
       },
-      local);
+      JpsLegConfig(r.detour_radius_m, r.detour_max_actions));
   detouring_ = true;
   ++detours_;
   stall_.Reset();
@@ -453,8 +457,8 @@ void EtpNavAgent::FinishTravel(Simulator& sim) {
   }
   if (detouring_) {
     detouring_ = false;
-    const float off = PlanarDistance(sim.state().position, detour_target_);
-    if (!(off < config_.reselection.detour_radius_m)) {  // out of actions: rules 1-4
+    const float miss_m = PlanarDistance(sim.state().position, detour_target_);
+    if (!(miss_m < config_.reselection.detour_radius_m)) {  // out of actions: rules 1-4
       OnWaypointFailed(sim, /*stall=*/true);
       return;
     }
@@ -480,8 +484,10 @@ nlohmann::json EtpNavAgent::EpisodeStats() const {
   j["sensor_ms_median"] = Median(sensor_ms_);
   j["tryouts"] = controller_.tryouts();
   j["stalls"] = stalls_;
-  j["detours"] = detours_;
-  j["detours_reached"] = detours_reached_;
+  if (DetourOn()) {
+    j["detours"] = detours_;
+    j["detours_reached"] = detours_reached_;
+  }
   j["blocked_waypoints"] = blocked_;
   j["navigation_collisions"] = nav_collisions_;
   j["dynamic_probability"] = config_.dynamic.enabled ? config_.dynamic.probability : 0.0;

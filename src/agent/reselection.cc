@@ -13,8 +13,11 @@ void ReselectionConfig::Validate() const {
   if (!(return_after_stall_m >= 0.0f)) {
     throw ConfigError("reselection.return_after_stall_m", "must be >= 0");
   }
-  if (!(detour_beyond_m >= 0.0f && detour_beyond_m <= 3.0f)) {
+  if (!(detour_beyond_m >= 0.0f && detour_beyond_m <= kMaxDetourBeyondM)) {
     throw ConfigError("reselection.detour_beyond_m", "must be in [0, 3]");
+  }
+  if (detour_beyond_m > 0.0f && detour_beyond_m < detour_radius_m) {
+    throw ConfigError("reselection.detour_beyond_m", "must be 0 or >= detour_radius_m");
   }
   if (!(detour_radius_m > 0.0f)) throw ConfigError("reselection.detour_radius_m", "must be > 0");
   if (detour_max_actions < 1) throw ConfigError("reselection.detour_max_actions", "must be >= 1");

@@ -164,33 +164,52 @@ TEST_F(TryoutTest, JpsLocalPlannerGoesAroundThePillarWithoutCollisions) {
   EXPECT_GE(Count(a, Action::kTurnLeft) + Count(a, Action::kTurnRight), 2);  // a detour
 }
 
-// A local planner given to one Start() walks that path only; the next Start() is
-// rotate-then-forward again (the re-selection detour relies on this).
+// A local planner given to one Start() walks that path only; the next Start() returns to
+// the mode SetLocalPlanner chose (the re-selection detour relies on this).
 TEST_F(TryoutTest, ALocalPlannerForOnePathOnly) {
-  sim_->Reset(start_, QuatFromYaw(0));
-  int plans = 0;
-  PathController c({}, false);
-  LocalPlannerConfig local;
-  local.goal_radius_m = 0.3f;
-  // A fixed aim 0.5 m ahead and 0.5 m left: every piece turns left first.
-  const LocalAimFn aim = [&](const AgentState&, const Vec3f&) -> std::optional<Vec2f> {
-    ++plans;
+  int one_path_plans = 0, default_plans = 0;
+  // Aims 0.5 m ahead and 0.5 m left: a piece turns left (3 x 15 deg) and steps forward.
+  const LocalAimFn left = [&](const AgentState&, const Vec3f&) -> std::optional<Vec2f> {
+    ++one_path_plans;
     return Vec2f(-0.5f, 0.5f);
   };
-  const Vec3f left = start_ + Vec3f(-1.0f, 0, 0);
-  c.Start({left}, aim, local);
+  LocalPlannerConfig local;
+  local.goal_radius_m = 0.3f;
+  local.max_actions_per_leg = 8;
+  const Vec3f ahead = start_ + Vec3f(0, 0, -1.0f);
   Rng rng(1);
-  const std::vector<Action> a = Drive(*sim_, c, rng, 20);
-  EXPECT_GE(plans, 1);
-  ASSERT_FALSE(a.empty());
-  EXPECT_EQ(a.front(), Action::kTurnLeft);
-  EXPECT_EQ(c.num_legs(), 1);
+  auto walk = [&](PathController& c, bool override) {
+    sim_->Reset(start_, QuatFromYaw(0));
+    override ? c.Start({ahead}, left, local) : c.Start({ahead});
+    return Drive(*sim_, c, rng, 20);
+  };
+  const std::vector<Action> turn_then_step = {Action::kTurnLeft, Action::kTurnLeft,
+                                              Action::kTurnLeft, Action::kMoveForward};
+  const std::vector<Action> straight(4, Action::kMoveForward);  // 1 m ahead, no planner
 
-  plans = 0;
-  sim_->Reset(start_, QuatFromYaw(0));
-  c.Start({start_ + Vec3f(0, 0, -1.0f)});  // straight ahead, 4 steps, no planner
-  EXPECT_EQ(Drive(*sim_, c, rng), std::vector<Action>(4, Action::kMoveForward));
-  EXPECT_EQ(plans, 0);
+  PathController plain({}, false);
+  std::vector<Action> a = walk(plain, true);
+  ASSERT_GE(a.size(), 4u);
+  EXPECT_EQ(std::vector<Action>(a.begin(), a.begin() + 4), turn_then_step);
+  EXPECT_GE(one_path_plans, 1);
+  one_path_plans = 0;
+  EXPECT_EQ(walk(plain, false), straight);
+  EXPECT_EQ(one_path_plans, 0);
+
+  // With a default local planner (straight ahead), the override is used for its path only.
+  PathController jps({}, false);
+  jps.SetLocalPlanner([&](const AgentState& now, const Vec3f& target) -> std::optional<Vec2f> {
+    ++default_plans;
+    return WorldToEgocentric(now.position, now.Yaw(), target);
+  });
+  a = walk(jps, true);
+  EXPECT_EQ(std::vector<Action>(a.begin(), a.begin() + 4), turn_then_step);
+  EXPECT_EQ(default_plans, 0);
+  one_path_plans = 0;
+  a = walk(jps, false);
+  EXPECT_GE(default_plans, 1);
+  EXPECT_EQ(one_path_plans, 0);
+  EXPECT_EQ(a, straight);
 }
 
 TEST(ForwardCollided, MatchesTheReferenceRule) {

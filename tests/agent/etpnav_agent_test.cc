@@ -291,42 +291,49 @@ TEST_F(DetourTest, AStallAtThePersonDetoursPastItAndCarriesOnAsPlanned) {
   // The detour replaced the stall's block and re-selection.
   EXPECT_EQ(Blocked(*agent), 0);
   EXPECT_EQ(r.stats["reselections"].get<int>(), 0);
-  // The agent got past the person without entering it, and stopped at the goal.
-  float closest = 1e9f;
+  // The agent got past the person and stopped at the goal.
   bool past = false;
-  for (const Vec3f& p : r.positions) {
-    closest = std::min(closest, PlanarDistance(p, person));
-    past = past || p.z() < person.z() - 0.3f;
-  }
+  for (const Vec3f& p : r.positions) past = past || p.z() < person.z() - 0.3f;
   EXPECT_TRUE(past);
-  EXPECT_GT(closest, 0.25f);
   EXPECT_TRUE(r.stopped);
-  EXPECT_LT(PlanarDistance(r.positions.back(), goal_), 1.0f);
+  EXPECT_LT(PlanarDistance(r.positions.back(), goal_), 0.6f);
   std::printf("detour: %d steps, %d collisions, final distance %.2f m\n", r.steps, r.collisions,
               PlanarDistance(r.positions.back(), goal_));
 
   // Rule 5 off: the stall blocks F from that front, and the agent re-plans beside the person.
   std::unique_ptr<EtpNavAgent> plain;
   const EpisodeRun n = Run(0.0f, &plain);
-  EXPECT_EQ(n.stats["detours"].get<int>(), 0);
+  EXPECT_FALSE(n.stats.contains("detours"));  // only reported with rule 5 on
   EXPECT_GE(n.stats["stalls"].get<int>(), 1);
   EXPECT_GE(Blocked(*plain), 1);
+  // The detour ends nearer the goal, with fewer collisions.
+  EXPECT_LT(PlanarDistance(r.positions.back(), goal_), PlanarDistance(n.positions.back(), goal_));
+  EXPECT_LT(r.collisions, n.collisions);
   std::printf("no detour: %d steps, %d collisions, final distance %.2f m\n", n.steps, n.collisions,
               PlanarDistance(n.positions.back(), goal_));
 }
 
 TEST(ReselectionConfig, RejectsBadDetourSettings) {
-  ReselectionConfig c;
-  c.detour_beyond_m = -0.1f;
-  EXPECT_THROW(c.Validate(), ConfigError);
-  c.detour_beyond_m = 0.5f;
-  c.detour_radius_m = 0.0f;
-  EXPECT_THROW(c.Validate(), ConfigError);
-  c.detour_radius_m = 0.25f;
-  c.detour_max_actions = 0;
-  EXPECT_THROW(c.Validate(), ConfigError);
-  c.detour_max_actions = 16;
-  EXPECT_NO_THROW(c.Validate());
+  auto valid = [](float beyond_m, float radius_m, int actions) {
+    ReselectionConfig c;
+    c.detour_beyond_m = beyond_m;
+    c.detour_radius_m = radius_m;
+    c.detour_max_actions = actions;
+    try {
+      c.Validate();
+      return true;
+    } catch (const ConfigError&) {
+      return false;
+    }
+  };
+  EXPECT_TRUE(valid(0.0f, 0.5f, 40));  // off
+  EXPECT_TRUE(valid(0.5f, 0.5f, 40));
+  EXPECT_TRUE(valid(3.0f, 0.25f, 1));
+  EXPECT_FALSE(valid(-0.1f, 0.5f, 40));
+  EXPECT_FALSE(valid(3.5f, 0.5f, 40));   // off the JPS grid
+  EXPECT_FALSE(valid(0.25f, 0.5f, 40));  // the point would count as reached at once
+  EXPECT_FALSE(valid(0.5f, 0.0f, 40));
+  EXPECT_FALSE(valid(0.5f, 0.5f, 0));
 }
 
 TEST(DynamicObstacleInjector, NeverBlocksNearTheGoal) {

@@ -149,7 +149,20 @@ TEST(HeatmapLoss, EachLossAgainstItsDefinition) {
   EXPECT_GT(HeatmapLossOf(flatter, t, sm), h + 1e-3);
   // MSE on logits: a constant offset of 3 costs 9.
   EXPECT_NEAR(HeatmapLossOf(shifted, t, WaypointLoss::kMse), 9.0, 1e-6);
-  // Normalised-target cross-entropy skips a target without mass.
+  // Normalised-target cross-entropy: -sum (t / sum t) log softmax(logits), here with
+  // logits = targets, computed in double.
+  {
+    const double mx = *std::max_element(t.data.begin(), t.data.end());
+    double z = 0, mass = 0;
+    for (float v : t.data) {
+      z += std::exp(v - mx);
+      mass += v;
+    }
+    double ce = 0;
+    for (float v : t.data) ce -= v / mass * (v - mx - std::log(z));
+    EXPECT_NEAR(HeatmapLossOf(t, t, WaypointLoss::kSoftCrossEntropy), ce, 1e-6 * ce);
+  }
+  // ... and skips a target without mass.
   EXPECT_EQ(HeatmapLossOf(t, PolarGrid{}, WaypointLoss::kSoftCrossEntropy), 0.0);
   EXPECT_STREQ(WaypointLossName(sm), "ce-softmax");
 }

@@ -11,7 +11,8 @@
 // leg heading and continue the remaining forward steps (the colliding step counts as taken).
 // When no probe moves, turn back and continue anyway. At most one tryout per leg.
 //
-// Local-planner mode (SetLocalPlanner, the "ETPNav w/ JPS" row): each leg is walked in short
+// Local-planner mode (SetLocalPlanner for every path, the "ETPNav w/ JPS" row; or the
+// Start overload for one path, re-selection's detour): each leg is walked in short
 // replanned pieces instead: ask the local planner for an aim point (egocentric, see
 // grid/egocentric_grid.h) toward the leg target, turn toward it (rounded to the turn angle),
 // take round(|aim| / step) forward steps clamped to [1, max_forward], and replan; a colliding

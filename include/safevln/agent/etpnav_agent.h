@@ -15,7 +15,8 @@
 // Re-selection (safe_vln reselect/full): a stall on the way blocks the (ghost, front node)
 // pair (reselection.h rules 1-4), a logical dynamic failure the ghost; either sends the
 // agent to the next best unblocked ghost of the same scores (at most max_per_planning_step
-// times, then a new planning step). Without re-selection a stall is ignored (the controller
+// times, then a new planning step). Rule 5 (off by default) first tries a JPS detour past a
+// stall on the leg into the ghost. Without re-selection a stall is ignored (the controller
 // keeps going) and a logical failure blocks the ghost and ends the planning step.
 #pragma once
 
@@ -100,10 +101,9 @@ class EtpNavAgent : public NavigationAgent {
   void Reset(Simulator& sim, const EpisodeContext& context) override;
   Action Act(Simulator& sim) override;
   // waypoint_collision, occupied_proportion (when tracked), reselections, dynamic_events,
-  // planning_steps, decision_ms_median, sensor_ms_median, tryouts, stalls, detours,
-  // detours_reached,
-  // blocked_waypoints, navigation_collisions, dynamic_probability (0 when off), and the
-  // strings safe_vln, planner, waypoints, dynamic_mode.
+  // planning_steps, decision_ms_median, sensor_ms_median, tryouts, stalls, detours and
+  // detours_reached (rule 5 on only), blocked_waypoints, navigation_collisions, dynamic_probability
+  // (0 when off), and the strings safe_vln, planner, waypoints, dynamic_mode.
   nlohmann::json EpisodeStats() const override;
 
   const TopoGraph& graph() const { return graph_; }
@@ -127,7 +127,11 @@ class EtpNavAgent : public NavigationAgent {
   std::vector<int> FallBackToBlocked(const Vec3f& position, float yaw, std::vector<int> ranked);
   void FinishTravel(Simulator& sim);
   // Rule 5 of reselection.h after a stall on the last leg; false when it does not apply.
+  // (The JPS render goes through jps_sim_, which Act() set to `sim`.)
   bool StartDetour(const Simulator& sim);
+  bool DetourOn() const;  // rule 5 configured and re-selection on
+  // A local-planner leg of the JPS planner with this arrival radius and action budget.
+  LocalPlannerConfig JpsLegConfig(float goal_radius_m, int max_actions) const;
   std::vector<Vec3f> LegsTo(int node_id, const Vec3f& position) const;
   // The depth panorama the JPS grid is built from, rendered at `now` (into jps_pano_).
   const std::vector<ImageF>& JpsDepth(const AgentState& now);

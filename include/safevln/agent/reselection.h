@@ -38,6 +38,8 @@
 
 namespace safevln {
 
+inline constexpr float kMaxDetourBeyondM = 3.0f;  // a detour point stays on the 6 m JPS grid
+
 struct ReselectionConfig {
   int collision_window = 2;
   float min_gain_m = 0.1f;
@@ -55,10 +57,12 @@ struct ReselectionConfig {
   // is more than this far (m) from it, so the next leg starts where the graph edge does
   // (0 = go straight from the stall position).
   float return_after_stall_m = 0.5f;
-  // Rule 5: > 0 turns the detour on. It ends within detour_radius_m of its point, or fails
-  // after detour_max_actions actions (turns included) or a stall of its own.
+  // Rule 5: > 0 turns the detour on (then >= detour_radius_m, so that a detour is never
+  // done before it starts). It ends within detour_radius_m of its point, or fails after
+  // about detour_max_actions actions (turns included; checked between replanned pieces) or
+  // a stall of its own.
   float detour_beyond_m = 0.0f;
-  float detour_radius_m = 0.5f;  // the graph's localisation radius
+  float detour_radius_m = 0.5f;  // as TopoGraphConfig's 0.5 m localisation radius
   int detour_max_actions = 40;
   void Validate() const;  // throws ConfigError
 };

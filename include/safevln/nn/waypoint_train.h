@@ -1,6 +1,7 @@
 // Training of the waypoint predictor (`safevln train waypoint`): encoder pretraining on the
 // views' free-range profiles, then the predictor with MSE on logits against the CWP target
-// heatmaps (or soft-target cross-entropy), yaw augmentation by whole views, validation every
+// heatmaps (or cross-entropy against the normalised targets or their softmax), yaw
+// augmentation by whole views, validation every
 // epoch, atomic checkpoints, --resume and a JSON log. Deterministic for a seed.
 #pragma once
 
