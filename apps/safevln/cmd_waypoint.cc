@@ -151,6 +151,12 @@ void AddTrainWaypoint(CLI::App& app) {
                 "mse (reference) | ce (cross-entropy, targets normalised) | ce-softmax "
                 "(cross-entropy against softmax(targets))")
       ->capture_default_str();
+  c->add_option("--beyond-weight", t.beyond_weight,
+                "Weight of a hinge that pushes the probability of cells beyond the free range "
+                "below --beyond-floor (0 = off)")
+      ->capture_default_str();
+  c->add_option("--beyond-floor", t.beyond_floor, "Probability the hinge pushes below")
+      ->capture_default_str();
   c->add_flag("--resume", t.resume, "Continue from <out>/state.json");
   c->add_flag(
       "--no-progress", [a](int64_t) { a->train.progress = false; }, "No progress bar");

@@ -113,7 +113,7 @@ PolarGrid TargetHeatmap(const std::vector<PolarTarget>& targets,
   }
   for (int a = 0; a < na; ++a) {
     for (int d = 0; d < nr; ++d) {
-      if (PolarGrid::RangeOfColumn(d) > obstacle_range[static_cast<size_t>(a)] + 1e-4f) {
+      if (BeyondFreeRange(d, obstacle_range[static_cast<size_t>(a)])) {
         g.at(a, d) = 0.0f;
       }
     }

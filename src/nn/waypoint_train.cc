@@ -23,6 +23,7 @@ struct Tensors {
   torch::Tensor depth;    // uint8 [N, 12, 1, R, R]
   torch::Tensor target;   // float [N, 120, 12]
   torch::Tensor profile;  // float [N, 12, 10]
+  torch::Tensor beyond;   // float [N, 120, 12]: 1 beyond the free range
 };
 
 Tensors MakeTensors(const WaypointDataset& d, const TargetHeatmapConfig& tc) {
@@ -31,12 +32,20 @@ Tensors MakeTensors(const WaypointDataset& d, const TargetHeatmapConfig& tc) {
   t.depth = torch::empty({n, kViews, 1, r, r}, torch::kUInt8);
   t.target = torch::empty({n, PolarGrid::kNumHeadings, PolarGrid::kNumRanges});
   t.profile = torch::empty({n, kViews, WaypointPredictor::kPretrainBins});
+  t.beyond = torch::zeros({n, PolarGrid::kNumHeadings, PolarGrid::kNumRanges});
   for (int64_t i = 0; i < n; ++i) {
     const WaypointSample& s = d.samples[static_cast<size_t>(i)];
     SAFEVLN_CHECK(static_cast<int64_t>(s.depth.size()) == kViews * r * r);
     std::memcpy(t.depth[i].data_ptr<uint8_t>(), s.depth.data(), s.depth.size());
     const PolarGrid g = TargetHeatmap(s.targets, s.obstacle_range, tc);
     std::memcpy(t.target[i].data_ptr<float>(), g.data.data(), sizeof(float) * PolarGrid::kSize);
+    float* beyond = t.beyond[i].data_ptr<float>();
+    for (int a = 0; a < PolarGrid::kNumHeadings; ++a) {
+      for (int b = 0; b < PolarGrid::kNumRanges; ++b) {
+        const bool out = BeyondFreeRange(b, s.obstacle_range[static_cast<size_t>(a)]);
+        beyond[a * PolarGrid::kNumRanges + b] = out ? 1.0f : 0.0f;
+      }
+    }
     for (int v = 0; v < kViews; ++v) {
       const auto p = ViewRangeProfile(s, v);
       for (int k = 0; k < WaypointPredictor::kPretrainBins; ++k) t.profile[i][v][k] = p[k];
@@ -46,11 +55,11 @@ Tensors MakeTensors(const WaypointDataset& d, const TargetHeatmapConfig& tc) {
 }
 
 struct Batch {
-  torch::Tensor depth, target, profile;
+  torch::Tensor depth, target, profile, beyond;
 };
 
 Batch MakeBatch(const Tensors& t, const std::vector<int64_t>& idx, const std::vector<int>& roll) {
-  std::vector<torch::Tensor> d, g, p;
+  std::vector<torch::Tensor> d, g, p, o;
   for (size_t i = 0; i < idx.size(); ++i) {
     const int k = roll.empty() ? 0 : roll[i];
     // Views shifted by k (view'[i] = view[i + k]) = agent yaw turned k * 30 deg clockwise, so
@@ -58,8 +67,10 @@ Batch MakeBatch(const Tensors& t, const std::vector<int64_t>& idx, const std::ve
     d.push_back(torch::roll(t.depth[idx[i]], {-k}, {0}));
     g.push_back(torch::roll(t.target[idx[i]], {-10 * k}, {0}));
     p.push_back(torch::roll(t.profile[idx[i]], {-k}, {0}));
+    o.push_back(torch::roll(t.beyond[idx[i]], {-10 * k}, {0}));
   }
-  return {torch::stack(d).to(torch::kFloat32).div_(255.0f), torch::stack(g), torch::stack(p)};
+  return {torch::stack(d).to(torch::kFloat32).div_(255.0f), torch::stack(g), torch::stack(p),
+          torch::stack(o)};
 }
 
 torch::Tensor HeatmapLoss(const torch::Tensor& logits, const torch::Tensor& target,
@@ -75,6 +86,19 @@ torch::Tensor HeatmapLoss(const torch::Tensor& logits, const torch::Tensor& targ
   const auto p = flat_t / sum.clamp_min(1e-6);
   const auto ce = -(p * torch::log_softmax(logits.flatten(1), 1)).sum(1);
   return (ce * has).sum() / has.sum().clamp_min(1.0);
+}
+
+// The heatmap loss plus the optional hinge on the cells beyond the free range.
+torch::Tensor PredictorLoss(const torch::Tensor& logits, const Batch& batch,
+                            const WaypointTrainConfig& config) {
+  torch::Tensor loss = HeatmapLoss(logits, batch.target, config.loss);
+  if (config.beyond_weight > 0.0f) {
+    const auto logp = torch::log_softmax(logits.flatten(1), 1);
+    const auto beyond = batch.beyond.flatten(1);
+    const auto hinge = torch::relu(logp - std::log(config.beyond_floor)) * beyond;
+    loss = loss + config.beyond_weight * hinge.sum() / beyond.sum().clamp_min(1.0);
+  }
+  return loss;
 }
 
 void SetLr(torch::optim::Optimizer& opt, double lr) {
@@ -122,6 +146,8 @@ void WaypointTrainConfig::Validate() const {
   if (epochs < 0 || pretrain_epochs < 0) throw ConfigError("train.epochs", ">= 0");
   if (batch_size < 1) throw ConfigError("train.batch_size", ">= 1");
   if (!(lr > 0)) throw ConfigError("train.lr", "> 0");
+  if (!(beyond_weight >= 0)) throw ConfigError("train.beyond_weight", ">= 0");
+  if (!(beyond_floor > 0 && beyond_floor < 1)) throw ConfigError("train.beyond_floor", "in (0, 1)");
   if (!(weight_decay >= 0)) throw ConfigError("train.weight_decay", ">= 0");
   if (stop_after_epochs < 0) throw ConfigError("train.stop_after_epochs", ">= 0");
   if (threads < 1) throw ConfigError("train.threads", ">= 1");
@@ -156,6 +182,8 @@ nlohmann::json WaypointTrainConfig::ToJson() const {
             {"sigma_range_bins", target.sigma_range_bins},
             {"peak", target.peak}}},
           {"loss", WaypointLossName(loss)},
+          {"beyond_weight", beyond_weight},
+          {"beyond_floor", beyond_floor},
           {"epochs", epochs},
           {"batch_size", batch_size},
           {"lr", lr},
@@ -258,7 +286,7 @@ WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train, const W
         const auto emb = live->Embed(batch.depth).reshape({n * kViews, -1});
         loss = torch::mse_loss(live->Pretrain(emb), batch.profile.reshape({n * kViews, -1}));
       } else {
-        loss = HeatmapLoss(live->forward(batch.depth), batch.target, config.loss);
+        loss = PredictorLoss(live->forward(batch.depth), batch, config);
       }
       loss.backward();
       opt->step();
@@ -284,7 +312,7 @@ WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train, const W
           const auto emb = live->Embed(batch.depth).reshape({n * kViews, -1});
           l = torch::mse_loss(live->Pretrain(emb), batch.profile.reshape({n * kViews, -1}));
         } else {
-          l = HeatmapLoss(live->forward(batch.depth), batch.target, config.loss);
+          l = PredictorLoss(live->forward(batch.depth), batch, config);
         }
         sum += l.item<double>() * idx.size();
         count += idx.size();

@@ -113,6 +113,44 @@ TEST(WaypointTrainSoft, SoftmaxCrossEntropyLossTrains) {
   EXPECT_EQ(r.log["config"]["loss"], "ce-softmax");
 }
 
+// The hinge on cells beyond the free range: the same run with it puts much less mass there.
+TEST(WaypointTrainSoft, BeyondHingeLowersTheMassBeyondTheFreeRange) {
+  auto limited = [](WaypointDataset d) {
+    for (WaypointSample& s : d.samples) s.obstacle_range.fill(2.0f);  // bins 8..11 beyond
+    return d;
+  };
+  const WaypointDataset train = limited(Synthetic(32, 5)), val = limited(Synthetic(8, 6));
+  auto mass_beyond = [&](const std::string& dir, float weight) {
+    WaypointTrainConfig c = Config(testing::TempDir() + dir);
+    c.loss = WaypointLoss::kSoftCrossEntropy;
+    c.pretrain_epochs = 0;
+    c.beyond_weight = weight;
+    const auto r = TrainWaypointPredictor(train, val, c);
+    EXPECT_EQ(r.log["config"]["beyond_weight"].get<double>(), weight);
+    const WaypointPredictor m = WaypointPredictor::Load(r.last_path);
+    double sum = 0;
+    for (const WaypointSample& s : val.samples) {
+      const PolarGrid h = m.Predict(SampleDepthViews(val, s));
+      for (int a = 0; a < PolarGrid::kNumHeadings; ++a) {
+        for (int k = 0; k < PolarGrid::kNumRanges; ++k) {
+          if (BeyondFreeRange(k, s.obstacle_range[a])) sum += h.at(a, k);
+        }
+      }
+    }
+    return sum / static_cast<double>(val.samples.size());
+  };
+  const double without = mass_beyond("/wp_beyond0", 0.0f);
+  const double with = mass_beyond("/wp_beyond1", 10.0f);
+  std::printf("mass beyond the free range: %.4f without, %.4f with the hinge\n", without, with);
+  EXPECT_LT(with, 0.75 * without);  // 0.26 -> 0.16 in this short run
+  WaypointTrainConfig bad = Config("x");
+  bad.beyond_floor = 0.0f;
+  EXPECT_THROW(bad.Validate(), ConfigError);
+  bad.beyond_floor = 1e-5f;
+  bad.beyond_weight = -1.0f;
+  EXPECT_THROW(bad.Validate(), ConfigError);
+}
+
 // Entropy (nats) of softmax(t), computed in double.
 double SoftmaxEntropy(const PolarGrid& t) {
   const double mx = *std::max_element(t.data.begin(), t.data.end());

@@ -53,15 +53,15 @@ struct GeneratedHousesConfig {
 std::vector<WaypointHouse> GenerateWaypointHouses(const GeneratedHousesConfig& config);
 
 struct WaypointSampleConfig {
-  int resolution = 64;             // square depth views
-  float camera_height_m = 1.25f;   // depth camera above the floor (the agent's rig)
-  int yaws_per_viewpoint = 2;      // random agent yaws rendered per viewpoint
-  float jitter_m = 0.1f;           // horizontal jitter of the floor point (0 = exact)
-  float min_target_m = 0.25f;      // neighbours within [min, max] become targets
+  int resolution = 64;            // square depth views
+  float camera_height_m = 1.25f;  // depth camera above the floor (the agent's rig)
+  int yaws_per_viewpoint = 2;     // random agent yaws rendered per viewpoint
+  float jitter_m = 0.1f;          // horizontal jitter of the floor point (0 = exact)
+  float min_target_m = 0.25f;     // neighbours within [min, max] become targets
   float max_target_m = 3.25f;
   uint64_t seed = 1;
   int max_viewpoints_per_house = 0;  // 0 = all
-  void Validate() const;  // throws ConfigError
+  void Validate() const;             // throws ConfigError
   nlohmann::json ToJson() const;
 };
 
@@ -72,8 +72,8 @@ struct PolarTarget {
 };
 
 struct WaypointSample {
-  int house = 0;      // index into WaypointDataset::house_names
-  int viewpoint = 0;  // index into the house's floor points
+  int house = 0;                // index into WaypointDataset::house_names
+  int viewpoint = 0;            // index into the house's floor points
   Vec3f floor = Vec3f::Zero();  // where the panorama was rendered (jittered, snapped)
   float yaw_rad = 0.0f;
   std::vector<uint8_t> depth;  // num_views * res * res, round(depth * 255), view-major
@@ -99,8 +99,13 @@ std::vector<PolarTarget> NeighbourTargets(const WaypointHouse& house, int viewpo
 // Free distance along each of the 120 heading rows from `floor`: steps of 0.25 m with
 // NavMesh::TryStep without sliding until a step ends > 1 cm short; capped at 3.25 m.
 std::array<float, PolarGrid::kNumHeadings> HeadingObstacleRanges(const NavMesh& navmesh,
-                                                                 const Vec3f& floor,
-                                                                 float yaw_rad);
+                                                                 const Vec3f& floor, float yaw_rad);
+
+// A cell of range bin `range_bin` lies beyond the free range `obstacle_range_m` of its row
+// (TargetHeatmap zeroes such cells).
+inline bool BeyondFreeRange(int range_bin, float obstacle_range_m) {
+  return PolarGrid::RangeOfColumn(range_bin) > obstacle_range_m + 1e-4f;
+}
 
 struct TargetHeatmapConfig {
   float sigma_heading_bins = 1.0f;

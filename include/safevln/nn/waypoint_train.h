@@ -26,6 +26,11 @@ struct WaypointTrainConfig {
   WaypointModelConfig model;
   TargetHeatmapConfig target;
   WaypointLoss loss = WaypointLoss::kMse;
+  // > 0 adds beyond_weight * mean over the cells beyond the free range (BeyondFreeRange) of
+  // relu(log p - log beyond_floor): it pushes their probability below beyond_floor (an order
+  // below the occupancy mask's delta by default), whatever the main loss.
+  float beyond_weight = 0.0f;
+  float beyond_floor = 1e-5f;
   int epochs = 30;
   int batch_size = 16;
   float lr = 1e-3f;
