@@ -141,6 +141,11 @@ void AddDemo(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--cspace-delta", d->cspace_delta, "Mask weight delta of the full-cspace run")
       ->capture_default_str();
+  c->add_option("--waypoint-model", d->eval.etpnav.waypoint_model,
+                "Waypoint predictor checkpoint (default models/waypoint; the predictor shipped "
+                "before session 8 is models/waypoint_ce/waypoint.ckpt)");
+  c->add_option("--agent-model", d->eval.etpnav.agent_model,
+                "Learned planner model directory (default models/agent)");
   c->add_option("--out", d->demo.out_dir, "Output directory")->capture_default_str();
   c->add_option("--pictures", d->demo.pictures, "Episodes drawn as PNG")->capture_default_str();
   c->add_flag("--quick", d->quick, "Only the simulator demo: panorama PNG + oracle episodes");
