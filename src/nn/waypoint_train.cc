@@ -23,29 +23,33 @@ struct Tensors {
   torch::Tensor depth;    // uint8 [N, 12, 1, R, R]
   torch::Tensor target;   // float [N, 120, 12]
   torch::Tensor profile;  // float [N, 12, 10]
-  torch::Tensor beyond;   // float [N, 120, 12]: 1 beyond the free range
+  torch::Tensor beyond;   // float [N, 120, 12]: 1 beyond the free range (hinge on only)
 };
 
-Tensors MakeTensors(const WaypointDataset& d, const TargetHeatmapConfig& tc) {
+// The cells beyond the free range of sample `s`, as 0/1 into `out` (PolarGrid order).
+void FillBeyondMask(const WaypointSample& s, float* out) {
+  for (int a = 0; a < PolarGrid::kNumHeadings; ++a) {
+    for (int b = 0; b < PolarGrid::kNumRanges; ++b) {
+      const bool beyond = BeyondFreeRange(b, s.obstacle_range[static_cast<size_t>(a)]);
+      out[a * PolarGrid::kNumRanges + b] = beyond ? 1.0f : 0.0f;
+    }
+  }
+}
+
+Tensors MakeTensors(const WaypointDataset& d, const TargetHeatmapConfig& tc, bool with_beyond) {
   const int64_t n = static_cast<int64_t>(d.samples.size()), r = d.resolution;
   Tensors t;
   t.depth = torch::empty({n, kViews, 1, r, r}, torch::kUInt8);
   t.target = torch::empty({n, PolarGrid::kNumHeadings, PolarGrid::kNumRanges});
   t.profile = torch::empty({n, kViews, WaypointPredictor::kPretrainBins});
-  t.beyond = torch::zeros({n, PolarGrid::kNumHeadings, PolarGrid::kNumRanges});
+  if (with_beyond) t.beyond = torch::empty({n, PolarGrid::kNumHeadings, PolarGrid::kNumRanges});
   for (int64_t i = 0; i < n; ++i) {
     const WaypointSample& s = d.samples[static_cast<size_t>(i)];
     SAFEVLN_CHECK(static_cast<int64_t>(s.depth.size()) == kViews * r * r);
     std::memcpy(t.depth[i].data_ptr<uint8_t>(), s.depth.data(), s.depth.size());
     const PolarGrid g = TargetHeatmap(s.targets, s.obstacle_range, tc);
     std::memcpy(t.target[i].data_ptr<float>(), g.data.data(), sizeof(float) * PolarGrid::kSize);
-    float* beyond = t.beyond[i].data_ptr<float>();
-    for (int a = 0; a < PolarGrid::kNumHeadings; ++a) {
-      for (int b = 0; b < PolarGrid::kNumRanges; ++b) {
-        const bool out = BeyondFreeRange(b, s.obstacle_range[static_cast<size_t>(a)]);
-        beyond[a * PolarGrid::kNumRanges + b] = out ? 1.0f : 0.0f;
-      }
-    }
+    if (with_beyond) FillBeyondMask(s, t.beyond[i].data_ptr<float>());
     for (int v = 0; v < kViews; ++v) {
       const auto p = ViewRangeProfile(s, v);
       for (int k = 0; k < WaypointPredictor::kPretrainBins; ++k) t.profile[i][v][k] = p[k];
@@ -67,10 +71,10 @@ Batch MakeBatch(const Tensors& t, const std::vector<int64_t>& idx, const std::ve
     d.push_back(torch::roll(t.depth[idx[i]], {-k}, {0}));
     g.push_back(torch::roll(t.target[idx[i]], {-10 * k}, {0}));
     p.push_back(torch::roll(t.profile[idx[i]], {-k}, {0}));
-    o.push_back(torch::roll(t.beyond[idx[i]], {-10 * k}, {0}));
+    if (t.beyond.defined()) o.push_back(torch::roll(t.beyond[idx[i]], {-10 * k}, {0}));
   }
   return {torch::stack(d).to(torch::kFloat32).div_(255.0f), torch::stack(g), torch::stack(p),
-          torch::stack(o)};
+          o.empty() ? torch::Tensor() : torch::stack(o)};
 }
 
 torch::Tensor HeatmapLoss(const torch::Tensor& logits, const torch::Tensor& target,
@@ -231,8 +235,9 @@ WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train, const W
   }
   WaypointNet& live = model.impl().net;
 
-  const Tensors tr = MakeTensors(train, config.target);
-  const Tensors va = MakeTensors(val, config.target);
+  const bool hinge = config.beyond_weight > 0.0f;
+  const Tensors tr = MakeTensors(train, config.target, hinge);
+  const Tensors va = MakeTensors(val, config.target, hinge);
   const int total_epochs = config.pretrain_epochs + config.epochs;
   std::unique_ptr<torch::optim::AdamW> opt;
   std::string opt_phase;

@@ -92,25 +92,26 @@ TEST_F(WaypointTrain, LearnsDeterministicallyAndResumesExactly) {
   EXPECT_EQ(WaypointPredictor::Load(r.last_path).PredictLogits(views).data, final_a.data);
 }
 
-TEST(WaypointTrainSoft, CrossEntropyLossTrains) {
+// The training log of 3 epochs with `loss` on the synthetic data, no pretraining.
+nlohmann::json TrainLogWith(WaypointLoss loss, const std::string& dir) {
   const WaypointDataset train = Synthetic(32, 5), val = Synthetic(8, 6);
-  WaypointTrainConfig c = Config(testing::TempDir() + "/wp_ce");
-  c.loss = WaypointLoss::kSoftCrossEntropy;
+  WaypointTrainConfig c = Config(testing::TempDir() + dir);
+  c.loss = loss;
   c.pretrain_epochs = 0;
-  const auto r = TrainWaypointPredictor(train, val, c);
-  const auto& ep = r.log["epochs"];
+  return TrainWaypointPredictor(train, val, c).log;
+}
+
+TEST(WaypointTrainSoft, CrossEntropyLossTrains) {
+  const nlohmann::json log = TrainLogWith(WaypointLoss::kSoftCrossEntropy, "/wp_ce");
+  const auto& ep = log["epochs"];
   EXPECT_LT(ep[2]["train_loss"].get<double>(), ep[0]["train_loss"].get<double>());
 }
 
 TEST(WaypointTrainSoft, SoftmaxCrossEntropyLossTrains) {
-  const WaypointDataset train = Synthetic(32, 5), val = Synthetic(8, 6);
-  WaypointTrainConfig c = Config(testing::TempDir() + "/wp_cesm");
-  c.loss = WaypointLoss::kSoftmaxCrossEntropy;
-  c.pretrain_epochs = 0;
-  const auto r = TrainWaypointPredictor(train, val, c);
-  const auto& ep = r.log["epochs"];
+  const nlohmann::json log = TrainLogWith(WaypointLoss::kSoftmaxCrossEntropy, "/wp_cesm");
+  const auto& ep = log["epochs"];
   EXPECT_LT(ep[2]["train_loss"].get<double>(), ep[0]["train_loss"].get<double>());
-  EXPECT_EQ(r.log["config"]["loss"], "ce-softmax");
+  EXPECT_EQ(log["config"]["loss"], "ce-softmax");
 }
 
 // The hinge on cells beyond the free range: the same run with it puts much less mass there.
