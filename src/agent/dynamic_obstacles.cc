@@ -20,6 +20,27 @@ void DynamicObstacleConfig::Validate() const {
   if (!(base_drop_m >= 0.0f)) throw ConfigError("dynamic.base_drop_m", "must be >= 0");
 }
 
+namespace {
+
+nlohmann::json FiniteOrNull(float v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
+
+}  // namespace
+
+void AddDynamicRouteStats(const std::vector<DynamicEvent>& events, nlohmann::json* stats) {
+  nlohmann::json before = nlohmann::json::array(), increase = nlohmann::json::array(),
+                 clearance = nlohmann::json::array();
+  for (const DynamicEvent& e : events) {
+    if (std::isnan(e.route_before_m)) continue;
+    before.push_back(FiniteOrNull(e.route_before_m));
+    increase.push_back(FiniteOrNull(e.route_after_m - e.route_before_m));
+    clearance.push_back(FiniteOrNull(e.clearance_m));
+  }
+  if (before.empty()) return;
+  (*stats)["dynamic_route_before_m"] = before;
+  (*stats)["dynamic_route_increase_m"] = increase;
+  (*stats)["dynamic_clearance_m"] = clearance;
+}
+
 DynamicObstacleInjector::DynamicObstacleInjector(const DynamicObstacleConfig& config)
     : config_(config) {
   config_.Validate();
@@ -54,13 +75,14 @@ std::optional<DynamicEvent> DynamicObstacleInjector::OnSelect(Simulator& sim, Rn
   e.position = waypoint;
   if (config_.mode == DynamicMode::kPhysical) {
     const Vec3f base = waypoint - Vec3f(0.0f, config_.base_drop_m, 0.0f);
-    const bool reachable_before =
-        std::isfinite(sim.navmesh().GeodesicDistance(agent_position, goal));
+    e.route_before_m = sim.navmesh().GeodesicDistance(agent_position, goal);
+    e.clearance_m = sim.navmesh().DistanceToClosestObstacle(waypoint);
     e.obstacle_id = sim.AddObstacle(
         NavObstacle::Cylinder(base, config_.radius_m, config_.height_m + config_.base_drop_m),
         config_.visible);
-    if (config_.keep_goal_reachable && reachable_before &&
-        !std::isfinite(sim.navmesh().GeodesicDistance(agent_position, goal))) {
+    e.route_after_m = sim.navmesh().GeodesicDistance(agent_position, goal);
+    if (config_.keep_goal_reachable && std::isfinite(e.route_before_m) &&
+        !std::isfinite(e.route_after_m)) {
       sim.RemoveObstacle(e.obstacle_id);
       ++unreachable_skips_;
       return std::nullopt;

@@ -479,6 +479,7 @@ nlohmann::json EtpNavAgent::EpisodeStats() const {
   j["reselections"] = reselections_;
   j["dynamic_events"] = static_cast<int>(dynamic_.events().size());
   j["dynamic_unreachable_skips"] = dynamic_.unreachable_skips();
+  AddDynamicRouteStats(dynamic_.events(), &j);
   j["planning_steps"] = planning_steps_;
   j["decision_ms_median"] = Median(decision_ms_);
   j["sensor_ms_median"] = Median(sensor_ms_);

@@ -106,6 +106,36 @@ std::vector<double> PerEpisodeDrops(const std::vector<std::string>& ids, const s
   return drops;
 }
 
+bool HasBlockingEvent(const nlohmann::json& episode) {
+  const auto it = episode.find("dynamic_route_increase_m");
+  if (it == episode.end() || !it->is_array()) return false;
+  for (const auto& inc : *it) {
+    if (inc.is_null() || (inc.is_number() && inc.get<double>() > kBlockingRouteIncreaseM)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+DropSources SourcesOf(const std::vector<std::string>& ids, const std::string& metric,
+                      const NamedResults& stat, const std::vector<NamedResults>& dynamic) {
+  DropSources s;
+  for (const NamedResults& d : dynamic) {
+    for (const std::string& id : ids) {
+      const nlohmann::json& e = d.results[id];
+      const double change =
+          Value(d.results, id, metric, d.name) - Value(stat.results, id, metric, stat.name);
+      const bool blocking = HasBlockingEvent(e);
+      ++s.runs;
+      s.recorded += e.contains("dynamic_route_increase_m");
+      s.blocking += blocking;
+      if (change < 0) ++(blocking ? s.lost_blocking : s.lost_other);
+      if (change > 0) ++s.gained;
+    }
+  }
+  return s;
+}
+
 // Means of 0/1 episodes over seeds are fractions like 1/3, whose float sums leave ~1e-17
 // where the exact drop is 0: below this a drop counts as none.
 constexpr double kNoDrop = 1e-9;
@@ -228,8 +258,41 @@ DropComparison CompareDrops(const std::string& metric, const NamedResults& stati
   c.drop_b_ci_high = Percentile(boot[1], 0.975);
   c.ratio_ci_low = Percentile(boot_ratio, 0.025);
   c.ratio_ci_high = Percentile(boot_ratio, 0.975);
+  c.sources_a = SourcesOf(ids, metric, static_a, dynamic_a);
+  c.sources_b = SourcesOf(ids, metric, static_b, dynamic_b);
   return c;
 }
+
+namespace {
+
+std::string SourcesTable(const DropComparison& d, const std::string& name_a,
+                         const std::string& name_b) {
+  const DropSources& a = d.sources_a;
+  const DropSources& b = d.sources_b;
+  std::ostringstream s;
+  s << "| episode runs with obstacles | " << name_a << " | " << name_b << " |\n|---|---|---|\n"
+    << "| all | " << a.runs << " | " << b.runs << " |\n"
+    << "| an event lengthened the route by > " << kBlockingRouteIncreaseM << " m | " << a.blocking
+    << " | " << b.blocking << " |\n"
+    << "| lost, with such an event | " << a.lost_blocking << " | " << b.lost_blocking << " |\n"
+    << "| lost, without | " << a.lost_other << " | " << b.lost_other << " |\n"
+    << "| gained | " << a.gained << " | " << b.gained << " |\n"
+    << "\nLost / gained: the run's " << d.metric
+    << " is lower / higher than without obstacles. The route is the agent's shortest path to "
+       "the goal when the person appeared (a cut-off route counts as lengthened).\n";
+  return s.str();
+}
+
+nlohmann::json SourcesJson(const DropSources& s) {
+  return {{"runs", s.runs},
+          {"recorded", s.recorded},
+          {"blocking", s.blocking},
+          {"lost_blocking", s.lost_blocking},
+          {"lost_other", s.lost_other},
+          {"gained", s.gained}};
+}
+
+}  // namespace
 
 std::string DropTable(const DropComparison& d, const std::string& name_a,
                       const std::string& name_b) {
@@ -255,6 +318,8 @@ std::string DropTable(const DropComparison& d, const std::string& name_a,
        "bootstrap CIs over episodes; p from a sign-flip permutation test on the per-episode "
        "drop differences; a ratio bound of inf means A's drop was <= 0 in at least 2.5 % "
        "of the resamples.\n";
+  if (d.sources_a.recorded > 0 || d.sources_b.recorded > 0)
+    s << "\n" << SourcesTable(d, name_a, name_b);
   return s.str();
 }
 
@@ -274,7 +339,10 @@ nlohmann::json DropJson(const DropComparison& d) {
           {"p_value", m.p_value},
           {"ratio", num(d.ratio)},
           {"ratio_ci95", {num(d.ratio_ci_low), num(d.ratio_ci_high)}},
-          {"ratio_ci95_unbounded", std::isinf(d.ratio_ci_high)}};
+          {"ratio_ci95_unbounded", std::isinf(d.ratio_ci_high)},
+          {"sources_a", SourcesJson(d.sources_a)},
+          {"sources_b", SourcesJson(d.sources_b)},
+          {"blocking_route_increase_m", kBlockingRouteIncreaseM}};
 }
 
 std::string ComparisonTable(const std::vector<MetricComparison>& rows, const std::string& name_a,

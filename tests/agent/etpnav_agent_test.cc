@@ -391,6 +391,65 @@ TEST(DynamicObstacleInjector, NeverCutsTheAgentOffFromTheGoal) {
   }
 }
 
+// The route record of an event: a person on the straight line from the agent to the goal in
+// an open room lengthens the route by the tangent-arc-tangent detour around the disc that the
+// navmesh erosion grows to r + agent radius; its clearance is its distance to the eroded wall.
+TEST(DynamicObstacleInjector, RecordsWhatThePersonDidToTheRoute) {
+  const Mesh room = Room(-4, -4, 4, 4);
+  Simulator sim(room, NavMesh::Build(room));
+  DynamicObstacleConfig c;
+  c.enabled = true;
+  c.probability = 1.0;
+  DynamicObstacleInjector inj(c);
+  inj.Reset(sim);
+  Rng rng(1);
+  const Vec3f agent = *sim.navmesh().Snap(Vec3f(3, 0, 2));
+  const Vec3f wp = *sim.navmesh().Snap(Vec3f(3, 0, 0));
+  const Vec3f goal = *sim.navmesh().Snap(Vec3f(3, 0, -3.5f));
+  const auto e = inj.OnSelect(sim, rng, wp, agent, goal);
+  ASSERT_TRUE(e.has_value());
+  const float r = c.radius_m + sim.navmesh().settings().agent_radius;
+  auto tangent_arc = [r](float d) { return std::sqrt(d * d - r * r) - r * std::acos(r / d); };
+  const float detour = tangent_arc(2.0f) + tangent_arc(3.5f) + r * static_cast<float>(M_PI);
+  EXPECT_NEAR(e->route_before_m, 5.5f, 0.02f);
+  EXPECT_GT(e->route_after_m - e->route_before_m, 0.0f);
+  EXPECT_NEAR(e->route_after_m, detour, 0.04f);  // the carved disc is a polygon
+  EXPECT_NEAR(e->clearance_m, 4.0f - sim.navmesh().settings().agent_radius - 3.0f, 0.06f);
+  nlohmann::json stats;
+  AddDynamicRouteStats(inj.events(), &stats);
+  ASSERT_EQ(stats["dynamic_route_increase_m"].size(), 1u);
+  EXPECT_FLOAT_EQ(stats["dynamic_route_increase_m"][0].get<float>(),
+                  e->route_after_m - e->route_before_m);
+  EXPECT_FLOAT_EQ(stats["dynamic_clearance_m"][0].get<float>(), e->clearance_m);
+}
+
+TEST(DynamicObstacleInjector, RouteStatsMarkACutOffAndSkipLogicalEvents) {
+  const Mesh house = TwoRoomsWithDoor();
+  Simulator sim(house, NavMesh::Build(house));
+  const Vec3f agent = *sim.navmesh().Snap(Vec3f(0, 0, 2.0f));
+  const Vec3f goal = *sim.navmesh().Snap(Vec3f(0, 0, -2.5f));
+  const Vec3f door = *sim.navmesh().Snap(Vec3f(0, 0, 0.2f));
+  DynamicObstacleConfig c;
+  c.enabled = true;
+  c.probability = 1.0;
+  c.keep_goal_reachable = false;
+  DynamicObstacleInjector physical(c);
+  physical.Reset(sim);
+  Rng rng(1);
+  ASSERT_TRUE(physical.OnSelect(sim, rng, door, agent, goal).has_value());
+  nlohmann::json stats = nlohmann::json::object();
+  AddDynamicRouteStats(physical.events(), &stats);
+  EXPECT_TRUE(stats["dynamic_route_increase_m"][0].is_null());  // sealed off: no route
+  EXPECT_TRUE(std::isfinite(stats["dynamic_route_before_m"][0].get<float>()));
+  physical.Reset(sim);
+  c.mode = DynamicMode::kLogical;
+  DynamicObstacleInjector logical(c);
+  ASSERT_TRUE(logical.OnSelect(sim, rng, door, agent, goal).has_value());
+  nlohmann::json none = nlohmann::json::object();
+  AddDynamicRouteStats(logical.events(), &none);
+  EXPECT_TRUE(none.empty());
+}
+
 TEST(SafeVlnMode, ParsesItsNames) {
   for (const char* s : {"off", "mask", "reselect", "full"}) {
     ASSERT_TRUE(ParseSafeVlnMode(s));

@@ -94,6 +94,36 @@ TEST(CompareDrops, DropsRatioAndDifferenceAreTheAnalyticValues) {
   EXPECT_FALSE(DropJson(d)["ratio_ci95_unbounded"].get<bool>());
 }
 
+// Route records split the lost runs: of 12 episodes (static: the first 8 succeed), episode i
+// has one event lengthening the route by i * 0.1 m (i = 11: cut off, null); the even ones
+// fail with obstacles. Blocking (> 0.5 m or null): 6..11; lost: 0, 2, 4, 6 (statically
+// successful, failing); gained: 8, 10.
+TEST(CompareDrops, CountsLostRunsByWhetherAnEventLengthenedTheRoute) {
+  const int n = 12;
+  auto stat = SuccessRun("static", n, [](int i) { return i < 8 ? 1.0 : 0.0; });
+  auto dyn = SuccessRun("dyn", n, [](int i) { return i % 2 ? 1.0 : 0.0; });
+  for (int i = 0; i < n; ++i) {
+    dyn.results[std::to_string(i)]["dynamic_route_increase_m"] =
+        i == n - 1 ? nlohmann::json::array({nullptr}) : nlohmann::json::array({0.0, 0.1 * i});
+  }
+  const DropComparison d = CompareDrops("success", stat, {dyn, dyn}, stat, {stat}, {});
+  const DropSources& a = d.sources_a;
+  EXPECT_EQ(a.runs, 24u);
+  EXPECT_EQ(a.recorded, 24u);
+  EXPECT_EQ(a.blocking, 12u);
+  EXPECT_EQ(a.lost_blocking, 2u);
+  EXPECT_EQ(a.lost_other, 6u);
+  EXPECT_EQ(a.gained, 4u);
+  EXPECT_EQ(d.sources_b.runs, 12u);
+  EXPECT_EQ(d.sources_b.recorded, 0u);
+  EXPECT_EQ(d.sources_b.lost_blocking + d.sources_b.lost_other + d.sources_b.gained, 0u);
+  EXPECT_EQ(DropJson(d)["sources_a"]["lost_blocking"].get<int>(), 2);
+  EXPECT_NE(DropTable(d, "A", "B").find("| lost, with such an event | 2 | 0 |"), std::string::npos);
+  // Without route records the table is left out.
+  const DropComparison plain = CompareDrops("success", stat, {stat}, stat, {stat}, {});
+  EXPECT_EQ(DropTable(plain, "A", "B").find("lost, with"), std::string::npos);
+}
+
 TEST(CompareDrops, DynamicSeedsAreAveragedPerEpisode) {
   const int n = 100;
   const auto all = SuccessRun("static", n, [](int) { return 1.0; });

@@ -11,6 +11,8 @@
 // selections.
 #pragma once
 
+#include <limits>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <vector>
 
@@ -43,10 +45,22 @@ struct DynamicObstacleConfig {
   void Validate() const;  // throws ConfigError
 };
 
+// kPhysical events also record what the obstacle did to the shortest route, so a lost episode
+// can be told apart from one the person made longer: the agent's geodesic distance to the
+// goal just before and just after the obstacle appeared, and the waypoint's clearance (its
+// distance to the nearest edge of the walkable area before the obstacle). NaN in kLogical.
 struct DynamicEvent {
   Vec3f position = Vec3f::Zero();  // the blocked waypoint
   int obstacle_id = -1;            // simulator obstacle id (kPhysical), else -1
+  float route_before_m = std::numeric_limits<float>::quiet_NaN();
+  float route_after_m = std::numeric_limits<float>::quiet_NaN();
+  float clearance_m = std::numeric_limits<float>::quiet_NaN();
 };
+
+// Adds per-event lists to an episode's stats when any event has a route record (kPhysical):
+// dynamic_route_before_m, dynamic_route_increase_m (after - before; null when the obstacle cut
+// the agent off) and dynamic_clearance_m, in event order.
+void AddDynamicRouteStats(const std::vector<DynamicEvent>& events, nlohmann::json* stats);
 
 class DynamicObstacleInjector {
  public:

@@ -37,6 +37,19 @@ std::vector<MetricComparison> CompareResults(const nlohmann::json& a, const nloh
                                              const std::string& name_a = "A",
                                              const std::string& name_b = "B");
 
+// Where one agent's drop comes from, counted over its episode runs with obstacles (one per
+// episode and dynamic run). An event "blocks" when it lengthened the agent's shortest route to
+// the goal by more than kBlockingRouteIncreaseM or cut it off (the per-episode
+// dynamic_route_increase_m of physical runs). Lost: the metric is lower than without
+// obstacles; gained: higher.
+constexpr double kBlockingRouteIncreaseM = 0.5;
+struct DropSources {
+  size_t runs = 0;
+  size_t recorded = 0;  // runs whose results carry route records
+  size_t blocking = 0;  // runs with a blocking event
+  size_t lost_blocking = 0, lost_other = 0, gained = 0;
+};
+
 // How much a metric (default SR) drops when dynamic obstacles are added, for two agents A and B
 // on the same episodes, and whether B's drop is smaller. Per episode e the drop is
 // static(e) - mean over the dynamic runs of dynamic(e); several dynamic runs (seeds) of one
@@ -53,6 +66,7 @@ struct DropComparison {
   // less"), so an unbounded bound is +inf. NaN when A's observed drop is <= 0. In DropJson
   // both become null; "ratio_ci95_unbounded" tells an unbounded upper bound apart.
   double ratio = 0, ratio_ci_low = 0, ratio_ci_high = 0;
+  DropSources sources_a, sources_b;
 };
 
 // A results.json document and the name errors give for it (its path, or a run name).
