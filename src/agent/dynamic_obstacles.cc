@@ -30,12 +30,13 @@ void AddDynamicRouteStats(const std::vector<DynamicEvent>& events, nlohmann::jso
   nlohmann::json before = nlohmann::json::array(), increase = nlohmann::json::array(),
                  clearance = nlohmann::json::array();
   for (const DynamicEvent& e : events) {
-    if (std::isnan(e.route_before_m)) continue;
-    before.push_back(FiniteOrNull(e.route_before_m));
-    increase.push_back(FiniteOrNull(e.route_after_m - e.route_before_m));
+    if (!std::isfinite(e.route_before_m)) continue;
+    before.push_back(e.route_before_m);
+    increase.push_back(std::isfinite(e.route_after_m)
+                           ? nlohmann::json(e.route_after_m - e.route_before_m)
+                           : nlohmann::json(nullptr));
     clearance.push_back(FiniteOrNull(e.clearance_m));
   }
-  if (before.empty()) return;
   (*stats)["dynamic_route_before_m"] = before;
   (*stats)["dynamic_route_increase_m"] = increase;
   (*stats)["dynamic_clearance_m"] = clearance;

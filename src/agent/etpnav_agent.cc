@@ -479,7 +479,9 @@ nlohmann::json EtpNavAgent::EpisodeStats() const {
   j["reselections"] = reselections_;
   j["dynamic_events"] = static_cast<int>(dynamic_.events().size());
   j["dynamic_unreachable_skips"] = dynamic_.unreachable_skips();
-  AddDynamicRouteStats(dynamic_.events(), &j);
+  if (config_.dynamic.enabled && config_.dynamic.mode == DynamicMode::kPhysical) {
+    AddDynamicRouteStats(dynamic_.events(), &j);
+  }
   j["planning_steps"] = planning_steps_;
   j["decision_ms_median"] = Median(decision_ms_);
   j["sensor_ms_median"] = Median(sensor_ms_);

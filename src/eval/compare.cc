@@ -106,6 +106,10 @@ std::vector<double> PerEpisodeDrops(const std::vector<std::string>& ids, const s
   return drops;
 }
 
+// Means of 0/1 episodes over seeds are fractions like 1/3, whose float sums leave ~1e-17
+// where the exact drop is 0: below this a drop counts as none.
+constexpr double kNoDrop = 1e-9;
+
 bool HasBlockingEvent(const nlohmann::json& episode) {
   const auto it = episode.find("dynamic_route_increase_m");
   if (it == episode.end() || !it->is_array()) return false;
@@ -122,25 +126,49 @@ DropSources SourcesOf(const std::vector<std::string>& ids, const std::string& me
   DropSources s;
   for (const NamedResults& d : dynamic) {
     for (const std::string& id : ids) {
-      const nlohmann::json& e = d.results[id];
+      const nlohmann::json& e = d.results.at(id);
       const double change =
           Value(d.results, id, metric, d.name) - Value(stat.results, id, metric, stat.name);
       const bool blocking = HasBlockingEvent(e);
       ++s.runs;
       s.recorded += e.contains("dynamic_route_increase_m");
       s.blocking += blocking;
-      if (change < 0) ++(blocking ? s.lost_blocking : s.lost_other);
-      if (change > 0) ++s.gained;
+      if (change < -kNoDrop) ++(blocking ? s.lost_blocking : s.lost_other);
+      if (change > kNoDrop) ++s.gained;
     }
   }
   return s;
 }
 
-// Means of 0/1 episodes over seeds are fractions like 1/3, whose float sums leave ~1e-17
-// where the exact drop is 0: below this a drop counts as none.
-constexpr double kNoDrop = 1e-9;
-
 const char* const kDropMetrics[] = {"success", "oracle_success", "spl", "ndtw", "sdtw"};
+
+std::string SourcesTable(const DropComparison& d, const std::string& name_a,
+                         const std::string& name_b) {
+  const DropSources& a = d.sources_a;
+  const DropSources& b = d.sources_b;
+  std::ostringstream s;
+  s << "| episode runs with obstacles | " << name_a << " | " << name_b << " |\n|---|---|---|\n"
+    << "| all | " << a.runs << " | " << b.runs << " |\n"
+    << "| with route records | " << a.recorded << " | " << b.recorded << " |\n"
+    << "| an event lengthened the route by > " << kBlockingRouteIncreaseM << " m | " << a.blocking
+    << " | " << b.blocking << " |\n"
+    << "| lost, with such an event | " << a.lost_blocking << " | " << b.lost_blocking << " |\n"
+    << "| lost, without | " << a.lost_other << " | " << b.lost_other << " |\n"
+    << "| gained | " << a.gained << " | " << b.gained << " |\n"
+    << "\nLost / gained: the run's " << d.metric
+    << " is lower / higher than without obstacles. The route is the agent's shortest path to "
+       "the goal when the person appeared (a cut-off route counts as lengthened).\n";
+  return s.str();
+}
+
+nlohmann::json SourcesJson(const DropSources& s) {
+  return {{"runs", s.runs},
+          {"recorded", s.recorded},
+          {"blocking", s.blocking},
+          {"lost_blocking", s.lost_blocking},
+          {"lost_other", s.lost_other},
+          {"gained", s.gained}};
+}
 
 }  // namespace
 
@@ -262,37 +290,6 @@ DropComparison CompareDrops(const std::string& metric, const NamedResults& stati
   c.sources_b = SourcesOf(ids, metric, static_b, dynamic_b);
   return c;
 }
-
-namespace {
-
-std::string SourcesTable(const DropComparison& d, const std::string& name_a,
-                         const std::string& name_b) {
-  const DropSources& a = d.sources_a;
-  const DropSources& b = d.sources_b;
-  std::ostringstream s;
-  s << "| episode runs with obstacles | " << name_a << " | " << name_b << " |\n|---|---|---|\n"
-    << "| all | " << a.runs << " | " << b.runs << " |\n"
-    << "| an event lengthened the route by > " << kBlockingRouteIncreaseM << " m | " << a.blocking
-    << " | " << b.blocking << " |\n"
-    << "| lost, with such an event | " << a.lost_blocking << " | " << b.lost_blocking << " |\n"
-    << "| lost, without | " << a.lost_other << " | " << b.lost_other << " |\n"
-    << "| gained | " << a.gained << " | " << b.gained << " |\n"
-    << "\nLost / gained: the run's " << d.metric
-    << " is lower / higher than without obstacles. The route is the agent's shortest path to "
-       "the goal when the person appeared (a cut-off route counts as lengthened).\n";
-  return s.str();
-}
-
-nlohmann::json SourcesJson(const DropSources& s) {
-  return {{"runs", s.runs},
-          {"recorded", s.recorded},
-          {"blocking", s.blocking},
-          {"lost_blocking", s.lost_blocking},
-          {"lost_other", s.lost_other},
-          {"gained", s.gained}};
-}
-
-}  // namespace
 
 std::string DropTable(const DropComparison& d, const std::string& name_a,
                       const std::string& name_b) {

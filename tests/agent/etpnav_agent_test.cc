@@ -235,6 +235,8 @@ TEST_F(DynamicTest, PhysicalEventCausesCollisionsAndIsCounted) {
   const EpisodeRun r = RunEpisode(*sim_, *agent, episode_, 3);
   EXPECT_GE(r.stats["dynamic_events"].get<int>(), 1);
   EXPECT_GE(r.collisions, 1);
+  ASSERT_TRUE(r.stats.contains("dynamic_route_increase_m"));
+  EXPECT_EQ(r.stats["dynamic_route_increase_m"].size(), r.stats["dynamic_events"].get<size_t>());
 }
 
 TEST_F(DynamicTest, LogicalEventOnlyMarksTheWaypoint) {
@@ -249,6 +251,7 @@ TEST_F(DynamicTest, LogicalEventOnlyMarksTheWaypoint) {
   ASSERT_FALSE(d.targets.empty());
   EXPECT_EQ(d.blocked, std::vector<int>{d.targets[0]});  // told the move failed
   EXPECT_TRUE(agent->graph().node(d.targets[0]).blocked);
+  EXPECT_FALSE(agent->EpisodeStats().contains("dynamic_route_increase_m"));
 }
 
 // Re-selection rule 5: a person appears on the first ghost A, straight ahead, when the agent
@@ -393,7 +396,8 @@ TEST(DynamicObstacleInjector, NeverCutsTheAgentOffFromTheGoal) {
 
 // The route record of an event: a person on the straight line from the agent to the goal in
 // an open room lengthens the route by the tangent-arc-tangent detour around the disc that the
-// navmesh erosion grows to r + agent radius; its clearance is its distance to the eroded wall.
+// navmesh erosion grows to r + agent radius (0.35 m; without the erosion the detour would be
+// 0.105 m shorter); its clearance is its distance to the eroded wall.
 TEST(DynamicObstacleInjector, RecordsWhatThePersonDidToTheRoute) {
   const Mesh room = Room(-4, -4, 4, 4);
   Simulator sim(room, NavMesh::Build(room));
@@ -403,16 +407,15 @@ TEST(DynamicObstacleInjector, RecordsWhatThePersonDidToTheRoute) {
   DynamicObstacleInjector inj(c);
   inj.Reset(sim);
   Rng rng(1);
-  const Vec3f agent = *sim.navmesh().Snap(Vec3f(3, 0, 2));
+  const Vec3f agent = *sim.navmesh().Snap(Vec3f(3, 0, 0.6f));
   const Vec3f wp = *sim.navmesh().Snap(Vec3f(3, 0, 0));
-  const Vec3f goal = *sim.navmesh().Snap(Vec3f(3, 0, -3.5f));
+  const Vec3f goal = *sim.navmesh().Snap(Vec3f(3, 0, -1.2f));
   const auto e = inj.OnSelect(sim, rng, wp, agent, goal);
   ASSERT_TRUE(e.has_value());
   const float r = c.radius_m + sim.navmesh().settings().agent_radius;
   auto tangent_arc = [r](float d) { return std::sqrt(d * d - r * r) - r * std::acos(r / d); };
-  const float detour = tangent_arc(2.0f) + tangent_arc(3.5f) + r * static_cast<float>(M_PI);
-  EXPECT_NEAR(e->route_before_m, 5.5f, 0.02f);
-  EXPECT_GT(e->route_after_m - e->route_before_m, 0.0f);
+  const float detour = tangent_arc(0.6f) + tangent_arc(1.2f) + r * static_cast<float>(kPi);
+  EXPECT_NEAR(e->route_before_m, 1.8f, 0.02f);
   EXPECT_NEAR(e->route_after_m, detour, 0.04f);  // the carved disc is a polygon
   EXPECT_NEAR(e->clearance_m, 4.0f - sim.navmesh().settings().agent_radius - 3.0f, 0.06f);
   nlohmann::json stats;
@@ -420,6 +423,7 @@ TEST(DynamicObstacleInjector, RecordsWhatThePersonDidToTheRoute) {
   ASSERT_EQ(stats["dynamic_route_increase_m"].size(), 1u);
   EXPECT_FLOAT_EQ(stats["dynamic_route_increase_m"][0].get<float>(),
                   e->route_after_m - e->route_before_m);
+  EXPECT_FLOAT_EQ(stats["dynamic_route_before_m"][0].get<float>(), e->route_before_m);
   EXPECT_FLOAT_EQ(stats["dynamic_clearance_m"][0].get<float>(), e->clearance_m);
 }
 
@@ -436,18 +440,23 @@ TEST(DynamicObstacleInjector, RouteStatsMarkACutOffAndSkipLogicalEvents) {
   DynamicObstacleInjector physical(c);
   physical.Reset(sim);
   Rng rng(1);
+  nlohmann::json none_yet = nlohmann::json::object();
+  AddDynamicRouteStats(physical.events(), &none_yet);
+  ASSERT_TRUE(none_yet.contains("dynamic_route_increase_m"));  // a physical run always has them
+  EXPECT_TRUE(none_yet["dynamic_route_increase_m"].empty());
   ASSERT_TRUE(physical.OnSelect(sim, rng, door, agent, goal).has_value());
   nlohmann::json stats = nlohmann::json::object();
   AddDynamicRouteStats(physical.events(), &stats);
+  ASSERT_EQ(stats["dynamic_route_increase_m"].size(), 1u);
   EXPECT_TRUE(stats["dynamic_route_increase_m"][0].is_null());  // sealed off: no route
-  EXPECT_TRUE(std::isfinite(stats["dynamic_route_before_m"][0].get<float>()));
+  EXPECT_NEAR(stats["dynamic_route_before_m"][0].get<float>(), 4.5f, 0.05f);
   physical.Reset(sim);
   c.mode = DynamicMode::kLogical;
   DynamicObstacleInjector logical(c);
   ASSERT_TRUE(logical.OnSelect(sim, rng, door, agent, goal).has_value());
-  nlohmann::json none = nlohmann::json::object();
-  AddDynamicRouteStats(logical.events(), &none);
-  EXPECT_TRUE(none.empty());
+  nlohmann::json skipped = nlohmann::json::object();
+  AddDynamicRouteStats(logical.events(), &skipped);
+  EXPECT_TRUE(skipped["dynamic_route_before_m"].empty());
 }
 
 TEST(SafeVlnMode, ParsesItsNames) {

@@ -95,16 +95,17 @@ TEST(CompareDrops, DropsRatioAndDifferenceAreTheAnalyticValues) {
 }
 
 // Route records split the lost runs: of 12 episodes (static: the first 8 succeed), episode i
-// has one event lengthening the route by i * 0.1 m (i = 11: cut off, null); the even ones
-// fail with obstacles. Blocking (> 0.5 m or null): 6..11; lost: 0, 2, 4, 6 (statically
-// successful, failing); gained: 8, 10.
+// has two events, one that did not lengthen the route and one that lengthened it by i * 0.1 m
+// (i = 11: cut off, null); the even ones fail with obstacles. Blocking (> 0.5 m or null):
+// 6..11; lost: 0, 2, 4, 6 (statically successful, failing); gained: 9, 11. Each count is
+// doubled by the two dynamic runs.
 TEST(CompareDrops, CountsLostRunsByWhetherAnEventLengthenedTheRoute) {
   const int n = 12;
   auto stat = SuccessRun("static", n, [](int i) { return i < 8 ? 1.0 : 0.0; });
   auto dyn = SuccessRun("dyn", n, [](int i) { return i % 2 ? 1.0 : 0.0; });
   for (int i = 0; i < n; ++i) {
-    dyn.results[std::to_string(i)]["dynamic_route_increase_m"] =
-        i == n - 1 ? nlohmann::json::array({nullptr}) : nlohmann::json::array({0.0, 0.1 * i});
+    dyn.results[std::to_string(i)]["dynamic_route_increase_m"] = nlohmann::json::array(
+        {0.0, i == n - 1 ? nlohmann::json(nullptr) : nlohmann::json(0.1 * i)});
   }
   const DropComparison d = CompareDrops("success", stat, {dyn, dyn}, stat, {stat}, {});
   const DropSources& a = d.sources_a;

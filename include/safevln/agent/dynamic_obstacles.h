@@ -45,10 +45,11 @@ struct DynamicObstacleConfig {
   void Validate() const;  // throws ConfigError
 };
 
-// kPhysical events also record what the obstacle did to the shortest route, so a lost episode
-// can be told apart from one the person made longer: the agent's geodesic distance to the
-// goal just before and just after the obstacle appeared, and the waypoint's clearance (its
-// distance to the nearest edge of the walkable area before the obstacle). NaN in kLogical.
+// kPhysical events also record what the obstacle did to the shortest route, so that a run
+// lost to a person standing in the only short way can be found: the agent's geodesic
+// distance to the goal just before and just after the obstacle appeared, and the waypoint's
+// clearance before it (distance to the nearest edge of the walkable area, capped at 2 m).
+// NaN in kLogical.
 struct DynamicEvent {
   Vec3f position = Vec3f::Zero();  // the blocked waypoint
   int obstacle_id = -1;            // simulator obstacle id (kPhysical), else -1
@@ -57,9 +58,10 @@ struct DynamicEvent {
   float clearance_m = std::numeric_limits<float>::quiet_NaN();
 };
 
-// Adds per-event lists to an episode's stats when any event has a route record (kPhysical):
-// dynamic_route_before_m, dynamic_route_increase_m (after - before; null when the obstacle cut
-// the agent off) and dynamic_clearance_m, in event order.
+// Writes per-event lists (kPhysical runs; empty lists when no event fired), in event order:
+// dynamic_route_before_m, dynamic_route_increase_m (after - before; null when the obstacle
+// cut the agent off) and dynamic_clearance_m. Events without a route record (kLogical) or
+// whose goal was already unreachable before are left out.
 void AddDynamicRouteStats(const std::vector<DynamicEvent>& events, nlohmann::json* stats);
 
 class DynamicObstacleInjector {
