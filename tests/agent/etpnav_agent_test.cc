@@ -339,12 +339,17 @@ TEST(ReselectionConfig, RejectsBadDetourSettings) {
   EXPECT_FALSE(valid(0.5f, 0.5f, 0));
 }
 
-TEST(DynamicObstacleInjector, NeverBlocksNearTheGoal) {
-  const Mesh room = Room(-4, -4, 4, 4);
-  Simulator sim(room, NavMesh::Build(room));
+DynamicObstacleConfig FiringAtEverySelection() {
   DynamicObstacleConfig c;
   c.enabled = true;
   c.probability = 1.0;
+  return c;
+}
+
+TEST(DynamicObstacleInjector, NeverBlocksNearTheGoal) {
+  const Mesh room = Room(-4, -4, 4, 4);
+  Simulator sim(room, NavMesh::Build(room));
+  DynamicObstacleConfig c = FiringAtEverySelection();
   DynamicObstacleInjector inj(c);
   inj.Reset(sim);
   Rng rng(1);
@@ -372,9 +377,7 @@ TEST(DynamicObstacleInjector, NeverCutsTheAgentOffFromTheGoal) {
   const Vec3f door = *sim.navmesh().Snap(Vec3f(0, 0, 0.2f));
   const Vec3f open = *sim.navmesh().Snap(Vec3f(-0.8f, 0, 1.0f));
   ASSERT_TRUE(std::isfinite(sim.navmesh().GeodesicDistance(agent, goal)));
-  DynamicObstacleConfig c;
-  c.enabled = true;
-  c.probability = 1.0;
+  DynamicObstacleConfig c = FiringAtEverySelection();
   for (bool keep : {true, false}) {
     c.keep_goal_reachable = keep;
     DynamicObstacleInjector inj(c);
@@ -401,9 +404,7 @@ TEST(DynamicObstacleInjector, NeverCutsTheAgentOffFromTheGoal) {
 TEST(DynamicObstacleInjector, RecordsWhatThePersonDidToTheRoute) {
   const Mesh room = Room(-4, -4, 4, 4);
   Simulator sim(room, NavMesh::Build(room));
-  DynamicObstacleConfig c;
-  c.enabled = true;
-  c.probability = 1.0;
+  DynamicObstacleConfig c = FiringAtEverySelection();
   DynamicObstacleInjector inj(c);
   inj.Reset(sim);
   Rng rng(1);
@@ -433,9 +434,7 @@ TEST(DynamicObstacleInjector, RouteStatsMarkACutOffAndSkipLogicalEvents) {
   const Vec3f agent = *sim.navmesh().Snap(Vec3f(0, 0, 2.0f));
   const Vec3f goal = *sim.navmesh().Snap(Vec3f(0, 0, -2.5f));
   const Vec3f door = *sim.navmesh().Snap(Vec3f(0, 0, 0.2f));
-  DynamicObstacleConfig c;
-  c.enabled = true;
-  c.probability = 1.0;
+  DynamicObstacleConfig c = FiringAtEverySelection();
   c.keep_goal_reachable = false;
   DynamicObstacleInjector physical(c);
   physical.Reset(sim);
