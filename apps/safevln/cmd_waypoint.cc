@@ -206,7 +206,8 @@ void AddTrainWaypoint(CLI::App& app) {
           {"val_samples", val_data.samples.size()},
           {"git_commit", GitCommit()},
           {"best", best.meta()},
-          {"train_seconds", r.seconds}};
+          {"train_seconds", r.seconds},
+          {"epoch_seconds_total", r.epoch_seconds}};
       WriteJsonFile(a->export_dir + "/manifest.json", manifest);
       std::printf("exported %s/waypoint.ckpt and manifest.json\n", a->export_dir.c_str());
     }

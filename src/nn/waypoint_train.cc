@@ -364,6 +364,7 @@ WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train, const W
   }
   result.log = log;
   result.seconds = total.Seconds();
+  for (const auto& e : log["epochs"]) result.epoch_seconds += e.value("seconds", 0.0);
   return result;
 }
 

@@ -90,6 +90,12 @@ TEST_F(WaypointTrain, LearnsDeterministicallyAndResumesExactly) {
   ASSERT_EQ(r.log["epochs"].size(), 4u);
   EXPECT_EQ(r.log["epochs"][3]["val_loss"], ep[3]["val_loss"]);
   EXPECT_EQ(WaypointPredictor::Load(r.last_path).PredictLogits(views).data, final_a.data);
+  // The epoch time covers the epochs of both calls, not only the resumed ones.
+  double logged = 0;
+  for (const auto& e : r.log["epochs"]) logged += e["seconds"].get<double>();
+  EXPECT_DOUBLE_EQ(r.epoch_seconds, logged);
+  EXPECT_GT(r.epoch_seconds, part.epoch_seconds);
+  EXPECT_GT(part.epoch_seconds, 0.0);
 }
 
 // The training log of 3 epochs with `loss` on the synthetic data, no pretraining.

@@ -59,10 +59,11 @@ double HeatmapLossOf(const PolarGrid& logits, const PolarGrid& target, WaypointL
 using WaypointValidator = std::function<nlohmann::json(const WaypointPredictor&)>;
 
 struct WaypointTrainResult {
-  nlohmann::json log;     // also <out_dir>/train_log.json
-  std::string best_path;  // <out_dir>/best.ckpt
-  std::string last_path;  // <out_dir>/last.ckpt
-  double seconds = 0;
+  nlohmann::json log;        // also <out_dir>/train_log.json
+  std::string best_path;     // <out_dir>/best.ckpt
+  std::string last_path;     // <out_dir>/last.ckpt
+  double seconds = 0;        // this call's wall time
+  double epoch_seconds = 0;  // summed over every logged epoch, across resumes
 };
 
 // Outputs in config.out_dir: last.ckpt (+ last_optim.pt, state.json) after every epoch,
