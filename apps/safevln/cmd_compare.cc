@@ -46,7 +46,8 @@ void AddCompare(CLI::App& app) {
   c->add_option("B", o->b, "Run to compare with A")->required();
   c->add_option("--dynamic-a", o->dynamic_a,
                 "Runs of A's agent with dynamic obstacles (one per seed): adds the drop table "
-                "(A and B are then the static runs)");
+                "and, for runs with route records, the lost runs split by whether an event "
+                "lengthened the route to the goal by > 0.5 m (A and B are then the static runs)");
   c->add_option("--dynamic-b", o->dynamic_b, "Runs of B's agent with dynamic obstacles");
   c->add_option("--drop-metric", o->drop_metric,
                 "Metric of the drop table: success | oracle_success | spl | ndtw | sdtw")
