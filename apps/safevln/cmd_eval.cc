@@ -27,6 +27,10 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
                 "invisible (physical, but no sensor sees it: a diagnostic; the teacher planner "
                 "still does)")
       ->capture_default_str();
+  c->add_option("--dynamic-max-route-increase", a.etpnav.dynamic_max_route_increase,
+                "etpnav, physical obstacles: take away a person that would lengthen the agent's "
+                "route to the goal by more than M m (a protocol variant; default: no limit, "
+                "only a person that cuts the route off is taken away)");
   c->add_option("--lidar-height", a.etpnav.lidar_height, "etpnav: LiDAR height in m (1.0 / 1.5)")
       ->capture_default_str();
   c->add_option("--lidar", a.etpnav.lidar,
@@ -138,6 +142,9 @@ EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
     if (e.dynamic > 1.0) ThrowInput("", "--dynamic", "must be a probability in [0, 1]");
     c.dynamic.enabled = e.dynamic > 0.0;
     c.dynamic.probability = e.dynamic;
+  }
+  if (e.dynamic_max_route_increase >= 0.0f) {
+    c.dynamic.max_route_increase_m = e.dynamic_max_route_increase;
   }
   if (!(e.lidar_height > 0.0f && e.lidar_height < 3.0f)) {
     ThrowInput("", "--lidar-height", "must be in (0, 3) m");
@@ -260,6 +267,9 @@ void AddEval(CLI::App& app) {
       full_meta["safe_vln"] = a->etpnav.safe_vln;
       full_meta["dynamic"] = a->etpnav.dynamic;
       full_meta["dynamic_mode"] = a->etpnav.dynamic_mode;
+      if (a->etpnav.dynamic_max_route_increase >= 0.0f) {
+        full_meta["dynamic_max_route_increase"] = a->etpnav.dynamic_max_route_increase;
+      }
       full_meta["lidar_height"] = a->etpnav.lidar_height;
       full_meta["lidar"] = a->etpnav.lidar;
       full_meta["controller"] = a->etpnav.controller;

@@ -15,9 +15,10 @@ namespace safevln::cli {
 
 // Flags of `--agent etpnav`, parsed into EtpNavConfig by AgentByName.
 struct EtpNavArgs {
-  std::string safe_vln = "off";           // off | mask | reselect | full
-  double dynamic = -1.0;                  // --dynamic P; < 0 = no dynamic obstacles
-  std::string dynamic_mode = "physical";  // physical | logical | invisible
+  std::string safe_vln = "off";              // off | mask | reselect | full
+  double dynamic = -1.0;                     // --dynamic P; < 0 = no dynamic obstacles
+  std::string dynamic_mode = "physical";     // physical | logical | invisible
+  float dynamic_max_route_increase = -1.0f;  // m; < 0 = no limit
   float lidar_height = 1.0f;
   std::string lidar = "2d";             // 2d | 3d | 2d+3d (the LiDAR scans fused into the mask)
   std::string controller = "straight";  // straight | jps (the "ETPNav w/ JPS" row)

@@ -18,6 +18,9 @@ void DynamicObstacleConfig::Validate() const {
   }
   if (!(agent_clearance_m >= 0.0f)) throw ConfigError("dynamic.agent_clearance_m", "must be >= 0");
   if (!(base_drop_m >= 0.0f)) throw ConfigError("dynamic.base_drop_m", "must be >= 0");
+  if (!(max_route_increase_m >= 0.0f)) {
+    throw ConfigError("dynamic.max_route_increase_m", "must be >= 0 (infinity: no limit)");
+  }
 }
 
 namespace {
@@ -53,6 +56,7 @@ void DynamicObstacleInjector::Reset(Simulator& sim) {
   }
   events_.clear();
   unreachable_skips_ = 0;
+  long_route_skips_ = 0;
   if (config_.enabled && config_.mode == DynamicMode::kPhysical &&
       !sim.navmesh().CanEditObstacles()) {
     ThrowInput("", "--dynamic-mode",
@@ -82,10 +86,12 @@ std::optional<DynamicEvent> DynamicObstacleInjector::OnSelect(Simulator& sim, Rn
         NavObstacle::Cylinder(base, config_.radius_m, config_.height_m + config_.base_drop_m),
         config_.visible);
     e.route_after_m = sim.navmesh().GeodesicDistance(agent_position, goal);
-    if (config_.keep_goal_reachable && std::isfinite(e.route_before_m) &&
-        !std::isfinite(e.route_after_m)) {
+    const bool cut_off = std::isfinite(e.route_before_m) && !std::isfinite(e.route_after_m);
+    const bool too_long = std::isfinite(e.route_after_m) &&
+                          e.route_after_m - e.route_before_m > config_.max_route_increase_m;
+    if ((cut_off && config_.keep_goal_reachable) || too_long) {
       sim.RemoveObstacle(e.obstacle_id);
-      ++unreachable_skips_;
+      ++(too_long ? long_route_skips_ : unreachable_skips_);
       return std::nullopt;
     }
   }

@@ -1,6 +1,7 @@
 #include "safevln/agent/etpnav_agent.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
@@ -479,6 +480,9 @@ nlohmann::json EtpNavAgent::EpisodeStats() const {
   j["reselections"] = reselections_;
   j["dynamic_events"] = static_cast<int>(dynamic_.events().size());
   j["dynamic_unreachable_skips"] = dynamic_.unreachable_skips();
+  if (std::isfinite(config_.dynamic.max_route_increase_m)) {
+    j["dynamic_long_route_skips"] = dynamic_.long_route_skips();
+  }
   if (config_.dynamic.enabled && config_.dynamic.mode == DynamicMode::kPhysical) {
     AddDynamicRouteStats(dynamic_.events(), &j);
   }

@@ -428,6 +428,33 @@ TEST(DynamicObstacleInjector, RecordsWhatThePersonDidToTheRoute) {
   EXPECT_FLOAT_EQ(stats["dynamic_clearance_m"][0].get<float>(), e->clearance_m);
 }
 
+// The route limit: the person on the straight line lengthens the route by about 0.21 m
+// (the test above), so a limit of 0.1 m takes it away and one of 0.5 m keeps it.
+TEST(DynamicObstacleInjector, TakesAwayAPersonThatLengthensTheRouteBeyondTheLimit) {
+  const Mesh room = Room(-4, -4, 4, 4);
+  Simulator sim(room, NavMesh::Build(room));
+  const Vec3f agent = *sim.navmesh().Snap(Vec3f(3, 0, 0.6f));
+  const Vec3f wp = *sim.navmesh().Snap(Vec3f(3, 0, 0));
+  const Vec3f goal = *sim.navmesh().Snap(Vec3f(3, 0, -1.2f));
+  for (float limit : {0.1f, 0.5f}) {
+    DynamicObstacleConfig c = FiringAtEverySelection();
+    c.max_route_increase_m = limit;
+    DynamicObstacleInjector inj(c);
+    inj.Reset(sim);
+    Rng rng(1);
+    const bool keep = limit > 0.3f;
+    EXPECT_EQ(inj.OnSelect(sim, rng, wp, agent, goal).has_value(), keep) << limit;
+    EXPECT_EQ(inj.long_route_skips(), keep ? 0 : 1);
+    EXPECT_EQ(inj.unreachable_skips(), 0);
+    EXPECT_EQ(sim.navmesh().IsNavigable(wp), !keep);  // nothing left behind when taken away
+    inj.Reset(sim);
+    EXPECT_EQ(inj.long_route_skips(), 0);
+  }
+  DynamicObstacleConfig bad = FiringAtEverySelection();
+  bad.max_route_increase_m = -1.0f;
+  EXPECT_THROW(bad.Validate(), ConfigError);
+}
+
 TEST(DynamicObstacleInjector, RouteStatsMarkACutOffAndSkipLogicalEvents) {
   const Mesh house = TwoRoomsWithDoor();
   Simulator sim(house, NavMesh::Build(house));

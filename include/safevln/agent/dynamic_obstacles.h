@@ -38,6 +38,11 @@ struct DynamicObstacleConfig {
   // the only doorway) is taken away again and the event does not fire. Otherwise the episode
   // becomes impossible for any agent and D-C SR measures the obstacle, not the navigator.
   bool keep_goal_reachable = true;
+  // kPhysical: an obstacle that lengthens the agent's route to the goal by more than this
+  // (m) is taken away too (`--dynamic-max-route-increase`, a protocol variant: the person
+  // then never stands in the only short way, so D-C SR measures recovery from the obstacle,
+  // not the length of the way round). Infinity (default) keeps every reachable placement.
+  float max_route_increase_m = std::numeric_limits<float>::infinity();
   // kPhysical only. false: the obstacle blocks the navmesh but is not rendered, so neither
   // the cameras nor the LiDAR see it (`--dynamic-mode invisible`, a diagnostic). The teacher
   // planner, which reads geodesics on the navmesh, still knows about it.
@@ -75,14 +80,16 @@ class DynamicObstacleInjector {
                                        const Vec3f& agent_position, const Vec3f& goal);
 
   const std::vector<DynamicEvent>& events() const { return events_; }
-  // Events dropped by keep_goal_reachable in this episode.
+  // Events dropped by keep_goal_reachable / by max_route_increase_m in this episode.
   int unreachable_skips() const { return unreachable_skips_; }
+  int long_route_skips() const { return long_route_skips_; }
   const DynamicObstacleConfig& config() const { return config_; }
 
  private:
   DynamicObstacleConfig config_;
   std::vector<DynamicEvent> events_;
   int unreachable_skips_ = 0;
+  int long_route_skips_ = 0;
 };
 
 }  // namespace safevln
