@@ -35,9 +35,7 @@ void AddDynamicRouteStats(const std::vector<DynamicEvent>& events, nlohmann::jso
   for (const DynamicEvent& e : events) {
     if (!std::isfinite(e.route_before_m)) continue;
     before.push_back(e.route_before_m);
-    increase.push_back(std::isfinite(e.route_after_m)
-                           ? nlohmann::json(e.route_after_m - e.route_before_m)
-                           : nlohmann::json(nullptr));
+    increase.push_back(FiniteOrNull(e.route_after_m - e.route_before_m));  // cut off: inf
     clearance.push_back(FiniteOrNull(e.clearance_m));
   }
   (*stats)["dynamic_route_before_m"] = before;

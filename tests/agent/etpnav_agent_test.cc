@@ -397,28 +397,37 @@ TEST(DynamicObstacleInjector, NeverCutsTheAgentOffFromTheGoal) {
   }
 }
 
-// The route record of an event: a person on the straight line from the agent to the goal in
-// an open room lengthens the route by the tangent-arc-tangent detour around the disc that the
-// navmesh erosion grows to r + agent radius (0.35 m; without the erosion the detour would be
-// 0.105 m shorter); its clearance is its distance to the eroded wall.
-TEST(DynamicObstacleInjector, RecordsWhatThePersonDidToTheRoute) {
-  const Mesh room = Room(-4, -4, 4, 4);
-  Simulator sim(room, NavMesh::Build(room));
+// A person on the straight line from the agent to the goal in an open room, 0.6 m and 1.2 m
+// from them, 1 m from the wall.
+class PersonOnTheWay : public ::testing::Test {
+ protected:
+  PersonOnTheWay() : room_(Room(-4, -4, 4, 4)), sim_(room_, NavMesh::Build(room_)) {
+    agent_ = *sim_.navmesh().Snap(Vec3f(3, 0, 0.6f));
+    wp_ = *sim_.navmesh().Snap(Vec3f(3, 0, 0));
+    goal_ = *sim_.navmesh().Snap(Vec3f(3, 0, -1.2f));
+  }
+  Mesh room_;
+  Simulator sim_;
+  Vec3f agent_, wp_, goal_;
+};
+
+// The route record of an event: the person lengthens the route by the tangent-arc-tangent
+// detour around the disc that the navmesh erosion grows to r + agent radius (0.35 m; without
+// the erosion the detour would be 0.105 m shorter); its clearance is its distance to the
+// eroded wall.
+TEST_F(PersonOnTheWay, RecordsWhatThePersonDidToTheRoute) {
   DynamicObstacleConfig c = FiringAtEverySelection();
   DynamicObstacleInjector inj(c);
-  inj.Reset(sim);
+  inj.Reset(sim_);
   Rng rng(1);
-  const Vec3f agent = *sim.navmesh().Snap(Vec3f(3, 0, 0.6f));
-  const Vec3f wp = *sim.navmesh().Snap(Vec3f(3, 0, 0));
-  const Vec3f goal = *sim.navmesh().Snap(Vec3f(3, 0, -1.2f));
-  const auto e = inj.OnSelect(sim, rng, wp, agent, goal);
+  const auto e = inj.OnSelect(sim_, rng, wp_, agent_, goal_);
   ASSERT_TRUE(e.has_value());
-  const float r = c.radius_m + sim.navmesh().settings().agent_radius;
+  const float r = c.radius_m + sim_.navmesh().settings().agent_radius;
   auto tangent_arc = [r](float d) { return std::sqrt(d * d - r * r) - r * std::acos(r / d); };
   const float detour = tangent_arc(0.6f) + tangent_arc(1.2f) + r * static_cast<float>(kPi);
   EXPECT_NEAR(e->route_before_m, 1.8f, 0.02f);
   EXPECT_NEAR(e->route_after_m, detour, 0.04f);  // the carved disc is a polygon
-  EXPECT_NEAR(e->clearance_m, 4.0f - sim.navmesh().settings().agent_radius - 3.0f, 0.06f);
+  EXPECT_NEAR(e->clearance_m, 4.0f - sim_.navmesh().settings().agent_radius - 3.0f, 0.06f);
   nlohmann::json stats;
   AddDynamicRouteStats(inj.events(), &stats);
   ASSERT_EQ(stats["dynamic_route_increase_m"].size(), 1u);
@@ -428,26 +437,21 @@ TEST(DynamicObstacleInjector, RecordsWhatThePersonDidToTheRoute) {
   EXPECT_FLOAT_EQ(stats["dynamic_clearance_m"][0].get<float>(), e->clearance_m);
 }
 
-// The route limit: the person on the straight line lengthens the route by about 0.21 m
-// (the test above), so a limit of 0.1 m takes it away and one of 0.5 m keeps it.
-TEST(DynamicObstacleInjector, TakesAwayAPersonThatLengthensTheRouteBeyondTheLimit) {
-  const Mesh room = Room(-4, -4, 4, 4);
-  Simulator sim(room, NavMesh::Build(room));
-  const Vec3f agent = *sim.navmesh().Snap(Vec3f(3, 0, 0.6f));
-  const Vec3f wp = *sim.navmesh().Snap(Vec3f(3, 0, 0));
-  const Vec3f goal = *sim.navmesh().Snap(Vec3f(3, 0, -1.2f));
+// The route limit: the person lengthens the route by about 0.21 m (the test above), so a
+// limit of 0.1 m takes it away and one of 0.5 m keeps it.
+TEST_F(PersonOnTheWay, TakesAwayAPersonThatLengthensTheRouteBeyondTheLimit) {
   for (float limit : {0.1f, 0.5f}) {
     DynamicObstacleConfig c = FiringAtEverySelection();
     c.max_route_increase_m = limit;
     DynamicObstacleInjector inj(c);
-    inj.Reset(sim);
+    inj.Reset(sim_);
     Rng rng(1);
     const bool keep = limit > 0.3f;
-    EXPECT_EQ(inj.OnSelect(sim, rng, wp, agent, goal).has_value(), keep) << limit;
+    EXPECT_EQ(inj.OnSelect(sim_, rng, wp_, agent_, goal_).has_value(), keep) << limit;
     EXPECT_EQ(inj.long_route_skips(), keep ? 0 : 1);
     EXPECT_EQ(inj.unreachable_skips(), 0);
-    EXPECT_EQ(sim.navmesh().IsNavigable(wp), !keep);  // nothing left behind when taken away
-    inj.Reset(sim);
+    EXPECT_EQ(sim_.navmesh().IsNavigable(wp_), !keep);  // nothing left behind when taken away
+    inj.Reset(sim_);
     EXPECT_EQ(inj.long_route_skips(), 0);
   }
   DynamicObstacleConfig bad = FiringAtEverySelection();
