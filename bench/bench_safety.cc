@@ -6,6 +6,7 @@
 
 #include "../tests/sensors/synthetic_depth.h"
 #include "safevln/agent/heatmap.h"
+#include "safevln/agent/scan_waypoints.h"
 #include "safevln/core/rng.h"
 #include "safevln/sensors/carmen_log.h"
 #include "safevln/sensors/depth_lidar.h"
@@ -117,6 +118,20 @@ void BM_CarmenScanToMask(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CarmenScanToMask)->Unit(benchmark::kMicrosecond);
+
+// What a robot runs per scan (`safevln lidar waypoints`): heatmap from the scan, mask, fusion,
+// NMS and the clearance of each waypoint. Arg = configuration-space clearance in cm.
+void BM_CarmenScanToWaypoints(benchmark::State& state) {
+  const auto& scans = IntelScans();
+  ScanWaypointConfig config;
+  config.mask.clearance_m = static_cast<float>(state.range(0)) / 100.0f;
+  size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(ProposeScanWaypoints(scans[i].scan, config));
+    i = (i + 1) % scans.size();
+  }
+}
+BENCHMARK(BM_CarmenScanToWaypoints)->Arg(0)->Arg(25)->Unit(benchmark::kMicrosecond);
 
 void BM_ReadCarmenLog(benchmark::State& state) {
   const std::string path =

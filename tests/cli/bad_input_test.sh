@@ -75,6 +75,17 @@ expect_error "cut.json" "$BIN" compare "$TMP/a.json" "$TMP/a.json" --dynamic-a "
 # An ensemble member that is not a model directory: named, and no ensemble is written.
 expect_error "$TMP/nomodel/planner.ckpt" "$BIN" train ensemble --members "$TMP/nomodel" --out "$TMP/ens"
 if [ -e "$TMP/ens/manifest.json" ]; then echo "FAIL: ensemble manifest written"; fail=1; fi
+# LiDAR waypoints: a malformed laser line names the file and the line; a log without laser
+# messages and bad values fail before anything is written.
+printf 'FLASER 3 1.0 2.0\n' > "$TMP/short.log"
+expect_error "short.log: line 1" "$BIN" lidar waypoints "$TMP/short.log" --out "$TMP/lw"
+printf 'ODOM 0 0 0 0 0 0 1.0 host 1.0\n' > "$TMP/odom.log"
+expect_error "odom.log: laser messages" "$BIN" lidar waypoints "$TMP/odom.log" --out "$TMP/lw"
+printf 'FLASER 3 1.0 2.0 1.5 0 0 0 0 0 0 1.0 host 1.0\n' > "$TMP/one.log"
+expect_error "--pictures" "$BIN" lidar waypoints "$TMP/one.log" --pictures 5 --out "$TMP/lw"
+expect_error "--delta" "$BIN" lidar waypoints "$TMP/one.log" --delta nan --out "$TMP/lw"
+expect_error "--robot-radius" "$BIN" lidar waypoints "$TMP/one.log" --robot-radius -1 --out "$TMP/lw"
+if [ -e "$TMP/lw" ]; then echo "FAIL: lidar waypoints wrote $TMP/lw"; fail=1; fi
 # No half-written outputs were left in the temp dir.
 if ls "$TMP" | grep -q '\.tmp\.'; then echo "FAIL: temp files left"; fail=1; fi
 exit $fail

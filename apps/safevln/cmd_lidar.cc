@@ -1,0 +1,308 @@
+// safevln lidar waypoints LOG: safe waypoints from every scan of a real CARMEN log (the
+// collision-avoidance half of Safe-VLN on a robot: scans in, waypoints out), with CSVs, a JSON
+// summary and pictures.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "command_registry.h"
+#include "run_manifest.h"
+#include "safevln/agent/scan_waypoints.h"
+#include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
+#include "safevln/core/progress.h"
+#include "safevln/eval/point_index.h"
+#include "safevln/eval/scan_figures.h"
+#include "safevln/sensors/carmen_log.h"
+
+namespace safevln::cli {
+namespace {
+
+struct LidarWaypointOptions {
+  std::string log;
+  std::string out = "out/lidar_waypoints";
+  float delta = 1e-4f;
+  float mask_clearance_m = 0.0f;
+  float margin_m = 0.5f;
+  float robot_radius_m = 0.1f;
+  size_t max_scans = 0;
+  std::vector<size_t> pictures;
+  bool json = false;
+  bool progress = true;
+  std::string command_line;
+};
+
+void RequireNonNegative(float v, const char* flag) {
+  if (!(v >= 0.0f) || !std::isfinite(v)) throw ConfigError(flag, "must be a finite number >= 0");
+}
+
+ScanWaypointConfig MakeConfig(const LidarWaypointOptions& o) {
+  RequireNonNegative(o.delta, "--delta");
+  RequireNonNegative(o.mask_clearance_m, "--mask-clearance");
+  RequireNonNegative(o.margin_m, "--margin");
+  RequireNonNegative(o.robot_radius_m, "--robot-radius");
+  ScanWaypointConfig c;
+  c.delta = o.delta;
+  c.mask.clearance_m = o.mask_clearance_m;
+  c.geometric.margin_m = o.margin_m;
+  c.Validate();
+  return c;
+}
+
+struct ScanRecord {
+  const CarmenLaser* laser = nullptr;
+  ScanWaypoints proposal;
+  double propose_us = 0.0;
+  // Per waypoint: distance to the nearest hit of ANY scan of the log (the map the other scans
+  // saw), +inf beyond kLogClearanceCellM.
+  std::vector<float> log_clearance_m;
+};
+
+constexpr float kLogClearanceCellM = 0.5f;
+
+std::string Num(double v) {
+  if (!std::isfinite(v)) return "";
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.6g", v);
+  return buf;
+}
+
+std::string TimeOf(const CarmenLaser& l) { return l.scan.time ? Num(*l.scan.time) : ""; }
+
+std::string WaypointsCsv(const std::vector<ScanRecord>& records) {
+  std::ostringstream s;
+  s << "scan,line,time_s,k,heading_bin,range_bin,rel_heading_rad,distance_m,forward_m,left_m,"
+       "world_x_m,world_y_m,world_theta_rad,score,clearance_m,log_clearance_m,in_mask\n";
+  for (size_t i = 0; i < records.size(); ++i) {
+    const CarmenLaser& l = *records[i].laser;
+    const auto& ws = records[i].proposal.waypoints;
+    for (size_t k = 0; k < ws.size(); ++k) {
+      const ScanWaypoint& w = ws[k];
+      const Pose2D p = ToWorld(l.laser_pose, w.forward_m, w.left_m);
+      s << i << ',' << l.line << ',' << TimeOf(l) << ',' << k << ',' << w.heading_bin << ','
+        << w.range_bin << ',' << Num(w.rel_heading_rad) << ',' << Num(w.distance_m) << ','
+        << Num(w.forward_m) << ',' << Num(w.left_m) << ',' << Num(p.x) << ',' << Num(p.y) << ','
+        << Num(p.theta) << ',' << Num(w.score) << ',' << Num(w.clearance_m) << ','
+        << Num(records[i].log_clearance_m[k]) << ',' << (w.in_mask ? 1 : 0) << '\n';
+    }
+  }
+  return s.str();
+}
+
+float MinClearance(const ScanWaypoints& p) {
+  float m = INFINITY;
+  for (const ScanWaypoint& w : p.waypoints) m = std::min(m, w.clearance_m);
+  return m;
+}
+
+std::string ScansCsv(const std::vector<ScanRecord>& records) {
+  std::ostringstream s;
+  s << "scan,line,time_s,pose_x_m,pose_y_m,pose_theta_rad,covered_rows,p_o,waypoints,"
+       "min_clearance_m,propose_us\n";
+  for (size_t i = 0; i < records.size(); ++i) {
+    const CarmenLaser& l = *records[i].laser;
+    const ScanWaypoints& p = records[i].proposal;
+    s << i << ',' << l.line << ',' << TimeOf(l) << ',' << Num(l.laser_pose.x) << ','
+      << Num(l.laser_pose.y) << ',' << Num(l.laser_pose.theta) << ',' << p.covered_rows << ','
+      << Num(p.occupied_proportion) << ',' << p.waypoints.size() << ',' << Num(MinClearance(p))
+      << ',' << Num(records[i].propose_us) << '\n';
+  }
+  return s.str();
+}
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+nlohmann::json Summary(const LidarWaypointOptions& o, const std::vector<ScanRecord>& records) {
+  size_t with = 0, total = 0, in_mask = 0, close = 0, close_log = 0;
+  double p_o = 0.0;
+  float min_clearance = INFINITY;
+  std::vector<double> us;
+  for (const ScanRecord& r : records) {
+    const auto& ws = r.proposal.waypoints;
+    with += ws.empty() ? 0 : 1;
+    total += ws.size();
+    p_o += r.proposal.occupied_proportion;
+    us.push_back(r.propose_us);
+    for (const float c : r.log_clearance_m) close_log += c < o.robot_radius_m ? 1 : 0;
+    for (const ScanWaypoint& w : ws) {
+      in_mask += w.in_mask ? 1 : 0;
+      close += w.clearance_m < o.robot_radius_m ? 1 : 0;
+      min_clearance = std::min(min_clearance, w.clearance_m);
+    }
+  }
+  const double n = std::max<size_t>(1, records.size());
+  auto finite_or_null = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; };
+  return {{"command", o.command_line},
+          {"git_commit", GitCommit()},
+          {"log", o.log},
+          {"config",
+           {{"delta", o.delta},
+            {"mask_clearance_m", o.mask_clearance_m},
+            {"margin_m", o.margin_m},
+            {"robot_radius_m", o.robot_radius_m},
+            {"max_scans", o.max_scans},
+            {"heatmap", "geometric (free range per heading from the scan)"}}},
+          {"scans", records.size()},
+          {"scans_with_waypoints", with},
+          {"waypoints", total},
+          {"waypoints_per_scan", total / n},
+          {"mean_p_o", p_o / n},
+          {"waypoints_in_mask", in_mask},
+          {"waypoints_closer_than_robot_radius", close},
+          {"waypoints_closer_than_robot_radius_to_any_scan", close_log},
+          {"min_clearance_m", finite_or_null(min_clearance)},
+          {"propose_us_median", finite_or_null(Quantile(us, 0.5))},
+          {"propose_us_p95", finite_or_null(Quantile(us, 0.95))}};
+}
+
+std::vector<ScanRecord> ProposeAll(const std::vector<CarmenLaser>& lasers,
+                                   const ScanWaypointConfig& config, bool progress) {
+  std::vector<ScanRecord> records(lasers.size());
+  ProgressBar bar("scans", lasers.size(), progress);
+  for (size_t i = 0; i < lasers.size(); ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    records[i].proposal = ProposeScanWaypoints(lasers[i].scan, config);
+    records[i].propose_us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+    records[i].laser = &lasers[i];
+    bar.Advance();
+  }
+  bar.Finish();
+  return records;
+}
+
+std::vector<LoggedWaypoints> WorldPoints(const std::vector<ScanRecord>& records) {
+  std::vector<LoggedWaypoints> out;
+  for (const ScanRecord& r : records) {
+    LoggedWaypoints l;
+    l.pose = r.laser->laser_pose;
+    for (const Vec2f& h : ScanHitPoints(r.laser->scan)) {
+      const Pose2D p = ToWorld(l.pose, h.x(), h.y());
+      l.hits_world.emplace_back(p.x, p.y);
+    }
+    for (const ScanWaypoint& w : r.proposal.waypoints) {
+      const Pose2D p = ToWorld(l.pose, w.forward_m, w.left_m);
+      l.waypoints_world.emplace_back(p.x, p.y);
+    }
+    out.push_back(std::move(l));
+  }
+  return out;
+}
+
+void AddLogClearance(const std::vector<LoggedWaypoints>& world, std::vector<ScanRecord>* records) {
+  std::vector<Vec2f> all_hits;
+  for (const LoggedWaypoints& l : world) {
+    all_hits.insert(all_hits.end(), l.hits_world.begin(), l.hits_world.end());
+  }
+  const PointIndex2D index(all_hits, kLogClearanceCellM);
+  for (size_t i = 0; i < records->size(); ++i) {
+    for (const Vec2f& w : world[i].waypoints_world) {
+      (*records)[i].log_clearance_m.push_back(index.NearestWithinCell(w));
+    }
+  }
+}
+
+void PrintTable(const nlohmann::json& s, const std::string& out) {
+  std::printf(
+      "| scans | with waypoints | waypoints / scan | mean p_o | in mask | "
+      "clearance < robot radius (this scan / any scan) | min clearance m | median us / scan |\n"
+      "|---|---|---|---|---|---|---|---|\n");
+  auto num = [](const nlohmann::json& j) { return j.is_null() ? NAN : j.get<double>(); };
+  std::printf("| %zu | %zu | %.2f | %.3f | %zu | %zu / %zu | %.3f | %.1f |\n",
+              s["scans"].get<size_t>(), s["scans_with_waypoints"].get<size_t>(),
+              s["waypoints_per_scan"].get<double>(), s["mean_p_o"].get<double>(),
+              s["waypoints_in_mask"].get<size_t>(),
+              s["waypoints_closer_than_robot_radius"].get<size_t>(),
+              s["waypoints_closer_than_robot_radius_to_any_scan"].get<size_t>(),
+              num(s["min_clearance_m"]), num(s["propose_us_median"]));
+  std::printf("wrote %s/{waypoints.csv, scans.csv, summary.json, map.png, scan_<i>.png}\n",
+              out.c_str());
+}
+
+void RunLidarWaypoints(LidarWaypointOptions o) {
+  const ScanWaypointConfig config = MakeConfig(o);
+  std::vector<CarmenLaser> lasers = ReadCarmenLog(o.log);
+  if (lasers.empty())
+    throw InputError(o.log, "laser messages", "none found (expected FLASER or ROBOTLASER1 lines)");
+  if (o.max_scans > 0 && lasers.size() > o.max_scans) lasers.resize(o.max_scans);
+  if (o.pictures.empty()) o.pictures = {0, lasers.size() / 2};
+  for (const size_t i : o.pictures) {
+    if (i >= lasers.size()) {
+      throw ConfigError("--pictures", "scan " + std::to_string(i) + " is beyond the last scan (" +
+                                          std::to_string(lasers.size() - 1) + ")");
+    }
+  }
+  std::vector<ScanRecord> records = ProposeAll(lasers, config, o.progress && !o.json);
+  const std::vector<LoggedWaypoints> world = WorldPoints(records);
+  AddLogClearance(world, &records);
+  MakeDirs(o.out);
+  for (const size_t i : o.pictures) {
+    WritePng(o.out + "/scan_" + std::to_string(i) + ".png",
+             DrawScanWaypoints(lasers[i].scan, records[i].proposal));
+  }
+  WritePng(o.out + "/map.png", DrawLogMap(world));
+  WriteFileAtomic(o.out + "/waypoints.csv", WaypointsCsv(records));
+  WriteFileAtomic(o.out + "/scans.csv", ScansCsv(records));
+  const nlohmann::json summary = Summary(o, records);
+  WriteJsonFile(o.out + "/summary.json", summary);  // last: its presence marks a complete run
+  if (o.json) {
+    std::printf("%s\n", summary.dump().c_str());
+  } else {
+    PrintTable(summary, o.out);
+  }
+}
+
+void AddLidarCommands(CLI::App& app) {
+  auto* lidar =
+      app.add_subcommand("lidar", "Real LiDAR scans: Safe-VLN's occupancy mask and safe waypoints");
+  lidar->require_subcommand(1);
+  auto o = std::make_shared<LidarWaypointOptions>();
+  auto* w = lidar->add_subcommand(
+      "waypoints",
+      "Safe waypoints for every scan of a CARMEN log (FLASER / ROBOTLASER1, .log or .log.gz): "
+      "a heatmap from the scan's free ranges, the occupancy mask, H* = norm(H + delta M), NMS; "
+      "writes waypoints.csv (sensor and world frame), scans.csv, summary.json and PNGs");
+  w->add_option("LOG", o->log, "CARMEN log file")->required()->check(CLI::ExistingFile);
+  w->add_option("--out", o->out, "Output directory")->capture_default_str();
+  w->add_option("--delta", o->delta,
+                "Mask weight delta in H* = norm(H + delta M); 1 = a hard mask (no waypoint in an "
+                "occupied cell)")
+      ->capture_default_str();
+  w->add_option("--mask-clearance", o->mask_clearance_m,
+                "Configuration-space mask: cells within this many metres of a hit are occupied "
+                "too (0 = the paper's mask)")
+      ->capture_default_str();
+  w->add_option("--margin", o->margin_m,
+                "Waypoints lie this far short of the free range of the most open directions (m)")
+      ->capture_default_str();
+  w->add_option("--robot-radius", o->robot_radius_m,
+                "Report waypoints closer than this to a scan hit (m)")
+      ->capture_default_str();
+  w->add_option("--max-scans", o->max_scans, "Only the first N scans (0 = all)")
+      ->capture_default_str();
+  w->add_option("--pictures", o->pictures, "Scan indices to draw (default: first and middle)")
+      ->delimiter(',');
+  w->add_flag("--json", o->json, "Print the summary as one JSON object");
+  w->add_flag("!--no-progress", o->progress, "No progress bar");
+  w->callback([o, w] {
+    o->command_line = CommandLine(w, "safevln lidar waypoints");
+    RunLidarWaypoints(*o);
+  });
+}
+
+CommandRegistrar reg(62, AddLidarCommands);
+
+}  // namespace
+}  // namespace safevln::cli

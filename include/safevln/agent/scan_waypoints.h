@@ -1,0 +1,59 @@
+// Safe waypoints from one planar range scan, with no camera: what a robot with a real LiDAR
+// runs. The scan's free range per heading row gives the geometric predictor's heatmap H; the
+// same scan gives the Safe-VLN occupancy mask M; then H* = norm(H + delta * M) and ETPNav's
+// NMS. Candidates are returned in the agent frame of the mask (x forward, y left, metres; the
+// sensor frame when MaskConfig::sensor_yaw_offset_rad = 0), so they do not depend on the
+// simulator's axes; ToWorld places them with the pose (CARMEN frame: z up, theta CCW).
+#pragma once
+
+#include <vector>
+
+#include "safevln/agent/heatmap.h"
+#include "safevln/agent/waypoint_source.h"
+#include "safevln/sensors/carmen_log.h"
+#include "safevln/sensors/laser_scan.h"
+#include "safevln/sensors/occupancy_mask.h"
+
+namespace safevln {
+
+struct ScanWaypointConfig {
+  MaskConfig mask;      // clearance_m = 0 is the paper's mask
+  float delta = 1e-4f;  // H* = norm(H + delta * M)
+  NmsConfig nms;
+  GeometricWaypointConfig geometric;
+  void Validate() const;  // throws ConfigError
+};
+
+struct ScanWaypoint {
+  int heading_bin = 0;
+  int range_bin = 0;
+  float rel_heading_rad = 0.0f;  // CCW from the sensor heading, (0, 2 pi]
+  float distance_m = 0.0f;
+  float forward_m = 0.0f;  // sensor frame
+  float left_m = 0.0f;
+  float score = 0.0f;        // H* at the pick
+  bool in_mask = false;      // the cell is occupied in M (only when the fusion fell back to H)
+  float clearance_m = 0.0f;  // distance to the nearest hit of the scan (+inf without hits)
+};
+
+struct ScanWaypoints {
+  PolarGrid mask;   // M
+  Heatmap heatmap;  // H
+  Heatmap fused;    // H*
+  std::vector<ScanWaypoint> waypoints;
+  float occupied_proportion = 0.0f;  // p_o of M
+  int covered_rows = 0;              // heading rows with at least one valid beam
+};
+
+ScanWaypoints ProposeScanWaypoints(const LaserScan& scan, const ScanWaypointConfig& config);
+
+// Hit points of the scan (x forward, y left of a frame rotated by yaw_offset_rad CCW from the
+// sensor, e.g. MaskConfig::sensor_yaw_offset_rad for the agent frame).
+std::vector<Vec2f> ScanHitPoints(const LaserScan& scan, float yaw_offset_rad = 0.0f);
+
+// The world pose of a waypoint given in the frame of `sensor` (x forward, y left): its position,
+// and theta = the heading from the sensor towards it (the robot's heading on arrival when it
+// drives straight there).
+Pose2D ToWorld(const Pose2D& sensor, float forward_m, float left_m);
+
+}  // namespace safevln

@@ -1,0 +1,88 @@
+#include "safevln/agent/scan_waypoints.h"
+
+#include <cmath>
+#include <limits>
+
+#include "safevln/core/error.h"
+
+namespace safevln {
+
+void ScanWaypointConfig::Validate() const {
+  nms.Validate();
+  geometric.Validate();
+  if (!(delta >= 0.0f) || !std::isfinite(delta)) {
+    throw ConfigError("scan_waypoints.delta", "must be a finite number >= 0");
+  }
+  if (!(mask.clearance_m >= 0.0f) || !std::isfinite(mask.clearance_m)) {
+    throw ConfigError("scan_waypoints.mask.clearance_m", "must be a finite number >= 0");
+  }
+}
+
+std::vector<Vec2f> ScanHitPoints(const LaserScan& scan, float yaw_offset_rad) {
+  std::vector<Vec2f> hits;
+  hits.reserve(scan.ranges.size());
+  for (size_t i = 0; i < scan.ranges.size(); ++i) {
+    if (ClassifyBeam(scan, i) != BeamKind::kHit) continue;
+    const double a = scan.AngleOf(i) + yaw_offset_rad;
+    hits.emplace_back(static_cast<float>(scan.ranges[i] * std::cos(a)),
+                      static_cast<float>(scan.ranges[i] * std::sin(a)));
+  }
+  return hits;
+}
+
+Pose2D ToWorld(const Pose2D& sensor, float forward_m, float left_m) {
+  const double c = std::cos(sensor.theta), s = std::sin(sensor.theta);
+  return {sensor.x + c * forward_m - s * left_m, sensor.y + s * forward_m + c * left_m,
+          sensor.theta + std::atan2(left_m, forward_m)};
+}
+
+namespace {
+
+float NearestHitDistance(const std::vector<Vec2f>& hits, const Vec2f& p) {
+  float best = std::numeric_limits<float>::infinity();
+  for (const Vec2f& h : hits) best = std::min(best, (h - p).norm());
+  return best;
+}
+
+// The geometric predictor's input: the free range of each row, 0 for rows the scanner did not
+// cover (no measurement, so no waypoint there, e.g. behind a 180 deg scanner).
+std::vector<float> FreeRangePerRow(const HeadingRanges& ranges, int* covered_rows) {
+  std::vector<float> free(PolarGrid::kNumHeadings, 0.0f);
+  *covered_rows = 0;
+  for (int a = 0; a < PolarGrid::kNumHeadings; ++a) {
+    if (!ranges.covered[a]) continue;
+    free[a] = ranges.range[a];
+    ++*covered_rows;
+  }
+  return free;
+}
+
+}  // namespace
+
+ScanWaypoints ProposeScanWaypoints(const LaserScan& scan, const ScanWaypointConfig& config) {
+  config.Validate();
+  ScanWaypoints out;
+  const HeadingRanges ranges = BinScanByHeading(scan, config.mask);
+  out.mask = MaskFromHeadingRanges(ranges, config.mask.clearance_m);
+  out.occupied_proportion = OccupiedProportion(out.mask);
+  const std::vector<float> free = FreeRangePerRow(ranges, &out.covered_rows);
+  out.heatmap = GeometricHeatmapPredictor(config.geometric).HeatmapFromRanges(free);
+  out.fused = FuseHeatmap(out.heatmap, out.mask, config.delta);
+  const std::vector<Vec2f> hits = ScanHitPoints(scan, config.mask.sensor_yaw_offset_rad);
+  for (const HeatmapPeak& peak : HeatmapNms(out.fused, config.nms)) {
+    ScanWaypoint w;
+    w.heading_bin = peak.heading_bin;
+    w.range_bin = peak.range_bin;
+    w.rel_heading_rad = HeadingBinToRelativeYaw(peak.heading_bin);
+    w.distance_m = RangeBinToDistance(peak.range_bin);
+    w.forward_m = w.distance_m * std::cos(w.rel_heading_rad);
+    w.left_m = w.distance_m * std::sin(w.rel_heading_rad);
+    w.score = peak.score;
+    w.in_mask = out.mask.at(peak.heading_bin, peak.range_bin) < 0.0f;
+    w.clearance_m = NearestHitDistance(hits, Vec2f(w.forward_m, w.left_m));
+    out.waypoints.push_back(w);
+  }
+  return out;
+}
+
+}  // namespace safevln

@@ -1,0 +1,104 @@
+#include "safevln/eval/scan_figures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "safevln/eval/topdown.h"
+
+namespace safevln {
+namespace {
+
+constexpr uint8_t kHit[3] = {0, 0, 0};
+constexpr uint8_t kWallGrey[3] = {120, 120, 120};
+constexpr uint8_t kFree[3] = {40, 170, 60};
+constexpr uint8_t kInMask[3] = {240, 140, 0};
+constexpr uint8_t kRobot[3] = {30, 80, 220};
+
+// Agent frame (x forward, y left) -> the picture's plane (forward up, left to the left).
+Vec3f AgentToPicture(float forward_m, float left_m) { return Vec3f(-left_m, 0.0f, -forward_m); }
+// World frame (x right, y up) -> the picture's plane.
+Vec3f WorldToPicture(const Vec2f& p) { return Vec3f(p.x(), 0.0f, -p.y()); }
+
+TopDownMap BlankMap(float half_width_m, float metres_per_pixel) {
+  const int size = static_cast<int>(std::ceil(2.0f * half_width_m / metres_per_pixel));
+  TopDownMap map;
+  map.image = ImageU8(size, size, 3, 255);
+  map.x0 = -half_width_m;
+  map.z0 = -half_width_m;
+  map.metres_per_pixel = metres_per_pixel;
+  return map;
+}
+
+void ShadeMaskedCells(const ScanWaypoints& proposal, TopDownMap* map) {
+  const float max_m = PolarGrid::RangeOfColumn(PolarGrid::kNumRanges - 1) + 0.125f;
+  for (int y = 0; y < map->image.height; ++y) {
+    for (int x = 0; x < map->image.width; ++x) {
+      const float left = -(map->x0 + (x + 0.5f) * map->metres_per_pixel);
+      const float forward = -(map->z0 + (y + 0.5f) * map->metres_per_pixel);
+      const float r = std::hypot(forward, left);
+      if (r < 0.125f || r >= max_m) continue;
+      const int row = HeadingRowOfClockwiseAngle(-std::atan2(left, forward));
+      const int col = std::clamp(static_cast<int>(std::lround(r / PolarGrid::kRangeStepM)) - 1, 0,
+                                 PolarGrid::kNumRanges - 1);
+      if (proposal.mask.at(row, col) >= 0.0f) continue;
+      map->image.at(x, y, 0) = 250;
+      map->image.at(x, y, 1) = 200;
+      map->image.at(x, y, 2) = 200;
+    }
+  }
+}
+
+}  // namespace
+
+ImageU8 DrawScanWaypoints(const LaserScan& scan, const ScanWaypoints& proposal,
+                          float yaw_offset_rad, float metres_per_pixel) {
+  TopDownMap map = BlankMap(3.5f, metres_per_pixel);
+  ShadeMaskedCells(proposal, &map);
+  for (const Vec2f& h : ScanHitPoints(scan, yaw_offset_rad)) {
+    DrawDisc(map, AgentToPicture(h.x(), h.y()), 1.5f, kHit);
+  }
+  for (const ScanWaypoint& w : proposal.waypoints) {
+    DrawPolyline(map, {AgentToPicture(0, 0), AgentToPicture(w.forward_m, w.left_m)},
+                 w.in_mask ? kInMask : kFree, 1);
+    DrawDisc(map, AgentToPicture(w.forward_m, w.left_m), 6.0f, w.in_mask ? kInMask : kFree);
+  }
+  DrawDisc(map, AgentToPicture(0, 0), 5.0f, kRobot);
+  DrawPolyline(map, {AgentToPicture(0, 0), AgentToPicture(0.3f, 0)}, kRobot, 3);
+  return map.image;
+}
+
+ImageU8 DrawLogMap(const std::vector<LoggedWaypoints>& log, float metres_per_pixel) {
+  float lo_x = std::numeric_limits<float>::infinity(), lo_y = lo_x, hi_x = -lo_x, hi_y = -lo_x;
+  auto grow = [&](const Vec2f& p) {
+    lo_x = std::min(lo_x, p.x()), hi_x = std::max(hi_x, p.x());
+    lo_y = std::min(lo_y, p.y()), hi_y = std::max(hi_y, p.y());
+  };
+  for (const LoggedWaypoints& s : log) {
+    grow(Vec2f(s.pose.x, s.pose.y));
+    for (const Vec2f& h : s.hits_world) grow(h);
+  }
+  if (!(lo_x <= hi_x)) return ImageU8(1, 1, 3, 255);
+  constexpr float kBorderM = 0.5f;
+  TopDownMap map;
+  map.metres_per_pixel = metres_per_pixel;
+  map.x0 = lo_x - kBorderM;
+  map.z0 = -hi_y - kBorderM;
+  map.image =
+      ImageU8(static_cast<int>(std::ceil((hi_x - lo_x + 2 * kBorderM) / metres_per_pixel)),
+              static_cast<int>(std::ceil((hi_y - lo_y + 2 * kBorderM) / metres_per_pixel)), 3, 255);
+  for (const LoggedWaypoints& s : log) {
+    for (const Vec2f& h : s.hits_world) DrawDisc(map, WorldToPicture(h), 0.5f, kWallGrey);
+  }
+  std::vector<Vec3f> trajectory;
+  for (const LoggedWaypoints& s : log) {
+    trajectory.push_back(WorldToPicture(Vec2f(s.pose.x, s.pose.y)));
+  }
+  DrawPolyline(map, trajectory, kRobot, 2);
+  for (const LoggedWaypoints& s : log) {
+    for (const Vec2f& w : s.waypoints_world) DrawDisc(map, WorldToPicture(w), 1.5f, kFree);
+  }
+  return map.image;
+}
+
+}  // namespace safevln
