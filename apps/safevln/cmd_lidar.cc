@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -61,11 +62,15 @@ struct ScanRecord {
   ScanWaypoints proposal;
   double propose_us = 0.0;
   // Per waypoint: distance to the nearest hit of ANY scan of the log (the map the other scans
-  // saw), +inf beyond kLogClearanceCellM.
+  // saw), +inf beyond LogClearanceCellM().
   std::vector<float> log_clearance_m;
 };
 
-constexpr float kLogClearanceCellM = 0.5f;
+// Log clearances are exact up to this distance (at least the reported robot radius).
+float LogClearanceCellM(float robot_radius_m) { return std::max(0.5f, robot_radius_m); }
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string Num(double v) {
   if (!std::isfinite(v)) return "";
@@ -97,7 +102,7 @@ std::string WaypointsCsv(const std::vector<ScanRecord>& records) {
 }
 
 float MinClearance(const ScanWaypoints& p) {
-  float m = INFINITY;
+  float m = kInf;
   for (const ScanWaypoint& w : p.waypoints) m = std::min(m, w.clearance_m);
   return m;
 }
@@ -118,7 +123,7 @@ std::string ScansCsv(const std::vector<ScanRecord>& records) {
 }
 
 double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
+  if (v.empty()) return kNaN;
   const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
   std::nth_element(v.begin(), v.begin() + k, v.end());
   return v[k];
@@ -127,7 +132,7 @@ double Quantile(std::vector<double> v, double q) {
 nlohmann::json Summary(const LidarWaypointOptions& o, const std::vector<ScanRecord>& records) {
   size_t with = 0, total = 0, in_mask = 0, close = 0, close_log = 0;
   double p_o = 0.0;
-  float min_clearance = INFINITY;
+  float min_clearance = kInf;
   std::vector<double> us;
   for (const ScanRecord& r : records) {
     const auto& ws = r.proposal.waypoints;
@@ -201,12 +206,13 @@ std::vector<LoggedWaypoints> WorldPoints(const std::vector<ScanRecord>& records)
   return out;
 }
 
-void AddLogClearance(const std::vector<LoggedWaypoints>& world, std::vector<ScanRecord>* records) {
+void AddLogClearance(const std::vector<LoggedWaypoints>& world, float cell_m,
+                     std::vector<ScanRecord>* records) {
   std::vector<Vec2f> all_hits;
   for (const LoggedWaypoints& l : world) {
     all_hits.insert(all_hits.end(), l.hits_world.begin(), l.hits_world.end());
   }
-  const PointIndex2D index(all_hits, kLogClearanceCellM);
+  const PointIndex2D index(all_hits, cell_m);
   for (size_t i = 0; i < records->size(); ++i) {
     for (const Vec2f& w : world[i].waypoints_world) {
       (*records)[i].log_clearance_m.push_back(index.NearestWithinCell(w));
@@ -219,7 +225,7 @@ void PrintTable(const nlohmann::json& s, const std::string& out) {
       "| scans | with waypoints | waypoints / scan | mean p_o | in mask | "
       "clearance < robot radius (this scan / any scan) | min clearance m | median us / scan |\n"
       "|---|---|---|---|---|---|---|---|\n");
-  auto num = [](const nlohmann::json& j) { return j.is_null() ? NAN : j.get<double>(); };
+  auto num = [](const nlohmann::json& j) { return j.is_null() ? kNaN : j.get<double>(); };
   std::printf("| %zu | %zu | %.2f | %.3f | %zu | %zu / %zu | %.3f | %.1f |\n",
               s["scans"].get<size_t>(), s["scans_with_waypoints"].get<size_t>(),
               s["waypoints_per_scan"].get<double>(), s["mean_p_o"].get<double>(),
@@ -231,12 +237,24 @@ void PrintTable(const nlohmann::json& s, const std::string& out) {
               out.c_str());
 }
 
+// World positions are drawn and indexed, so a NaN or absurd pose must stop the run here.
+void RequireFinitePoses(const std::string& path, const std::vector<CarmenLaser>& lasers) {
+  constexpr double kMaxAbsM = 1e6;
+  for (const CarmenLaser& l : lasers) {
+    const Pose2D& p = l.laser_pose;
+    if (std::isfinite(p.theta) && std::abs(p.x) < kMaxAbsM && std::abs(p.y) < kMaxAbsM) continue;
+    throw InputError(path, "line " + std::to_string(l.line) + ": laser pose",
+                     "x, y must be finite and within 1e6 m, theta finite");
+  }
+}
+
 void RunLidarWaypoints(LidarWaypointOptions o) {
   const ScanWaypointConfig config = MakeConfig(o);
   std::vector<CarmenLaser> lasers = ReadCarmenLog(o.log);
   if (lasers.empty())
     throw InputError(o.log, "laser messages", "none found (expected FLASER or ROBOTLASER1 lines)");
   if (o.max_scans > 0 && lasers.size() > o.max_scans) lasers.resize(o.max_scans);
+  RequireFinitePoses(o.log, lasers);
   if (o.pictures.empty()) o.pictures = {0, lasers.size() / 2};
   for (const size_t i : o.pictures) {
     if (i >= lasers.size()) {
@@ -246,8 +264,10 @@ void RunLidarWaypoints(LidarWaypointOptions o) {
   }
   std::vector<ScanRecord> records = ProposeAll(lasers, config, o.progress && !o.json);
   const std::vector<LoggedWaypoints> world = WorldPoints(records);
-  AddLogClearance(world, &records);
+  AddLogClearance(world, LogClearanceCellM(o.robot_radius_m), &records);
   MakeDirs(o.out);
+  // A rerun into the same directory must not leave the old summary beside new files.
+  std::remove((o.out + "/summary.json").c_str());
   for (const size_t i : o.pictures) {
     WritePng(o.out + "/scan_" + std::to_string(i) + ".png",
              DrawScanWaypoints(lasers[i].scan, records[i].proposal));

@@ -21,7 +21,7 @@ std::string CommandLine(const CLI::App* c, const std::string& prefix) {
   for (const CLI::Option* o : c->get_options()) {
     if (o->count() == 0 || o->get_name() == "--help") continue;
     if (o->nonpositional()) s += " " + o->get_name();  // positionals: the value only
-    if (o->get_type_size() == 0) continue;  // a flag: its name says it all
+    if (o->get_expected_max() == 0) continue;          // a flag: its name says it all
     for (const auto& r : o->results()) s += " " + r;
   }
   return s;

@@ -1,5 +1,6 @@
 #include "safevln/agent/scan_waypoints.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -15,6 +16,9 @@ void ScanWaypointConfig::Validate() const {
   }
   if (!(mask.clearance_m >= 0.0f) || !std::isfinite(mask.clearance_m)) {
     throw ConfigError("scan_waypoints.mask.clearance_m", "must be a finite number >= 0");
+  }
+  if (!std::isfinite(mask.sensor_yaw_offset_rad)) {
+    throw ConfigError("scan_waypoints.mask.sensor_yaw_offset_rad", "must be finite");
   }
 }
 
@@ -33,7 +37,7 @@ std::vector<Vec2f> ScanHitPoints(const LaserScan& scan, float yaw_offset_rad) {
 Pose2D ToWorld(const Pose2D& sensor, float forward_m, float left_m) {
   const double c = std::cos(sensor.theta), s = std::sin(sensor.theta);
   return {sensor.x + c * forward_m - s * left_m, sensor.y + s * forward_m + c * left_m,
-          sensor.theta + std::atan2(left_m, forward_m)};
+          WrapAngle(sensor.theta + std::atan2(left_m, forward_m))};
 }
 
 namespace {
@@ -45,13 +49,15 @@ float NearestHitDistance(const std::vector<Vec2f>& hits, const Vec2f& p) {
 }
 
 // The geometric predictor's input: the free range of each row, 0 for rows the scanner did not
-// cover (no measurement, so no waypoint there, e.g. behind a 180 deg scanner).
-std::vector<float> FreeRangePerRow(const HeadingRanges& ranges, int* covered_rows) {
+// cover (no measurement, so no waypoint there, e.g. behind a 180 deg scanner). A row that saw
+// no return is free only up to the scanner's range_max.
+std::vector<float> FreeRangePerRow(const HeadingRanges& ranges, float range_max_m,
+                                   int* covered_rows) {
   std::vector<float> free(PolarGrid::kNumHeadings, 0.0f);
   *covered_rows = 0;
   for (int a = 0; a < PolarGrid::kNumHeadings; ++a) {
     if (!ranges.covered[a]) continue;
-    free[a] = ranges.range[a];
+    free[a] = std::min(ranges.range[a], range_max_m);
     ++*covered_rows;
   }
   return free;
@@ -62,10 +68,11 @@ std::vector<float> FreeRangePerRow(const HeadingRanges& ranges, int* covered_row
 ScanWaypoints ProposeScanWaypoints(const LaserScan& scan, const ScanWaypointConfig& config) {
   config.Validate();
   ScanWaypoints out;
+  out.yaw_offset_rad = config.mask.sensor_yaw_offset_rad;
   const HeadingRanges ranges = BinScanByHeading(scan, config.mask);
   out.mask = MaskFromHeadingRanges(ranges, config.mask.clearance_m);
   out.occupied_proportion = OccupiedProportion(out.mask);
-  const std::vector<float> free = FreeRangePerRow(ranges, &out.covered_rows);
+  const std::vector<float> free = FreeRangePerRow(ranges, scan.range_max, &out.covered_rows);
   out.heatmap = GeometricHeatmapPredictor(config.geometric).HeatmapFromRanges(free);
   out.fused = FuseHeatmap(out.heatmap, out.mask, config.delta);
   const std::vector<Vec2f> hits = ScanHitPoints(scan, config.mask.sensor_yaw_offset_rad);

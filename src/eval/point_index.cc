@@ -1,5 +1,6 @@
 #include "safevln/eval/point_index.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -9,7 +10,10 @@ namespace safevln {
 
 PointIndex2D::PointIndex2D(const std::vector<Vec2f>& points, float cell_m) : cell_m_(cell_m) {
   SAFEVLN_CHECK(cell_m > 0.0f);
-  for (const Vec2f& p : points) cells_[Key(CellOf(p.x()), CellOf(p.y()))].push_back(p);
+  for (const Vec2f& p : points) {
+    SAFEVLN_CHECK(std::isfinite(p.x()) && std::isfinite(p.y()));
+    cells_[Key(CellOf(p.x()), CellOf(p.y()))].push_back(p);
+  }
 }
 
 int64_t PointIndex2D::CellOf(float v) const {
@@ -17,6 +21,7 @@ int64_t PointIndex2D::CellOf(float v) const {
 }
 
 float PointIndex2D::NearestWithinCell(const Vec2f& p) const {
+  SAFEVLN_CHECK(std::isfinite(p.x()) && std::isfinite(p.y()));
   float best = std::numeric_limits<float>::infinity();
   const int64_t ci = CellOf(p.x()), cj = CellOf(p.y());
   // A point within cell_m lies in the 3 x 3 cells around p's cell.

@@ -52,10 +52,10 @@ void ShadeMaskedCells(const ScanWaypoints& proposal, TopDownMap* map) {
 }  // namespace
 
 ImageU8 DrawScanWaypoints(const LaserScan& scan, const ScanWaypoints& proposal,
-                          float yaw_offset_rad, float metres_per_pixel) {
+                          float metres_per_pixel) {
   TopDownMap map = BlankMap(3.5f, metres_per_pixel);
   ShadeMaskedCells(proposal, &map);
-  for (const Vec2f& h : ScanHitPoints(scan, yaw_offset_rad)) {
+  for (const Vec2f& h : ScanHitPoints(scan, proposal.yaw_offset_rad)) {
     DrawDisc(map, AgentToPicture(h.x(), h.y()), 1.5f, kHit);
   }
   for (const ScanWaypoint& w : proposal.waypoints) {
@@ -68,7 +68,8 @@ ImageU8 DrawScanWaypoints(const LaserScan& scan, const ScanWaypoints& proposal,
   return map.image;
 }
 
-ImageU8 DrawLogMap(const std::vector<LoggedWaypoints>& log, float metres_per_pixel) {
+ImageU8 DrawLogMap(const std::vector<LoggedWaypoints>& log, float metres_per_pixel,
+                   int max_side_px) {
   float lo_x = std::numeric_limits<float>::infinity(), lo_y = lo_x, hi_x = -lo_x, hi_y = -lo_x;
   auto grow = [&](const Vec2f& p) {
     lo_x = std::min(lo_x, p.x()), hi_x = std::max(hi_x, p.x());
@@ -77,9 +78,12 @@ ImageU8 DrawLogMap(const std::vector<LoggedWaypoints>& log, float metres_per_pix
   for (const LoggedWaypoints& s : log) {
     grow(Vec2f(s.pose.x, s.pose.y));
     for (const Vec2f& h : s.hits_world) grow(h);
+    for (const Vec2f& w : s.waypoints_world) grow(w);
   }
   if (!(lo_x <= hi_x)) return ImageU8(1, 1, 3, 255);
   constexpr float kBorderM = 0.5f;
+  const float side_m = std::max(hi_x - lo_x, hi_y - lo_y) + 2 * kBorderM;
+  metres_per_pixel = std::max(metres_per_pixel, side_m / static_cast<float>(max_side_px));
   TopDownMap map;
   map.metres_per_pixel = metres_per_pixel;
   map.x0 = lo_x - kBorderM;

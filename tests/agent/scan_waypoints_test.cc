@@ -32,7 +32,8 @@ LaserScan FullScan(const std::function<float(double)>& range_at) {
 double Wrap(double a) { return std::fmod(std::fmod(a, 2 * kPi) + 2 * kPi, 2 * kPi); }
 
 TEST(ScanWaypoints, TheOnlyOpeningToTheLeftGetsEveryWaypoint) {
-  // Walls 0.6 m away everywhere except a 60 deg gap centred 90 deg to the LEFT (CCW).
+  // Walls 0.6 m away everywhere except a 60 deg gap centred 90 deg to the LEFT (CCW), where the
+  // 3 m scanner sees nothing.
   const LaserScan scan = FullScan([](double a) {
     const double w = Wrap(a);
     return (w > 60 * kDeg && w < 120 * kDeg) ? INFINITY : 0.6f;
@@ -41,19 +42,20 @@ TEST(ScanWaypoints, TheOnlyOpeningToTheLeftGetsEveryWaypoint) {
   ASSERT_FALSE(p.waypoints.empty());
   EXPECT_EQ(p.covered_rows, PolarGrid::kNumHeadings);
   for (const ScanWaypoint& w : p.waypoints) {
-    // A row is open when its +-4 row (12 deg) window lies in the gap: headings 72..108 deg CCW
-    // (bins are 3 deg wide, so up to 1.5 deg more). The geometric predictor puts the waypoint
-    // min(3.25 - 0.5, 3.0) = 2.75 m out; the 0.6 m walls leave 0.1 m < 0.5 m elsewhere.
-    const double heading_deg = Wrap(w.rel_heading_rad) / kDeg;
-    EXPECT_GE(heading_deg, 72.0 - 1.5);
-    EXPECT_LE(heading_deg, 108.0 + 1.5);
-    EXPECT_FLOAT_EQ(w.distance_m, 2.75f);
-    EXPECT_NEAR(w.left_m, 2.75 * std::sin(heading_deg * kDeg), 1e-5);
-    EXPECT_NEAR(w.forward_m, 2.75 * std::cos(heading_deg * kDeg), 1e-5);
-    EXPECT_GT(w.left_m, 2.5f);  // to the left, not the right
+    // A row is open when its +-4 row window lies in the gap: headings 72..108 deg CCW (bins are
+    // 3 deg wide, so up to 1.5 deg more). "No return" is free up to the scanner's 3 m, and the
+    // geometric predictor stops 0.5 m short: 2.5 m. The 0.6 m walls leave 0.1 m < 0.5 m.
+    const double direction_deg = std::atan2(w.left_m, w.forward_m) / kDeg;
+    EXPECT_GE(direction_deg, 72.0 - 1.5);
+    EXPECT_LE(direction_deg, 108.0 + 1.5);
+    EXPECT_NEAR(Wrap(w.rel_heading_rad) / kDeg, direction_deg, 1e-3);
+    EXPECT_FLOAT_EQ(w.distance_m, 2.5f);
+    EXPECT_NEAR(std::hypot(w.forward_m, w.left_m), 2.5, 1e-5);
     EXPECT_FALSE(w.in_mask);
-    // The nearest wall hit is a gap edge; its beams end 0.6 m out at 60 / 120 deg.
-    EXPECT_GT(w.clearance_m, 2.0f);
+    // The nearest wall hits are the gap's edges, 0.6 m out at 60 and 120 deg.
+    const double edge_deg = direction_deg < 90.0 ? 60.0 : 120.0;
+    const Vec2f edge(0.6f * std::cos(edge_deg * kDeg), 0.6f * std::sin(edge_deg * kDeg));
+    EXPECT_NEAR(w.clearance_m, (edge - Vec2f(w.forward_m, w.left_m)).norm(), 0.02);
   }
 }
 
@@ -84,7 +86,9 @@ TEST(ScanWaypoints, RealScansGiveWaypointsExactlyWhenASectorIsOpen) {
       ASSERT_FALSE(w.in_mask) << "line " << l.line;
       // 180 deg scanner: nothing behind, and the open window keeps waypoints off its edges.
       ASSERT_GT(w.forward_m, 0.0f) << "line " << l.line;
-      ASSERT_GE(w.clearance_m, 0.0f);
+      // NMS picks free cells of H*; only its last picks may come from a Gaussian tail.
+      ASSERT_GT(w.score, 0.0f) << "line " << l.line;
+      ASSERT_GT(w.clearance_m, 0.0f) << "line " << l.line;
     }
   }
   EXPECT_GT(open_scans, log.size() / 2);  // a lab with corridors: most views are open
@@ -117,10 +121,12 @@ TEST(ScanWaypoints, ToWorldRotatesCounterClockwiseAndTranslates) {
   EXPECT_NEAR(ahead.x, 1.0, 1e-6);
   EXPECT_NEAR(ahead.y, 3.0, 1e-6);
   EXPECT_NEAR(ahead.theta, kPi / 2, 1e-6);
+  // 3 rad + 90 deg leaves (-pi, pi] and wraps to 3 + pi / 2 - 2 pi.
+  EXPECT_NEAR(ToWorld({0.0, 0.0, 3.0}, 0.0f, 1.0f).theta, 3.0 + kPi / 2 - 2 * kPi, 1e-6);
   const Pose2D left = ToWorld(sensor, 0.0f, 1.0f);  // left of +y is -x
   EXPECT_NEAR(left.x, 0.0, 1e-6);
   EXPECT_NEAR(left.y, 2.0, 1e-6);
-  EXPECT_NEAR(left.theta, kPi, 1e-6);
+  EXPECT_NEAR(std::abs(left.theta), kPi, 1e-6);  // pi and -pi are one heading
 }
 
 TEST(ScanWaypoints, HitPointsFollowTheBeamAngles) {

@@ -2,3 +2,7 @@ add_test(NAME cli_bad_input
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_test.sh $<TARGET_FILE:safevln>
                  ${PROJECT_SOURCE_DIR}/../shared/data)
 set_tests_properties(cli_bad_input PROPERTIES LABELS fast)
+add_test(NAME cli_lidar_waypoints
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lidar_waypoints_test.sh $<TARGET_FILE:safevln>
+                 ${PROJECT_SOURCE_DIR}/../shared/data)
+set_tests_properties(cli_lidar_waypoints PROPERTIES LABELS fast)

@@ -85,6 +85,8 @@ printf 'FLASER 3 1.0 2.0 1.5 0 0 0 0 0 0 1.0 host 1.0\n' > "$TMP/one.log"
 expect_error "--pictures" "$BIN" lidar waypoints "$TMP/one.log" --pictures 5 --out "$TMP/lw"
 expect_error "--delta" "$BIN" lidar waypoints "$TMP/one.log" --delta nan --out "$TMP/lw"
 expect_error "--robot-radius" "$BIN" lidar waypoints "$TMP/one.log" --robot-radius -1 --out "$TMP/lw"
+printf 'FLASER 3 1.0 2.0 1.5 nan 0 0 0 0 0 1.0 host 1.0\n' > "$TMP/nanpose.log"
+expect_error "nanpose.log: line 1: laser pose" "$BIN" lidar waypoints "$TMP/nanpose.log" --out "$TMP/lw"
 if [ -e "$TMP/lw" ]; then echo "FAIL: lidar waypoints wrote $TMP/lw"; fail=1; fi
 # No half-written outputs were left in the temp dir.
 if ls "$TMP" | grep -q '\.tmp\.'; then echo "FAIL: temp files left"; fail=1; fi

@@ -27,12 +27,13 @@ struct ScanWaypointConfig {
 struct ScanWaypoint {
   int heading_bin = 0;
   int range_bin = 0;
-  float rel_heading_rad = 0.0f;  // CCW from the sensor heading, (0, 2 pi]
+  float rel_heading_rad = 0.0f;  // CCW from the agent heading, (0, 2 pi]
   float distance_m = 0.0f;
-  float forward_m = 0.0f;  // sensor frame
+  float forward_m = 0.0f;  // agent frame (x forward, y left)
   float left_m = 0.0f;
-  float score = 0.0f;        // H* at the pick
-  bool in_mask = false;      // the cell is occupied in M (only when the fusion fell back to H)
+  float score = 0.0f;  // H* at the pick
+  // The cell is occupied in M: H put more than delta there (or the fusion fell back to H).
+  bool in_mask = false;
   float clearance_m = 0.0f;  // distance to the nearest hit of the scan (+inf without hits)
 };
 
@@ -41,6 +42,7 @@ struct ScanWaypoints {
   Heatmap heatmap;  // H
   Heatmap fused;    // H*
   std::vector<ScanWaypoint> waypoints;
+  float yaw_offset_rad = 0.0f;       // MaskConfig::sensor_yaw_offset_rad the proposal was made with
   float occupied_proportion = 0.0f;  // p_o of M
   int covered_rows = 0;              // heading rows with at least one valid beam
 };
@@ -52,8 +54,8 @@ ScanWaypoints ProposeScanWaypoints(const LaserScan& scan, const ScanWaypointConf
 std::vector<Vec2f> ScanHitPoints(const LaserScan& scan, float yaw_offset_rad = 0.0f);
 
 // The world pose of a waypoint given in the frame of `sensor` (x forward, y left): its position,
-// and theta = the heading from the sensor towards it (the robot's heading on arrival when it
-// drives straight there).
+// and theta = the heading from the sensor towards it, in (-pi, pi] (the robot's heading on
+// arrival when it drives straight there).
 Pose2D ToWorld(const Pose2D& sensor, float forward_m, float left_m);
 
 }  // namespace safevln

@@ -12,7 +12,7 @@ namespace safevln {
 // One scan in its agent frame, forward up: the occupied cells of M shaded red, the scan's
 // hits in black, the waypoints as green discs (orange when in the mask), the robot in blue.
 ImageU8 DrawScanWaypoints(const LaserScan& scan, const ScanWaypoints& proposal,
-                          float yaw_offset_rad = 0.0f, float metres_per_pixel = 0.02f);
+                          float metres_per_pixel = 0.02f);
 
 struct LoggedWaypoints {
   Pose2D pose;  // the pose the scan was taken at
@@ -21,7 +21,9 @@ struct LoggedWaypoints {
 };
 
 // The whole log in its world frame (x right, y up): hits grey, the trajectory blue, the
-// waypoints green.
-ImageU8 DrawLogMap(const std::vector<LoggedWaypoints>& log, float metres_per_pixel = 0.05f);
+// waypoints green. metres_per_pixel grows when the log would need more than max_side_px.
+// Coordinates must be finite.
+ImageU8 DrawLogMap(const std::vector<LoggedWaypoints>& log, float metres_per_pixel = 0.05f,
+                   int max_side_px = 4000);
 
 }  // namespace safevln
