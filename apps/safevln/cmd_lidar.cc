@@ -3,7 +3,6 @@
 // summary and pictures.
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -18,7 +17,9 @@
 #include "safevln/agent/scan_waypoints.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/json_number.h"
 #include "safevln/core/progress.h"
+#include "safevln/eval/compare.h"
 #include "safevln/eval/point_index.h"
 #include "safevln/eval/scan_figures.h"
 #include "safevln/sensors/carmen_log.h"
@@ -61,6 +62,7 @@ struct ScanRecord {
   const CarmenLaser* laser = nullptr;
   ScanWaypoints proposal;
   double propose_us = 0.0;
+  std::vector<Pose2D> world;  // per waypoint: its pose in the log's world frame
   // Per waypoint: distance to the nearest hit of ANY scan of the log (the map the other scans
   // saw), +inf beyond LogClearanceCellM().
   std::vector<float> log_clearance_m;
@@ -90,7 +92,7 @@ std::string WaypointsCsv(const std::vector<ScanRecord>& records) {
     const auto& ws = records[i].proposal.waypoints;
     for (size_t k = 0; k < ws.size(); ++k) {
       const ScanWaypoint& w = ws[k];
-      const Pose2D p = ToWorld(l.laser_pose, w.forward_m, w.left_m);
+      const Pose2D& p = records[i].world[k];
       s << i << ',' << l.line << ',' << TimeOf(l) << ',' << k << ',' << w.heading_bin << ','
         << w.range_bin << ',' << Num(w.rel_heading_rad) << ',' << Num(w.distance_m) << ','
         << Num(w.forward_m) << ',' << Num(w.left_m) << ',' << Num(p.x) << ',' << Num(p.y) << ','
@@ -122,13 +124,6 @@ std::string ScansCsv(const std::vector<ScanRecord>& records) {
   return s.str();
 }
 
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return kNaN;
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
-  std::nth_element(v.begin(), v.begin() + k, v.end());
-  return v[k];
-}
-
 nlohmann::json Summary(const LidarWaypointOptions& o, const std::vector<ScanRecord>& records) {
   size_t with = 0, total = 0, in_mask = 0, close = 0, close_log = 0;
   double p_o = 0.0;
@@ -148,7 +143,6 @@ nlohmann::json Summary(const LidarWaypointOptions& o, const std::vector<ScanReco
     }
   }
   const double n = std::max<size_t>(1, records.size());
-  auto finite_or_null = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; };
   return {{"command", o.command_line},
           {"git_commit", GitCommit()},
           {"log", o.log},
@@ -167,9 +161,9 @@ nlohmann::json Summary(const LidarWaypointOptions& o, const std::vector<ScanReco
           {"waypoints_in_mask", in_mask},
           {"waypoints_closer_than_robot_radius", close},
           {"waypoints_closer_than_robot_radius_to_any_scan", close_log},
-          {"min_clearance_m", finite_or_null(min_clearance)},
-          {"propose_us_median", finite_or_null(Quantile(us, 0.5))},
-          {"propose_us_p95", finite_or_null(Quantile(us, 0.95))}};
+          {"min_clearance_m", FiniteOrNull(min_clearance)},
+          {"propose_us_median", Percentile(us, 0.5)},
+          {"propose_us_p95", Percentile(us, 0.95)}};
 }
 
 std::vector<ScanRecord> ProposeAll(const std::vector<CarmenLaser>& lasers,
@@ -177,10 +171,9 @@ std::vector<ScanRecord> ProposeAll(const std::vector<CarmenLaser>& lasers,
   std::vector<ScanRecord> records(lasers.size());
   ProgressBar bar("scans", lasers.size(), progress);
   for (size_t i = 0; i < lasers.size(); ++i) {
-    const auto start = std::chrono::steady_clock::now();
+    const Stopwatch watch;
     records[i].proposal = ProposeScanWaypoints(lasers[i].scan, config);
-    records[i].propose_us =
-        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+    records[i].propose_us = watch.Seconds() * 1e6;
     records[i].laser = &lasers[i];
     bar.Advance();
   }
@@ -188,18 +181,20 @@ std::vector<ScanRecord> ProposeAll(const std::vector<CarmenLaser>& lasers,
   return records;
 }
 
-std::vector<LoggedWaypoints> WorldPoints(const std::vector<ScanRecord>& records) {
+// Places every hit and waypoint in the log's world frame once; the CSV, the map and the log
+// clearances all read these.
+std::vector<LoggedWaypoints> PlaceInWorld(std::vector<ScanRecord>* records) {
   std::vector<LoggedWaypoints> out;
-  for (const ScanRecord& r : records) {
+  for (ScanRecord& r : *records) {
     LoggedWaypoints l;
     l.pose = r.laser->laser_pose;
-    for (const Vec2f& h : ScanHitPoints(r.laser->scan)) {
+    for (const Vec2f& h : r.proposal.hits) {
       const Pose2D p = ToWorld(l.pose, h.x(), h.y());
       l.hits_world.emplace_back(p.x, p.y);
     }
     for (const ScanWaypoint& w : r.proposal.waypoints) {
-      const Pose2D p = ToWorld(l.pose, w.forward_m, w.left_m);
-      l.waypoints_world.emplace_back(p.x, p.y);
+      r.world.push_back(ToWorld(l.pose, w.forward_m, w.left_m));
+      l.waypoints_world.emplace_back(r.world.back().x, r.world.back().y);
     }
     out.push_back(std::move(l));
   }
@@ -263,14 +258,13 @@ void RunLidarWaypoints(LidarWaypointOptions o) {
     }
   }
   std::vector<ScanRecord> records = ProposeAll(lasers, config, o.progress && !o.json);
-  const std::vector<LoggedWaypoints> world = WorldPoints(records);
+  const std::vector<LoggedWaypoints> world = PlaceInWorld(&records);
   AddLogClearance(world, LogClearanceCellM(o.robot_radius_m), &records);
   MakeDirs(o.out);
   // A rerun into the same directory must not leave the old summary beside new files.
   std::remove((o.out + "/summary.json").c_str());
   for (const size_t i : o.pictures) {
-    WritePng(o.out + "/scan_" + std::to_string(i) + ".png",
-             DrawScanWaypoints(lasers[i].scan, records[i].proposal));
+    WritePng(o.out + "/scan_" + std::to_string(i) + ".png", DrawScanWaypoints(records[i].proposal));
   }
   WritePng(o.out + "/map.png", DrawLogMap(world));
   WriteFileAtomic(o.out + "/waypoints.csv", WaypointsCsv(records));

@@ -4,6 +4,7 @@
 
 #include "safevln/agent/controller.h"
 #include "safevln/core/error.h"
+#include "safevln/core/json_number.h"
 
 namespace safevln {
 
@@ -22,12 +23,6 @@ void DynamicObstacleConfig::Validate() const {
     throw ConfigError("dynamic.max_route_increase_m", "must be >= 0 (infinity: no limit)");
   }
 }
-
-namespace {
-
-nlohmann::json FiniteOrNull(float v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
-
-}  // namespace
 
 void AddDynamicRouteStats(const std::vector<DynamicEvent>& events, nlohmann::json* stats) {
   nlohmann::json before = nlohmann::json::array(), increase = nlohmann::json::array(),

@@ -68,14 +68,13 @@ std::vector<float> FreeRangePerRow(const HeadingRanges& ranges, float range_max_
 ScanWaypoints ProposeScanWaypoints(const LaserScan& scan, const ScanWaypointConfig& config) {
   config.Validate();
   ScanWaypoints out;
-  out.yaw_offset_rad = config.mask.sensor_yaw_offset_rad;
   const HeadingRanges ranges = BinScanByHeading(scan, config.mask);
   out.mask = MaskFromHeadingRanges(ranges, config.mask.clearance_m);
   out.occupied_proportion = OccupiedProportion(out.mask);
   const std::vector<float> free = FreeRangePerRow(ranges, scan.range_max, &out.covered_rows);
   out.heatmap = GeometricHeatmapPredictor(config.geometric).HeatmapFromRanges(free);
   out.fused = FuseHeatmap(out.heatmap, out.mask, config.delta);
-  const std::vector<Vec2f> hits = ScanHitPoints(scan, config.mask.sensor_yaw_offset_rad);
+  out.hits = ScanHitPoints(scan, config.mask.sensor_yaw_offset_rad);
   for (const HeatmapPeak& peak : HeatmapNms(out.fused, config.nms)) {
     ScanWaypoint w;
     w.heading_bin = peak.heading_bin;
@@ -86,7 +85,7 @@ ScanWaypoints ProposeScanWaypoints(const LaserScan& scan, const ScanWaypointConf
     w.left_m = w.distance_m * std::sin(w.rel_heading_rad);
     w.score = peak.score;
     w.in_mask = out.mask.at(peak.heading_bin, peak.range_bin) < 0.0f;
-    w.clearance_m = NearestHitDistance(hits, Vec2f(w.forward_m, w.left_m));
+    w.clearance_m = NearestHitDistance(out.hits, Vec2f(w.forward_m, w.left_m));
     out.waypoints.push_back(w);
   }
   return out;

@@ -9,6 +9,7 @@
 
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
+#include "safevln/core/json_number.h"
 #include "safevln/core/rng.h"
 
 namespace safevln {
@@ -20,8 +21,8 @@ double Mean(const std::vector<double>& v) {
   return v.empty() ? 0 : s / static_cast<double>(v.size());
 }
 
-// Linear interpolation between order statistics; an infinite neighbour makes the result
-// infinite (no inf - inf).
+}  // namespace
+
 double Percentile(std::vector<double> v, double q) {
   SAFEVLN_CHECK(!v.empty());
   std::sort(v.begin(), v.end());
@@ -33,6 +34,8 @@ double Percentile(std::vector<double> v, double q) {
   if (std::isinf(v[hi])) return v[hi];
   return v[lo] + (v[hi] - v[lo]) * frac;
 }
+
+namespace {
 
 uint64_t MetricSeed(const CompareConfig& config, const std::string& metric) {
   return DeriveSeed(config.seed, std::hash<std::string>{}(metric)&0xffffffff);
@@ -321,7 +324,6 @@ std::string DropTable(const DropComparison& d, const std::string& name_a,
 }
 
 nlohmann::json DropJson(const DropComparison& d) {
-  auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
   const MetricComparison& m = d.drops;
   return {{"metric", d.metric},
           {"n", m.n},
@@ -334,8 +336,8 @@ nlohmann::json DropJson(const DropComparison& d) {
           {"diff", m.diff},
           {"diff_ci95", {m.ci_low, m.ci_high}},
           {"p_value", m.p_value},
-          {"ratio", num(d.ratio)},
-          {"ratio_ci95", {num(d.ratio_ci_low), num(d.ratio_ci_high)}},
+          {"ratio", FiniteOrNull(d.ratio)},
+          {"ratio_ci95", {FiniteOrNull(d.ratio_ci_low), FiniteOrNull(d.ratio_ci_high)}},
           {"ratio_ci95_unbounded", std::isinf(d.ratio_ci_high)},
           {"sources_a", SourcesJson(d.sources_a)},
           {"sources_b", SourcesJson(d.sources_b)},

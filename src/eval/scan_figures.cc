@@ -51,11 +51,10 @@ void ShadeMaskedCells(const ScanWaypoints& proposal, TopDownMap* map) {
 
 }  // namespace
 
-ImageU8 DrawScanWaypoints(const LaserScan& scan, const ScanWaypoints& proposal,
-                          float metres_per_pixel) {
+ImageU8 DrawScanWaypoints(const ScanWaypoints& proposal, float metres_per_pixel) {
   TopDownMap map = BlankMap(3.5f, metres_per_pixel);
   ShadeMaskedCells(proposal, &map);
-  for (const Vec2f& h : ScanHitPoints(scan, proposal.yaw_offset_rad)) {
+  for (const Vec2f& h : proposal.hits) {
     DrawDisc(map, AgentToPicture(h.x(), h.y()), 1.5f, kHit);
   }
   for (const ScanWaypoint& w : proposal.waypoints) {

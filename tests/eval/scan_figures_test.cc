@@ -25,14 +25,16 @@ TEST(ScanFigures, AHitToTheLeftIsDrawnLeftOfTheRobotAndAheadIsUp) {
   scan.range_min = 0.1f;
   scan.range_max = 10.0f;
   scan.ranges = {INFINITY, 2.0f};
-  ScanWaypoints none;
-  const ImageU8 left = DrawScanWaypoints(scan, none);
+  ScanWaypoints hits_only;
+  hits_only.hits = ScanHitPoints(scan);
+  const ImageU8 left = DrawScanWaypoints(hits_only);
   const int w = left.width, h = left.height;
   // The hit at (forward 0, left 2 m) lands 100 px left of the centre at 0.02 m per pixel.
   EXPECT_LT(MeanBrightness(left, w / 2 - 104, w / 2 - 96, h / 2 - 4, h / 2 + 4), 250.0);
   EXPECT_DOUBLE_EQ(MeanBrightness(left, w / 2 + 96, w / 2 + 104, h / 2 - 4, h / 2 + 4), 255.0);
   scan.ranges = {2.0f, INFINITY};  // now the hit is straight ahead: above the centre
-  const ImageU8 ahead = DrawScanWaypoints(scan, none);
+  hits_only.hits = ScanHitPoints(scan);
+  const ImageU8 ahead = DrawScanWaypoints(hits_only);
   EXPECT_LT(MeanBrightness(ahead, w / 2 - 4, w / 2 + 4, h / 2 - 104, h / 2 - 96), 250.0);
   EXPECT_DOUBLE_EQ(MeanBrightness(ahead, w / 2 - 4, w / 2 + 4, h / 2 + 96, h / 2 + 104), 255.0);
 }

@@ -42,7 +42,7 @@ struct ScanWaypoints {
   Heatmap heatmap;  // H
   Heatmap fused;    // H*
   std::vector<ScanWaypoint> waypoints;
-  float yaw_offset_rad = 0.0f;       // MaskConfig::sensor_yaw_offset_rad the proposal was made with
+  std::vector<Vec2f> hits;           // the scan's hits in the same frame (ScanHitPoints)
   float occupied_proportion = 0.0f;  // p_o of M
   int covered_rows = 0;              // heading rows with at least one valid beam
 };

@@ -25,6 +25,10 @@ struct MetricComparison {
   double p_value = 1;  // two-sided, sign-flip permutation test on the paired differences
 };
 
+// The q-quantile of v (q in [0, 1], v not empty): linear interpolation between order
+// statistics; an infinite neighbour makes the result infinite (no inf - inf).
+double Percentile(std::vector<double> v, double q);
+
 // Paired values -> comparison. Deterministic for a seed.
 MetricComparison ComparePaired(const std::string& metric, const std::vector<double>& a,
                                const std::vector<double>& b, const CompareConfig& config);

@@ -11,8 +11,7 @@ namespace safevln {
 
 // One scan in its agent frame, forward up: the occupied cells of M shaded red, the scan's
 // hits in black, the waypoints as green discs (orange when in the mask), the robot in blue.
-ImageU8 DrawScanWaypoints(const LaserScan& scan, const ScanWaypoints& proposal,
-                          float metres_per_pixel = 0.02f);
+ImageU8 DrawScanWaypoints(const ScanWaypoints& proposal, float metres_per_pixel = 0.02f);
 
 struct LoggedWaypoints {
   Pose2D pose;  // the pose the scan was taken at
