@@ -1,1 +1,2 @@
 safevln_test(core_test SOURCES core_test.cc DEPS safevln_core)
+safevln_test(output_path_test SOURCES output_path_test.cc DEPS safevln_core)
