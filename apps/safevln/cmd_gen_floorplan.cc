@@ -9,6 +9,7 @@
 
 #include "command_registry.h"
 #include "safevln/core/error.h"
+#include "safevln/core/output_path.h"
 #include "safevln/core/progress.h"
 #include "safevln/core/rng.h"
 #include "safevln/eval/topdown.h"
@@ -26,6 +27,7 @@ struct FloorPlanArgs {
   float resolution = 0.0f;
   float wall_height = 2.5f;
   std::string unknown = "void";
+  std::string outside = "auto";
   bool ceiling = false;
   std::string noise = "none";
   uint64_t seed = 0;
@@ -39,7 +41,10 @@ void Run(const FloorPlanArgs& a) {
   config.wall_height_m = a.wall_height;
   config.treat_unknown_as = ParseUnknownAs(a.unknown);
   config.ceiling = a.ceiling;
+  config.outside = ParseOutsideAs(a.outside);
   config.Validate();  // bad flags fail before the image is read
+  if (!a.out.empty()) CheckOutputWritable(a.out, OutputKind::kFile, "--out");
+  if (!a.png.empty()) CheckOutputWritable(a.png, OutputKind::kFile, "--png");
   const ReconNoiseConfig noise = ReconNoiseConfig::ForLevel(ParseReconNoiseLevel(a.noise));
 
   const ImageU8 image = LoadOccupancyImage(a.image);
@@ -67,8 +72,12 @@ void Run(const FloorPlanArgs& a) {
   const double px_area = static_cast<double>(a.resolution) * a.resolution;
   std::printf("%-18s %s (%d x %d px, %.3f m/px)\n", "image", a.image.c_str(), image.width,
               image.height, a.resolution);
-  std::printf("%-18s free %zu, occupied %zu, void %zu (unknown as %s)\n", "pixels",
-              stats.free_px, stats.occupied_px, stats.void_px, a.unknown.c_str());
+  std::printf("%-18s free %zu, occupied %zu, void %zu (unknown as %s)\n", "pixels", stats.free_px,
+              stats.occupied_px, stats.void_px, a.unknown.c_str());
+  std::printf(
+      "%-18s %zu free px connected to the border made void (--outside %s; %.1f %% of "
+      "the border is free)\n",
+      "outside", stats.outside_px, a.outside.c_str(), 100.0 * stats.border_free_fraction);
   std::printf("%-18s %zu wall boxes, %zu floor quads (%.1f ms)\n", "merged", stats.wall_boxes,
               stats.floor_rects, extrude_s * 1e3);
   if (!noise.IsIdentity()) {
@@ -93,8 +102,7 @@ void Run(const FloorPlanArgs& a) {
     const float mpp = std::max(0.02f, a.resolution);
     const TopDownMap map = RenderTopDown(scene, nav, b, mpp, 0.9f * a.wall_height);
     WritePng(a.png, map.image);
-    std::printf("%-18s %s (%d x %d)\n", "wrote", a.png.c_str(), map.image.width,
-                map.image.height);
+    std::printf("%-18s %s (%d x %d)\n", "wrote", a.png.c_str(), map.image.width, map.image.height);
   }
 }
 
@@ -111,6 +119,12 @@ const CommandRegistrar kRegistrar(56, [](CLI::App& app) {
   c->add_option("--wall-height", a->wall_height, "wall height (m)")->capture_default_str();
   c->add_option("--unknown", a->unknown, "unknown pixels become: wall, free or void")
       ->check(CLI::IsMember({"wall", "free", "void"}))
+      ->capture_default_str();
+  c->add_option("--outside", a->outside,
+                "free pixels connected to the image border (the outside of a building drawn "
+                "white) become: void (no floor, no episodes there), free (kept as floor), or "
+                "auto (void when at least half of the image border is free)")
+      ->check(CLI::IsMember({"auto", "void", "free"}))
       ->capture_default_str();
   c->add_flag("--ceiling", a->ceiling, "add a ceiling over the free pixels");
   c->add_option("--noise", a->noise, "reconstruction noise: none, low, medium, high")

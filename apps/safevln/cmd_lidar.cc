@@ -18,9 +18,11 @@
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/json_number.h"
+#include "safevln/core/number_text.h"
+#include "safevln/core/output_path.h"
+#include "safevln/core/point_index.h"
 #include "safevln/core/progress.h"
 #include "safevln/eval/compare.h"
-#include "safevln/eval/point_index.h"
 #include "safevln/eval/scan_figures.h"
 #include "safevln/sensors/carmen_log.h"
 
@@ -29,12 +31,13 @@ namespace {
 
 struct LidarWaypointOptions {
   std::string log;
-  std::string out = "out/lidar_waypoints";
+  std::string out;  // default: a free out/lidar_waypoints[-N]
   float delta = 1e-4f;
+  float min_score = ScanWaypointConfig().min_score;
   float mask_clearance_m = 0.0f;
   float margin_m = 0.5f;
   float robot_radius_m = 0.1f;
-  size_t max_scans = 0;
+  int64_t max_scans = 0;
   std::vector<size_t> pictures;
   bool json = false;
   bool progress = true;
@@ -50,8 +53,13 @@ ScanWaypointConfig MakeConfig(const LidarWaypointOptions& o) {
   RequireNonNegative(o.mask_clearance_m, "--mask-clearance");
   RequireNonNegative(o.margin_m, "--margin");
   RequireNonNegative(o.robot_radius_m, "--robot-radius");
+  if (!(o.min_score >= 0.0f && o.min_score < 1.0f)) {
+    throw ConfigError("--min-score", "must be in [0, 1) (0 keeps every NMS pick)");
+  }
+  if (o.max_scans < 0) throw ConfigError("--max-scans", "must be >= 0 (0 = all scans)");
   ScanWaypointConfig c;
   c.delta = o.delta;
+  c.min_score = o.min_score;
   c.mask.clearance_m = o.mask_clearance_m;
   c.geometric.margin_m = o.margin_m;
   c.Validate();
@@ -81,7 +89,8 @@ std::string Num(double v) {
   return buf;
 }
 
-std::string TimeOf(const CarmenLaser& l) { return l.scan.time ? Num(*l.scan.time) : ""; }
+// Epoch timestamps need all their digits: 6 significant ones merge hundreds of scans.
+std::string TimeOf(const CarmenLaser& l) { return l.scan.time ? ExactNumber(*l.scan.time) : ""; }
 
 std::string WaypointsCsv(const std::vector<ScanRecord>& records) {
   std::ostringstream s;
@@ -124,8 +133,10 @@ std::string ScansCsv(const std::vector<ScanRecord>& records) {
   return s.str();
 }
 
-nlohmann::json Summary(const LidarWaypointOptions& o, const std::vector<ScanRecord>& records) {
-  size_t with = 0, total = 0, in_mask = 0, close = 0, close_log = 0;
+nlohmann::json Summary(const LidarWaypointOptions& o, const std::vector<ScanRecord>& records,
+                       const nlohmann::json& laser_params) {
+  size_t with = 0, total = 0, in_mask = 0, close = 0, close_log = 0, dropped = 0;
+  size_t inside_clearance = 0;  // outside the mask, yet closer than --mask-clearance to a hit
   double p_o = 0.0;
   float min_clearance = kInf;
   std::vector<double> us;
@@ -135,10 +146,12 @@ nlohmann::json Summary(const LidarWaypointOptions& o, const std::vector<ScanReco
     total += ws.size();
     p_o += r.proposal.occupied_proportion;
     us.push_back(r.propose_us);
+    dropped += r.proposal.dropped_below_min_score;
     for (const float c : r.log_clearance_m) close_log += c < o.robot_radius_m ? 1 : 0;
     for (const ScanWaypoint& w : ws) {
       in_mask += w.in_mask ? 1 : 0;
       close += w.clearance_m < o.robot_radius_m ? 1 : 0;
+      inside_clearance += !w.in_mask && w.clearance_m < o.mask_clearance_m ? 1 : 0;
       min_clearance = std::min(min_clearance, w.clearance_m);
     }
   }
@@ -152,6 +165,8 @@ nlohmann::json Summary(const LidarWaypointOptions& o, const std::vector<ScanReco
             {"margin_m", o.margin_m},
             {"robot_radius_m", o.robot_radius_m},
             {"max_scans", o.max_scans},
+            {"min_score", o.min_score},
+            {"laser", laser_params},
             {"heatmap", "geometric (free range per heading from the scan)"}}},
           {"scans", records.size()},
           {"scans_with_waypoints", with},
@@ -159,11 +174,30 @@ nlohmann::json Summary(const LidarWaypointOptions& o, const std::vector<ScanReco
           {"waypoints_per_scan", total / n},
           {"mean_p_o", p_o / n},
           {"waypoints_in_mask", in_mask},
+          {"picks_dropped_below_min_score", dropped},
+          {"waypoints_outside_mask_within_clearance", inside_clearance},
           {"waypoints_closer_than_robot_radius", close},
           {"waypoints_closer_than_robot_radius_to_any_scan", close_log},
           {"min_clearance_m", FiniteOrNull(min_clearance)},
           {"propose_us_median", Percentile(us, 0.5)},
           {"propose_us_p95", Percentile(us, 0.95)}};
+}
+
+// The sensor configuration the scans were read with, and where it came from.
+nlohmann::json LaserParams(const std::vector<CarmenLaser>& lasers) {
+  const LaserScan& first = lasers.front().scan;
+  bool uniform = true;
+  for (const CarmenLaser& l : lasers) {
+    uniform = uniform && l.scan.range_max == first.range_max &&
+              l.scan.angle_min == first.angle_min &&
+              l.scan.angle_increment == first.angle_increment &&
+              l.params_from_log == lasers.front().params_from_log;
+  }
+  return {{"range_max_m", first.range_max},
+          {"angle_min_rad", first.angle_min},
+          {"angle_increment_rad", first.angle_increment},
+          {"source", lasers.front().params_from_log ? "log" : "CARMEN defaults (SICK LMS)"},
+          {"same_for_every_scan", uniform}};
 }
 
 std::vector<ScanRecord> ProposeAll(const std::vector<CarmenLaser>& lasers,
@@ -245,10 +279,13 @@ void RequireFinitePoses(const std::string& path, const std::vector<CarmenLaser>&
 
 void RunLidarWaypoints(LidarWaypointOptions o) {
   const ScanWaypointConfig config = MakeConfig(o);
+  o.out = o.out.empty() ? FreeOutputPath("out/lidar_waypoints", OutputKind::kDirectory) : o.out;
+  CheckOutputWritable(o.out, OutputKind::kDirectory, "--out");
   std::vector<CarmenLaser> lasers = ReadCarmenLog(o.log);
   if (lasers.empty())
     throw InputError(o.log, "laser messages", "none found (expected FLASER or ROBOTLASER1 lines)");
-  if (o.max_scans > 0 && lasers.size() > o.max_scans) lasers.resize(o.max_scans);
+  const auto max_scans = static_cast<size_t>(o.max_scans);
+  if (max_scans > 0 && lasers.size() > max_scans) lasers.resize(max_scans);
   RequireFinitePoses(o.log, lasers);
   if (o.pictures.empty()) o.pictures = {0, lasers.size() / 2};
   for (const size_t i : o.pictures) {
@@ -269,7 +306,7 @@ void RunLidarWaypoints(LidarWaypointOptions o) {
   WritePng(o.out + "/map.png", DrawLogMap(world));
   WriteFileAtomic(o.out + "/waypoints.csv", WaypointsCsv(records));
   WriteFileAtomic(o.out + "/scans.csv", ScansCsv(records));
-  const nlohmann::json summary = Summary(o, records);
+  const nlohmann::json summary = Summary(o, records, LaserParams(lasers));
   WriteJsonFile(o.out + "/summary.json", summary);  // last: its presence marks a complete run
   if (o.json) {
     std::printf("%s\n", summary.dump().c_str());
@@ -289,7 +326,14 @@ void AddLidarCommands(CLI::App& app) {
       "a heatmap from the scan's free ranges, the occupancy mask, H* = norm(H + delta M), NMS; "
       "writes waypoints.csv (sensor and world frame), scans.csv, summary.json and PNGs");
   w->add_option("LOG", o->log, "CARMEN log file")->required()->check(CLI::ExistingFile);
-  w->add_option("--out", o->out, "Output directory")->capture_default_str();
+  w->add_option("--out", o->out,
+                "Output directory (default: out/lidar_waypoints, or the first free "
+                "out/lidar_waypoints-N beside it)");
+  w->add_option("--min-score", o->min_score,
+                "Drop NMS picks whose fused score H* is below this (the heatmap sums to 1; the "
+                "NMS always makes 5 picks, the extra ones come from the heatmap's tail next to "
+                "walls; 0 keeps them all)")
+      ->capture_default_str();
   w->add_option("--delta", o->delta,
                 "Mask weight delta in H* = norm(H + delta M); 1 = a hard mask (no waypoint in an "
                 "occupied cell)")

@@ -17,21 +17,18 @@ void ScanWaypointConfig::Validate() const {
   if (!(mask.clearance_m >= 0.0f) || !std::isfinite(mask.clearance_m)) {
     throw ConfigError("scan_waypoints.mask.clearance_m", "must be a finite number >= 0");
   }
+  if (!(min_score >= 0.0f && min_score < 1.0f)) {
+    throw ConfigError("scan_waypoints.min_score", "must be in [0, 1)");
+  }
   if (!std::isfinite(mask.sensor_yaw_offset_rad)) {
     throw ConfigError("scan_waypoints.mask.sensor_yaw_offset_rad", "must be finite");
   }
 }
 
 std::vector<Vec2f> ScanHitPoints(const LaserScan& scan, float yaw_offset_rad) {
-  std::vector<Vec2f> hits;
-  hits.reserve(scan.ranges.size());
-  for (size_t i = 0; i < scan.ranges.size(); ++i) {
-    if (ClassifyBeam(scan, i) != BeamKind::kHit) continue;
-    const double a = scan.AngleOf(i) + yaw_offset_rad;
-    hits.emplace_back(static_cast<float>(scan.ranges[i] * std::cos(a)),
-                      static_cast<float>(scan.ranges[i] * std::sin(a)));
-  }
-  return hits;
+  MaskConfig frame;
+  frame.sensor_yaw_offset_rad = yaw_offset_rad;
+  return BinScanByHeading(scan, frame).hits;
 }
 
 Pose2D ToWorld(const Pose2D& sensor, float forward_m, float left_m) {
@@ -74,8 +71,12 @@ ScanWaypoints ProposeScanWaypoints(const LaserScan& scan, const ScanWaypointConf
   const std::vector<float> free = FreeRangePerRow(ranges, scan.range_max, &out.covered_rows);
   out.heatmap = GeometricHeatmapPredictor(config.geometric).HeatmapFromRanges(free);
   out.fused = FuseHeatmap(out.heatmap, out.mask, config.delta);
-  out.hits = ScanHitPoints(scan, config.mask.sensor_yaw_offset_rad);
+  out.hits = ranges.hits;
   for (const HeatmapPeak& peak : HeatmapNms(out.fused, config.nms)) {
+    if (peak.score < config.min_score) {
+      ++out.dropped_below_min_score;
+      continue;
+    }
     ScanWaypoint w;
     w.heading_bin = peak.heading_bin;
     w.range_bin = peak.range_bin;

@@ -36,7 +36,12 @@ ScenarioRunResult Run(Planner& planner, const OccupancyGrid& grid,
   for (size_t i = 0; i < scenarios.size(); ++i) {
     if (!Matches(paths[i], scenarios[i].optimal_length)) {
       ++r.mismatches;
-      r.mismatch_lines.push_back(scenarios[i].line);
+      ScenarioMismatch m;
+      m.line = scenarios[i].line;
+      m.expected_length = scenarios[i].optimal_length;
+      if (paths[i]) m.computed_length = paths[i]->length;
+      m.unterminated_line = scenarios[i].unterminated;
+      r.mismatch_list.push_back(m);
     }
   }
   r.total_us = std::chrono::duration<double, std::micro>(t1 - t0).count() / repeats;

@@ -1,6 +1,7 @@
 #include "safevln/grid/movingai.h"
 
 #include <cmath>
+#include <new>
 #include <sstream>
 
 #include "safevln/core/error.h"
@@ -79,6 +80,18 @@ void ParseMapRow(const std::string& row, int y, size_t index, const std::string&
   }
 }
 
+// Rows are checked before this, so the size is backed by the file's own bytes; memory can still
+// run out on a small machine, and the message must then say which file asked for it.
+OccupancyGrid AllocateGrid(int width, int height, const std::string& file) {
+  try {
+    return OccupancyGrid(width, height);
+  } catch (const std::bad_alloc&) {
+    ThrowInput(
+        file, "map",
+        "out of memory for " + std::to_string(width) + " x " + std::to_string(height) + " cells");
+  }
+}
+
 }  // namespace
 
 OccupancyGrid ParseMovingAiMap(const std::string& text, const std::string& file) {
@@ -103,13 +116,20 @@ OccupancyGrid ParseMovingAiMap(const std::string& text, const std::string& file)
     ThrowInput(file, LineField(3), "expected \"map\", got \"" + line_at(3) + "\"");
   }
   constexpr size_t kFirstRow = 4;
-  OccupancyGrid grid(width, height);
+  if (static_cast<long long>(width) * height > kMaxMovingAiCells) {
+    ThrowInput(file, LineField(2),
+               "width x height = " + std::to_string(static_cast<long long>(width) * height) +
+                   " cells exceeds the limit of " + std::to_string(kMaxMovingAiCells));
+  }
+  const size_t rows_present = lines.size() > kFirstRow ? lines.size() - kFirstRow : 0;
+  if (rows_present < static_cast<size_t>(height)) {
+    ThrowInput(
+        file, LineField(lines.size()),
+        "expected " + std::to_string(height) + " map rows, got " + std::to_string(rows_present));
+  }
+  OccupancyGrid grid = AllocateGrid(width, height, file);
   for (int y = 0; y < height; ++y) {
     const size_t index = kFirstRow + y;
-    if (index >= lines.size()) {
-      ThrowInput(file, LineField(index),
-                 "expected " + std::to_string(height) + " map rows, got " + std::to_string(y));
-    }
     ParseMapRow(lines[index], y, index, file, &grid);
   }
   for (size_t i = kFirstRow + height; i < lines.size(); ++i) {
@@ -180,9 +200,11 @@ std::vector<GridScenario> ParseMovingAiScenarios(const std::string& text, const 
     }
   }
   std::vector<GridScenario> scenarios;
+  const bool ends_with_line_break = !text.empty() && text.back() == '\n';
   for (size_t i = 1; i < lines.size(); ++i) {
     if (IsBlank(lines[i])) continue;
     scenarios.push_back(ParseScenarioLine(lines[i], i, file));
+    scenarios.back().unterminated = i + 1 == lines.size() && !ends_with_line_break;
     CheckScenarioAgainstMap(scenarios.back(), map, file);
   }
   return scenarios;

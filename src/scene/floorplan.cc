@@ -96,8 +96,8 @@ Aabb WallBox(const PixelRect& r, const FloorPlanConfig& c) {
   const float s = c.resolution_m_per_px;
   Aabb box;
   box.Extend(Vec3f(c.origin.x() + r.x0 * s, c.origin.y(), c.origin.z() + r.y0 * s));
-  box.Extend(Vec3f(c.origin.x() + r.x1 * s, c.origin.y() + c.wall_height_m,
-                   c.origin.z() + r.y1 * s));
+  box.Extend(
+      Vec3f(c.origin.x() + r.x1 * s, c.origin.y() + c.wall_height_m, c.origin.z() + r.y1 * s));
   return box;
 }
 
@@ -128,6 +128,52 @@ ImageU8 ResolveUnknown(ImageU8 cells, UnknownAs as) {
   return cells;
 }
 
+double BorderFreeFraction(const ImageU8& cells) {
+  const uint8_t free = static_cast<uint8_t>(PlanCell::kFree);
+  size_t n = 0, border = 0;
+  for (int y = 0; y < cells.height; ++y) {
+    for (int x = 0; x < cells.width; ++x) {
+      if (x > 0 && y > 0 && x + 1 < cells.width && y + 1 < cells.height) continue;
+      ++border;
+      n += cells.at(x, y) == free ? 1 : 0;
+    }
+  }
+  return static_cast<double>(n) / static_cast<double>(border);
+}
+
+// Free pixels reachable from the image border through free pixels (4-neighbourhood) become
+// void; returns how many.
+size_t VoidTheOutside(ImageU8* cells) {
+  const uint8_t free = static_cast<uint8_t>(PlanCell::kFree);
+  const uint8_t outside = static_cast<uint8_t>(PlanCell::kUnknown);
+  const int w = cells->width, h = cells->height;
+  std::vector<std::pair<int, int>> stack;
+  size_t count = 0;
+  auto visit = [&](int x, int y) {
+    if (x < 0 || y < 0 || x >= w || y >= h || cells->at(x, y) != free) return;
+    cells->at(x, y) = outside;
+    ++count;
+    stack.emplace_back(x, y);
+  };
+  for (int x = 0; x < w; ++x) {
+    visit(x, 0);
+    visit(x, h - 1);
+  }
+  for (int y = 0; y < h; ++y) {
+    visit(0, y);
+    visit(w - 1, y);
+  }
+  while (!stack.empty()) {
+    const auto [x, y] = stack.back();
+    stack.pop_back();
+    visit(x + 1, y);
+    visit(x - 1, y);
+    visit(x, y + 1);
+    visit(x, y - 1);
+  }
+  return count;
+}
+
 }  // namespace
 
 UnknownAs ParseUnknownAs(const std::string& name) {
@@ -136,6 +182,13 @@ UnknownAs ParseUnknownAs(const std::string& name) {
   if (name == "void") return UnknownAs::kVoid;
   throw ConfigError("floorplan.treat_unknown_as",
                     "expected wall, free or void, got '" + name + "'");
+}
+
+OutsideAs ParseOutsideAs(const std::string& name) {
+  if (name == "auto") return OutsideAs::kAuto;
+  if (name == "void") return OutsideAs::kVoid;
+  if (name == "free") return OutsideAs::kFree;
+  throw ConfigError("floorplan.outside", "expected auto, void or free, got '" + name + "'");
 }
 
 void FloorPlanConfig::Validate() const {
@@ -151,8 +204,8 @@ void FloorPlanConfig::Validate() const {
 ImageU8 ClassifyOccupancy(const ImageU8& image, const FloorPlanConfig& config) {
   SAFEVLN_CHECK(image.width > 0 && image.height > 0 && image.channels >= 1);
   // Grey + alpha and RGB + alpha: alpha (the last channel) does not count, as in map_server.
-  const int colour = image.channels == 2 || image.channels == 4 ? image.channels - 1
-                                                                : image.channels;
+  const int colour =
+      image.channels == 2 || image.channels == 4 ? image.channels - 1 : image.channels;
   ImageU8 cells(image.width, image.height, 1);
   for (int y = 0; y < image.height; ++y) {
     for (int x = 0; x < image.width; ++x) {
@@ -172,10 +225,13 @@ ImageU8 ClassifyOccupancy(const ImageU8& image, const FloorPlanConfig& config) {
 Mesh ExtrudeFloorPlan(const ImageU8& occupancy, const FloorPlanConfig& config,
                       FloorPlanStats* stats) {
   config.Validate();
-  const ImageU8 cells =
-      ResolveUnknown(ClassifyOccupancy(occupancy, config), config.treat_unknown_as);
-  const std::vector<PixelRect> walls =
-      MergeRects(cells, static_cast<uint8_t>(PlanCell::kOccupied));
+  ImageU8 cells = ResolveUnknown(ClassifyOccupancy(occupancy, config), config.treat_unknown_as);
+  const double border_free = BorderFreeFraction(cells);
+  const bool void_outside =
+      config.outside == OutsideAs::kVoid ||
+      (config.outside == OutsideAs::kAuto && border_free >= kAutoOutsideBorderFreeFraction);
+  const size_t outside_px = void_outside ? VoidTheOutside(&cells) : 0;
+  const std::vector<PixelRect> walls = MergeRects(cells, static_cast<uint8_t>(PlanCell::kOccupied));
   const std::vector<PixelRect> floors = MergeRects(cells, static_cast<uint8_t>(PlanCell::kFree));
 
   Mesh m;
@@ -198,10 +254,15 @@ Mesh ExtrudeFloorPlan(const ImageU8& occupancy, const FloorPlanConfig& config,
   if (stats) {
     *stats = FloorPlanStats();
     for (uint8_t v : cells.data) {
-      if (v == static_cast<uint8_t>(PlanCell::kFree)) ++stats->free_px;
-      else if (v == static_cast<uint8_t>(PlanCell::kOccupied)) ++stats->occupied_px;
-      else ++stats->void_px;
+      if (v == static_cast<uint8_t>(PlanCell::kFree))
+        ++stats->free_px;
+      else if (v == static_cast<uint8_t>(PlanCell::kOccupied))
+        ++stats->occupied_px;
+      else
+        ++stats->void_px;
     }
+    stats->outside_px = outside_px;
+    stats->border_free_fraction = border_free;
     stats->wall_boxes = walls.size();
     stats->floor_rects = floors.size();
   }

@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <string_view>
 
 #include "safevln/core/error.h"
@@ -12,7 +13,15 @@
 namespace safevln {
 namespace {
 
-constexpr float kFlaserMaxRangeM = 80.0f;  // CARMEN's assumption for old-format lasers
+constexpr double kDefaultFlaserMaxRangeM = 80.0;  // CARMEN's assumption for old-format lasers
+constexpr double kDefaultFlaserFovDeg = 180.0;
+
+struct FlaserParams {
+  double max_range_m = kDefaultFlaserMaxRangeM;
+  double resolution_deg = 0.0;  // 0 = carmen_laser_guess_angle_increment's guess from n
+  double fov_deg = kDefaultFlaserFovDeg;
+  bool from_log = false;
+};
 
 std::vector<std::string_view> SplitWords(std::string_view line) {
   std::vector<std::string_view> words;
@@ -81,12 +90,15 @@ double GuessFlaserIncrement(int n) {
   return n > 1 ? kPi / (n - 1) : kPi;
 }
 
-void ReadRanges(LineReader& r, int n, LaserScan* scan) {
+// CARMEN reports "nothing within range" as the maximum range itself or a reading beyond it, so
+// readings >= max_range_m become +inf (LaserScan's no return), never a hit at the maximum.
+void ReadRanges(LineReader& r, int n, double max_range_m, LaserScan* scan) {
   scan->ranges.resize(n);
   for (int i = 0; i < n; ++i) {
     const double v = r.Double("range reading");
     if (v < 0.0) r.Fail("range reading " + std::to_string(i), "negative range");
-    scan->ranges[i] = static_cast<float>(v);
+    scan->ranges[i] =
+        v >= max_range_m ? std::numeric_limits<float>::infinity() : static_cast<float>(v);
   }
 }
 
@@ -103,14 +115,16 @@ void ReadTrailer(LineReader& r, size_t optional_fields, CarmenLaser* out) {
   out->logger_timestamp = r.Double("logger_timestamp");
 }
 
-CarmenLaser ParseFlaser(LineReader& r) {
+CarmenLaser ParseFlaser(LineReader& r, const FlaserParams& params) {
   CarmenLaser out;
   const int n = r.Count("num_readings");
-  out.scan.angle_min = static_cast<float>(-kPi / 2.0);
-  out.scan.angle_increment = static_cast<float>(GuessFlaserIncrement(n));
+  out.scan.angle_min = static_cast<float>(-DegToRad(params.fov_deg) / 2.0);
+  out.scan.angle_increment = static_cast<float>(
+      params.resolution_deg > 0.0 ? DegToRad(params.resolution_deg) : GuessFlaserIncrement(n));
   out.scan.range_min = 0.0f;
-  out.scan.range_max = kFlaserMaxRangeM;
-  ReadRanges(r, n, &out.scan);
+  out.scan.range_max = static_cast<float>(params.max_range_m);
+  out.params_from_log = params.from_log;
+  ReadRanges(r, n, params.max_range_m, &out.scan);
   out.laser_pose = r.Pose("laser pose");
   out.robot_pose = r.Pose("odometry pose");
   ReadTrailer(r, 0, &out);
@@ -126,21 +140,52 @@ CarmenLaser ParseRobotLaser(LineReader& r) {
   out.scan.angle_increment = static_cast<float>(r.Double("angular_resolution"));
   out.scan.range_max = static_cast<float>(r.Double("maximum_range"));
   out.scan.range_min = 0.0f;
+  out.params_from_log = true;
+  if (!(out.scan.range_max > 0.0f && std::isfinite(out.scan.range_max))) {
+    r.Fail("maximum_range", "expected a finite range > 0");
+  }
   r.Skip(2, "accuracy remission_mode");
-  ReadRanges(r, r.Count("num_readings"), &out.scan);
+  ReadRanges(r, r.Count("num_readings"), out.scan.range_max, &out.scan);
   r.Skip(r.Count("num_remissions"), "remission");
   out.laser_pose = r.Pose("laser pose");
   out.robot_pose = r.Pose("robot pose");
   r.Skip(4, "tv rv forward_safety_dist side_safety_dist");
   ReadTrailer(r, 1, &out);
-  if (!(out.scan.range_max > 0.0f)) r.Fail("maximum_range", "expected > 0");
   return out;
+}
+
+// PARAM name value [host timestamp]: the front laser's parameters apply to the FLASER lines that
+// follow (RLASER lines are not read, so the rear laser's are not needed).
+void ApplyParam(LineReader& r, const std::string& name, FlaserParams* params) {
+  double* target = nullptr;
+  double lo = 0.0, hi = 0.0;
+  if (name == "robot_front_laser_max") {
+    target = &params->max_range_m;
+    hi = 1e4;
+  } else if (name == "laser_front_laser_resolution") {
+    target = &params->resolution_deg;
+    hi = 10.0;
+  } else if (name == "laser_front_laser_fov") {
+    target = &params->fov_deg;
+    hi = 360.0;
+  } else {
+    return;
+  }
+  r.Skip(1, "name");
+  const double v = r.Double("value");
+  if (!(v > lo && v <= hi)) {
+    r.Fail(name, "expected a value in (" + std::to_string(static_cast<int>(lo)) + ", " +
+                     std::to_string(static_cast<int>(hi)) + "]");
+  }
+  *target = v;
+  params->from_log = true;
 }
 
 }  // namespace
 
 std::vector<CarmenLaser> ParseCarmenLog(const std::string& text, const std::string& name) {
   std::vector<CarmenLaser> scans;
+  FlaserParams params;
   size_t begin = 0;
   int line_no = 0;
   while (begin < text.size()) {
@@ -152,10 +197,14 @@ std::vector<CarmenLaser> ParseCarmenLog(const std::string& text, const std::stri
     if (line.empty() || line[0] == '#') continue;
     const std::vector<std::string_view> words = SplitWords(line);
     if (words.empty()) continue;
+    LineReader reader(words, name, line_no);
+    if (words[0] == "PARAM" && words.size() >= 2) {
+      ApplyParam(reader, std::string(words[1]), &params);  // words[1] is the name
+      continue;
+    }
     const bool flaser = words[0] == "FLASER";
     if (!flaser && words[0] != "ROBOTLASER1") continue;
-    LineReader reader(words, name, line_no);
-    CarmenLaser laser = flaser ? ParseFlaser(reader) : ParseRobotLaser(reader);
+    CarmenLaser laser = flaser ? ParseFlaser(reader, params) : ParseRobotLaser(reader);
     laser.line = line_no;
     scans.push_back(std::move(laser));
   }

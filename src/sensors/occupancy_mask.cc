@@ -5,6 +5,8 @@
 #include <limits>
 #include <vector>
 
+#include "safevln/core/point_index.h"
+
 namespace safevln {
 
 HeadingRanges BinScanByHeading(const LaserScan& scan, const MaskConfig& config) {
@@ -18,45 +20,31 @@ HeadingRanges BinScanByHeading(const LaserScan& scan, const MaskConfig& config) 
     const double ccw = scan.AngleOf(i) + config.sensor_yaw_offset_rad;
     const int row = HeadingRowOfClockwiseAngle(-ccw);
     out.covered[row] = true;
-    if (kind == BeamKind::kHit) out.range[row] = std::min(out.range[row], scan.ranges[i]);
+    if (kind != BeamKind::kHit) continue;
+    out.range[row] = std::min(out.range[row], scan.ranges[i]);
+    out.hits.emplace_back(static_cast<float>(scan.ranges[i] * std::cos(ccw)),
+                          static_cast<float>(scan.ranges[i] * std::sin(ccw)));
   }
   return out;
 }
 
-namespace {
-
-struct Point2 {
-  float x, y;
-};
-
-// Centre of row a (clockwise angle 3a deg) at range r, in any fixed planar frame.
-Point2 RowPoint(int a, float r) {
-  const double angle = a * PolarGrid::kHeadingBinRad;
-  return {static_cast<float>(r * std::cos(angle)), static_cast<float>(r * std::sin(angle))};
+Vec2f CellCentre(int heading_row, int range_column) {
+  const double ccw = -heading_row * PolarGrid::kHeadingBinRad;  // rows run clockwise
+  const double r = PolarGrid::RangeOfColumn(range_column);
+  return {static_cast<float>(r * std::cos(ccw)), static_cast<float>(r * std::sin(ccw))};
 }
 
-// Marks the cells within clearance_m of a row's nearest hit. Brute force over 1440 cells x
-// 120 hits: 93 us per mask (bench_safety BM_OccupancyMaskClearance), under 2 % of a decision
-// step, so no spatial pruning.
-void InflateByClearance(const HeadingRanges& ranges, float clearance_m, PolarGrid* mask) {
-  std::vector<Point2> hits;
-  for (int b = 0; b < PolarGrid::kNumHeadings; ++b) {
-    if (ranges.covered[b] && std::isfinite(ranges.range[b])) {
-      hits.push_back(RowPoint(b, ranges.range[b]));
-    }
-  }
-  const float c2 = clearance_m * clearance_m;
+namespace {
+
+// Marks the cells whose centre lies closer than clearance_m to any hit. The hash grid keeps it
+// at ~1440 cells x the few hits near each (bench_safety BM_OccupancyMaskClearance).
+void InflateByClearance(const std::vector<Vec2f>& hits, float clearance_m, PolarGrid* mask) {
+  if (hits.empty()) return;
+  const PointIndex2D index(hits, clearance_m);
   for (int a = 0; a < PolarGrid::kNumHeadings; ++a) {
     for (int d = 0; d < PolarGrid::kNumRanges; ++d) {
       if (mask->at(a, d) < 0.0f) continue;
-      const Point2 p = RowPoint(a, PolarGrid::RangeOfColumn(d));
-      for (const Point2& q : hits) {
-        const float dx = p.x - q.x, dy = p.y - q.y;
-        if (dx * dx + dy * dy < c2) {
-          mask->at(a, d) = -1.0f;
-          break;
-        }
-      }
+      if (index.NearestWithinCell(CellCentre(a, d)) < clearance_m) mask->at(a, d) = -1.0f;
     }
   }
 }
@@ -71,7 +59,7 @@ PolarGrid MaskFromHeadingRanges(const HeadingRanges& ranges, float clearance_m) 
       if (PolarGrid::RangeOfColumn(d) >= ranges.range[a]) mask.at(a, d) = -1.0f;
     }
   }
-  if (clearance_m > 0.0f) InflateByClearance(ranges, clearance_m, &mask);
+  if (clearance_m > 0.0f) InflateByClearance(ranges.hits, clearance_m, &mask);
   return mask;
 }
 

@@ -106,6 +106,52 @@ TEST(ScanWaypoints, DeltaOneIsAHardMaskEvenWithTheClearanceMask) {
   }
 }
 
+// With a clearance c, a waypoint outside the mask keeps at least c from EVERY hit of its scan
+// (not only from each 3 deg row's nearest one), on every real scan and for clearances up to the
+// robot's size.
+TEST(ScanWaypoints, ClearanceHoldsAgainstEveryHitOfTheScan) {
+  const std::vector<CarmenLaser> log = ReadCarmenLog(kIntelLog);
+  for (const float c : {0.1f, 0.25f, 0.4f}) {
+    ScanWaypointConfig config;
+    config.mask.clearance_m = c;
+    size_t checked = 0;
+    for (const CarmenLaser& l : log) {
+      for (const ScanWaypoint& w : ProposeScanWaypoints(l.scan, config).waypoints) {
+        if (w.in_mask) continue;
+        ++checked;
+        ASSERT_GE(w.clearance_m, c) << "line " << l.line << " clearance " << c;
+      }
+    }
+    EXPECT_GT(checked, log.size()) << c;  // the invariant is not vacuous
+  }
+}
+
+// The NMS always makes up to 5 picks; the minimum score removes exactly the tail picks.
+TEST(ScanWaypoints, MinimumScoreDropsExactlyTheTailPicks) {
+  const std::vector<CarmenLaser> log = ReadCarmenLog(kIntelLog);
+  ScanWaypointConfig keep_all;
+  keep_all.min_score = 0.0f;
+  const ScanWaypointConfig by_default;
+  size_t tail = 0;
+  for (const CarmenLaser& l : log) {
+    const ScanWaypoints all = ProposeScanWaypoints(l.scan, keep_all);
+    const ScanWaypoints kept = ProposeScanWaypoints(l.scan, by_default);
+    std::vector<ScanWaypoint> expected;
+    for (const ScanWaypoint& w : all.waypoints) {
+      if (w.score >= by_default.min_score) expected.push_back(w);
+    }
+    tail += all.waypoints.size() - expected.size();
+    ASSERT_EQ(kept.waypoints.size(), expected.size()) << "line " << l.line;
+    ASSERT_EQ(kept.dropped_below_min_score,
+              static_cast<int>(all.waypoints.size() - expected.size()));
+    for (size_t k = 0; k < expected.size(); ++k) {
+      EXPECT_EQ(kept.waypoints[k].heading_bin, expected[k].heading_bin);
+      EXPECT_EQ(kept.waypoints[k].range_bin, expected[k].range_bin);
+    }
+  }
+  EXPECT_GT(tail, 0u);  // the real log has such picks
+}
+
 TEST(ScanWaypoints, RejectsBadConfig) {
   ScanWaypointConfig config;
   config.delta = NAN;

@@ -109,6 +109,11 @@ TEST(MovingAiMap, BadInputNamesFileLineAndProblem) {
       {"fewrows", header + "....\n....\n", "expected 3 map rows, got 2"},
       {"manyrows", header + "....\n....\n....\n....\n", "line 8: more map rows"},
       {"char", header + "....\n..x.\n....\n", "line 6: column 2: unknown map character 'x'"},
+      // A 30000^2 header without rows is refused before 0.9 GB of grid would be allocated.
+      {"hugeheader", "type octile\nheight 30000\nwidth 30000\nmap\n",
+       "expected 30000 map rows, got 0"},
+      // 2^40 cells would overflow the grid's int cell index.
+      {"overflow", "type octile\nheight 1048576\nwidth 1048576\nmap\n....\n", "exceeds the limit"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
@@ -132,6 +137,17 @@ TEST(MovingAiScen, ParsesRealScenarioFile) {
     EXPECT_TRUE(g.Passable(s.start));
     EXPECT_TRUE(g.Passable(s.goal));
   }
+}
+
+TEST(MovingAiScen, OnlyALastLineWithoutLineBreakIsUnterminated) {
+  const OccupancyGrid g = ParseMovingAiMap(kSmallMap, "small.map");
+  const std::string two = "version 1\n0 m 4 3 0 0 3 0 3\n0 m 4 3 0 0 3 0 3";
+  const auto cut = ParseMovingAiScenarios(two, "cut.scen", g);
+  ASSERT_EQ(cut.size(), 2u);
+  EXPECT_FALSE(cut[0].unterminated);
+  EXPECT_TRUE(cut[1].unterminated);
+  const auto whole = ParseMovingAiScenarios(two + "\n", "whole.scen", g);
+  EXPECT_FALSE(whole[1].unterminated);
 }
 
 TEST(MovingAiScen, BadInputNamesFileLineAndProblem) {

@@ -63,11 +63,18 @@ TEST_P(MovingAiScenarios, RunScenariosCountsQueriesAndMismatches) {
     EXPECT_NEAR(r.mean_us * r.queries, r.total_us, 1e-6 * r.total_us);
   }
   // Perturbed ground truth must be reported, with the right line numbers.
+  const double true_length_3 = scenarios[3].optimal_length;
   scenarios[3].optimal_length *= 1.001;
   scenarios[7].optimal_length += 1.0;
   const ScenarioRunResult bad = RunScenarios(g, scenarios, GridAlgorithm::kJps);
   EXPECT_EQ(bad.mismatches, 2u);
-  EXPECT_EQ(bad.mismatch_lines, (std::vector<int>{scenarios[3].line, scenarios[7].line}));
+  ASSERT_EQ(bad.mismatch_list.size(), 2u);
+  EXPECT_EQ(bad.mismatch_list[0].line, scenarios[3].line);
+  EXPECT_EQ(bad.mismatch_list[1].line, scenarios[7].line);
+  EXPECT_EQ(bad.mismatch_list[0].expected_length, scenarios[3].optimal_length);
+  ASSERT_TRUE(bad.mismatch_list[0].computed_length.has_value());
+  EXPECT_NEAR(*bad.mismatch_list[0].computed_length, true_length_3,
+              kScenarioRelTolerance * true_length_3);
 }
 
 std::string BenchmarkName(const testing::TestParamInfo<Benchmark>& param_info) {

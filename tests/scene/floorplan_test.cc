@@ -43,8 +43,8 @@ double FloorArea(const Mesh& m) {
   for (size_t t = 0; t < m.triangles.size(); ++t) {
     if (m.triangle_labels[t].class_id != floor) continue;
     const auto& tri = m.triangles[t];
-    const Vec3f n = (m.vertices[tri[1]] - m.vertices[tri[0]])
-                        .cross(m.vertices[tri[2]] - m.vertices[tri[0]]);
+    const Vec3f n =
+        (m.vertices[tri[1]] - m.vertices[tri[0]]).cross(m.vertices[tri[2]] - m.vertices[tri[0]]);
     EXPECT_GT(n.y(), 0.0f) << "floor triangle " << t << " does not face up";
     a += 0.5 * n.norm();
   }
@@ -194,10 +194,11 @@ TEST(FloorPlan, WillowGarageOfficeAtTenCentimetres) {
   EXPECT_GT(nav.IslandArea(0), 0.5 * free_area);  // the office is one connected floor
   RecordProperty("triangles", static_cast<int>(m.NumTriangles()));
   RecordProperty("navigable_m2", static_cast<int>(nav.NavigableArea()));
-  std::printf("willow: %zu triangles (%zu wall boxes, %zu floor quads), free %.1f m2, "
-              "navigable %.1f m2, %d islands, largest %.1f m2\n",
-              m.NumTriangles(), s.wall_boxes, s.floor_rects, free_area, nav.NavigableArea(),
-              nav.NumIslands(), nav.IslandArea(0));
+  std::printf(
+      "willow: %zu triangles (%zu wall boxes, %zu floor quads), free %.1f m2, "
+      "navigable %.1f m2, %d islands, largest %.1f m2\n",
+      m.NumTriangles(), s.wall_boxes, s.floor_rects, free_area, nav.NavigableArea(),
+      nav.NumIslands(), nav.IslandArea(0));
 }
 
 // The Stage bitmaps carry no resolution (Stage scales them to the world's `size`); 0.05 m/px
@@ -208,15 +209,23 @@ TEST(FloorPlan, StageBitmapsAtFiveCentimetres) {
     FloorPlanStats s;
     const Mesh m = ExtrudeFloorPlan(img, Config(0.05f), &s);
     m.Validate(name);
-    EXPECT_EQ(s.void_px, 0u) << name;  // pure black and white
-    EXPECT_NEAR(m.Bounds().Size().x(), img.width * 0.05f, 0.05f) << name;
-    EXPECT_NEAR(m.Bounds().Size().z(), img.height * 0.05f, 0.05f) << name;
+    // Pure black and white: the only void is the white outside, which covers most of the
+    // border of hospital_section.png (drawn on white) and none of simple_rooms.png's (walled).
+    EXPECT_EQ(s.void_px, s.outside_px) << name;
+    EXPECT_EQ(s.outside_px > 0, s.border_free_fraction >= kAutoOutsideBorderFreeFraction);
+    if (s.outside_px == 0) {
+      EXPECT_NEAR(m.Bounds().Size().x(), img.width * 0.05f, 0.05f) << name;
+      EXPECT_NEAR(m.Bounds().Size().z(), img.height * 0.05f, 0.05f) << name;
+    }
     const NavMesh nav = NavMesh::Build(m);
     const double free_area = s.free_px * 0.05 * 0.05;
     EXPECT_LT(nav.NavigableArea(), free_area) << name;
     EXPECT_GT(nav.NavigableArea(), 0.6 * free_area) << name;
-    std::printf("%s: %zu triangles, free %.1f m2, navigable %.1f m2, %d islands\n", name,
-                m.NumTriangles(), free_area, nav.NavigableArea(), nav.NumIslands());
+    std::printf(
+        "%s: %zu triangles, free %.1f m2, navigable %.1f m2, %d islands, outside %zu px "
+        "(border %.1f %% free)\n",
+        name, m.NumTriangles(), free_area, nav.NavigableArea(), nav.NumIslands(), s.outside_px,
+        100 * s.border_free_fraction);
   }
 }
 
@@ -226,6 +235,53 @@ TEST(FloorPlan, SimpleRoomsIsOneConnectedFloor) {
   const NavMesh nav = NavMesh::Build(
       ExtrudeFloorPlan(LoadOccupancyImage(kPlans + "simple_rooms.png"), Config(0.05f)));
   EXPECT_EQ(nav.NumIslands(), 1);
+}
+
+// A building drawn black on white: the white around it is outside, not floor (and so no
+// episode starts there); --outside free keeps today's floor everywhere.
+TEST(FloorPlan, FreeSpaceConnectedToTheBorderIsOutside) {
+  ImageU8 img(30, 30, 1, kFreePx);
+  for (int i = 10; i < 20; ++i) {
+    img.at(i, 10) = img.at(i, 19) = img.at(10, i) = img.at(19, i) = kWallPx;
+  }
+  FloorPlanStats s;
+  const Mesh inside = ExtrudeFloorPlan(img, Config(0.25f), &s);
+  EXPECT_EQ(s.free_px, 64u);  // the 8 x 8 px room
+  EXPECT_EQ(s.occupied_px, 36u);
+  EXPECT_EQ(s.outside_px, 900u - 100u);
+  EXPECT_EQ(s.void_px, s.outside_px);
+  EXPECT_NEAR(FloorArea(inside), 64 * 0.0625, 1e-4);
+  EXPECT_NEAR(s.border_free_fraction, 1.0, 1e-12);
+  FloorPlanConfig keep = Config(0.25f);
+  keep.outside = OutsideAs::kFree;
+  const Mesh all = ExtrudeFloorPlan(img, keep, &s);
+  EXPECT_EQ(s.free_px, 864u);
+  EXPECT_EQ(s.outside_px, 0u);
+  EXPECT_NEAR(FloorArea(all), 864 * 0.0625, 1e-4);
+  // Unknown treated as free is outside as well when it touches the border.
+  ImageU8 grey = img;
+  for (uint8_t& v : grey.data) v = v == kFreePx ? kUnknownPx : v;
+  grey.at(15, 15) = kFreePx;
+  FloorPlanConfig unknown_free = Config(0.25f);
+  unknown_free.treat_unknown_as = UnknownAs::kFree;
+  ExtrudeFloorPlan(grey, unknown_free, &s);
+  EXPECT_EQ(s.free_px, 64u);
+  EXPECT_EQ(s.outside_px, 800u);
+  // auto leaves a plan alone whose free space only runs off a short stretch of the border
+  // (a corridor cut by the map edge): here 4 of 116 border pixels.
+  ImageU8 cut(30, 30, 1, kWallPx);
+  for (int y = 1; y < 29; ++y) {
+    for (int x = 1; x < 29; ++x) cut.at(x, y) = kFreePx;
+  }
+  for (int x = 13; x < 17; ++x) cut.at(x, 0) = kFreePx;
+  ExtrudeFloorPlan(cut, Config(0.25f), &s);
+  EXPECT_EQ(s.outside_px, 0u);
+  EXPECT_EQ(s.free_px, 28u * 28u + 4u);
+  FloorPlanConfig always = Config(0.25f);
+  always.outside = OutsideAs::kVoid;
+  ExtrudeFloorPlan(cut, always, &s);
+  EXPECT_EQ(s.free_px, 0u);
+  EXPECT_THROW(ParseOutsideAs("sea"), ConfigError);
 }
 
 TEST(FloorPlan, AsciiAndSixteenBitPgm) {

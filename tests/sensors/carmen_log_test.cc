@@ -36,9 +36,10 @@ TEST(CarmenLog, IntelLabHas910ScansOf180BeamsOver180Degrees) {
     EXPECT_FLOAT_EQ(s.range_max, 80.0f);
     for (size_t i = 0; i < s.ranges.size(); ++i) {
       const float r = s.ranges[i];
-      ASSERT_TRUE(std::isfinite(r) && r > 0.0f) << "line " << c.line << " beam " << i;
-      // Readings past the stated 80 m are the SICK "no return" code, never an obstacle.
-      if (r > s.range_max) {
+      ASSERT_TRUE(r > 0.0f) << "line " << c.line << " beam " << i;
+      // Readings past the stated 80 m are the SICK "no return" code, never an obstacle: the
+      // reader stores them as +inf.
+      if (!std::isfinite(r)) {
         EXPECT_EQ(ClassifyBeam(s, i), BeamKind::kNoReturn);
         ++no_return;
       } else {
@@ -144,6 +145,52 @@ TEST(CarmenLog, MalformedLinesThrowInputErrorWithLineNumber) {
   ExpectInputError(Flaser("1 2 3 4", 3), "extra fields");    // count mismatch
   ExpectInputError("FLASER -3\n", "line 1");                 // bad count
   ExpectInputError("ROBOTLASER1 0 -1.57 3.14 0.017 50 0.01 0 2 1\n", "line 1");
+}
+
+// A log whose scanner reports "no return" as 50 m says so in its PARAM lines; those readings
+// must not become walls 50 m away, and the resolution / fov set the beam angles.
+TEST(CarmenLog, ParamLinesSetTheFlaserConfigurationOfTheLinesAfterThem) {
+  const std::string text = Flaser("1 50 60", 3) +
+                           "PARAM robot_front_laser_max 50.0 nohost 0\n"
+                           "PARAM laser_front_laser_resolution 0.5 nohost 0\n"
+                           "PARAM laser_front_laser_fov 100 nohost 0\n" +
+                           Flaser("1 50 49.99", 3);
+  const std::vector<CarmenLaser> scans = ParseCarmenLog(text, "mem.log");
+  ASSERT_EQ(scans.size(), 2u);
+  // Before the PARAMs: CARMEN's defaults (80 m; 180 deg / (n - 1) for 3 beams).
+  EXPECT_FALSE(scans[0].params_from_log);
+  EXPECT_FLOAT_EQ(scans[0].scan.range_max, 80.0f);
+  EXPECT_EQ(ClassifyBeam(scans[0].scan, 1), BeamKind::kHit);
+  EXPECT_NEAR(scans[0].scan.angle_increment, kPi / 2, 1e-6);
+  EXPECT_NEAR(scans[0].scan.angle_min, -kPi / 2, 1e-6);
+  // After them: 50 m is the no-return value, 49.99 m a hit; 0.5 deg beams from -50 deg.
+  const CarmenLaser& b = scans[1];
+  EXPECT_TRUE(b.params_from_log);
+  EXPECT_FLOAT_EQ(b.scan.range_max, 50.0f);
+  EXPECT_EQ(ClassifyBeam(b.scan, 0), BeamKind::kHit);
+  EXPECT_EQ(ClassifyBeam(b.scan, 1), BeamKind::kNoReturn);
+  EXPECT_EQ(ClassifyBeam(b.scan, 2), BeamKind::kHit);
+  EXPECT_NEAR(b.scan.angle_increment, 0.5 * kPi / 180, 1e-7);
+  EXPECT_NEAR(b.scan.angle_min, -50 * kPi / 180, 1e-6);
+  // The real Intel log's PARAMs are laser offsets only: its scans keep the defaults.
+  for (const CarmenLaser& l : ReadCarmenLog(kIntelLog)) ASSERT_FALSE(l.params_from_log);
+}
+
+TEST(CarmenLog, MalformedParamValuesNameTheLineAndTheParameter) {
+  ExpectInputError("PARAM robot_front_laser_max -5 nohost 0\n", "robot_front_laser_max");
+  ExpectInputError("PARAM robot_front_laser_max fifty nohost 0\n", "line 1");
+  ExpectInputError(Flaser("1", 1) + "PARAM laser_front_laser_fov 720 nohost 0\n", "line 2");
+  EXPECT_NO_THROW(ParseCarmenLog("PARAM some_other_param x nohost 0\n", "mem.log"));
+}
+
+// ROBOTLASER1 marks no return by its own maximum_range: a reading equal to it is not a hit.
+TEST(CarmenLog, RobotLaserReadingAtItsMaximumIsNoReturn) {
+  const std::string line =
+      "ROBOTLASER1 0 -1.57 3.14 0.017 50 0.01 0 2 1 50 0 0 0 0 0 0 0 0 0 0 0 0 1 host 2\n";
+  const std::vector<CarmenLaser> scans = ParseCarmenLog(line, "mem.log");
+  ASSERT_EQ(scans.size(), 1u);
+  EXPECT_EQ(ClassifyBeam(scans[0].scan, 0), BeamKind::kHit);
+  EXPECT_EQ(ClassifyBeam(scans[0].scan, 1), BeamKind::kNoReturn);
 }
 
 TEST(CarmenLog, MissingFileIsInputError) {

@@ -78,6 +78,32 @@ TEST(OccupancyMask, ClearanceMarksExactlyTheCellsNearAHit) {
   }
 }
 
+// A row's far hit matters too: row 0 sees a post at 1.0 m and, in another of its 12 beams, a
+// wall at 3.0 m. The 3.0 m cells of the neighbouring rows lie 0.14-0.17 m from that wall and 2 m
+// from row 0's nearest hit, so only a mask that keeps clear of every hit marks them.
+TEST(OccupancyMask, ClearanceKeepsClearOfEveryHitNotOnlyTheNearestPerRow) {
+  LaserScan s = FullScan(kInf);
+  s.range_max = 10.0f;
+  s.ranges[0] = 1.0f;
+  s.ranges[1] = 3.0f;  // 0.25 deg further CCW, still row 0
+  MaskConfig mc;
+  mc.clearance_m = 0.25f;
+  const PolarGrid m = OccupancyMask(s, mc);
+  const Vec2f far_hit(3.0f * std::cos(0.25 * kDeg), 3.0f * std::sin(0.25 * kDeg));
+  const Vec2f near_hit(1.0f, 0.0f);
+  constexpr int kCol3m = 11;  // (11 + 1) * 0.25 m
+  for (int row = 1; row < PolarGrid::kNumHeadings; ++row) {
+    const Vec2f cell = CellCentre(row, kCol3m);
+    const bool near_far_hit = (cell - far_hit).norm() < 0.25f;
+    EXPECT_EQ(m.at(row, kCol3m), near_far_hit ? -1.0f : 0.0f) << row;
+    if (row == 1 || row == 119) {
+      EXPECT_TRUE(near_far_hit) << row;
+      EXPECT_GT((cell - near_hit).norm(), 1.9f) << row;
+    }
+  }
+  EXPECT_EQ(OccupancyMask(s).at(1, kCol3m), 0.0f);  // clearance 0: the paper's mask
+}
+
 TEST(OccupancyMask, ZeroClearanceIsThePapersMask) {
   LaserScan s = FullScan(1.3f);
   s.ranges[500] = 0.7f;

@@ -21,6 +21,10 @@ struct ScanWaypointConfig {
   float delta = 1e-4f;  // H* = norm(H + delta * M)
   NmsConfig nms;
   GeometricWaypointConfig geometric;
+  // ETPNav's NMS always returns up to 5 picks, so a scan with one or two open directions also
+  // gets picks from the heatmap's Gaussian tail, which lie next to walls. Picks whose fused
+  // score H* is below this are dropped (0 keeps every pick, as the reference does).
+  float min_score = 1e-6f;
   void Validate() const;  // throws ConfigError
 };
 
@@ -45,6 +49,7 @@ struct ScanWaypoints {
   std::vector<Vec2f> hits;           // the scan's hits in the same frame (ScanHitPoints)
   float occupied_proportion = 0.0f;  // p_o of M
   int covered_rows = 0;              // heading rows with at least one valid beam
+  int dropped_below_min_score = 0;   // NMS picks below ScanWaypointConfig::min_score
 };
 
 ScanWaypoints ProposeScanWaypoints(const LaserScan& scan, const ScanWaypointConfig& config);

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,12 +25,19 @@ bool ParseGridAlgorithm(const std::string& name, GridAlgorithm* algo);
 // optimal length (unknown) are not checked.
 inline constexpr double kScenarioRelTolerance = 1e-5;
 
+struct ScenarioMismatch {
+  int line = 0;  // .scen line number
+  double expected_length = 0.0;
+  std::optional<double> computed_length;  // empty: no path found
+  bool unterminated_line = false;         // GridScenario::unterminated
+};
+
 struct ScenarioRunResult {
   size_t queries = 0;
   size_t mismatches = 0;
   double total_us = 0.0;  // planning time only, summed over all queries
   double mean_us = 0.0;
-  std::vector<int> mismatch_lines;  // .scen line numbers of the mismatching scenarios
+  std::vector<ScenarioMismatch> mismatch_list;  // in .scen order
 };
 
 // Runs every scenario once (plus `repeats - 1` timed repetitions; the mismatch count is from the

@@ -9,7 +9,9 @@
 // bucket, map, map width, map height, start x, start y, goal x, goal y, optimal length.
 // Coordinates are column x, row y, (0, 0) at the top-left character of the map.
 //
-// Malformed input throws safevln::InputError(file, "line N", problem).
+// Malformed input throws safevln::InputError(file, "line N", problem). The header is checked
+// against the rows that are really there before the grid is allocated, so a header claiming
+// 40000 x 40000 cells costs nothing; maps above kMaxMovingAiCells are refused.
 #pragma once
 
 #include <string>
@@ -28,7 +30,12 @@ struct GridScenario {
   Cell goal;
   double optimal_length = 0.0;
   int line = 0;  // line number in the .scen file (1-based)
+  // The last line of a file that does not end with a line break: maybe cut off (e.g. an
+  // optimal length of 12.3 that was 12.34567890), so a mismatch there is bad input.
+  bool unterminated = false;
 };
+
+inline constexpr long long kMaxMovingAiCells = 1LL << 30;  // cell indices stay within int
 
 OccupancyGrid ReadMovingAiMap(const std::string& path);
 // `file` names the source in error messages.

@@ -5,12 +5,16 @@
 //     remission_mode n r_1..r_n m e_1..e_m laser_x laser_y laser_theta robot_x robot_y
 //     robot_theta tv rv forward_safety_dist side_safety_dist [turn_axis]
 //     ipc_timestamp host logger_timestamp
-// FLASER carries no sensor configuration; like CARMEN's own reader we assume a SICK LMS:
-// first beam at -90 deg, the increment of carmen_laser_guess_angle_increment (1 deg for 180/181
-// beams, 0.5 deg for 360/361, 0.25 deg for 400/401, else 180 deg / (n - 1)) and a maximum
-// range of 80 m. SICK scanners report "no return" as a reading past the maximum (81.83 m in
-// the Intel log); LaserScan classifies such readings as kNoReturn.
-// Comments (#), empty lines and other messages (ODOM, PARAM, NEFF, ...) are skipped.
+// FLASER carries no sensor configuration. The log's own PARAM lines set it for the FLASER lines
+// that follow them: robot_front_laser_max (m), laser_front_laser_resolution (deg) and
+// laser_front_laser_fov (deg, first beam at -fov / 2). Without them, like CARMEN's own reader,
+// we assume a SICK LMS: first beam at -90 deg, the increment of
+// carmen_laser_guess_angle_increment (1 deg for 180/181 beams, 0.5 deg for 360/361, 0.25 deg
+// for 400/401, else 180 deg / (n - 1)) and a maximum range of 80 m.
+// CARMEN reports "no return" as the maximum range or a reading past it (81.83 m in the Intel
+// log): readings >= the maximum are stored as +inf, LaserScan's kNoReturn, for FLASER and
+// ROBOTLASER1 alike.
+// Comments (#), empty lines and other messages (ODOM, NEFF, other PARAMs ...) are skipped.
 #pragma once
 
 #include <string>
@@ -34,6 +38,9 @@ struct CarmenLaser {
   double logger_timestamp = 0.0;
   int line = 0;              // 1-based line number in the log
   bool robot_laser = false;  // true for ROBOTLASER1, false for FLASER
+  // The sensor configuration came from the log (ROBOTLASER1's own fields or PARAM lines), not
+  // from CARMEN's defaults.
+  bool params_from_log = false;
 };
 
 // Reads a (possibly gzipped) log. Throws InputError naming the file, the line and the problem

@@ -8,14 +8,16 @@
 // behind a 180 deg real scanner) are not masked: no measurement, no evidence of an obstacle.
 //
 // Deliberate extension (off by default, clearance_m = 0 is the paper's mask): a configuration-
-// space mask also marks a cell occupied when its centre lies within clearance_m of any row's
-// nearest hit point, so a waypoint where the agent's body (radius 0.1 m in Habitat) would
-// touch the wall, or that sits in the 0.25 m gap just in front of it, counts as occupied too.
+// space mask also marks a cell occupied when its centre lies closer than clearance_m to any hit
+// point of the scan (every beam, not only each row's nearest), so a waypoint where the agent's
+// body (radius 0.1 m in Habitat) would touch the wall, or that sits in the 0.25 m gap just in
+// front of it, counts as occupied too.
 #pragma once
 
 #include <array>
 #include <vector>
 
+#include "safevln/core/math.h"
 #include "safevln/sensors/laser_scan.h"
 #include "safevln/sensors/polar_grid.h"
 
@@ -33,7 +35,13 @@ struct HeadingRanges {
   std::array<float, PolarGrid::kNumHeadings> range;
   // False when no valid beam fell into the row.
   std::array<bool, PolarGrid::kNumHeadings> covered;
+  // Every hit of the scan in the agent frame (x forward, y left, metres): what the
+  // configuration-space mask keeps its clearance from.
+  std::vector<Vec2f> hits;
 };
+
+// Centre of heatmap cell (row a, column d) in the agent frame (x forward, y left, metres).
+Vec2f CellCentre(int heading_row, int range_column);
 
 HeadingRanges BinScanByHeading(const LaserScan& scan, const MaskConfig& config = {});
 PolarGrid MaskFromHeadingRanges(const HeadingRanges& ranges, float clearance_m = 0.0f);

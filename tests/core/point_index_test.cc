@@ -1,4 +1,4 @@
-#include "safevln/eval/point_index.h"
+#include "safevln/core/point_index.h"
 
 #include <gtest/gtest.h>
 
