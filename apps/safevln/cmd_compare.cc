@@ -29,6 +29,14 @@ std::vector<NamedResults> ReadAll(const std::vector<std::string>& runs) {
   return docs;
 }
 
+void CheckResampleFlag(int samples, const char* flag) {
+  if (samples < kMinResamples) {
+    ThrowInput("", flag,
+               "must be >= " + std::to_string(kMinResamples) + " (got " + std::to_string(samples) +
+                   "): fewer resamples give CIs and p-values too coarse to report");
+  }
+}
+
 void AddCompare(CLI::App& app) {
   struct Opts {
     std::string a, b;
@@ -57,6 +65,9 @@ void AddCompare(CLI::App& app) {
   c->add_option("--permutations", o->cfg.permutation_samples, "Permutation samples")
       ->capture_default_str();
   c->add_option("--seed", o->cfg.seed, "Seed")->capture_default_str();
+  c->add_flag("--common-subset", o->cfg.common_subset,
+              "Compare the episodes the runs share when they hold different episode sets "
+              "(default: refuse); prints and records how many were compared");
   c->add_flag("--json", o->json,
               "Print one JSON object: the paired comparisons keyed by metric; with "
               "--dynamic-a/-b {\"paired\": ..., \"dynamic_drop\": ...}");
@@ -65,17 +76,31 @@ void AddCompare(CLI::App& app) {
       ThrowInput("", o->dynamic_a.empty() ? "--dynamic-a" : "--dynamic-b",
                  "dynamic runs of both agents (one per seed), or of neither");
     }
+    CheckResampleFlag(o->cfg.bootstrap_samples, "--bootstrap");
+    CheckResampleFlag(o->cfg.permutation_samples, "--permutations");
     o->cfg.Validate();
     const NamedResults a = Read(o->a);
     const NamedResults b = Read(o->b);
-    const auto rows = CompareResults(a.results, b.results, o->cfg, a.name, b.name);
+    const auto rows = CompareResults(a, b, o->cfg);
     nlohmann::json out = ComparisonJson(rows);
     std::string text = ComparisonTable(rows, "A", "B");
+    const EpisodeOverlap overlap = CountOverlap(a.results, b.results);
+    if (o->cfg.common_subset) {
+      char line[160];
+      std::snprintf(line, sizeof(line),
+                    "--common-subset: %zu episodes compared (A holds %zu, B %zu)\n",
+                    overlap.shared, overlap.in_a, overlap.in_b);
+      text += line;
+    }
     if (!o->dynamic_a.empty()) {
       const DropComparison d =
           CompareDrops(o->drop_metric, a, ReadAll(o->dynamic_a), b, ReadAll(o->dynamic_b), o->cfg);
       out = {{"paired", out}, {"dynamic_drop", DropJson(d)}};
       text += "\n" + DropTable(d, "A", "B");
+    }
+    if (o->cfg.common_subset) {
+      out["common_subset"] = {
+          {"compared", overlap.shared}, {"episodes_a", overlap.in_a}, {"episodes_b", overlap.in_b}};
     }
     if (o->json) {
       std::printf("%s\n", out.dump().c_str());

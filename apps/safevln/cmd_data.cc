@@ -13,11 +13,13 @@ struct DataCheckArgs {
   bool json = false;
   int max_problems = 5;
   int instruction_length = safevln::kInstructionLength;
+  std::string scenes_dir;
 };
 
 void RunDataCheck(const DataCheckArgs& a) {
   safevln::DataCheckOptions opt;
   opt.instruction_length = a.instruction_length;
+  opt.scenes_dir = a.scenes_dir;
   const safevln::DataCheckReport r = safevln::CheckEpisodeFile(a.file, opt);
   if (a.json) {
     std::printf("%s\n", safevln::CheckReportToJson(r, a.max_problems).dump(2).c_str());
@@ -41,6 +43,9 @@ safevln::cli::CommandRegistrar reg(40, [](CLI::App& app) {
       ->add_option("--instruction-length", args->instruction_length,
                    "expected length of instruction_tokens")
       ->capture_default_str();
+  check->add_option("--scenes-dir", args->scenes_dir,
+                    "also check starts and goals against the scenes (scene_id paths relative to "
+                    "DIR, as for `eval --scenes-dir`)");
   check->callback([args] { RunDataCheck(*args); });
 });
 

@@ -8,6 +8,7 @@
 #include "safevln/agent/learned_planner.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/eval/episode_validation.h"
 #include "safevln/eval/episode_viz.h"
 #include "safevln/eval/waypoint_eval.h"
 #include "safevln/nn/waypoint_model.h"
@@ -110,7 +111,12 @@ LoadedEpisodes LoadEvalEpisodes(const EvalArgs& a) {
     if (gt_path.empty() && FileExists(auto_gt)) gt_path = auto_gt;
   }
   out.file = ReadEpisodes(out.source);
-  if (!gt_path.empty()) out.gt = ReadGroundTruth(gt_path);
+  CheckVocabFitsPlanner(a.resolved, out.file.vocab.num_vocab, out.source);
+  if (!gt_path.empty()) {
+    out.gt = ReadGroundTruth(gt_path);
+    CheckGroundTruthMatches(out.file, out.source, *out.gt, gt_path);
+  }
+  CheckEpisodesPlaceable(out.file, out.source, out.scenes, a.run.max_episodes);
   return out;
 }
 
@@ -207,6 +213,7 @@ HeatmapPredictorFactory WaypointSourceFromArgs(const EtpNavArgs& e) {
 }
 
 AgentFactory AgentByName(EvalArgs& a) {
+  a.resolved = {};
   if (a.agent != "etpnav") {
     if (!MakeBaselineAgent(a.agent)) {
       ThrowInput("", "--agent",
@@ -215,17 +222,21 @@ AgentFactory AgentByName(EvalArgs& a) {
     return AgentByName(a.agent);
   }
   const EtpNavConfig config = EtpNavConfigFromArgs(a.etpnav);
-  const std::string& planner = a.etpnav.planner;
-  if (planner != "auto" && planner != "learned" && planner != "teacher") {
-    ThrowInput("", "--planner",
-               "unknown value '" + planner + "' (expected learned, teacher or auto)");
-  }
-  const std::string dir =
-      a.etpnav.agent_model.empty() ? DefaultAgentModelDir() : a.etpnav.agent_model;
-  const HeatmapPredictorFactory waypoints = WaypointSourceFromArgs(a.etpnav);
+  ResolvePlanner(a.etpnav, &a.resolved);
+  ResolveWaypoints(a.etpnav, &a.resolved);
+  EtpNavArgs resolved_args = a.etpnav;
+  if (a.resolved.waypoints == "geometric") resolved_args.waypoints = "geometric";
+  const HeatmapPredictorFactory waypoints = WaypointSourceFromArgs(resolved_args);
   SetTorchThreads(1);  // the runner parallelises over episodes
-  if (planner == "learned" || (planner == "auto" && LearnedAgentModelsExist(dir))) {
+  AnnounceFallbacks(a.resolved);
+  if (a.resolved.planner == "learned") {
+    const std::string dir =
+        a.etpnav.agent_model.empty() ? DefaultAgentModelDir() : a.etpnav.agent_model;
     const LearnedAgentModels models = LoadLearnedAgentModels(dir);
+    a.resolved.planner_dir = dir;
+    for (const auto& p : models.planners()) {
+      a.resolved.planner_vocab_sizes.push_back(p->config().vocab_size);
+    }
     ConfigureSimForLearnedAgent(models, &a.run.sim);
     return [config, models, waypoints]() -> std::unique_ptr<NavigationAgent> {
       return MakeLearnedEtpNavAgent(config, models, waypoints);
@@ -287,6 +298,7 @@ void AddEval(CLI::App& app) {
       full_meta["waypoint_model"] =
           a->etpnav.waypoint_model.empty() ? DefaultWaypointModelPath() : a->etpnav.waypoint_model;
       full_meta["waypoint_logit_scale_override"] = a->etpnav.waypoint_logit_scale;
+      full_meta.update(a->resolved.ToJson());
     }
     WriteRunOutputs(dir, a->agent, run, full_meta);
     if (*json) {

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "agent_choice.h"
 #include "safevln/agent/reselection.h"
 #include "safevln/data/episode.h"
 #include "safevln/data/ground_truth.h"
@@ -45,6 +46,7 @@ struct EvalArgs {
   std::string scenes_dir;  // with --episodes
   std::string gt;          // explicit gt file
   RunConfig run;
+  ResolvedAgentChoice resolved;  // set by AgentByName (etpnav: what the `auto` flags chose)
 };
 
 void AddEvalFlags(CLI::App* c, EvalArgs& a);
@@ -65,7 +67,8 @@ AgentFactory AgentByName(const std::string& name);
 // Baseline agents and "etpnav" (configured from a.etpnav); throws InputError naming the flag
 // of an unknown or out-of-range value. With the learned planner it also sets a.run.sim's
 // panorama to what the encoders expect (RGB on, low resolution) and torch to one thread per
-// worker.
+// worker. Fills a.resolved and prints a fallback of `--planner auto` / `--waypoints auto` as one
+// stderr line; a model the user named must exist.
 AgentFactory AgentByName(EvalArgs& a);
 
 }  // namespace safevln::cli

@@ -6,6 +6,8 @@
 
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/data/episode.h"
+#include "safevln/data/episode_placement.h"
 
 namespace safevln {
 namespace {
@@ -33,6 +35,22 @@ const json* ComparableInstruction(const json& ep) {
     if (!t.is_number_integer()) return nullptr;
   }
   return &*it;
+}
+
+std::vector<int> WithoutTrailingPad(std::vector<int> tokens, int pad) {
+  while (!tokens.empty() && tokens.back() == pad) tokens.pop_back();
+  return tokens;
+}
+
+std::vector<SchemaError> PlacementErrors(const json& doc, const std::string& file,
+                                         const std::string& scenes_dir) {
+  const EpisodeFile episodes = EpisodesFromJson(doc, file);
+  std::vector<size_t> all(episodes.episodes.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = i;
+  return CheckEpisodePlacement(episodes, all, file, [&](const std::string& scene_id) {
+    const std::string mesh = scenes_dir + "/" + scene_id;  // SceneResolver's rule
+    return SceneFiles{mesh, mesh.substr(0, mesh.find_last_of('.')) + ".navmesh"};
+  });
 }
 
 std::string Join(const std::vector<int>& v, size_t from, size_t count) {
@@ -72,6 +90,10 @@ DataCheckReport CheckEpisodeDocument(const json& doc, const std::string& file,
   if (!doc.is_object() || !doc.contains("episodes") || !doc["episodes"].is_array()) return r;
   const json& eps = doc["episodes"];
   r.num_episodes = static_cast<int>(eps.size());
+  if (!opt.scenes_dir.empty() && r.schema_errors.empty()) {
+    r.scenes_checked = true;
+    r.placement_errors = PlacementErrors(doc, file, opt.scenes_dir);
+  }
   if (!VocabUsable(doc, r.schema_errors)) return r;
   const Vocab vocab =
       Vocab::FromWordList(doc["instruction_vocab"]["word_list"].get<std::vector<std::string>>());
@@ -83,8 +105,13 @@ DataCheckReport CheckEpisodeDocument(const json& doc, const std::string& file,
     TokenMismatch m;
     m.text = (*ins)["instruction_text"].get<std::string>();
     m.in_file = (*ins)["instruction_tokens"].get<std::vector<int>>();
-    m.expected = InstructionTokens(vocab, m.text, opt.instruction_length);
-    if (m.in_file == m.expected) continue;
+    // Long enough for an unpadded file's full token list; a padded file's is truncated.
+    const int length = std::max(opt.instruction_length, static_cast<int>(m.in_file.size()));
+    m.expected = InstructionTokens(vocab, m.text, length);
+    if (WithoutTrailingPad(m.in_file, vocab.pad_index) ==
+        WithoutTrailingPad(m.expected, vocab.pad_index)) {
+      continue;
+    }
     const auto diff =
         std::mismatch(m.in_file.begin(), m.in_file.end(), m.expected.begin(), m.expected.end());
     m.first_difference = static_cast<int>(diff.first - m.in_file.begin());
@@ -104,7 +131,9 @@ std::string FormatCheckReport(const DataCheckReport& r, int max_problems) {
   std::ostringstream s;
   s << r.file << ": " << r.num_episodes << " episodes, " << r.schema_errors.size()
     << " schema errors, " << r.token_mismatches.size() << " token mismatches (" << r.num_tokenized
-    << " instructions re-tokenized)" << (r.ok() ? ": OK" : ": FAILED") << "\n";
+    << " instructions re-tokenized)";
+  if (r.scenes_checked) s << ", " << r.placement_errors.size() << " placement errors";
+  s << (r.ok() ? ": OK" : ": FAILED") << "\n";
   const size_t cap = static_cast<size_t>(std::max(0, max_problems));
   for (size_t k = 0; k < std::min(cap, r.schema_errors.size()); ++k) {
     s << "  " << r.schema_errors[k].Message() << "\n";
@@ -116,6 +145,12 @@ std::string FormatCheckReport(const DataCheckReport& r, int max_problems) {
   }
   if (r.token_mismatches.size() > cap) {
     s << "  ... " << r.token_mismatches.size() - cap << " more token mismatches\n";
+  }
+  for (size_t k = 0; k < std::min(cap, r.placement_errors.size()); ++k) {
+    s << "  " << r.placement_errors[k].Message() << "\n";
+  }
+  if (r.placement_errors.size() > cap) {
+    s << "  ... " << r.placement_errors.size() - cap << " more placement errors\n";
   }
   return s.str();
 }
@@ -142,6 +177,13 @@ json CheckReportToJson(const DataCheckReport& r, int max_problems) {
                                      {"in_file", m.in_file},
                                      {"expected", m.expected},
                                      {"text", m.text}});
+  }
+  if (r.scenes_checked) {
+    j["num_placement_errors"] = r.placement_errors.size();
+    j["placement_errors"] = json::array();
+    for (size_t k = 0; k < std::min(cap, r.placement_errors.size()); ++k) {
+      j["placement_errors"].push_back(r.placement_errors[k].Message());
+    }
   }
   return j;
 }

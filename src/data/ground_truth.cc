@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -71,6 +72,28 @@ GtEntry ParseEntry(const json& j, const std::string& file, const std::string& wh
 int CountForwardSteps(const std::vector<int>& actions) {
   return static_cast<int>(
       std::count(actions.begin(), actions.end(), static_cast<int>(R2rAction::kMoveForward)));
+}
+
+void CheckGroundTruthMatches(const EpisodeFile& episodes, const std::string& episodes_path,
+                             const GroundTruth& gt, const std::string& gt_path) {
+  for (const Episode& e : episodes.episodes) {
+    const std::string where = "episode " + std::to_string(e.episode_id);
+    const auto it = gt.find(e.episode_id);
+    if (it == gt.end()) {
+      ThrowInput(gt_path, where, "no ground truth for this episode of " + episodes_path +
+                                     " (a ground truth of another split?)");
+    }
+    if (it->second.locations.empty()) ThrowInput(gt_path, where + ": locations", "empty");
+    const float offset = (it->second.locations.front() - e.start_position).norm();
+    if (!(offset <= kGtStartToleranceM)) {
+      char buf[64];
+      std::snprintf(buf, sizeof(buf), "%.3g", offset);
+      ThrowInput(gt_path, where + ": locations[0]",
+                 std::string("starts ") + buf + " m from the episode's start_position in " +
+                     episodes_path + " (scene " + e.scene_id +
+                     "): a ground truth of another split or scene?");
+    }
+  }
 }
 
 std::string GtInvariantProblem(const GtEntry& e) {

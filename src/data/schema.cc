@@ -118,8 +118,17 @@ class Checker {
     return true;
   }
 
+  // A position: 3 finite numbers no farther than kMaxCoordinateM from the origin on any axis.
   bool Vec3(const json& j, const std::string& path) {
-    return Numbers(j, 3, "3 numbers [x, y, z]", path);
+    if (!Numbers(j, 3, "3 numbers [x, y, z]", path)) return false;
+    for (size_t k = 0; k < 3; ++k) {
+      if (std::abs(j[k].get<double>()) > kMaxCoordinateM) {
+        Fail(path, "coordinate " + j[k].dump() + " at [" + std::to_string(k) + "] is more than " +
+                       json(kMaxCoordinateM).dump() + " m from the origin: not a position in a scene");
+        return false;
+      }
+    }
+    return true;
   }
 
   void Quaternion(const json& j, const std::string& path) {
@@ -239,8 +248,9 @@ void CheckEpisode(Checker& c, const json& ep, int num_vocab) {
     c.Quaternion(*j, "start_rotation");
   }
   if (const json* info = c.Member(ep, "info", "info"); info != nullptr && c.Object(*info, "info")) {
-    if (const json* g = c.Member(*info, "geodesic_distance", "info.geodesic_distance")) {
-      c.Finite(*g, "info.geodesic_distance");
+    if (const json* g = c.Member(*info, "geodesic_distance", "info.geodesic_distance");
+        g != nullptr && c.Finite(*g, "info.geodesic_distance") && g->get<double>() < 0) {
+      c.Fail("info.geodesic_distance", "expected a distance >= 0 m, got " + g->dump());
     }
   }
   if (const json* goals = c.Member(ep, "goals", "goals")) {
@@ -254,7 +264,10 @@ void CheckEpisode(Checker& c, const json& ep, int num_vocab) {
       const json& g = (*goals)[k];
       if (!c.Object(g, gp)) continue;
       if (const json* p = c.Member(g, "position", gp + ".position")) c.Vec3(*p, gp + ".position");
-      if (const json* r = c.Member(g, "radius", gp + ".radius")) c.Finite(*r, gp + ".radius");
+      if (const json* r = c.Member(g, "radius", gp + ".radius");
+          r != nullptr && c.Finite(*r, gp + ".radius") && !(r->get<double>() > 0)) {
+        c.Fail(gp + ".radius", "expected a radius > 0 m, got " + r->dump());
+      }
     }
   }
   if (const json* ins = c.Member(ep, "instruction", "instruction")) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iterator>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -41,19 +42,6 @@ uint64_t MetricSeed(const CompareConfig& config, const std::string& metric) {
   return DeriveSeed(config.seed, std::hash<std::string>{}(metric)&0xffffffff);
 }
 
-// The episode ids of `ids` that `doc` also holds (all of doc's ids when `ids` is null).
-std::vector<std::string> SharedIds(const std::vector<std::string>* ids, const nlohmann::json& doc) {
-  std::vector<std::string> out;
-  if (!ids) {
-    for (const auto& [id, rec] : doc.items()) out.push_back(id);
-    return out;
-  }
-  for (const std::string& id : *ids) {
-    if (doc.contains(id)) out.push_back(id);
-  }
-  return out;
-}
-
 // Means of `samples` bootstrap resamples of paired series: every resample draws one set of
 // indices and applies it to every series, so statistics of different series stay paired.
 std::vector<std::vector<double>> BootstrapMeans(
@@ -84,6 +72,30 @@ double SignFlipP(const std::vector<double>& d, int permutations, Rng& rng) {
     if (std::abs(s / static_cast<double>(d.size())) >= observed - 1e-12) ++extreme;
   }
   return (extreme + 1.0) / (permutations + 1.0);
+}
+
+// Fields that are a number in at least one of the episodes `ids` of `doc`.
+std::set<std::string> NumericFields(const nlohmann::json& doc, const std::vector<std::string>& ids) {
+  std::set<std::string> fields;
+  for (const std::string& id : ids) {
+    for (const auto& [key, value] : doc[id].items()) {
+      if (value.is_number()) fields.insert(key);
+    }
+  }
+  return fields;
+}
+
+// The episode's value of `metric`; nullopt when absent or null (NaN is written as null).
+std::optional<double> OptionalValue(const NamedResults& doc, const std::string& id,
+                                    const std::string& metric) {
+  const nlohmann::json& rec = doc.results.at(id);
+  const auto it = rec.find(metric);
+  if (it == rec.end() || it->is_null()) return std::nullopt;
+  if (!it->is_number()) {
+    ThrowInput(doc.name, "episode " + id + "." + metric,
+               "expected a number (or null), got a " + std::string(it->type_name()));
+  }
+  return it->get<double>();
 }
 
 double Value(const nlohmann::json& doc, const std::string& id, const std::string& metric,
@@ -176,8 +188,9 @@ nlohmann::json SourcesJson(const DropSources& s) {
 }  // namespace
 
 void CompareConfig::Validate() const {
-  if (bootstrap_samples < 1) throw ConfigError("compare.bootstrap_samples", ">= 1");
-  if (permutation_samples < 0) throw ConfigError("compare.permutation_samples", ">= 0");
+  const std::string min = ">= " + std::to_string(kMinResamples);
+  if (bootstrap_samples < kMinResamples) throw ConfigError("compare.bootstrap_samples", min);
+  if (permutation_samples < kMinResamples) throw ConfigError("compare.permutation_samples", min);
 }
 
 MetricComparison ComparePaired(const std::string& metric, const std::vector<double>& a,
@@ -201,29 +214,22 @@ MetricComparison ComparePaired(const std::string& metric, const std::vector<doub
   return c;
 }
 
-std::vector<MetricComparison> CompareResults(const nlohmann::json& a, const nlohmann::json& b,
-                                             const CompareConfig& config, const std::string& name_a,
-                                             const std::string& name_b) {
-  const std::vector<std::string> all_a = SharedIds(nullptr, a);
-  const std::vector<std::string> ids = SharedIds(&all_a, b);
-  if (ids.empty()) ThrowInput(name_b, "episode ids", "no episode id is shared with " + name_a);
-  std::set<std::string> metrics;
-  for (const auto& [key, value] : a[ids.front()].items()) {
-    if (value.is_number() && b[ids.front()].contains(key) && b[ids.front()][key].is_number()) {
-      metrics.insert(key);
-    }
-  }
+std::vector<MetricComparison> CompareResults(const NamedResults& a, const NamedResults& b,
+                                             const CompareConfig& config) {
+  config.Validate();
+  const std::vector<std::string> ids = PairedEpisodeIds({&a, &b}, config.common_subset);
+  const std::set<std::string> in_a = NumericFields(a.results, ids);
+  const std::set<std::string> in_b = NumericFields(b.results, ids);
   std::vector<MetricComparison> out;
-  for (const std::string& m : metrics) {
+  for (const std::string& m : in_a) {
+    if (!in_b.count(m)) continue;
     std::vector<double> va, vb;
     for (const std::string& id : ids) {
-      // NaN is stored as null: such episodes are left out of that metric, like missing ones.
-      if (!a[id].contains(m) || !b[id].contains(m) || !a[id][m].is_number() ||
-          !b[id][m].is_number()) {
-        continue;
-      }
-      va.push_back(a[id][m].get<double>());
-      vb.push_back(b[id][m].get<double>());
+      const std::optional<double> x = OptionalValue(a, id, m);
+      const std::optional<double> y = OptionalValue(b, id, m);
+      if (!x || !y) continue;
+      va.push_back(*x);
+      vb.push_back(*y);
     }
     out.push_back(ComparePaired(m, va, vb, config));
   }
@@ -249,12 +255,7 @@ DropComparison CompareDrops(const std::string& metric, const NamedResults& stati
   std::vector<const NamedResults*> docs = {&static_a, &static_b};
   for (const auto& d : dynamic_a) docs.push_back(&d);
   for (const auto& d : dynamic_b) docs.push_back(&d);
-  std::vector<std::string> ids;
-  for (size_t k = 0; k < docs.size(); ++k) {
-    ids = SharedIds(k == 0 ? nullptr : &ids, docs[k]->results);
-    if (ids.empty())
-      ThrowInput(docs[k]->name, "episode ids", "episodes shared with the runs before it");
-  }
+  const std::vector<std::string> ids = PairedEpisodeIds(docs, config.common_subset);
   DropComparison c;
   c.metric = metric;
   c.dynamic_runs_a = dynamic_a.size();

@@ -54,6 +54,7 @@ EpisodeResult RunOne(Simulator& sim, NavigationAgent& agent, const Episode& e,
   EpisodeResult r;
   r.episode_id = e.episode_id;
   r.scene_id = e.scene_id;
+  r.instruction_text = e.instruction.instruction_text;
   if (e.goals.empty()) ThrowInput(e.scene_id, "goals", "episode has no goal");
   sim.Reset(e.start_position, e.start_rotation);
   agent.Reset(sim, {&e, DeriveSeed(cfg.seed, static_cast<uint64_t>(e.episode_id))});
@@ -185,6 +186,7 @@ nlohmann::json EpisodeResultJson(const EpisodeResult& r) {
   nlohmann::json j;
   for (const std::string& name : MetricNames()) j[name] = MetricValue(r.metrics, name);
   j["scene_id"] = r.scene_id;
+  j["instruction_text"] = r.instruction_text;
   for (const auto& [k, v] : r.agent_stats.items()) j[k] = v;
   for (const NavObstacle& o : r.trace.obstacles) {
     if (o.shape != NavObstacle::Shape::kCylinder) continue;

@@ -36,7 +36,7 @@ std::vector<int> MostColliding(const RunResult& run, int n) {
 void Compare(const std::map<std::string, RunResult>& runs, const std::string& a,
              const std::string& b, std::ostringstream& md, nlohmann::json& summary) {
   if (!runs.count(a) || !runs.count(b)) return;
-  const auto rows = CompareResults(ResultsJson(runs.at(a)), ResultsJson(runs.at(b)), {}, a, b);
+  const auto rows = CompareResults({a, ResultsJson(runs.at(a))}, {b, ResultsJson(runs.at(b))}, {});
   std::vector<MetricComparison> keep;
   for (const auto& r : rows) {
     if (r.metric == "success" || r.metric == "spl" || r.metric == "collision_rate" ||

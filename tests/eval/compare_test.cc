@@ -44,7 +44,7 @@ TEST(Compare, PureNoiseIsNotSignificantMostOfTheTime) {
       b[i] = rng.Normal();
     }
     CompareConfig cfg;
-    cfg.bootstrap_samples = 500;
+    cfg.bootstrap_samples = kMinResamples;
     cfg.permutation_samples = 2000;
     significant += ComparePaired("x", a, b, cfg).p_value < 0.05;
   }
@@ -52,15 +52,90 @@ TEST(Compare, PureNoiseIsNotSignificantMostOfTheTime) {
   EXPECT_LE(significant, 8);
 }
 
-TEST(Compare, ResultsMatchOnSharedEpisodeIds) {
-  nlohmann::json a = {{"1", {{"success", 1.0}, {"scene_id", "s"}}}, {"2", {{"success", 0.0}}}};
-  nlohmann::json b = {{"2", {{"success", 1.0}}}, {"3", {{"success", 1.0}}}};
-  const auto rows = CompareResults(a, b, {});
+// The InputError's "<file>|<field>" of `call`, or "no error".
+template <typename F>
+std::string ErrorOf(F call) {
+  try {
+    call();
+  } catch (const InputError& e) {
+    return e.file() + "|" + e.field();
+  }
+  return "no error";
+}
+
+TEST(Compare, RunsOnDifferentEpisodeSetsAreRefusedUnlessTheCommonSubsetIsAsked) {
+  const NamedResults a{"a.json", {{"1", {{"success", 1.0}, {"scene_id", "s"}}},
+                                  {"2", {{"success", 0.0}, {"scene_id", "s"}}}}};
+  const NamedResults b{"b.json", {{"2", {{"success", 1.0}}}, {"3", {{"success", 1.0}}}}};
+  EXPECT_EQ(ErrorOf([&] { CompareResults(a, b, {}); }), "b.json|episode ids");
+  CompareConfig subset;
+  subset.common_subset = true;
+  const auto rows = CompareResults(a, b, subset);
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].metric, "success");
   EXPECT_EQ(rows[0].n, 1u);
   EXPECT_EQ(rows[0].diff, 1.0);
-  EXPECT_THROW(CompareResults(a, nlohmann::json{{"9", {{"success", 1}}}}, {}), InputError);
+  const EpisodeOverlap o = CountOverlap(a.results, b.results);
+  EXPECT_EQ(o.in_a, 2u);
+  EXPECT_EQ(o.in_b, 2u);
+  EXPECT_EQ(o.shared, 1u);
+  const NamedResults none{"c.json", {{"9", {{"success", 1}}}}};
+  EXPECT_EQ(ErrorOf([&] { CompareResults(a, none, subset); }), "c.json|episode ids");
+}
+
+TEST(Compare, TheSameIdOnAnotherSceneOrInstructionIsAnotherEpisode) {
+  auto run = [](const std::string& name, const std::string& scene, const std::string& text) {
+    nlohmann::json j;
+    for (const char* id : {"4", "7"}) {
+      j[id] = {{"success", 1.0}, {"scene_id", scene}, {"instruction_text", text}};
+    }
+    return NamedResults{name, j};
+  };
+  const NamedResults a = run("a.json", "scenes/h0/h0.ply", "go left");
+  CompareConfig subset;
+  subset.common_subset = true;  // no way around it
+  EXPECT_EQ(ErrorOf([&] { CompareResults(a, run("b.json", "scenes/h1/h1.ply", "go left"), subset); }),
+            "b.json|episode 4.scene_id");
+  EXPECT_EQ(ErrorOf([&] { CompareResults(a, run("b.json", "scenes/h0/h0.ply", "go up"), {}); }),
+            "b.json|episode 4.instruction_text");
+  EXPECT_EQ(CompareResults(a, run("b.json", "scenes/h0/h0.ply", "go left"), {})[0].n, 2u);
+  NamedResults old_format = a;  // results written before instruction_text was recorded
+  for (auto& [id, rec] : old_format.results.items()) rec.erase("instruction_text");
+  EXPECT_EQ(CompareResults(a, old_format, {})[0].n, 2u);
+}
+
+TEST(Compare, AnAggregateFileOrNonNumericValueIsRefusedNamingFileEpisodeAndField) {
+  const NamedResults a{"a.json", {{"1", {{"success", 1.0}}}, {"2", {{"success", 0.0}}}}};
+  const NamedResults metrics{"metrics.json",
+                             {{"name", "oracle"},
+                              {"episodes", 2},
+                              {"aggregate", {{"success", 0.5}}},
+                              {"meta", nlohmann::json::object()}}};
+  EXPECT_EQ(ErrorOf([&] { CompareResults(a, metrics, {}); }), "metrics.json|aggregate");
+  NamedResults text = a;
+  text.results["2"]["success"] = "yes";
+  EXPECT_EQ(ErrorOf([&] { CompareResults(a, text, {}); }), "a.json|episode 2.success");
+  EXPECT_EQ(ErrorOf([&] { CompareResults(text, a, {}); }), "a.json|episode 2.success");
+  // A null (NaN) leaves that episode out of the metric; in the first episode it no longer
+  // drops the metric's row.
+  NamedResults nan_first = a;
+  nan_first.results["1"]["success"] = nullptr;
+  const auto rows = CompareResults(nan_first, a, {});
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].n, 1u);
+  EXPECT_EQ(ErrorOf([&] { CompareResults(a, NamedResults{"e.json", nlohmann::json::object()}, {}); }),
+            "e.json|results");
+}
+
+TEST(Compare, TooFewResamplesAreRefused) {
+  CompareConfig c;
+  c.permutation_samples = 0;  // gave p = 1 for every metric
+  EXPECT_THROW(c.Validate(), ConfigError);
+  c.permutation_samples = kMinResamples;
+  c.bootstrap_samples = kMinResamples - 1;
+  EXPECT_THROW(c.Validate(), ConfigError);
+  c.bootstrap_samples = kMinResamples;
+  EXPECT_NO_THROW(c.Validate());
 }
 
 // {"<id>": {"success": v}} for ids 0 .. n-1, v[i] = value(i), named `name`.
@@ -173,27 +248,25 @@ TEST(CompareDrops, ARareBaselineDropLeavesOnlyTheUpperBoundUnbounded) {
   EXPECT_TRUE(std::isinf(d.ratio_ci_high));
 }
 
-TEST(CompareDrops, UsesSharedEpisodesAndRejectsBadInputNamingTheRun) {
+TEST(CompareDrops, NeedsTheSameEpisodesAndRejectsBadInputNamingTheRun) {
   const auto a = SuccessRun("a.json", 10, [](int) { return 1.0; });
   const auto dyn = SuccessRun("dyn.json", 6, [](int) { return 0.0; });  // ids 0..5 only
-  EXPECT_EQ(CompareDrops("success", a, {dyn}, a, {dyn}, {}).drops.n, 6u);
-  auto file_of = [&](auto call) {
-    try {
-      call();
-    } catch (const InputError& e) {
-      return e.file();
-    }
-    return std::string("no error");
-  };
-  EXPECT_EQ(file_of([&] { CompareDrops("success", a, {}, a, {dyn}, {}); }), "a.json");
+  EXPECT_EQ(ErrorOf([&] { CompareDrops("success", a, {dyn}, a, {dyn}, {}); }),
+            "dyn.json|episode ids");
+  CompareConfig subset;
+  subset.common_subset = true;
+  EXPECT_EQ(CompareDrops("success", a, {dyn}, a, {dyn}, subset).drops.n, 6u);
+  EXPECT_EQ(ErrorOf([&] { CompareDrops("success", a, {}, a, {dyn}, {}); }), "a.json|dynamic runs");
   const NamedResults other{"other.json", nlohmann::json{{"x", {{"success", 1}}}}};
-  EXPECT_EQ(file_of([&] { CompareDrops("success", a, {other}, a, {dyn}, {}); }), "other.json");
+  EXPECT_EQ(ErrorOf([&] { CompareDrops("success", a, {other}, a, {dyn}, subset); }),
+            "other.json|\"x\"");
   NamedResults no_metric = dyn;
   no_metric.results["3"].erase("success");
-  EXPECT_EQ(file_of([&] { CompareDrops("success", a, {dyn}, a, {no_metric}, {}); }), "dyn.json");
+  EXPECT_EQ(ErrorOf([&] { CompareDrops("success", a, {dyn}, a, {no_metric}, subset); }),
+            "dyn.json|episode 3.success");
   // Only fractions where higher is better have a drop; bad resampling counts are rejected.
-  EXPECT_THROW(CompareDrops("steps_taken", a, {dyn}, a, {dyn}, {}), ConfigError);
-  CompareConfig zero;
+  EXPECT_THROW(CompareDrops("steps_taken", a, {dyn}, a, {dyn}, subset), ConfigError);
+  CompareConfig zero = subset;
   zero.bootstrap_samples = 0;
   EXPECT_THROW(CompareDrops("success", a, {dyn}, a, {dyn}, zero), ConfigError);
 }

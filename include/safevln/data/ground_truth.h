@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "safevln/core/math.h"
+#include "safevln/data/episode.h"
 
 namespace safevln {
 
@@ -42,6 +43,17 @@ GroundTruth GroundTruthFromJson(const nlohmann::json& doc, const std::string& fi
 // Empty when the entry satisfies the R2R-CE invariants, else a description of the first
 // violation (e.g. "forward_steps is 20 but actions contain 21 MOVE_FORWARD").
 std::string GtInvariantProblem(const GtEntry& e);
+
+// The start of an episode's ground truth (locations[0]) may lie this far (m) from the episode's
+// start_position (both are the same float32 point in the real and the generated files).
+constexpr float kGtStartToleranceM = 0.01f;
+
+// Throws InputError(gt_path, "episode <id>", ...) for the first episode of `episodes` (file
+// `episodes_path`) that `gt` has no entry for, or whose entry does not start at its
+// start_position (a ground truth of another split or scene would silently change nDTW).
+// Entries of other episodes are allowed.
+void CheckGroundTruthMatches(const EpisodeFile& episodes, const std::string& episodes_path,
+                             const GroundTruth& gt, const std::string& gt_path);
 
 // Same layout and key order as the real files, ascending episode id, deterministic bytes.
 std::string GroundTruthToText(const GroundTruth& gt);

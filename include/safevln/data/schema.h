@@ -24,9 +24,14 @@ struct SchemaError {
 
 // Allowed deviation of |q| from 1 for start_rotation.
 constexpr double kUnitQuaternionTolerance = 1e-3;
+// Positions farther than this from the origin on any axis (m) are no place in a building (real
+// R2R-CE coordinates stay within 32 m); without the scene, this is what catches e.g. a start at
+// 1e30. CheckEpisodePlacement checks positions against the scene itself.
+constexpr double kMaxCoordinateM = 1e4;
 
 // Checks the whole document: top-level object, "episodes" array, each episode's fields (types,
-// finite numbers, 3-vectors, unit [x, y, z, w] quaternion, non-empty goals and reference_path,
+// finite numbers, 3-vectors within kMaxCoordinateM, unit [x, y, z, w] quaternion, goal radius
+// > 0, geodesic distance >= 0, non-empty goals and reference_path,
 // integer tokens within the vocab) and a self-consistent "instruction_vocab". Unknown extra
 // fields are allowed (and not preserved by the writer). Returns every problem found.
 std::vector<SchemaError> ValidateEpisodes(const nlohmann::json& doc, const std::string& file);

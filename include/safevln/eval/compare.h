@@ -9,10 +9,15 @@
 
 namespace safevln {
 
+// Fewer resamples give CIs and p-values too coarse to report (p >= 1 / (samples + 1)).
+constexpr int kMinResamples = 1000;
+
 struct CompareConfig {
-  int bootstrap_samples = 10000;
-  int permutation_samples = 10000;
+  int bootstrap_samples = 10000;    // >= kMinResamples
+  int permutation_samples = 10000;  // >= kMinResamples
   uint64_t seed = 0;
+  // Compare the episodes the runs share instead of refusing runs on different episode sets.
+  bool common_subset = false;
   void Validate() const;  // throws ConfigError
 };
 
@@ -33,13 +38,35 @@ double Percentile(std::vector<double> v, double q);
 MetricComparison ComparePaired(const std::string& metric, const std::vector<double>& a,
                                const std::vector<double>& b, const CompareConfig& config);
 
-// Compares two results.json documents (keyed by episode id) on every numeric field present
-// in both; episodes missing from either are skipped (their count is in the JSON summary).
-// Throws InputError when no episode ids are shared.
-std::vector<MetricComparison> CompareResults(const nlohmann::json& a, const nlohmann::json& b,
-                                             const CompareConfig& config,
-                                             const std::string& name_a = "A",
-                                             const std::string& name_b = "B");
+// A results.json document and the name errors give for it (its path, or a run name).
+struct NamedResults {
+  std::string name;
+  nlohmann::json results;
+};
+
+// Throws InputError naming the document unless it is a non-empty per-episode results.json: an
+// object of objects keyed by integer episode ids (an aggregate metrics.json is refused).
+void CheckPerEpisodeResults(const NamedResults& doc);
+
+struct EpisodeOverlap {
+  size_t in_a = 0, in_b = 0, shared = 0;
+};
+EpisodeOverlap CountOverlap(const nlohmann::json& a, const nlohmann::json& b);
+
+// The episode ids every document holds (in the first one's order), after CheckPerEpisodeResults
+// on each. Throws InputError naming the document when it shares no id with the first, when an
+// episode's scene_id or instruction_text (where both records have one) differs from the first
+// document's, and, unless `common_subset`, when its episode ids are not exactly the first's
+// (the message gives the counts and one episode that is not shared).
+std::vector<std::string> PairedEpisodeIds(const std::vector<const NamedResults*>& docs,
+                                          bool common_subset);
+
+// Compares two results.json documents on the episodes of PairedEpisodeIds (config.common_subset)
+// and every field that is numeric in some episode of each: per episode such a field must be a
+// number, null (NaN as written; that episode is left out of the metric) or absent (likewise),
+// anything else throws InputError naming the document, the episode and the field.
+std::vector<MetricComparison> CompareResults(const NamedResults& a, const NamedResults& b,
+                                             const CompareConfig& config);
 
 // Where one agent's drop comes from, counted over its episode runs with obstacles (one per
 // episode and dynamic run). An event "blocks" when it lengthened the agent's shortest route to
@@ -73,16 +100,10 @@ struct DropComparison {
   DropSources sources_a, sources_b;
 };
 
-// A results.json document and the name errors give for it (its path, or a run name).
-struct NamedResults {
-  std::string name;
-  nlohmann::json results;
-};
-
 // `metric` is a fraction where higher is better (success, oracle_success, spl, ndtw, sdtw;
-// else ConfigError). Episodes are those present in every document. Throws InputError naming
-// the document when a dynamic list is empty, when a document shares no episode with the ones
-// before it, or when a shared episode lacks the metric.
+// else ConfigError). Episodes are PairedEpisodeIds of all documents (static A first). Throws
+// InputError naming the document when a dynamic list is empty, when PairedEpisodeIds does, or
+// when a paired episode lacks the metric.
 DropComparison CompareDrops(const std::string& metric, const NamedResults& static_a,
                             const std::vector<NamedResults>& dynamic_a,
                             const NamedResults& static_b,

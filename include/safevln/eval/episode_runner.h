@@ -39,6 +39,7 @@ struct RunConfig {
 struct EpisodeResult {
   int episode_id = 0;
   std::string scene_id;
+  std::string instruction_text;  // with scene_id: tells runs on different episodes apart
   EpisodeMetrics metrics;
   EpisodeTrace trace;
   nlohmann::json agent_stats;
@@ -64,7 +65,7 @@ RunResult RunEpisodes(const EpisodeFile& episodes, const GroundTruth* gt,
 // Mean of every numeric (non-boolean) agent_stats field, over the episodes reporting it.
 std::map<std::string, double> MeanAgentStats(const std::vector<EpisodeResult>& episodes);
 
-// Result record of one episode with ETPNav's field names.
+// Result record of one episode with ETPNav's field names, plus scene_id and instruction_text.
 nlohmann::json EpisodeResultJson(const EpisodeResult& r);
 // Markdown table, one row per named run.
 std::string MetricsTable(const std::vector<std::pair<std::string, EpisodeMetrics>>& rows);

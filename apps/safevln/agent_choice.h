@@ -1,0 +1,46 @@
+// What `--planner auto` and `--waypoints auto` of the ETPNav agent resolve to. A model the user
+// named must load (a missing or incomplete one is an error naming the directory and the file);
+// only when no model was named may `auto` fall back, and the fallback is announced on stderr and
+// recorded in the run's metadata, because the teacher planner is privileged (it reads the goal)
+// and its numbers must never pass for the learned agent's.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace safevln::cli {
+
+struct EtpNavArgs;
+
+struct ResolvedAgentChoice {
+  std::string planner;                  // learned | teacher ("" for the baseline agents)
+  std::string planner_fallback_reason;  // why `auto` chose the teacher; "" when it did not
+  std::string waypoints;                // learned | geometric
+  std::string waypoints_fallback_reason;
+  // Learned planner: its directory and the vocab size of each planner (the ensemble's members
+  // after the first), which the episodes' instruction_vocab must match.
+  std::string planner_dir;
+  std::vector<int> planner_vocab_sizes;
+  // {planner_resolved, waypoints_resolved[, *_fallback_reason]}; {} for baseline agents.
+  nlohmann::json ToJson() const;
+};
+
+// "learned" or "teacher" for --planner/--agent-model (the directory defaults to
+// DefaultAgentModelDir()). Throws InputError for an unknown --planner, for --agent-model with
+// --planner teacher, and naming the missing file when --planner learned or a named
+// --agent-model lacks a model file.
+void ResolvePlanner(const EtpNavArgs& e, ResolvedAgentChoice* out);
+// "learned" or "geometric" for --waypoints/--waypoint-model. Throws InputError for
+// --waypoint-model with --waypoints geometric; a named model that is missing is reported by the
+// loader.
+void ResolveWaypoints(const EtpNavArgs& e, ResolvedAgentChoice* out);
+// Throws InputError(episodes_path, "instruction_vocab") when `c` is a learned planner that was
+// trained on a vocab of another size than the episodes' `num_vocab` words: the file's token ids
+// would name other words (ids past the planner's vocab all read as <unk>).
+void CheckVocabFitsPlanner(const ResolvedAgentChoice& c, int num_vocab,
+                           const std::string& episodes_path);
+// One stderr line per fallback of `c`.
+void AnnounceFallbacks(const ResolvedAgentChoice& c);
+
+}  // namespace safevln::cli
