@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "py_json.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/data/episode.h"
@@ -124,7 +125,7 @@ DataCheckReport CheckEpisodeDocument(const json& doc, const std::string& file,
 }
 
 DataCheckReport CheckEpisodeFile(const std::string& path, const DataCheckOptions& opt) {
-  return CheckEpisodeDocument(ReadJsonFile(path), path, opt);
+  return CheckEpisodeDocument(detail::ReadPythonJsonFile(path), path, opt);
 }
 
 std::string FormatCheckReport(const DataCheckReport& r, int max_problems) {

@@ -114,7 +114,7 @@ EpisodeFile EpisodesFromJson(const json& doc, const std::string& file) {
 }
 
 EpisodeFile ReadEpisodes(const std::string& path) {
-  return EpisodesFromJson(ReadJsonFile(path), path);
+  return EpisodesFromJson(detail::ReadPythonJsonFile(path), path);
 }
 
 std::string EpisodesToText(const EpisodeFile& file) {

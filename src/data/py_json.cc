@@ -4,8 +4,45 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
+
 namespace safevln::detail {
 namespace {
+
+constexpr const char* kNonFiniteWords[] = {"-Infinity", "Infinity", "NaN"};
+
+// `text` with the bare words NaN / Infinity / -Infinity outside strings quoted.
+std::string QuoteNonFiniteWords(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  bool in_string = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      out += c;
+      if (c == '\\' && i + 1 < text.size()) {
+        out += text[++i];
+      } else if (c == '"') {
+        in_string = false;
+      }
+      continue;
+    }
+    if (c == '"') in_string = true;
+    bool replaced = false;
+    for (const char* word : kNonFiniteWords) {
+      const std::string w = word;
+      if (text.compare(i, w.size(), w) == 0) {
+        out += '"' + w + '"';
+        i += w.size() - 1;
+        replaced = true;
+        break;
+      }
+    }
+    if (!replaced) out += c;
+  }
+  return out;
+}
 
 // Python's float repr: the shortest digits that read back to the same double (ties to even,
 // which std::to_chars guarantees and nlohmann's Grisu2 does not), in fixed notation when the
@@ -92,6 +129,27 @@ std::string DumpPython(const nlohmann::ordered_json& j, bool compact) {
   Writer w{out, compact ? "," : ", ", compact ? ":" : ": "};
   w.Value(j);
   return out;
+}
+
+nlohmann::json ReadPythonJsonFile(const std::string& path) {
+  const std::string bytes = ReadFileBytes(path);
+  try {
+    return nlohmann::json::parse(bytes);
+  } catch (const nlohmann::json::parse_error& e) {
+    try {
+      return nlohmann::json::parse(QuoteNonFiniteWords(bytes));
+    } catch (const nlohmann::json::parse_error&) {
+      ThrowInput(path, "json", "malformed JSON at byte " + std::to_string(e.byte));
+    }
+  }
+}
+
+bool IsPythonNonFinite(const nlohmann::json& j) {
+  if (!j.is_string()) return false;
+  for (const char* word : kNonFiniteWords) {
+    if (j.get_ref<const std::string&>() == word) return true;
+  }
+  return false;
 }
 
 }  // namespace safevln::detail

@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <unordered_set>
 
+#include "py_json.h"
+
 namespace safevln {
 namespace {
 
@@ -90,6 +92,10 @@ class Checker {
 
   bool Finite(const json& j, const std::string& path) {
     if (IsFiniteNumber(j)) return true;
+    if (detail::IsPythonNonFinite(j)) {
+      Fail(path, "expected a finite number, got " + j.get<std::string>());
+      return false;
+    }
     Fail(path, j.is_number() ? "expected a finite number, got " + NumberText(j)
                              : "expected a number, got " + TypeName(j));
     return false;
@@ -106,6 +112,11 @@ class Checker {
       return false;
     }
     for (size_t k = 0; k < n; ++k) {
+      if (detail::IsPythonNonFinite(j[k])) {
+        Fail(path, "non-finite coordinate " + j[k].get<std::string>() + " at [" +
+                       std::to_string(k) + "]");
+        return false;
+      }
       if (!j[k].is_number()) {
         Fail(path + "[" + std::to_string(k) + "]", "expected a number, got " + TypeName(j[k]));
         return false;
