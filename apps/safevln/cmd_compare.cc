@@ -88,8 +88,8 @@ void AddCompare(CLI::App& app) {
     if (o->cfg.common_subset) {
       char line[160];
       std::snprintf(line, sizeof(line),
-                    "--common-subset: %zu episodes compared (A holds %zu, B %zu)\n",
-                    overlap.shared, overlap.in_a, overlap.in_b);
+                    "--common-subset: %zu episodes compared (A holds %zu, B %zu)\n", overlap.shared,
+                    overlap.in_a, overlap.in_b);
       text += line;
     }
     if (!o->dynamic_a.empty()) {

@@ -80,8 +80,9 @@ void CheckGroundTruthMatches(const EpisodeFile& episodes, const std::string& epi
     const std::string where = "episode " + std::to_string(e.episode_id);
     const auto it = gt.find(e.episode_id);
     if (it == gt.end()) {
-      ThrowInput(gt_path, where, "no ground truth for this episode of " + episodes_path +
-                                     " (a ground truth of another split?)");
+      ThrowInput(gt_path, where,
+                 "no ground truth for this episode of " + episodes_path +
+                     " (a ground truth of another split?)");
     }
     if (it->second.locations.empty()) ThrowInput(gt_path, where + ": locations", "empty");
     const float offset = (it->second.locations.front() - e.start_position).norm();

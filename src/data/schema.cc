@@ -135,7 +135,8 @@ class Checker {
     for (size_t k = 0; k < 3; ++k) {
       if (std::abs(j[k].get<double>()) > kMaxCoordinateM) {
         Fail(path, "coordinate " + j[k].dump() + " at [" + std::to_string(k) + "] is more than " +
-                       json(kMaxCoordinateM).dump() + " m from the origin: not a position in a scene");
+                       json(kMaxCoordinateM).dump() +
+                       " m from the origin: not a position in a scene");
         return false;
       }
     }

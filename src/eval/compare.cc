@@ -75,7 +75,8 @@ double SignFlipP(const std::vector<double>& d, int permutations, Rng& rng) {
 }
 
 // Fields that are a number in at least one of the episodes `ids` of `doc`.
-std::set<std::string> NumericFields(const nlohmann::json& doc, const std::vector<std::string>& ids) {
+std::set<std::string> NumericFields(const nlohmann::json& doc,
+                                    const std::vector<std::string>& ids) {
   std::set<std::string> fields;
   for (const std::string& id : ids) {
     for (const auto& [key, value] : doc[id].items()) {
@@ -220,9 +221,10 @@ std::vector<MetricComparison> CompareResults(const NamedResults& a, const NamedR
   const std::vector<std::string> ids = PairedEpisodeIds({&a, &b}, config.common_subset);
   const std::set<std::string> in_a = NumericFields(a.results, ids);
   const std::set<std::string> in_b = NumericFields(b.results, ids);
+  std::set<std::string> metrics = in_a;
+  metrics.insert(in_b.begin(), in_b.end());
   std::vector<MetricComparison> out;
-  for (const std::string& m : in_a) {
-    if (!in_b.count(m)) continue;
+  for (const std::string& m : metrics) {
     std::vector<double> va, vb;
     for (const std::string& id : ids) {
       const std::optional<double> x = OptionalValue(a, id, m);
@@ -231,7 +233,8 @@ std::vector<MetricComparison> CompareResults(const NamedResults& a, const NamedR
       va.push_back(*x);
       vb.push_back(*y);
     }
-    out.push_back(ComparePaired(m, va, vb, config));
+    // Every value was checked above; a metric only one run reports has nothing to pair.
+    if (in_a.count(m) && in_b.count(m)) out.push_back(ComparePaired(m, va, vb, config));
   }
   return out;
 }

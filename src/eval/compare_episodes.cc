@@ -18,9 +18,8 @@ constexpr size_t kMaxQuotedChars = 60;
 bool IsEpisodeId(const std::string& key) {
   if (key.empty() || key.size() > 10) return false;
   const size_t from = key[0] == '-' ? 1 : 0;
-  return from < key.size() &&
-         std::all_of(key.begin() + static_cast<long>(from), key.end(),
-                     [](char c) { return c >= '0' && c <= '9'; });
+  return from < key.size() && std::all_of(key.begin() + static_cast<long>(from), key.end(),
+                                          [](char c) { return c >= '0' && c <= '9'; });
 }
 
 // A JSON value quoted for a one-line message (escaped, shortened).
@@ -59,8 +58,8 @@ void CheckSameEpisode(const NamedResults& a, const NamedResults& b, const std::s
 void CheckPerEpisodeResults(const NamedResults& doc) {
   const nlohmann::json& j = doc.results;
   if (!j.is_object()) {
-    ThrowInput(doc.name, "results", "expected an object keyed by episode id, got a " +
-                                        std::string(j.type_name()));
+    ThrowInput(doc.name, "results",
+               "expected an object keyed by episode id, got a " + std::string(j.type_name()));
   }
   if (j.contains("aggregate") || j.contains("meta")) {
     ThrowInput(doc.name, "aggregate",
@@ -101,10 +100,9 @@ std::vector<std::string> PairedEpisodeIds(const std::vector<const NamedResults*>
     }
     if (!common_subset && (o.shared != o.in_a || o.shared != o.in_b)) {
       const std::string only_first = FirstMissing(first.results, d.results);
-      const std::string example = only_first.empty()
-                                      ? "episode " + FirstMissing(d.results, first.results) +
-                                            " is only here"
-                                      : "episode " + only_first + " is only in " + first.name;
+      const std::string example =
+          only_first.empty() ? "episode " + FirstMissing(d.results, first.results) + " is only here"
+                             : "episode " + only_first + " is only in " + first.name;
       ThrowInput(d.name, "episode ids",
                  "holds " + std::to_string(o.in_b) + " episodes, " + first.name + " " +
                      std::to_string(o.in_a) + ", " + std::to_string(o.shared) + " shared (" +

@@ -30,12 +30,11 @@ void CheckEpisodesPlaceable(const EpisodeFile& file, const std::string& path,
                "scene file not found (from episode " + std::to_string(p.episode_id) +
                    "; check --scenes-dir)");
   }
-  ThrowInput(p.file, p.Where(), p.problem +
-                                    (problems.size() > 1
-                                         ? " (" + std::to_string(problems.size() - 1) +
-                                               " more such problems; `safevln data check "
-                                               "--scenes-dir` lists them)"
-                                         : ""));
+  ThrowInput(p.file, p.Where(),
+             p.problem + (problems.size() > 1 ? " (" + std::to_string(problems.size() - 1) +
+                                                    " more such problems; `safevln data check "
+                                                    "--scenes-dir` lists them)"
+                                              : ""));
 }
 
 }  // namespace safevln

@@ -32,8 +32,8 @@ TEST(DataCheck, RealValUnseenIsClean) {
 
 TEST(DataCheck, ReportsTokenMismatchesAtTheirPosition) {
   json doc = SmallDoc(6);
-  doc["episodes"][2]["instruction"]["instruction_tokens"][4] = 1;      // a word made <unk>
-  doc["episodes"][5]["instruction"]["instruction_tokens"].erase(199);  // wrong length
+  doc["episodes"][2]["instruction"]["instruction_tokens"][4] = 1;    // a word made <unk>
+  doc["episodes"][5]["instruction"]["instruction_tokens"].erase(0);  // shifted by one
   const DataCheckReport r = CheckEpisodeDocument(doc, "t.json");
   EXPECT_FALSE(r.ok());
   EXPECT_TRUE(r.schema_errors.empty());
@@ -41,7 +41,7 @@ TEST(DataCheck, ReportsTokenMismatchesAtTheirPosition) {
   EXPECT_EQ(r.token_mismatches[0].episode_index, 2);
   EXPECT_EQ(r.token_mismatches[0].episode_id, doc["episodes"][2]["episode_id"].get<int>());
   EXPECT_EQ(r.token_mismatches[0].first_difference, 4);
-  EXPECT_EQ(r.token_mismatches[1].first_difference, 199);
+  EXPECT_EQ(r.token_mismatches[1].first_difference, 0);
   const json j = CheckReportToJson(r);
   EXPECT_EQ(j["num_token_mismatches"], 2);
   EXPECT_EQ(j["ok"], false);
@@ -50,6 +50,30 @@ TEST(DataCheck, ReportsTokenMismatchesAtTheirPosition) {
                                       std::to_string(r.token_mismatches[0].episode_id) +
                                       " (index 2): instruction.instruction_tokens: differ"),
             std::string::npos);
+}
+
+// The raw R2R-CE release does not pad instruction_tokens (the preprocessed one pads with 0 to
+// 200): trailing pads are ignored on both sides, whatever the padding convention.
+TEST(DataCheck, UnpaddedTokensMatchTheirTexts) {
+  json doc = ReadJsonFile(testing::ValUnseenPath());
+  size_t longest = 0;
+  for (json& ep : doc["episodes"]) {
+    json& t = ep["instruction"]["instruction_tokens"];
+    while (!t.empty() && t.back() == 0) t.erase(t.size() - 1);
+    longest = std::max(longest, t.size());
+  }
+  ASSERT_LT(longest, 200u);  // really stripped
+  DataCheckReport r = CheckEpisodeDocument(doc, "raw.json");
+  EXPECT_TRUE(r.ok()) << FormatCheckReport(r);
+  EXPECT_EQ(r.num_tokenized, 1839);
+  // Padded to another length, or a real difference after the stripped tokens.
+  json& t = doc["episodes"][0]["instruction"]["instruction_tokens"];
+  for (int k = 0; k < 300; ++k) t.push_back(0);
+  EXPECT_TRUE(CheckEpisodeDocument(doc, "raw.json").ok());
+  t.push_back(7);
+  r = CheckEpisodeDocument(doc, "raw.json");
+  ASSERT_EQ(r.token_mismatches.size(), 1u);
+  EXPECT_EQ(r.token_mismatches[0].episode_index, 0);
 }
 
 TEST(DataCheck, SchemaErrorsAreListedAndCapped) {

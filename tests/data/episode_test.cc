@@ -200,6 +200,26 @@ TEST(ValidateEpisodes, QuaternionToleranceIsOneThousandth) {
   EXPECT_EQ(errors[0].episode_index, 1);
 }
 
+TEST(ValidateEpisodes, ImpossibleValuesAreProblemsNamingEpisodeAndField) {
+  json doc = SmallDoc(4);
+  json& eps = doc["episodes"];
+  eps[0]["start_position"][0] = 1e30;        // finite, but no place in a building
+  eps[1]["goals"][0]["radius"] = -1.0;       // no point can be within it
+  eps[2]["info"]["geodesic_distance"] = -3;  // a distance
+  eps[3]["reference_path"][1][2] = -2e4;
+  std::vector<std::string> fields;
+  for (const auto& e : ValidateEpisodes(doc, "f")) {
+    fields.push_back(std::to_string(e.episode_index) + " " + e.field);
+  }
+  EXPECT_EQ(fields, (std::vector<std::string>{"0 start_position", "1 goals[0].radius",
+                                              "2 info.geodesic_distance", "3 reference_path[1]"}));
+  eps[0]["start_position"][0] = kMaxCoordinateM;  // the bound itself is allowed
+  eps[1]["goals"][0]["radius"] = 1e-3;
+  eps[2]["info"]["geodesic_distance"] = 0;
+  eps[3]["reference_path"][1][2] = -1.0;
+  EXPECT_TRUE(ValidateEpisodes(doc, "f").empty());
+}
+
 TEST(ValidateEpisodes, TopLevelShapeProblems) {
   EXPECT_EQ(ValidateEpisodes(json::array(), "f")[0].Message(), "f: expected an object, got array");
   const auto e = ValidateEpisodes(json::object({{"episodes", 3}}), "f");
@@ -243,6 +263,38 @@ TEST_F(BadFile, WrongTypeNamesFileEpisodeAndField) {
   EXPECT_EQ(msg, path + ": episode " + std::to_string(id) +
                      " (index 4): instruction.instruction_text: expected a string, got integer");
   EXPECT_EQ(msg.find('\n'), std::string::npos);
+}
+
+// Python's json.dump writes NaN / Infinity as bare words (not JSON): the error names the
+// episode and the field instead of a byte offset.
+TEST_F(BadFile, PythonNonFiniteWordsNameEpisodeAndField) {
+  json doc = SmallDoc(3);
+  const std::string rot = doc["episodes"][1]["start_rotation"][2].dump();
+  const std::string pos = doc["episodes"][2]["start_position"][0].dump();
+  doc["episodes"][1]["start_rotation"][2] = "@ROT@";
+  doc["episodes"][2]["start_position"][0] = "@POS@";
+  doc["episodes"][0]["instruction"]["instruction_text"] = "NaN Infinity stay words in a string";
+  std::string text = doc.dump();
+  text.replace(text.find("\"@ROT@\""), 7, "-Infinity");
+  text.replace(text.find("\"@POS@\""), 7, "NaN");
+  const std::string path = dir_ + "/nan.json";
+  WriteFileAtomic(path, text);
+  const auto id = [&](int i) {
+    return std::to_string(doc["episodes"][i]["episode_id"].get<int>());
+  };
+  EXPECT_EQ(ReadError(path),
+            path + ": episode " + id(1) +
+                " (index 1): start_rotation: non-finite coordinate -Infinity at [2]");
+  text.replace(text.find("-Infinity"), 9, rot);
+  WriteFileAtomic(path, text);
+  EXPECT_EQ(ReadError(path), path + ": episode " + id(2) +
+                                 " (index 2): start_position: non-finite coordinate NaN at [0]");
+  text.replace(text.find("NaN,"), 3, "NaNa");  // only the whole words are numbers
+  WriteFileAtomic(path, text);
+  EXPECT_NE(ReadError(path).find(": json: malformed JSON at byte"), std::string::npos);
+  text.replace(text.find("NaNa,"), 4, pos);
+  WriteFileAtomic(path, text);
+  EXPECT_EQ(ReadError(path), "");  // the words inside the instruction stay text
 }
 
 TEST_F(BadFile, TruncatedGzipAndMalformedJsonAreInputErrors) {

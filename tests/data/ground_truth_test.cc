@@ -55,6 +55,31 @@ TEST(GroundTruth, KeysAreTheEpisodeIdsAndStartAtTheEpisodeStart) {
   EXPECT_EQ(keys, ids);
 }
 
+TEST(GroundTruth, MustBelongToTheEpisodes) {
+  EpisodeFile eps = ReadEpisodes(testing::ValUnseenPath());
+  EXPECT_NO_THROW(CheckGroundTruthMatches(eps, "val.json.gz", ValUnseenGt(), "gt.json"));
+  auto error = [&](const GroundTruth& gt) {
+    try {
+      CheckGroundTruthMatches(eps, "val.json.gz", gt, "gt.json");
+    } catch (const InputError& e) {
+      return e.file() + "|" + e.field();
+    }
+    return std::string("no error");
+  };
+  const Episode& e = eps.episodes[5];
+  GroundTruth shifted = ValUnseenGt();
+  shifted[e.episode_id].locations[0].x() += 2 * kGtStartToleranceM;
+  EXPECT_EQ(error(shifted), "gt.json|episode " + std::to_string(e.episode_id) + ": locations[0]");
+  shifted[e.episode_id].locations[0].x() -= 1.5 * kGtStartToleranceM;  // within the tolerance
+  EXPECT_EQ(error(shifted), "no error");
+  GroundTruth missing = ValUnseenGt();
+  missing.erase(e.episode_id);
+  EXPECT_EQ(error(missing), "gt.json|episode " + std::to_string(e.episode_id));
+  // Entries of episodes the file does not hold are fine (a subset of the split).
+  eps.episodes.resize(3);
+  EXPECT_EQ(error(missing), "no error");
+}
+
 TEST(GroundTruth, RoundTripAndDeterministicBytes) {
   const std::string dir = testing::ScratchDir("gt");
   WriteGroundTruth(dir + "/a_gt.json.gz", ValUnseenGt());

@@ -64,8 +64,9 @@ std::string ErrorOf(F call) {
 }
 
 TEST(Compare, RunsOnDifferentEpisodeSetsAreRefusedUnlessTheCommonSubsetIsAsked) {
-  const NamedResults a{"a.json", {{"1", {{"success", 1.0}, {"scene_id", "s"}}},
-                                  {"2", {{"success", 0.0}, {"scene_id", "s"}}}}};
+  const NamedResults a{
+      "a.json",
+      {{"1", {{"success", 1.0}, {"scene_id", "s"}}}, {"2", {{"success", 0.0}, {"scene_id", "s"}}}}};
   const NamedResults b{"b.json", {{"2", {{"success", 1.0}}}, {"3", {{"success", 1.0}}}}};
   EXPECT_EQ(ErrorOf([&] { CompareResults(a, b, {}); }), "b.json|episode ids");
   CompareConfig subset;
@@ -94,8 +95,9 @@ TEST(Compare, TheSameIdOnAnotherSceneOrInstructionIsAnotherEpisode) {
   const NamedResults a = run("a.json", "scenes/h0/h0.ply", "go left");
   CompareConfig subset;
   subset.common_subset = true;  // no way around it
-  EXPECT_EQ(ErrorOf([&] { CompareResults(a, run("b.json", "scenes/h1/h1.ply", "go left"), subset); }),
-            "b.json|episode 4.scene_id");
+  EXPECT_EQ(
+      ErrorOf([&] { CompareResults(a, run("b.json", "scenes/h1/h1.ply", "go left"), subset); }),
+      "b.json|episode 4.scene_id");
   EXPECT_EQ(ErrorOf([&] { CompareResults(a, run("b.json", "scenes/h0/h0.ply", "go up"), {}); }),
             "b.json|episode 4.instruction_text");
   EXPECT_EQ(CompareResults(a, run("b.json", "scenes/h0/h0.ply", "go left"), {})[0].n, 2u);
@@ -123,7 +125,9 @@ TEST(Compare, AnAggregateFileOrNonNumericValueIsRefusedNamingFileEpisodeAndField
   const auto rows = CompareResults(nan_first, a, {});
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].n, 1u);
-  EXPECT_EQ(ErrorOf([&] { CompareResults(a, NamedResults{"e.json", nlohmann::json::object()}, {}); }),
+  EXPECT_EQ(ErrorOf([&] {
+              CompareResults(a, NamedResults{"e.json", nlohmann::json::object()}, {});
+            }),
             "e.json|results");
 }
 

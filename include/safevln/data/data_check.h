@@ -37,7 +37,7 @@ struct DataCheckReport {
   int num_tokenized = 0;  // episodes whose tokens could be compared (valid instruction + vocab)
   std::vector<SchemaError> schema_errors;
   std::vector<TokenMismatch> token_mismatches;
-  bool scenes_checked = false;               // placement ran (scenes_dir set, schema valid)
+  bool scenes_checked = false;                // placement ran (scenes_dir set, schema valid)
   std::vector<SchemaError> placement_errors;  // start / goal outside the scene or off its navmesh
   bool ok() const {
     return schema_errors.empty() && token_mismatches.empty() && placement_errors.empty();

@@ -62,9 +62,10 @@ std::vector<std::string> PairedEpisodeIds(const std::vector<const NamedResults*>
                                           bool common_subset);
 
 // Compares two results.json documents on the episodes of PairedEpisodeIds (config.common_subset)
-// and every field that is numeric in some episode of each: per episode such a field must be a
-// number, null (NaN as written; that episode is left out of the metric) or absent (likewise),
-// anything else throws InputError naming the document, the episode and the field.
+// and every field that is numeric in some episode of each. A field numeric in some episode of
+// either must be, in every episode of both, a number, null (NaN as written; that episode is
+// left out of the metric) or absent (likewise); anything else throws InputError naming the
+// document, the episode and the field.
 std::vector<MetricComparison> CompareResults(const NamedResults& a, const NamedResults& b,
                                              const CompareConfig& config);
 
