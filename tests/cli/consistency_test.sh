@@ -7,7 +7,7 @@ DATA=$2
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 fail=0
-PY=/usr/bin/python3
+PY=/usr/bin/python3  # Debian python3 (scripts/setup), standard library only
 
 expect() {  # expect <exit code> <needle-in-stderr> <command...>
   local want=$1 needle=$2; shift 2
