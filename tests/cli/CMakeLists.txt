@@ -10,3 +10,7 @@ add_test(NAME cli_readers
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readers_test.sh $<TARGET_FILE:safevln>
                  ${PROJECT_SOURCE_DIR}/../shared/data)
 set_tests_properties(cli_readers PROPERTIES LABELS fast)
+add_test(NAME cli_consistency
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consistency_test.sh $<TARGET_FILE:safevln>
+                 ${PROJECT_SOURCE_DIR}/../shared/data)
+set_tests_properties(cli_consistency PROPERTIES LABELS fast)
