@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command_registry.h"
+#include "flag_checks.h"
 #include "safevln/core/rng.h"
 #include "safevln/scene/house_generator.h"
 #include "safevln/sim/sim_bench.h"
@@ -22,10 +23,18 @@ void AddBenchSim(CLI::App& bench) {
   auto o = std::make_shared<Opts>();
   CLI::App* c = bench.add_subcommand(
       "sim", "Rays/s, ms per panorama and us per geodesic / try_step on the standard house");
-  c->add_option("--threads", o->threads, "Render threads")->capture_default_str();
-  c->add_option("--panoramas", o->panoramas, "Panoramas to render")->capture_default_str();
-  c->add_option("--queries", o->queries, "Navmesh queries")->capture_default_str();
-  c->add_option("--seed", o->seed, "House seed (as `safevln demo --seed`)")->capture_default_str();
+  c->add_option("--threads", o->threads, "Render threads")
+      ->capture_default_str()
+      ->check(IntRange(1, kMaxThreads));
+  c->add_option("--panoramas", o->panoramas, "Panoramas to render")
+      ->capture_default_str()
+      ->check(IntRange(1, 1000000));
+  c->add_option("--queries", o->queries, "Navmesh queries")
+      ->capture_default_str()
+      ->check(IntRange(1, 100000000));
+  c->add_option("--seed", o->seed, "House seed (as `safevln demo --seed`)")
+      ->capture_default_str()
+      ->check(IntRange(0));
   c->add_flag("--json", o->json, "Print one JSON object");
   c->callback([o] {
     Rng rng(DeriveSeed(o->seed, 0));

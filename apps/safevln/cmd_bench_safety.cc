@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command_registry.h"
+#include "flag_checks.h"
 #include "safevln/core/rng.h"
 #include "safevln/eval/safety_bench.h"
 #include "safevln/scene/house_generator.h"
@@ -73,13 +74,21 @@ void AddBenchSafety(CLI::App& bench) {
   auto o = std::make_shared<Opts>();
   CLI::App* c = bench.add_subcommand(
       "safety", "LiDAR, masks, fusion + NMS, egocentric grid and JPS vs A* timings");
-  c->add_option("--poses", o->cfg.poses, "Random navigable poses")->capture_default_str();
-  c->add_option("--repeats", o->cfg.repeats, "Timed repetitions per pose")->capture_default_str();
+  c->add_option("--poses", o->cfg.poses, "Random navigable poses")
+      ->capture_default_str()
+      ->check(IntRange(1, 100000));
+  c->add_option("--repeats", o->cfg.repeats, "Timed repetitions per pose")
+      ->capture_default_str()
+      ->check(IntRange(1, 100000));
   c->add_option("--plans", o->cfg.plans_per_pose, "Egocentric plans per pose")
-      ->capture_default_str();
-  c->add_option("--threads", o->cfg.render_threads, "Render threads")->capture_default_str();
+      ->capture_default_str()
+      ->check(IntRange(1, 100000));
+  c->add_option("--threads", o->cfg.render_threads, "Render threads")
+      ->capture_default_str()
+      ->check(IntRange(1, kMaxThreads));
   c->add_option("--seed", o->cfg.seed, "House and pose seed (as `safevln bench sim`)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IntRange(0));
   c->add_option("--movingai-dir", o->movingai_dir,
                 "Directory with the MovingAI maps (empty: skip them)")
       ->capture_default_str();

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command_registry.h"
+#include "flag_checks.h"
 #include "safevln/data/data_check.h"
 
 namespace {
@@ -36,11 +37,13 @@ safevln::cli::CommandRegistrar reg(40, [](CLI::App& app) {
   check->add_option("file", args->file, "episode file")->required();
   check->add_flag("--json", args->json, "print the report as JSON");
   check->add_option("--max-problems", args->max_problems, "problems listed per kind")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(safevln::cli::IntRange(0, 1000000));
   check
       ->add_option("--instruction-length", args->instruction_length,
                    "expected length of instruction_tokens")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(safevln::cli::IntRange(1, 100000));
   check->callback([args] { RunDataCheck(*args); });
 });
 

@@ -10,6 +10,7 @@
 
 #include "command_registry.h"
 #include "eval_args.h"
+#include "flag_checks.h"
 #include "safevln/agent/learned_planner.h"
 #include "safevln/core/file_io.h"
 #include "safevln/data/benchmark.h"
@@ -123,31 +124,40 @@ void AddDemo(CLI::App& app) {
   c->add_option("--data-dir", d->eval.data_dir, "Benchmark root (generated when missing)")
       ->capture_default_str();
   c->add_option("--max-episodes", d->eval.run.max_episodes, "First N episodes (by id); -1 = all")
-      ->capture_default_str();
-  c->add_option("--threads", d->eval.run.num_threads, "Worker threads")->capture_default_str();
+      ->capture_default_str()
+      ->check(IntAtLeastOrAll(1, -1));
+  c->add_option("--threads", d->eval.run.num_threads, "Worker threads")
+      ->capture_default_str()
+      ->check(IntRange(1, kMaxThreads));
   c->add_option("--seed", d->eval.run.seed, "Seed (dynamic obstacles, tryout)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IntRange(0));
   c->add_option("--dynamic", d->dynamic,
                 "Dynamic-obstacle probability of the dynamic runs (0 = skip)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(RealRange(0.0, 1.0));
   c->add_option("--dynamic-seeds", d->dynamic_seeds,
                 "Number of seeds of the dynamic runs (--seed, --seed + 1, ...; runs after the "
                 "first are named <mode>+dynamic-seed<S>): the SR drop is averaged over them")
       ->capture_default_str()
-      ->check(CLI::Range(1, 100));
+      ->check(IntRange(1, 100));
   c->add_option("--cspace-clearance", d->cspace_clearance,
                 "Clearance (m) of the extra full-cspace run (configuration-space mask; 0 = "
                 "skip the run)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(RealRange(0.0, 3.0, Ends::kOpenMax));
   c->add_option("--cspace-delta", d->cspace_delta, "Mask weight delta of the full-cspace run")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(RealRange(0.0, INFINITY));
   c->add_option("--waypoint-model", d->eval.etpnav.waypoint_model,
                 "Waypoint predictor checkpoint (default models/waypoint; the predictor shipped "
                 "before session 8 is models/waypoint_ce/waypoint.ckpt)");
   c->add_option("--agent-model", d->eval.etpnav.agent_model,
                 "Learned planner model directory (default models/agent)");
   c->add_option("--out", d->demo.out_dir, "Output directory")->capture_default_str();
-  c->add_option("--pictures", d->demo.pictures, "Episodes drawn as PNG")->capture_default_str();
+  c->add_option("--pictures", d->demo.pictures, "Episodes drawn as PNG")
+      ->capture_default_str()
+      ->check(IntRange(0, 1000));
   c->add_flag("--quick", d->quick, "Only the simulator demo: panorama PNG + oracle episodes");
   c->callback([d] {
     d->quick_cfg.out_dir = d->demo.out_dir;

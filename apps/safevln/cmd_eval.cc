@@ -1,13 +1,16 @@
 // `safevln eval` and `safevln viz episode`: agents over R2R-CE episode files.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "command_registry.h"
 #include "eval_args.h"
+#include "flag_checks.h"
 #include "safevln/agent/etpnav_agent.h"
 #include "safevln/agent/learned_planner.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/output_path.h"
 #include "safevln/eval/episode_viz.h"
 #include "safevln/eval/waypoint_eval.h"
 #include "safevln/nn/waypoint_model.h"
@@ -21,7 +24,8 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
       ->capture_default_str();
   c->add_option("--dynamic", a.etpnav.dynamic,
                 "etpnav: probability that a selected waypoint becomes blocked (D-C SR runs; "
-                "the paper uses 0.1); off when not given");
+                "the paper uses 0.1); off when not given")
+      ->check(RealRange(0.0, 1.0));
   c->add_option("--dynamic-mode", a.etpnav.dynamic_mode,
                 "etpnav: physical (an obstacle appears) | logical (only marked unreachable) | "
                 "invisible (physical, but no sensor sees it: a diagnostic; the teacher planner "
@@ -30,9 +34,11 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
   c->add_option("--dynamic-max-route-increase", a.etpnav.dynamic_max_route_increase,
                 "etpnav, physical obstacles: take away a person that would lengthen the agent's "
                 "route to the goal by more than M m (a protocol variant; default: no limit, "
-                "only a person that cuts the route off is taken away)");
+                "only a person that cuts the route off is taken away)")
+      ->check(RealRange(0.0, INFINITY));
   c->add_option("--lidar-height", a.etpnav.lidar_height, "etpnav: LiDAR height in m (1.0 / 1.5)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(RealRange(0.0, 3.0, Ends::kOpen));
   c->add_option("--lidar", a.etpnav.lidar,
                 "etpnav: LiDAR of the occupancy mask: 2d | 3d | 2d+3d (M = norm(M2D + M3D))")
       ->capture_default_str();
@@ -41,22 +47,28 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
                 "50 x 50 egocentric depth grid, the \"ETPNav w/ JPS\" baseline)")
       ->capture_default_str();
   c->add_option("--delta", a.etpnav.delta, "etpnav: mask weight in H* = norm(H + delta M)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(RealRange(0.0, INFINITY));
   c->add_option("--mask-clearance", a.etpnav.mask_clearance,
                 "etpnav: also mask cells within this many m of a LiDAR hit (0 = the paper's mask)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(RealRange(0.0, 3.0, Ends::kOpenMax));
   c->add_option("--reselections-per-step", a.etpnav.reselections_per_step,
                 "etpnav, --safe-vln reselect|full: re-selections from the same scores within one "
                 "planning step after a stall or a logical dynamic failure; then (or at once "
                 "with 0) the agent plans again where it stands")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IntRange(0, 1000));
   c->add_option("--detour-beyond", a.etpnav.detour_beyond_m,
                 "etpnav, --safe-vln reselect|full: after a stall on the leg into the ghost, first "
-                "try to get this many m beyond the ghost with the JPS local planner (0 = off)")
-      ->capture_default_str();
+                "try to get this many m beyond the ghost with the JPS local planner (0 = off, "
+                "else >= 0.5, the arrival radius)")
+      ->capture_default_str()
+      ->check(RealRange(0.0, kMaxDetourBeyondM));
   c->add_option("--detour-actions", a.etpnav.detour_actions,
                 "etpnav, with --detour-beyond: action budget of one detour (turns included)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IntRange(1, 100000));
   c->add_option("--planner", a.etpnav.planner,
                 "etpnav: learned | teacher | auto (learned when the agent model exists)")
       ->capture_default_str();
@@ -70,7 +82,8 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
                 "etpnav: waypoint predictor checkpoint or TorchScript file");
   c->add_option("--waypoint-logit-scale", a.etpnav.waypoint_logit_scale,
                 "etpnav: replace the waypoint predictor's logit scale (0 = the model's own; "
-                "for TorchScript modules use the scale `safevln calibrate waypoint` prints)");
+                "for TorchScript modules use the scale `safevln calibrate waypoint` prints)")
+      ->check(RealRange(0.0, INFINITY));
   c->add_flag("--build-navmesh", a.run.build_navmesh,
               "Build navmeshes from the meshes instead of loading .navmesh files");
   c->add_option("--split", a.split, "Split of the benchmark in --data-dir")->capture_default_str();
@@ -80,9 +93,15 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
   c->add_option("--scenes-dir", a.scenes_dir,
                 "Root that scene_id paths are relative to (e.g. the folder holding mp3d/)");
   c->add_option("--gt", a.gt, "Ground-truth file for nDTW (default: <split>_gt.json.gz beside)");
-  c->add_option("--threads", a.run.num_threads, "Worker threads")->capture_default_str();
-  c->add_option("--seed", a.run.seed, "Seed of agent randomness")->capture_default_str();
-  c->add_option("--max-episodes", a.run.max_episodes, "Only the first N episodes (by id)");
+  c->add_option("--threads", a.run.num_threads, "Worker threads")
+      ->capture_default_str()
+      ->check(IntRange(1, kMaxThreads));
+  c->add_option("--seed", a.run.seed, "Seed of agent randomness")
+      ->capture_default_str()
+      ->check(IntRange(0));
+  c->add_option("--max-episodes", a.run.max_episodes,
+                "Only the first N episodes (by id); default: all")
+      ->check(IntRange(1));
   c->add_flag(
       "--no-sliding", [&a](int64_t) { a.run.sim.allow_sliding = false; },
       "Stop at walls instead of sliding (RxR-CE)");
@@ -138,16 +157,12 @@ EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
   }
   c.dynamic.mode = e.dynamic_mode == "logical" ? DynamicMode::kLogical : DynamicMode::kPhysical;
   c.dynamic.visible = e.dynamic_mode != "invisible";
-  if (e.dynamic >= 0.0) {
-    if (e.dynamic > 1.0) ThrowInput("", "--dynamic", "must be a probability in [0, 1]");
+  if (e.dynamic >= 0.0) {  // < 0: --dynamic not given
     c.dynamic.enabled = e.dynamic > 0.0;
     c.dynamic.probability = e.dynamic;
   }
   if (e.dynamic_max_route_increase >= 0.0f) {
     c.dynamic.max_route_increase_m = e.dynamic_max_route_increase;
-  }
-  if (!(e.lidar_height > 0.0f && e.lidar_height < 3.0f)) {
-    ThrowInput("", "--lidar-height", "must be in (0, 3) m");
   }
   c.occupancy.lidar_height_m = e.lidar_height;
   if (e.lidar != "2d" && e.lidar != "3d" && e.lidar != "2d+3d") {
@@ -161,20 +176,13 @@ EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
                "unknown value '" + e.controller + "' (expected straight or jps)");
   }
   c.low_level = *controller;
-  if (!(e.delta >= 0.0f)) ThrowInput("", "--delta", "must be >= 0");
   c.waypoints.delta = e.delta;
-  if (!(e.mask_clearance >= 0.0f && e.mask_clearance < 3.0f)) {
-    ThrowInput("", "--mask-clearance", "must be in [0, 3) m");
-  }
   c.occupancy.mask.clearance_m = e.mask_clearance;
-  if (e.reselections_per_step < 0) ThrowInput("", "--reselections-per-step", "must be >= 0");
   c.reselection.max_per_planning_step = e.reselections_per_step;
-  if (!(e.detour_beyond_m >= 0.0f && e.detour_beyond_m <= kMaxDetourBeyondM)) {
-    ThrowInput("", "--detour-beyond",
-               "must be in [0, 3] m (and 0 or >= 0.5 m, the arrival radius)");
+  if (e.detour_beyond_m > 0.0f && e.detour_beyond_m < c.reselection.detour_radius_m) {
+    ThrowInput("", "--detour-beyond", "must be 0 (off) or >= the arrival radius 0.5 m");
   }
   c.reselection.detour_beyond_m = e.detour_beyond_m;
-  if (e.detour_actions < 1) ThrowInput("", "--detour-actions", "must be >= 1");
   c.reselection.detour_max_actions = e.detour_actions;
   c.Validate();
   return c;
@@ -304,24 +312,39 @@ void AddEval(CLI::App& app) {
   });
 }
 
+// out/viz/episode/<split or episode-file stem>_<id>_<agent>.png, or -2, -3, ... when taken.
+std::string DefaultEpisodePng(const EvalArgs& a, int id) {
+  const std::string source =
+      a.episodes.empty() ? a.split : std::filesystem::path(a.episodes).stem().stem().string();
+  return FreeOutputPath(
+      "out/viz/episode/" + source + "_" + std::to_string(id) + "_" + a.agent + ".png",
+      OutputKind::kFile);
+}
+
 void AddVizEpisode(CLI::App& app) {
   auto a = std::make_shared<EvalArgs>();
   auto id = std::make_shared<int>(0);
-  auto png = std::make_shared<std::string>("episode.png");
+  auto png = std::make_shared<std::string>();
   CLI::App* viz = GetOrAddSubcommand(app, "viz", "Pictures of scenes, episodes and heatmaps");
   CLI::App* c = viz->add_subcommand(
       "episode", "Top-down PNG of one episode: graph, reference path, trajectory, collisions");
   AddEvalFlags(c, *a);
-  c->add_option("--episode-id", *id, "Episode id")->required();
-  c->add_option("--out", *png, "PNG path")->capture_default_str();
+  c->add_option("--episode-id", *id, "Episode id")->required()->check(IntRange(0));
+  c->add_option("--out", *png,
+                "PNG path (default out/viz/episode/<split>_<id>_<agent>.png, or -2, ... when "
+                "taken)");
   c->callback([a, id, png] {
+    const std::string out = png->empty() ? DefaultEpisodePng(*a, *id) : *png;
+    CheckOutputWritable(out, OutputKind::kFile, "--out");
     const AgentFactory factory = AgentByName(*a);
     const LoadedEpisodes eps = LoadEvalEpisodes(*a);
+    const size_t slash = out.find_last_of('/');
+    if (slash != std::string::npos && slash > 0) MakeDirs(out.substr(0, slash));
     const EpisodeResult r = VisualizeEpisode(eps.file, *id, eps.gt ? &*eps.gt : nullptr, eps.scenes,
-                                             factory, a->run, *png);
+                                             factory, a->run, out);
     std::printf("episode %d (%s): success %.0f, NE %.2f m, TL %.2f m, %d collisions; wrote %s\n",
                 r.episode_id, a->agent.c_str(), r.metrics.success, r.metrics.distance_to_goal,
-                r.metrics.path_length, static_cast<int>(r.metrics.collisions), png->c_str());
+                r.metrics.path_length, static_cast<int>(r.metrics.collisions), out.c_str());
   });
 }
 

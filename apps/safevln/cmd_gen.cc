@@ -6,6 +6,7 @@
 #include <string>
 
 #include "command_registry.h"
+#include "flag_checks.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/image.h"
@@ -71,7 +72,6 @@ void WriteTopDown(const HouseFiles& f, const std::string& png) {
 }
 
 void RunHouses(const GenArgs& a) {
-  if (a.count < 1) throw ConfigError("--count", "must be >= 1");
   MakeDirs(a.houses_out);
   ProgressBar bar("houses", static_cast<size_t>(a.count), !a.quiet);
   for (int i = 0; i < a.count; ++i) {
@@ -96,42 +96,58 @@ CommandRegistrar reg(55, [](CLI::App& app) {
   auto* bench = gen->add_subcommand(
       "benchmark", "R2R-CE-style benchmark: houses, nav-graphs, paths, instructions, gt");
   bench->add_option("--out", c.out_dir, "output directory")->capture_default_str();
-  bench->add_option("--seed", c.seed, "base seed")->capture_default_str();
-  bench->add_option("--houses-train", c.houses_train, "train houses")->capture_default_str();
+  bench->add_option("--seed", c.seed, "base seed")->capture_default_str()
+      ->check(IntRange(0));
+  bench->add_option("--houses-train", c.houses_train, "train houses")->capture_default_str()
+      ->check(IntRange(0, 100000));
   bench->add_option("--houses-val-unseen", c.houses_val_unseen, "val_unseen houses")
-      ->capture_default_str();
-  bench->add_option("--houses-test", c.houses_test, "test houses")->capture_default_str();
+      ->capture_default_str()
+      ->check(IntRange(0, 100000));
+  bench->add_option("--houses-test", c.houses_test, "test houses")->capture_default_str()
+      ->check(IntRange(0, 100000));
   bench->add_option("--paths-train", c.paths_per_house_train, "train paths per house")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IntRange(1, 100000));
   bench
       ->add_option("--paths-val-seen", c.paths_per_house_val_seen, "val_seen paths per train house")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IntRange(1, 100000));
   bench->add_option("--paths-unseen", c.paths_per_house_unseen, "paths per val_unseen / test house")
-      ->capture_default_str();
-  bench->add_option("--paths-tiny", c.paths_tiny, "paths of the tiny split")->capture_default_str();
+      ->capture_default_str()
+      ->check(IntRange(1, 100000));
+  bench->add_option("--paths-tiny", c.paths_tiny, "paths of the tiny split")->capture_default_str()
+      ->check(IntRange(1, 100000));
   bench
       ->add_option("--houses-train-aug", c.houses_train_aug,
                    "extra training houses (split train_aug; other splits unchanged)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IntRange(0, 100000));
   bench->add_option("--paths-train-aug", c.paths_per_house_train_aug, "paths per train_aug house")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IntRange(1, 100000));
   bench
       ->add_option("--houses-select", c.houses_val_select,
                    "held-out model-selection houses (split val_select, never in train_aug; other "
                    "splits unchanged)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IntRange(0, 100000));
   bench->add_option("--paths-select", c.paths_per_house_val_select, "paths per val_select house")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IntRange(1, 100000));
   bench->add_option("--threads", c.threads, "houses generated in parallel (output unchanged)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IntRange(1, kMaxThreads));
   bench->add_flag("--tiny-only", a->tiny_only, "write only the tiny split");
   bench->add_flag("--no-tiny", a->no_tiny, "skip the tiny split");
   bench->add_flag("--quiet", a->quiet, "no progress bar");
   bench->callback([a] { RunBenchmark(*a); });
 
   auto* houses = gen->add_subcommand("houses", "Seeded houses: PLY + navmesh + connectivity + PNG");
-  houses->add_option("--count", a->count, "number of houses")->capture_default_str();
-  houses->add_option("--seed", c.seed, "base seed")->capture_default_str();
+  houses->add_option("--count", a->count, "number of houses")
+      ->capture_default_str()
+      ->check(IntRange(1, 100000));
+  houses->add_option("--seed", c.seed, "base seed")->capture_default_str()
+      ->check(IntRange(0));
   houses->add_option("--out", a->houses_out, "output directory")->capture_default_str();
   houses->add_flag("!--no-png", a->png, "skip the top-down PNG");
   houses->add_flag("--quiet", a->quiet, "no progress output");

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "command_registry.h"
+#include "flag_checks.h"
 #include "safevln/core/file_io.h"
 #include "safevln/data/point_goal_episodes.h"
 
@@ -24,10 +25,16 @@ void AddGenEpisodes(CLI::App& app) {
                 "Directory the stored scene_id is relative to (default: the scene's directory)");
   c->add_option("--out", o->out, "Episode file (.json.gz); <stem>_gt.json.gz is written beside")
       ->capture_default_str();
-  c->add_option("--count", o->cfg.count, "Episodes")->capture_default_str();
-  c->add_option("--seed", o->cfg.seed, "Seed")->capture_default_str();
-  c->add_option("--min-geodesic", o->cfg.min_geodesic_m, "Metres")->capture_default_str();
-  c->add_option("--max-geodesic", o->cfg.max_geodesic_m, "Metres")->capture_default_str();
+  c->add_option("--count", o->cfg.count, "Episodes")
+      ->capture_default_str()
+      ->check(IntRange(1, 1000000));
+  c->add_option("--seed", o->cfg.seed, "Seed")->capture_default_str()->check(IntRange(0));
+  c->add_option("--min-geodesic", o->cfg.min_geodesic_m, "Metres (<= --max-geodesic)")
+      ->capture_default_str()
+      ->check(RealRange(0.0, INFINITY, Ends::kOpenMin));
+  c->add_option("--max-geodesic", o->cfg.max_geodesic_m, "Metres")
+      ->capture_default_str()
+      ->check(RealRange(0.0, INFINITY, Ends::kOpenMin));
   c->callback([o] {
     std::string dir = o->scenes_dir;
     if (dir.empty()) {

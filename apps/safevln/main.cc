@@ -5,9 +5,12 @@
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <new>
+#include <string>
 
 #include "command_registry.h"
 #include "safevln/core/error.h"
+#include "safevln/core/printable.h"
 
 namespace safevln::cli {
 std::vector<RegisteredCommand>& CommandRegistry() {
@@ -26,6 +29,36 @@ CLI::App* GetOrAddSubcommand(CLI::App& parent, const std::string& name,
 }
 }  // namespace safevln::cli
 
+namespace {
+
+// "safevln render panorama": the subcommands selected on the command line.
+std::string CommandPath(const CLI::App& app) {
+  std::string path = "safevln";
+  const CLI::App* a = &app;
+  while (!a->get_subcommands().empty()) {
+    a = a->get_subcommands().front();
+    path += " " + a->get_name();
+  }
+  return path;
+}
+
+int PrintError(const std::string& message, int code) {
+  std::fprintf(stderr, "error: %s\n", safevln::PrintableExcerpt(message, 2000).c_str());
+  return code;
+}
+
+}  // namespace
+
+// Exit codes, the same for every command:
+//   0  success, and --help / --version;
+//   1  a check ran and found problems (`data check` on a bad file, `grid solve` with JPS/A*
+//      mismatches): the command prints its report, then throws CLI::RuntimeError(1);
+//   2  bad input or usage: unknown flags, missing or extra arguments, values of the wrong type
+//      or out of range (CLI11 parse errors, flag_checks.h), unreadable or malformed files
+//      (InputError, ConfigError). Detected before any work; nothing is written;
+//   3  an internal failure that is not about the input (out of memory, a library error): a bug
+//      or the machine, never "the check failed".
+// Every error is one line on stderr: "error: <file or command>: <field>: <problem>".
 int main(int argc, char** argv) {
   // glibc's default malloc returns big buffers to the OS after every use, so LibTorch page-faults
   // on each training step (3-5x slower, toolchain.md); these are GLIBC_TUNABLES' values.
@@ -43,16 +76,23 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // Help, version, Success and RuntimeError(1) (a check found problems) keep CLI11's
+    // handling; every other parse error is bad usage.
+    const int code = e.get_exit_code();
+    const std::string name = e.get_name();
+    if (code == 0 || name == "RuntimeError" || name == "CallForHelp" ||
+        name == "CallForAllHelp" || name == "CallForVersion") {
+      return app.exit(e);
+    }
+    return PrintError(CommandPath(app) + ": " + e.what(), 2);
   } catch (const safevln::InputError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
+    return PrintError(e.what(), 2);
   } catch (const safevln::ConfigError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
+    return PrintError(e.what(), 2);
+  } catch (const std::bad_alloc&) {
+    return PrintError(CommandPath(app) + ": internal error: out of memory", 3);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
+    return PrintError(CommandPath(app) + ": internal error: " + e.what(), 3);
   }
   return 0;
 }

@@ -1,5 +1,9 @@
 #include "safevln/core/math.h"
 
+#include <cstdio>
+
+#include "safevln/core/error.h"
+
 namespace safevln {
 
 double WrapAngle(double rad) {
@@ -26,6 +30,19 @@ Quatf QuatFromYaw(float yaw_rad) {
 float YawFromQuat(const Quatf& q) {
   const Vec3f f = q.normalized() * Vec3f(0.0f, 0.0f, -1.0f);
   return std::atan2(-f.x(), -f.z());
+}
+
+void CheckFinitePosition(const Vec3f& position, const std::string& file,
+                         const std::string& field) {
+  if (AllFinite(position)) return;
+  char got[96];
+  std::snprintf(got, sizeof(got), "(%g, %g, %g)", position.x(), position.y(), position.z());
+  ThrowInput(file, field, std::string("expected 3 finite numbers, got ") + got);
+}
+
+void CheckFiniteAngle(double rad, const std::string& file, const std::string& field) {
+  if (std::isfinite(rad)) return;
+  ThrowInput(file, field, std::string("expected a finite angle, got ") + (std::isnan(rad) ? "nan" : rad > 0 ? "inf" : "-inf"));
 }
 
 float YawTowards(const Vec3f& from, const Vec3f& to) {

@@ -160,9 +160,10 @@ void BenchmarkConfig::Validate() const {
       houses_val_select < 0) {
     throw ConfigError("benchmark.houses", "counts must be >= 0");
   }
-  if (paths_per_house_train < 0 || paths_per_house_val_seen < 0 || paths_per_house_unseen < 0 ||
-      paths_tiny < 0 || paths_per_house_train_aug < 0 || paths_per_house_val_select < 0) {
-    throw ConfigError("benchmark.paths_per_house", "counts must be >= 0");
+  // Zero paths would write a split without episodes that looks like a finished one.
+  if (paths_per_house_train < 1 || paths_per_house_val_seen < 1 || paths_per_house_unseen < 1 ||
+      paths_tiny < 1 || paths_per_house_train_aug < 1 || paths_per_house_val_select < 1) {
+    throw ConfigError("benchmark.paths_per_house", "counts must be >= 1");
   }
   if (instructions_per_path < 1)
     throw ConfigError("benchmark.instructions_per_path", "must be >= 1");

@@ -9,6 +9,7 @@
 #include "py_json.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/printable.h"
 
 namespace safevln {
 namespace {
@@ -48,7 +49,7 @@ GtEntry ParseEntry(const json& j, const std::string& file, const std::string& wh
   const json& fs = Require(j, "forward_steps", file, where);
   if (!fs.is_number_integer() || fs.get<long long>() < 0 || fs.get<long long>() > INT32_MAX) {
     ThrowInput(file, where + ": forward_steps",
-               "expected a non-negative integer, got " + fs.dump());
+               "expected a non-negative integer, got " + PrintableExcerpt(fs.dump()));
   }
   e.forward_steps = fs.get<int>();
   const json& locs = Require(j, "locations", file, where);
@@ -59,7 +60,7 @@ GtEntry ParseEntry(const json& j, const std::string& file, const std::string& wh
     if (!p.is_array() || p.size() != 3 || !std::all_of(p.begin(), p.end(), [](const json& v) {
           return v.is_number() && std::isfinite(v.get<double>());
         })) {
-      ThrowInput(file, field, "expected 3 finite numbers [x, y, z], got " + p.dump());
+      ThrowInput(file, field, "expected 3 finite numbers [x, y, z], got " + PrintableExcerpt(p.dump()));
     }
     e.locations.emplace_back(p[0].get<float>(), p[1].get<float>(), p[2].get<float>());
   }

@@ -88,6 +88,9 @@ std::string SceneResolver::NavMeshPath(const std::string& scene_id) const {
 
 void RunConfig::Validate() const {
   if (num_threads < 1) throw ConfigError("eval.num_threads", "must be >= 1");
+  if (max_episodes < 1 && max_episodes != -1) {
+    throw ConfigError("eval.max_episodes", "must be >= 1, or -1 for all episodes");
+  }
   sim.Validate();
 }
 

@@ -5,6 +5,7 @@
 
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/printable.h"
 
 namespace safevln {
 namespace {
@@ -31,7 +32,7 @@ int ParseHeaderInt(const std::string& line, const std::string& key, const std::s
   std::string k, rest;
   long long v = 0;
   if (!(in >> k) || k != key || !(in >> v) || (in >> rest)) {
-    ThrowInput(file, LineField(index), "expected \"" + key + " <integer>\", got \"" + line + "\"");
+    ThrowInput(file, LineField(index), "expected \"" + key + " <integer>\", got \"" + PrintableExcerpt(line) + "\"");
   }
   if (v <= 0 || v > (1 << 20)) {
     ThrowInput(file, LineField(index), key + " must be in 1.." + std::to_string(1 << 20));
@@ -88,7 +89,7 @@ OccupancyGrid ParseMovingAiMap(const std::string& text, const std::string& file)
     std::istringstream in(line_at(0));
     std::string type_key, type, rest;
     if (!(in >> type_key >> type) || type_key != "type" || (in >> rest)) {
-      ThrowInput(file, LineField(0), "expected \"type octile\", got \"" + line_at(0) + "\"");
+      ThrowInput(file, LineField(0), "expected \"type octile\", got \"" + PrintableExcerpt(line_at(0)) + "\"");
     }
     if (type != "octile") {
       ThrowInput(file, LineField(0), "unsupported map type \"" + type + "\" (expected octile)");
@@ -100,7 +101,7 @@ OccupancyGrid ParseMovingAiMap(const std::string& text, const std::string& file)
   std::istringstream map_line(line_at(3));
   map_line >> map_key;
   if (map_key != "map" || (map_line >> extra)) {
-    ThrowInput(file, LineField(3), "expected \"map\", got \"" + line_at(3) + "\"");
+    ThrowInput(file, LineField(3), "expected \"map\", got \"" + PrintableExcerpt(line_at(3)) + "\"");
   }
   constexpr size_t kFirstRow = 4;
   OccupancyGrid grid(width, height);
@@ -137,7 +138,7 @@ GridScenario ParseScenarioLine(const std::string& line, size_t index, const std:
     ThrowInput(file, LineField(index),
                "expected 9 fields (bucket, map, width, height, start x, start y, goal x, goal y, "
                "optimal length), got \"" +
-                   line + "\"");
+                   PrintableExcerpt(line) + "\"");
   }
   if (!std::isfinite(s.optimal_length) || s.optimal_length < 0) {
     ThrowInput(file, LineField(index), "optimal length must be finite and >= 0");

@@ -75,6 +75,8 @@ std::vector<PinholeCamera> PanoramaCameras(const Vec3f& agent_position, float ag
 void RenderPanorama(const RayScene& scene, const Vec3f& agent_position, float agent_yaw_rad,
                     const PanoramaConfig& cfg, Panorama* pano) {
   cfg.Validate();
+  CheckFinitePosition(agent_position, "", "agent position");
+  CheckFiniteAngle(agent_yaw_rad, "", "agent yaw");
   const size_t n = static_cast<size_t>(cfg.num_views);
   const unsigned colour = cfg.modalities & (kModalityRgb | kModalitySemantic);
   const bool depth = (cfg.modalities & kModalityDepth) != 0;

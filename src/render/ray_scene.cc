@@ -46,6 +46,12 @@ void CullBackFaces(const RTCFilterFunctionNArguments* args) {
   }
 }
 
+// Embree asserts (and aborts the process) on a NaN or infinite ray.
+void CheckRay(const Vec3f& origin, const Vec3f& dir) {
+  CheckFinitePosition(origin, "", "ray origin");
+  CheckFinitePosition(dir, "", "ray direction");
+}
+
 RTCRayHit MakeRayHit(const Vec3f& o, const Vec3f& d, float tnear, float tmax) {
   RTCRayHit rh{};
   rh.ray.org_x = o.x();
@@ -224,6 +230,7 @@ size_t RayScene::NumStaticTriangles() const { return impl_->num_static_triangles
 
 std::optional<RayHit> RayScene::Cast(const Vec3f& origin, const Vec3f& dir, float tmax,
                                      const CastOptions& opt) const {
+  CheckRay(origin, dir);
   RTCRayHit rh = MakeRayHit(origin, dir, opt.tnear, tmax);
   Intersect1(impl_->scene, opt.culling, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
@@ -241,6 +248,7 @@ std::optional<RayHit> RayScene::Cast(const Vec3f& origin, const Vec3f& dir, floa
 
 bool RayScene::Occluded(const Vec3f& origin, const Vec3f& dir, float tmax,
                         const CastOptions& opt) const {
+  CheckRay(origin, dir);
   RTCIntersectContext ctx;
   InitContext(opt.culling, &ctx);
   RTCRay ray = MakeRayHit(origin, dir, opt.tnear, tmax).ray;
@@ -253,6 +261,8 @@ void RayScene::CastMany(const std::vector<Vec3f>& origins, const std::vector<Vec
                         const CastOptions& opt) const {
   SAFEVLN_CHECK(origins.size() == 1 || origins.size() == dirs.size());
   SAFEVLN_CHECK(distances != nullptr);
+  for (const Vec3f& o : origins) CheckFinitePosition(o, "", "ray origin");
+  for (const Vec3f& d : dirs) CheckFinitePosition(d, "", "ray direction");
   const size_t n = dirs.size();
   distances->assign(n, kInfDistance);
   if (obstacle_ids) obstacle_ids->assign(n, -2);

@@ -169,6 +169,11 @@ void RenderConfig::Validate() const {
 void RenderViews(const RayScene& scene, const std::vector<PinholeCamera>& cameras,
                  unsigned modalities, const RenderConfig& cfg, std::vector<RenderedView>* views) {
   cfg.Validate();
+  for (const PinholeCamera& cam : cameras) {  // Embree aborts on NaN rays
+    CheckFinitePosition(cam.position, "", "camera position");
+    CheckFiniteAngle(cam.yaw_rad, "", "camera yaw");
+    CheckFiniteAngle(cam.pitch_rad, "", "camera pitch");
+  }
   views->resize(cameras.size());
   std::vector<TileContext> contexts;
   std::vector<int> first_task;  // prefix sums of tasks per camera

@@ -9,6 +9,7 @@
 #include "loader_internal.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/printable.h"
 
 namespace safevln::scene_internal {
 namespace {
@@ -138,7 +139,7 @@ class ObjParser {
         }
       }
     } else if (!IsIgnoredStatement(w[0])) {
-      Fail("unknown statement '" + std::string(w[0].substr(0, 32)) + "'");
+      Fail("unknown statement '" + PrintableExcerpt(w[0], 32) + "'");
     }
   }
 
@@ -153,10 +154,10 @@ class ObjParser {
     Vec3f v;
     for (int k = 0; k < 3; ++k) {
       if (!ParseFloat(w[k + 1], &v[k])) {
-        Fail("bad vertex coordinate '" + std::string(w[k + 1].substr(0, 32)) + "'");
+        Fail("bad vertex coordinate '" + PrintableExcerpt(w[k + 1], 32) + "'");
       }
       if (!std::isfinite(v[k])) {
-        Fail("non-finite vertex coordinate '" + std::string(w[k + 1].substr(0, 32)) + "'");
+        Fail("non-finite vertex coordinate '" + PrintableExcerpt(w[k + 1], 32) + "'");
       }
     }
     mesh_.vertices.push_back(v);
@@ -167,7 +168,7 @@ class ObjParser {
     long long i = 0;
     const auto r = std::from_chars(head.data(), head.data() + head.size(), i);
     if (r.ec != std::errc() || r.ptr != head.data() + head.size()) {
-      Fail("bad face index '" + std::string(token.substr(0, 32)) + "'");
+      Fail("bad face index '" + PrintableExcerpt(token, 32) + "'");
     }
     const long long n = static_cast<long long>(mesh_.vertices.size());
     const long long resolved = i < 0 ? n + i : i - 1;  // negative = relative to the last vertex

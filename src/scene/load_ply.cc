@@ -14,6 +14,7 @@
 #include "loader_internal.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/printable.h"
 
 namespace safevln::scene_internal {
 namespace {
@@ -124,7 +125,7 @@ PlyHeader ParseHeader(const std::string& path, const std::string& bytes) {
       } else if (f == "binary_big_endian") {
         h.format = PlyFormat::kBinaryBig;
       } else {
-        fail(line_no, "unknown format '" + f + "'");
+        fail(line_no, "unknown format '" + PrintableExcerpt(f) + "'");
       }
       has_format = true;
     } else if (key == "element") {
@@ -150,12 +151,12 @@ PlyHeader ParseHeader(const std::string& path, const std::string& bytes) {
       } else {
         in >> p.name;
         const auto t = ParseType(type);
-        if (!t || p.name.empty()) fail(line_no, "unknown property type '" + type + "'");
+        if (!t || p.name.empty()) fail(line_no, "unknown property type '" + PrintableExcerpt(type) + "'");
         p.type = *t;
       }
       h.elements.back().properties.push_back(p);
     } else {
-      fail(line_no, "unknown header keyword '" + key.substr(0, 32) + "'");
+      fail(line_no, "unknown header keyword '" + PrintableExcerpt(key, 32) + "'");
     }
     h.header_lines = line_no;
   }
@@ -201,7 +202,7 @@ class PlyBody {
     const auto r = std::from_chars(b, e, v);
     if (r.ec != std::errc() || r.ptr != e) {
       ThrowInput(path_, "ply: line " + std::to_string(line_),
-                 "bad number '" + bytes_.substr(start, std::min<size_t>(pos_ - start, 32)) + "'");
+                 "bad number '" + PrintableExcerpt(bytes_.substr(start, pos_ - start), 32) + "'");
     }
     return v;
   }

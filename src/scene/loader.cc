@@ -11,6 +11,7 @@
 #include "loader_internal.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/printable.h"
 
 namespace safevln {
 namespace scene_internal {
@@ -158,7 +159,7 @@ Mesh LoadMesh(const std::string& path, const LoadOptions& options) {
     mesh = si::DecodeIfc(path, options);
   } else {
     ThrowInput(path, "extension",
-               "unknown scene format '" + ext + "' (expected .glb, .gltf, .obj, .ply or .ifc)");
+               "unknown scene format '" + PrintableExcerpt(ext) + "' (expected .glb, .gltf, .obj, .ply or .ifc)");
   }
   mesh.Validate(path);  // before welding, so that NaN vertices are reported, not merged away
   if (ResolveUpAxis(path, options).up == UpAxis::kZUp) ConvertZUpToYUp(&mesh);

@@ -8,6 +8,7 @@
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/math.h"
+#include "safevln/core/printable.h"
 
 namespace safevln {
 namespace {
@@ -36,7 +37,7 @@ class LineReader {
     const std::string word(Next(field));
     char* end = nullptr;
     const double v = std::strtod(word.c_str(), &end);
-    if (end == word.c_str() || *end != '\0') Fail(field, "expected a number, got '" + word + "'");
+    if (end == word.c_str() || *end != '\0') Fail(field, "expected a number, got '" + PrintableExcerpt(word) + "'");
     return v;
   }
   int Count(const char* field) {

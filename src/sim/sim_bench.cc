@@ -1,5 +1,6 @@
 #include "safevln/sim/sim_bench.h"
 
+#include "safevln/core/error.h"
 #include "safevln/core/progress.h"
 #include "safevln/navmesh/navmesh.h"
 #include "safevln/render/panorama.h"
@@ -8,6 +9,10 @@ namespace safevln {
 
 SimBenchResult RunSimBench(const Mesh& mesh, int num_threads, int panoramas, int queries,
                            uint64_t seed) {
+  // Zero panoramas would index an empty pose list; zero queries would divide by zero.
+  if (num_threads < 1) throw ConfigError("sim_bench.threads", "must be >= 1");
+  if (panoramas < 1) throw ConfigError("sim_bench.panoramas", "must be >= 1");
+  if (queries < 1) throw ConfigError("sim_bench.queries", "must be >= 1");
   SimBenchResult r;
   r.num_threads = num_threads;
   r.triangles = mesh.NumTriangles();

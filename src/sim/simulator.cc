@@ -39,11 +39,35 @@ Simulator::~Simulator() = default;
 Simulator::Simulator(Simulator&&) noexcept = default;
 Simulator& Simulator::operator=(Simulator&&) noexcept = default;
 
-void Simulator::Reset(const Vec3f& position, const Quatf& rotation) {
-  if (!AllFinite(position)) ThrowInput("", "start_position", "expected 3 finite numbers");
+namespace {
+
+// The pose checks of every public entry point, so that a NaN never reaches Embree or Detour.
+void CheckPose(const Vec3f& position, const Quatf& rotation, const char* position_field,
+               const char* rotation_field) {
+  CheckFinitePosition(position, "", position_field);
   if (!std::isfinite(rotation.norm()) || rotation.norm() < 1e-6f) {
-    ThrowInput("", "start_rotation", "expected a finite non-zero quaternion");
+    ThrowInput("", rotation_field, "expected a finite non-zero quaternion");
   }
+}
+
+void CheckObstacle(const NavObstacle& o) {
+  const auto positive = [](float x) { return std::isfinite(x) && x > 0.0f; };
+  if (o.shape == NavObstacle::Shape::kCylinder) {
+    CheckFinitePosition(o.base_center, "", "obstacle.base_center");
+    if (!positive(o.radius) || !positive(o.height)) {
+      ThrowInput("", "obstacle", "cylinder radius and height must be finite and > 0");
+    }
+    return;
+  }
+  CheckFinitePosition(o.box.min, "", "obstacle.box.min");
+  CheckFinitePosition(o.box.max, "", "obstacle.box.max");
+  if (o.box.Empty()) ThrowInput("", "obstacle.box", "empty box (min > max)");
+}
+
+}  // namespace
+
+void Simulator::Reset(const Vec3f& position, const Quatf& rotation) {
+  CheckPose(position, rotation, "start_position", "start_rotation");
   state_.position = position;
   state_.rotation = rotation.normalized();
   num_actions_ = 0;
@@ -51,6 +75,7 @@ void Simulator::Reset(const Vec3f& position, const Quatf& rotation) {
 }
 
 StepResult Simulator::Peek(const AgentState& state, Action action) const {
+  CheckPose(state.position, state.rotation, "state.position", "state.rotation");
   StepResult r;
   r.state = state;
   if (action == Action::kStop) return r;
@@ -85,6 +110,7 @@ StepResult Simulator::Step(Action action) {
 Panorama Simulator::Observe() { return ObserveAt(state_); }
 
 Panorama Simulator::ObserveAt(const AgentState& state) {
+  CheckPose(state.position, state.rotation, "state.position", "state.rotation");
   Stopwatch watch;
   Panorama p = RenderPanorama(*ray_scene_, state.position, state.Yaw(), config_.panorama);
   ++timings_.renders;
@@ -105,6 +131,7 @@ Mesh ObstacleMesh(const NavObstacle& obstacle) {
 }
 
 int Simulator::AddObstacle(const NavObstacle& obstacle, bool visible) {
+  CheckObstacle(obstacle);
   ObstacleIds ids;
   ids.nav = navmesh_.AddObstacle(obstacle);
   if (ids.nav < 0) {

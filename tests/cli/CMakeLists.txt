@@ -6,3 +6,7 @@ add_test(NAME cli_lidar_waypoints
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lidar_waypoints_test.sh $<TARGET_FILE:safevln>
                  ${PROJECT_SOURCE_DIR}/../shared/data)
 set_tests_properties(cli_lidar_waypoints PROPERTIES LABELS fast)
+add_test(NAME cli_flags
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/flags_test.sh $<TARGET_FILE:safevln>
+                 ${PROJECT_SOURCE_DIR}/../shared/data)
+set_tests_properties(cli_flags PROPERTIES LABELS fast)

@@ -54,7 +54,7 @@ expect_error "bad clearance" "$BIN" eval waypoint --data-dir "$TMP" --mask "2d@1
 expect_error "--mask-clearance" "$BIN" eval --agent etpnav --mask-clearance -1 --data-dir "$TMP"
 expect_error "--reselections-per-step" "$BIN" eval --agent etpnav --reselections-per-step -1 --data-dir "$TMP"
 expect_error "train/train.json.gz: --train-splits" "$BIN" train agent --data-dir "$TMP" --train-splits train,bogus --out "$TMP/ta"
-expect_error "benchmark.houses" "$BIN" gen benchmark --houses-train-aug -1 --out "$TMP/gb"
+expect_error "--houses-train-aug" "$BIN" gen benchmark --houses-train-aug -1 --out "$TMP/gb"
 expect_error "<input>: --logit-scale" "$BIN" eval waypoint --data-dir "$TMP" --logit-scale -2 --out "$TMP/wp"
 expect_error "<input>: --logit-scale" "$BIN" viz heatmap --data-dir "$TMP" --logit-scale -1 --out "$TMP/h.png"
 expect_error "--waypoint-logit-scale" "$BIN" eval --agent etpnav --waypoints geometric --waypoint-logit-scale -1 --data-dir "$TMP"

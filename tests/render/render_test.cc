@@ -563,5 +563,28 @@ TEST(PanoramaIo, WritesStripsOfAllViews) {
   rmdir(dir);
 }
 
+// Embree aborts the process on a NaN ray; every public entry point refuses one first.
+TEST(RenderInput, NonFinitePosesAndRaysAreInputErrors) {
+  const Mesh m = InwardBox(Vec3f(-2, -1, -2), Vec3f(2, 2, 2));
+  const RayScene scene(m);
+  const PanoramaConfig rig;
+  EXPECT_THROW(RenderPanorama(scene, Vec3f(NAN, 0, 0), 0.0f, rig), InputError);
+  EXPECT_THROW(RenderPanorama(scene, Vec3f(0, 0, 0), INFINITY, rig), InputError);
+  EXPECT_THROW(RenderPanorama(scene, Vec3f(0, -INFINITY, 0), 0.0f, rig), InputError);
+  EXPECT_THROW(RenderView(scene, Camera(8, 8, NAN), kModalityDepth, RawDepth()), InputError);
+  EXPECT_THROW(RenderView(scene, Camera(8, 8, 0, NAN), kModalityDepth, RawDepth()), InputError);
+  EXPECT_THROW(RenderView(scene, Camera(8, 8, 0, 0, Vec3f(0, NAN, 0)), kModalityDepth, RawDepth()),
+               InputError);
+  EXPECT_THROW(scene.Cast(Vec3f(NAN, 0, 0), Vec3f(0, 0, -1)), InputError);
+  EXPECT_THROW(scene.Cast(Vec3f(0, 0, 0), Vec3f(0, INFINITY, -1)), InputError);
+  EXPECT_THROW(scene.Occluded(Vec3f(0, 0, 0), Vec3f(NAN, 0, -1), 10.0f), InputError);
+  std::vector<float> d;
+  EXPECT_THROW(scene.CastMany({Vec3f(0, 0, 0)}, {Vec3f(0, 0, -1), Vec3f(0, NAN, 0)}, 10.0f, &d),
+               InputError);
+  // Finite rays still work: the box wall 2 m ahead.
+  ASSERT_TRUE(scene.Cast(Vec3f(0, 0, 0), Vec3f(0, 0, -1)).has_value());
+  EXPECT_NEAR(scene.Cast(Vec3f(0, 0, 0), Vec3f(0, 0, -1))->distance, 2.0f, 1e-5f);
+}
+
 }  // namespace
 }  // namespace safevln

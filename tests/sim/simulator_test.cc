@@ -104,6 +104,36 @@ TEST(Simulator, NonFiniteStartIsAnInputError) {
   EXPECT_THROW(sim.Reset(Vec3f(1, 0, 1), Quatf(0, 0, 0, 0)), InputError);
 }
 
+// Every entry point that takes a pose refuses NaN / inf before Embree or Detour sees it, and
+// leaves the agent where it was.
+TEST(Simulator, NonFinitePoseAtAnyEntryPointIsAnInputError) {
+  const Mesh room = BoxRoom();
+  Simulator sim = MakeSim(room);
+  const Vec3f start = *sim.navmesh().Snap(Vec3f(3, 0, 2));
+  sim.Reset(start, QuatFromYaw(0));
+  EXPECT_THROW(sim.Reset(Vec3f(1, INFINITY, 1), QuatFromYaw(0)), InputError);
+  EXPECT_THROW(sim.Reset(Vec3f(1, 0, 1), QuatFromYaw(NAN)), InputError);
+  AgentState bad;
+  bad.position = Vec3f(NAN, NAN, NAN);
+  EXPECT_THROW(sim.Peek(bad, Action::kMoveForward), InputError);
+  EXPECT_THROW(sim.ObserveAt(bad), InputError);
+  bad.position = start;
+  bad.rotation = Quatf(NAN, 0, 0, 0);
+  EXPECT_THROW(sim.ObserveAt(bad), InputError);
+  EXPECT_THROW(sim.AddObstacle(NavObstacle::Cylinder(Vec3f(NAN, 0, 2), 0.3f, 1.8f)), InputError);
+  EXPECT_THROW(sim.AddObstacle(NavObstacle::Cylinder(Vec3f(2, 0, 2), INFINITY, 1.8f)),
+               InputError);
+  EXPECT_EQ(sim.state().position, start);
+  EXPECT_EQ(sim.Obstacles().size(), 0u);
+  try {
+    sim.ObserveAt(AgentState{Vec3f(1, NAN, 2), Quatf::Identity()});
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "state.position");
+    EXPECT_NE(std::string(e.what()).find("(1, nan, 2)"), std::string::npos) << e.what();
+  }
+}
+
 // The box room with the agent at (1, 0, 2) facing +x (yaw -90 deg), where a cylinder at
 // x = 2.3 stands 1 m ahead (its surface) and the wall at x = 6 is 5 m away.
 class ObstacleAhead : public testing::Test {

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <string>
 
 namespace safevln {
 
@@ -38,6 +39,12 @@ inline Vec3f MatterportToHabitat(const Vec3f& m) { return Vec3f(m.x(), m.z(), -m
 inline bool AllFinite(const Vec3f& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
 }
+
+// Pose checks of the public entry points (simulator, renderer, ray casts): a NaN or infinite
+// coordinate must fail with InputError(file, field, "expected ..., got (nan, 0, 1)") instead
+// of reaching Embree or Detour. `file` may be "" (the error then names "<input>").
+void CheckFinitePosition(const Vec3f& position, const std::string& file, const std::string& field);
+void CheckFiniteAngle(double rad, const std::string& file, const std::string& field);
 
 // Axis-aligned bounding box.
 struct Aabb {

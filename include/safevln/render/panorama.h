@@ -38,7 +38,8 @@ float PanoramaViewYaw(float agent_yaw_rad, int view, const PanoramaConfig& cfg);
 std::vector<PinholeCamera> PanoramaCameras(const Vec3f& agent_position, float agent_yaw_rad,
                                            int resolution, const PanoramaConfig& cfg);
 // Renders cfg.modalities; depth and RGB/semantic are traced separately when their
-// resolutions differ, in one pass otherwise.
+// resolutions differ, in one pass otherwise. Throws ConfigError for a bad config and
+// InputError (field "agent position"/"agent yaw") for a non-finite pose.
 Panorama RenderPanorama(const RayScene& scene, const Vec3f& agent_position, float agent_yaw_rad,
                         const PanoramaConfig& cfg);
 // Same, rendering into `pano` and reusing its image buffers (the simulator's per-step call).

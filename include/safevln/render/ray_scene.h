@@ -35,7 +35,8 @@ struct RayHit {
   Vec3f albedo = Vec3f::Zero();
 };
 
-// Not copyable; movable. Casting is thread-safe; AddObstacle/RemoveObstacle must not run
+// Not copyable; movable. Every cast throws InputError (field "ray origin"/"ray direction") on a
+// non-finite ray, which Embree would abort on. Casting is thread-safe; AddObstacle/RemoveObstacle must not run
 // concurrently with casts or renders on the same scene.
 class RayScene {
  public:

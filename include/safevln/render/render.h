@@ -50,7 +50,8 @@ inline float DepthValue(float z, const RenderConfig& cfg) {
 
 // Renders `modalities` (bitwise-or of Modality) for every camera; the images of cameras[i]
 // are in result[i]. All tiles of all cameras share the thread pool of cfg.num_threads.
-// Deterministic: the output does not depend on the thread count.
+// Deterministic: the output does not depend on the thread count. Throws InputError when a
+// camera's position, yaw or pitch is not finite.
 std::vector<RenderedView> RenderViews(const RayScene& scene,
                                       const std::vector<PinholeCamera>& cameras,
                                       unsigned modalities, const RenderConfig& cfg);

@@ -19,7 +19,8 @@ struct SimBenchResult {
 };
 
 // Renders `panoramas` panoramas at random navigable poses and runs `queries` geodesic and
-// try_step queries between random points, all seeded.
+// try_step queries between random points, all seeded. Throws ConfigError unless all counts
+// are >= 1.
 SimBenchResult RunSimBench(const Mesh& mesh, int num_threads, int panoramas = 50,
                            int queries = 2000, uint64_t seed = 1);
 

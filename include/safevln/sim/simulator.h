@@ -64,16 +64,18 @@ class Simulator {
   // Applies one action to the agent. After the episode is over further actions are ignored.
   StepResult Step(Action action);
   // What `action` would do from `state`, without touching the agent (the oracle uses this).
+  // Throws InputError (field "state.position"/"state.rotation") on a non-finite state.
   StepResult Peek(const AgentState& state, Action action) const;
 
-  // The 12-view panorama of config().panorama at the current pose.
+  // The 12-view panorama of config().panorama at the current pose; ObserveAt throws
+  // InputError like Peek on a non-finite state.
   Panorama Observe();
   Panorama ObserveAt(const AgentState& state);
 
   // Dynamic obstacles: carved into the navmesh and attached to the ray scene. Returns an id.
   // `visible` = false leaves the ray scene alone: the obstacle blocks motion but no camera or
   // LiDAR sees it (a diagnostic that separates what an obstacle does to perception from what
-  // it does to motion).
+  // it does to motion). Throws InputError on a non-finite or empty shape.
   int AddObstacle(const NavObstacle& obstacle, bool visible = true);
   bool RemoveObstacle(int id);
   // The obstacles added and not removed, in the order they were added.
