@@ -13,6 +13,7 @@
 #include "flag_checks.h"
 #include "safevln/agent/learned_planner.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/output_path.h"
 #include "safevln/data/benchmark.h"
 #include "safevln/eval/demo.h"
 #include "safevln/eval/safe_vln_demo.h"
@@ -154,12 +155,16 @@ void AddDemo(CLI::App& app) {
                 "before session 8 is models/waypoint_ce/waypoint.ckpt)");
   c->add_option("--agent-model", d->eval.etpnav.agent_model,
                 "Learned planner model directory (default models/agent)");
-  c->add_option("--out", d->demo.out_dir, "Output directory")->capture_default_str();
+  c->add_option("--out", d->demo.out_dir,
+                "Output directory (default out/demo, or out/demo-2, ... when taken)");
   c->add_option("--pictures", d->demo.pictures, "Episodes drawn as PNG")
       ->capture_default_str()
       ->check(IntRange(0, 1000));
   c->add_flag("--quick", d->quick, "Only the simulator demo: panorama PNG + oracle episodes");
-  c->callback([d] {
+  c->callback([d, c] {
+    if (c->count("--out") == 0)
+      d->demo.out_dir = FreeOutputPath("out/demo", OutputKind::kDirectory);
+    CheckOutputWritable(d->demo.out_dir, OutputKind::kDirectory, "--out");
     d->quick_cfg.out_dir = d->demo.out_dir;
     if (d->quick) {
       RunQuick(*d);

@@ -10,6 +10,7 @@
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/image.h"
+#include "safevln/core/output_path.h"
 #include "safevln/core/progress.h"
 #include "safevln/data/benchmark.h"
 #include "safevln/eval/topdown.h"
@@ -27,7 +28,7 @@ struct GenArgs {
   bool no_tiny = false;
   // gen houses
   int count = 4;
-  std::string houses_out = "out/houses";
+  std::string houses_out;  // default out/houses, or out/houses-2, ... when taken
   bool png = true;
 };
 
@@ -40,6 +41,7 @@ void RunBenchmark(GenArgs& a) {
         c.houses_val_select = 0;
     c.tiny = true;
   }
+  CheckOutputWritable(c.out_dir, OutputKind::kDirectory, "--out");
   const BenchmarkSummary s = GenerateBenchmark(c);
   std::printf("%-11s %7s %13s %9s %10s %8s %7s\n", "split", "scenes", "trajectories", "episodes",
               "oracle SR", "geo (m)", "words");
@@ -72,19 +74,23 @@ void WriteTopDown(const HouseFiles& f, const std::string& png) {
 }
 
 void RunHouses(const GenArgs& a) {
-  MakeDirs(a.houses_out);
+  const std::string out =
+      a.houses_out.empty() ? FreeOutputPath("out/houses", OutputKind::kDirectory) : a.houses_out;
+  CheckOutputWritable(out, OutputKind::kDirectory, "--out");
+  MakeDirs(out);
   ProgressBar bar("houses", static_cast<size_t>(a.count), !a.quiet);
   for (int i = 0; i < a.count; ++i) {
     char name[32];
     std::snprintf(name, sizeof(name), "house_%03d", i);
-    const HouseFiles f = WriteHouse(a.houses_out, name, DeriveSeed(a.config.seed, i), a.config);
-    if (a.png) WriteTopDown(f, a.houses_out + "/" + name + "/" + name + "_topdown.png");
+    const HouseFiles f = WriteHouse(out, name, DeriveSeed(a.config.seed, i), a.config);
+    if (a.png) WriteTopDown(f, out + "/" + name + "/" + name + "_topdown.png");
     bar.Advance(1, name);
     if (a.quiet) continue;
     std::fprintf(stderr, "\n%s: %d rooms, %.1f m2 navigable (largest island), %d viewpoints\n",
                  name, f.num_rooms, f.island_area_m2, f.num_viewpoints);
   }
   bar.Finish();
+  std::printf("wrote %d houses to %s/\n", a.count, out.c_str());
 }
 
 CommandRegistrar reg(55, [](CLI::App& app) {
@@ -96,14 +102,15 @@ CommandRegistrar reg(55, [](CLI::App& app) {
   auto* bench = gen->add_subcommand(
       "benchmark", "R2R-CE-style benchmark: houses, nav-graphs, paths, instructions, gt");
   bench->add_option("--out", c.out_dir, "output directory")->capture_default_str();
-  bench->add_option("--seed", c.seed, "base seed")->capture_default_str()
-      ->check(IntRange(0));
-  bench->add_option("--houses-train", c.houses_train, "train houses")->capture_default_str()
+  bench->add_option("--seed", c.seed, "base seed")->capture_default_str()->check(IntRange(0));
+  bench->add_option("--houses-train", c.houses_train, "train houses")
+      ->capture_default_str()
       ->check(IntRange(0, 100000));
   bench->add_option("--houses-val-unseen", c.houses_val_unseen, "val_unseen houses")
       ->capture_default_str()
       ->check(IntRange(0, 100000));
-  bench->add_option("--houses-test", c.houses_test, "test houses")->capture_default_str()
+  bench->add_option("--houses-test", c.houses_test, "test houses")
+      ->capture_default_str()
       ->check(IntRange(0, 100000));
   bench->add_option("--paths-train", c.paths_per_house_train, "train paths per house")
       ->capture_default_str()
@@ -115,7 +122,8 @@ CommandRegistrar reg(55, [](CLI::App& app) {
   bench->add_option("--paths-unseen", c.paths_per_house_unseen, "paths per val_unseen / test house")
       ->capture_default_str()
       ->check(IntRange(1, 100000));
-  bench->add_option("--paths-tiny", c.paths_tiny, "paths of the tiny split")->capture_default_str()
+  bench->add_option("--paths-tiny", c.paths_tiny, "paths of the tiny split")
+      ->capture_default_str()
       ->check(IntRange(1, 100000));
   bench
       ->add_option("--houses-train-aug", c.houses_train_aug,
@@ -146,9 +154,9 @@ CommandRegistrar reg(55, [](CLI::App& app) {
   houses->add_option("--count", a->count, "number of houses")
       ->capture_default_str()
       ->check(IntRange(1, 100000));
-  houses->add_option("--seed", c.seed, "base seed")->capture_default_str()
-      ->check(IntRange(0));
-  houses->add_option("--out", a->houses_out, "output directory")->capture_default_str();
+  houses->add_option("--seed", c.seed, "base seed")->capture_default_str()->check(IntRange(0));
+  houses->add_option("--out", a->houses_out,
+                     "output directory (default out/houses, or out/houses-2, ... when taken)");
   houses->add_flag("!--no-png", a->png, "skip the top-down PNG");
   houses->add_flag("--quiet", a->quiet, "no progress output");
   houses->callback([a] { RunHouses(*a); });

@@ -1,10 +1,12 @@
 // `safevln gen episodes SCENE`: R2R-CE-format point-goal episodes for a user's own scene.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
 
 #include "command_registry.h"
 #include "flag_checks.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/output_path.h"
 #include "safevln/data/point_goal_episodes.h"
 
 namespace safevln::cli {
@@ -12,19 +14,22 @@ namespace {
 
 void AddGenEpisodes(CLI::App& app) {
   struct Opts {
-    std::string scene, scenes_dir, out = "out/episodes/episodes.json.gz";
+    std::string scene, scenes_dir;
+    std::string out;  // default out/episodes/<scene stem>[-N]/episodes.json.gz
     PointGoalConfig cfg;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* gen = GetOrAddSubcommand(app, "gen", "Generate procedural scenes and the benchmark");
   CLI::App* c = gen->add_subcommand(
-      "episodes", "Point-goal episodes (R2R-CE format + _gt file) for any .glb/.obj/.ply/.ifc "
-                  "scene; evaluate them with `safevln eval --episodes OUT --scenes-dir DIR`");
+      "episodes",
+      "Point-goal episodes (R2R-CE format + _gt file) for any .glb/.obj/.ply/.ifc "
+      "scene; evaluate them with `safevln eval --episodes OUT --scenes-dir DIR`");
   c->add_option("SCENE", o->scene, "Scene file")->required()->check(CLI::ExistingFile);
   c->add_option("--scenes-dir", o->scenes_dir,
                 "Directory the stored scene_id is relative to (default: the scene's directory)");
-  c->add_option("--out", o->out, "Episode file (.json.gz); <stem>_gt.json.gz is written beside")
-      ->capture_default_str();
+  c->add_option("--out", o->out,
+                "Episode file (.json.gz); <stem>_gt.json.gz is written beside (default "
+                "out/episodes/<scene stem>/episodes.json.gz, or <scene stem>-2, ... when taken)");
   c->add_option("--count", o->cfg.count, "Episodes")
       ->capture_default_str()
       ->check(IntRange(1, 1000000));
@@ -36,6 +41,15 @@ void AddGenEpisodes(CLI::App& app) {
       ->capture_default_str()
       ->check(RealRange(0.0, INFINITY, Ends::kOpenMin));
   c->callback([o] {
+    const std::string out =
+        !o->out.empty()
+            ? o->out
+            : FreeOutputPath("out/episodes/" + std::filesystem::path(o->scene).stem().string(),
+                             OutputKind::kDirectory) +
+                  "/episodes.json.gz";
+    const std::string stem = out.substr(0, out.find(".json"));
+    CheckOutputWritable(out, OutputKind::kFile, "--out");
+    CheckOutputWritable(stem + "_gt.json.gz", OutputKind::kFile, "--out");
     std::string dir = o->scenes_dir;
     if (dir.empty()) {
       const size_t slash = o->scene.find_last_of('/');
@@ -44,13 +58,12 @@ void AddGenEpisodes(CLI::App& app) {
     std::string scene_id = o->scene;
     if (scene_id.rfind(dir + "/", 0) == 0) scene_id = scene_id.substr(dir.size() + 1);
     const PointGoalSet set = GeneratePointGoalEpisodes(o->scene, scene_id, o->cfg);
-    const size_t slash = o->out.find_last_of('/');
-    if (slash != std::string::npos) MakeDirs(o->out.substr(0, slash));
-    const std::string stem = o->out.substr(0, o->out.find(".json"));
-    WriteEpisodes(o->out, set.episodes);
+    const size_t slash = out.find_last_of('/');
+    if (slash != std::string::npos && slash > 0) MakeDirs(out.substr(0, slash));
+    WriteEpisodes(out, set.episodes);
     WriteGroundTruth(stem + "_gt.json.gz", set.gt);
     std::printf("wrote %zu episodes to %s (+ %s_gt.json.gz); scene_id '%s' relative to %s\n",
-                set.episodes.episodes.size(), o->out.c_str(), stem.c_str(), scene_id.c_str(),
+                set.episodes.episodes.size(), out.c_str(), stem.c_str(), scene_id.c_str(),
                 dir.c_str());
   });
 }

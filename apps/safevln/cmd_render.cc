@@ -43,8 +43,8 @@ unsigned ParseModalities(const std::string& list) {
     } else if (item == "semantic") {
       m |= kModalitySemantic;
     } else {
-      throw ConfigError("--modalities", "unknown modality '" + item +
-                                            "' (expected depth, rgb, semantic)");
+      throw ConfigError("--modalities",
+                        "unknown modality '" + item + "' (expected depth, rgb, semantic)");
     }
   }
   return m;
@@ -86,8 +86,8 @@ void CheckPoseInScene(const std::string& file, const std::string& field, const M
                       const RayScene& scene, const Vec3f& feet, const PanoramaConfig& cfg) {
   const Aabb b = mesh.Bounds();
   const float eps = 1e-3f;
-  const bool inside = (feet.array() >= b.min.array() - eps).all() &&
-                      (feet.array() <= b.max.array() + eps).all();
+  const bool inside =
+      (feet.array() >= b.min.array() - eps).all() && (feet.array() <= b.max.array() + eps).all();
   if (!inside) {
     ThrowInput(file, field,
                "agent at " + FormatPoint(feet) + " lies outside the scene's bounds " +
@@ -118,20 +118,21 @@ void RunPanorama(RenderArgs a) {
   Stopwatch build;
   const RayScene scene(mesh);
   const double build_s = build.Seconds();
-  CheckPoseInScene(a.scene, given ? "--position" : "default position (centre of the bounds)",
-                   mesh, scene, pos, a.pano);
+  CheckPoseInScene(a.scene, given ? "--position" : "default position (centre of the bounds)", mesh,
+                   scene, pos, a.pano);
   const float yaw = static_cast<float>(DegToRad(a.yaw_deg));
   Panorama pano;
   RenderPanorama(scene, pos, yaw, a.pano, &pano);  // warm-up: first touch of the images
   Stopwatch render;
   RenderPanorama(scene, pos, yaw, a.pano, &pano);
   const double render_s = render.Seconds();
-  std::printf("scene %s: %zu triangles, BVH build %.1f ms\n", a.scene.c_str(),
-              mesh.NumTriangles(), build_s * 1e3);
-  std::printf("agent at (%.3f, %.3f, %.3f), yaw %.1f deg; %d views rendered in %.2f ms on %d "
-              "threads\n",
-              pos.x(), pos.y(), pos.z(), a.yaw_deg, a.pano.num_views, render_s * 1e3,
-              a.pano.render.num_threads);
+  std::printf("scene %s: %zu triangles, BVH build %.1f ms\n", a.scene.c_str(), mesh.NumTriangles(),
+              build_s * 1e3);
+  std::printf(
+      "agent at (%.3f, %.3f, %.3f), yaw %.1f deg; %d views rendered in %.2f ms on %d "
+      "threads\n",
+      pos.x(), pos.y(), pos.z(), a.yaw_deg, a.pano.num_views, render_s * 1e3,
+      a.pano.render.num_threads);
   const size_t slash = prefix.find_last_of('/');
   if (slash != std::string::npos && slash > 0) MakeDirs(prefix.substr(0, slash));
   for (const auto& f : WritePanoramaPngs(prefix, pano, a.pano.render)) {

@@ -8,8 +8,9 @@
 
 #include "command_registry.h"
 #include "safevln/core/error.h"
-#include "safevln/core/progress.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/output_path.h"
+#include "safevln/core/progress.h"
 #include "safevln/navmesh/navmesh.h"
 #include "safevln/scene/loader.h"
 #include "safevln/scene/scene_stats.h"
@@ -87,18 +88,20 @@ void RunInfo(const SceneArgs& a) {
 }
 
 void RunConvert(const SceneArgs& a) {
-  const Mesh mesh = LoadMesh(a.file, OptionsFrom(a));
   const std::string& out = a.out;
   auto ends_with = [&](const char* suffix) {
     const std::string s(suffix);
     return out.size() >= s.size() && out.compare(out.size() - s.size(), s.size(), s) == 0;
   };
+  if (!ends_with(".obj") && !ends_with(".ply")) {
+    ThrowInput(out, "extension", "output must end in .obj or .ply");
+  }
+  CheckOutputWritable(out, OutputKind::kFile, "OUT");
+  const Mesh mesh = LoadMesh(a.file, OptionsFrom(a));
   if (ends_with(".obj")) {
     SaveObj(mesh, out);
-  } else if (ends_with(".ply")) {
-    SavePly(mesh, out);
   } else {
-    ThrowInput(out, "extension", "output must end in .obj or .ply");
+    SavePly(mesh, out);
   }
   std::printf("wrote %s (%zu triangles)\n", out.c_str(), mesh.NumTriangles());
 }

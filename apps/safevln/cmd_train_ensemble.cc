@@ -9,6 +9,7 @@
 #include "safevln/agent/planner_ensemble.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/output_path.h"
 
 namespace safevln::cli {
 namespace {
@@ -35,6 +36,7 @@ void AddTrainEnsemble(CLI::App& app) {
                 "selected it), recorded under \"validation\" in the manifest")
       ->check(CLI::ExistingFile);
   c->callback([a, c] {
+    CheckOutputWritable(a->out_dir, OutputKind::kDirectory, "--out");
     nlohmann::json manifest = {{"command", CommandLine(c, "safevln train ensemble")},
                                {"git_commit", GitCommit()},
                                {"ensemble", "mean log-softmax over selectable nodes"}};

@@ -112,8 +112,8 @@ CLI::Validator RealRange(double min, double max, Ends ends) {
         const bool parsed = !text.empty() && end == text.c_str() + text.size() && errno == 0;
         const bool in_range = (open_min ? x > min : x >= min) && (open_max ? x < max : x <= max);
         if (!parsed || !std::isfinite(x) || !in_range) {
-          return "expected a " + std::string(desc == "finite" ? "finite number" : "number " + desc) +
-                 Got(text);
+          return "expected a " +
+                 std::string(desc == "finite" ? "finite number" : "number " + desc) + Got(text);
         }
         return {};
       },

@@ -80,8 +80,8 @@ int main(int argc, char** argv) {
     // handling; every other parse error is bad usage.
     const int code = e.get_exit_code();
     const std::string name = e.get_name();
-    if (code == 0 || name == "RuntimeError" || name == "CallForHelp" ||
-        name == "CallForAllHelp" || name == "CallForVersion") {
+    if (code == 0 || name == "RuntimeError" || name == "CallForHelp" || name == "CallForAllHelp" ||
+        name == "CallForVersion") {
       return app.exit(e);
     }
     return PrintError(CommandPath(app) + ": " + e.what(), 2);

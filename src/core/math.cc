@@ -19,9 +19,7 @@ double WrapAngle2Pi(double rad) {
   return a;
 }
 
-Vec3f ForwardFromYaw(float yaw_rad) {
-  return Vec3f(-std::sin(yaw_rad), 0.0f, -std::cos(yaw_rad));
-}
+Vec3f ForwardFromYaw(float yaw_rad) { return Vec3f(-std::sin(yaw_rad), 0.0f, -std::cos(yaw_rad)); }
 
 Quatf QuatFromYaw(float yaw_rad) {
   return Quatf(std::cos(yaw_rad / 2.0f), 0.0f, std::sin(yaw_rad / 2.0f), 0.0f);
@@ -32,8 +30,7 @@ float YawFromQuat(const Quatf& q) {
   return std::atan2(-f.x(), -f.z());
 }
 
-void CheckFinitePosition(const Vec3f& position, const std::string& file,
-                         const std::string& field) {
+void CheckFinitePosition(const Vec3f& position, const std::string& file, const std::string& field) {
   if (AllFinite(position)) return;
   char got[96];
   std::snprintf(got, sizeof(got), "(%g, %g, %g)", position.x(), position.y(), position.z());
@@ -42,7 +39,10 @@ void CheckFinitePosition(const Vec3f& position, const std::string& file,
 
 void CheckFiniteAngle(double rad, const std::string& file, const std::string& field) {
   if (std::isfinite(rad)) return;
-  ThrowInput(file, field, std::string("expected a finite angle, got ") + (std::isnan(rad) ? "nan" : rad > 0 ? "inf" : "-inf"));
+  ThrowInput(file, field,
+             std::string("expected a finite angle, got ") + (std::isnan(rad) ? "nan"
+                                                             : rad > 0       ? "inf"
+                                                                             : "-inf"));
 }
 
 float YawTowards(const Vec3f& from, const Vec3f& to) {

@@ -60,7 +60,8 @@ GtEntry ParseEntry(const json& j, const std::string& file, const std::string& wh
     if (!p.is_array() || p.size() != 3 || !std::all_of(p.begin(), p.end(), [](const json& v) {
           return v.is_number() && std::isfinite(v.get<double>());
         })) {
-      ThrowInput(file, field, "expected 3 finite numbers [x, y, z], got " + PrintableExcerpt(p.dump()));
+      ThrowInput(file, field,
+                 "expected 3 finite numbers [x, y, z], got " + PrintableExcerpt(p.dump()));
     }
     e.locations.emplace_back(p[0].get<float>(), p[1].get<float>(), p[2].get<float>());
   }

@@ -34,13 +34,15 @@ class ViewpointParser {
     if (!pose.is_array() || pose.size() != 16) Fail("pose", "expected 16 numbers (row-major 4x4)");
     for (size_t k = 0; k < 16; ++k) {
       if (!pose[k].is_number() || !std::isfinite(pose[k].get<double>())) {
-        Fail("pose[" + std::to_string(k) + "]", "expected a finite number, got " + PrintableExcerpt(pose[k].dump()));
+        Fail("pose[" + std::to_string(k) + "]",
+             "expected a finite number, got " + PrintableExcerpt(pose[k].dump()));
       }
       v.pose[k] = pose[k].get<double>();
     }
     v.position = PoseTranslation(v.pose);
     const json& inc = Get(j, "included");
-    if (!inc.is_boolean()) Fail("included", "expected a boolean, got " + PrintableExcerpt(inc.dump()));
+    if (!inc.is_boolean())
+      Fail("included", "expected a boolean, got " + PrintableExcerpt(inc.dump()));
     v.included = inc.get<bool>();
     v.unobstructed = Flags(Get(j, "unobstructed"), "unobstructed");
     v.visible = Flags(Get(j, "visible"), "visible");

@@ -1,12 +1,13 @@
 // Validation walks the raw JSON so that one pass reports every problem; the parser in
 // episode.cc runs only on documents that passed and can therefore use unchecked accessors.
 #include "safevln/data/schema.h"
-#include "safevln/core/printable.h"
 
 #include <cmath>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <unordered_set>
+
+#include "safevln/core/printable.h"
 
 namespace safevln {
 namespace {
@@ -163,8 +164,9 @@ int CheckVocab(Checker& c, const json& v) {
     if (!seen.insert(w).second) c.Fail(wp, "duplicate word \"" + w + "\"");
     const auto it = w2i->find(w);
     if (it == w2i->end() || !it->is_number_integer() || it->get<long long>() != i) {
-      c.Fail(p + ".word2idx_dict", "expected \"" + PrintableExcerpt(w) + "\" -> " + std::to_string(i) +
-                                       (it == w2i->end() ? ", missing" : ", got " + PrintableExcerpt(it->dump())));
+      c.Fail(p + ".word2idx_dict",
+             "expected \"" + PrintableExcerpt(w) + "\" -> " + std::to_string(i) +
+                 (it == w2i->end() ? ", missing" : ", got " + PrintableExcerpt(it->dump())));
       return -1;
     }
   }
@@ -181,16 +183,16 @@ int CheckVocab(Checker& c, const json& v) {
   }
   if (const json* nv = c.Member(v, "num_vocab", p + ".num_vocab");
       nv != nullptr && c.Integer(*nv, p + ".num_vocab") && nv->get<long long>() != n) {
-    c.Fail(p + ".num_vocab",
-           "expected " + std::to_string(n) + " (size of word_list), got " + PrintableExcerpt(nv->dump()));
+    c.Fail(p + ".num_vocab", "expected " + std::to_string(n) + " (size of word_list), got " +
+                                 PrintableExcerpt(nv->dump()));
   }
   const auto special = [&](const char* key, const char* token) {
     const json* s = c.Member(v, key, p + "." + key);
     if (s == nullptr || !c.Integer(*s, p + "." + key)) return;
     const long long k = s->get<long long>();
     if (k < 0 || k >= n || (*words)[static_cast<size_t>(k)] != token) {
-      c.Fail(p + "." + key,
-             "expected the index of \"" + PrintableExcerpt(token) + "\", got " + PrintableExcerpt(s->dump()));
+      c.Fail(p + "." + key, std::string("expected the index of \"") + token + "\", got " +
+                                PrintableExcerpt(s->dump()));
     }
   };
   special("UNK_INDEX", "<unk>");

@@ -32,7 +32,8 @@ int ParseHeaderInt(const std::string& line, const std::string& key, const std::s
   std::string k, rest;
   long long v = 0;
   if (!(in >> k) || k != key || !(in >> v) || (in >> rest)) {
-    ThrowInput(file, LineField(index), "expected \"" + key + " <integer>\", got \"" + PrintableExcerpt(line) + "\"");
+    ThrowInput(file, LineField(index),
+               "expected \"" + key + " <integer>\", got \"" + PrintableExcerpt(line) + "\"");
   }
   if (v <= 0 || v > (1 << 20)) {
     ThrowInput(file, LineField(index), key + " must be in 1.." + std::to_string(1 << 20));
@@ -89,7 +90,8 @@ OccupancyGrid ParseMovingAiMap(const std::string& text, const std::string& file)
     std::istringstream in(line_at(0));
     std::string type_key, type, rest;
     if (!(in >> type_key >> type) || type_key != "type" || (in >> rest)) {
-      ThrowInput(file, LineField(0), "expected \"type octile\", got \"" + PrintableExcerpt(line_at(0)) + "\"");
+      ThrowInput(file, LineField(0),
+                 "expected \"type octile\", got \"" + PrintableExcerpt(line_at(0)) + "\"");
     }
     if (type != "octile") {
       ThrowInput(file, LineField(0), "unsupported map type \"" + type + "\" (expected octile)");
@@ -101,7 +103,8 @@ OccupancyGrid ParseMovingAiMap(const std::string& text, const std::string& file)
   std::istringstream map_line(line_at(3));
   map_line >> map_key;
   if (map_key != "map" || (map_line >> extra)) {
-    ThrowInput(file, LineField(3), "expected \"map\", got \"" + PrintableExcerpt(line_at(3)) + "\"");
+    ThrowInput(file, LineField(3),
+               "expected \"map\", got \"" + PrintableExcerpt(line_at(3)) + "\"");
   }
   constexpr size_t kFirstRow = 4;
   OccupancyGrid grid(width, height);

@@ -21,8 +21,8 @@ void SwapImages(unsigned modalities, Panorama* pano, std::vector<RenderedView>* 
   }
 }
 
-void RenderPass(const RayScene& scene, const std::vector<PinholeCamera>& cams,
-                unsigned modalities, const RenderConfig& cfg, Panorama* pano) {
+void RenderPass(const RayScene& scene, const std::vector<PinholeCamera>& cams, unsigned modalities,
+                const RenderConfig& cfg, Panorama* pano) {
   std::vector<RenderedView> views(cams.size());
   SwapImages(modalities, pano, &views);
   RenderViews(scene, cams, modalities, cfg, &views);

@@ -85,9 +85,8 @@ void Intersect16(const int* valid, RTCScene scene, FaceCulling culling, RTCRayHi
   bool any = false;
   for (int i = 0; i < 16; ++i) {
     const bool back = valid[i] == -1 && packet->hit.geomID[i] != RTC_INVALID_GEOMETRY_ID &&
-                      IsBackFace(packet->ray.dir_x[i], packet->ray.dir_y[i],
-                                 packet->ray.dir_z[i], packet->hit.Ng_x[i], packet->hit.Ng_y[i],
-                                 packet->hit.Ng_z[i]);
+                      IsBackFace(packet->ray.dir_x[i], packet->ray.dir_y[i], packet->ray.dir_z[i],
+                                 packet->hit.Ng_x[i], packet->hit.Ng_y[i], packet->hit.Ng_z[i]);
     retry[i] = back ? -1 : 0;
     if (!back) continue;
     any = true;
@@ -144,9 +143,9 @@ std::unique_ptr<GeometryData> RayScene::Impl::Attach(RTCScene target, const Mesh
   auto data = std::make_unique<GeometryData>();
   data->obstacle_id = obstacle_id;
   data->geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* verts = static_cast<float*>(rtcSetNewGeometryBuffer(
-      data->geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-      mesh.vertices.size()));
+  auto* verts = static_cast<float*>(rtcSetNewGeometryBuffer(data->geometry, RTC_BUFFER_TYPE_VERTEX,
+                                                            0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                            mesh.vertices.size()));
   for (size_t i = 0; i < mesh.vertices.size(); ++i) {
     for (int k = 0; k < 3; ++k) verts[3 * i + k] = mesh.vertices[i][k];
   }

@@ -75,8 +75,8 @@ void WriteMiss(const TileContext& tc, int x, int y) {
   }
 }
 
-void WriteHit(const TileContext& tc, int x, int y, const GeometryData& g, unsigned prim,
-              float t, const Vec3f& dir) {
+void WriteHit(const TileContext& tc, int x, int y, const GeometryData& g, unsigned prim, float t,
+              const Vec3f& dir) {
   if (tc.modalities & kModalityDepth) tc.view->depth.at(x, y) = DepthValue(t, *tc.cfg);
   if (tc.modalities & kModalityRgb) {
     const float cosine = std::max(0.0f, -g.normals[prim].dot(dir.normalized()));

@@ -151,7 +151,8 @@ PlyHeader ParseHeader(const std::string& path, const std::string& bytes) {
       } else {
         in >> p.name;
         const auto t = ParseType(type);
-        if (!t || p.name.empty()) fail(line_no, "unknown property type '" + PrintableExcerpt(type) + "'");
+        if (!t || p.name.empty())
+          fail(line_no, "unknown property type '" + PrintableExcerpt(type) + "'");
         p.type = *t;
       }
       h.elements.back().properties.push_back(p);

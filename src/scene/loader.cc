@@ -159,7 +159,8 @@ Mesh LoadMesh(const std::string& path, const LoadOptions& options) {
     mesh = si::DecodeIfc(path, options);
   } else {
     ThrowInput(path, "extension",
-               "unknown scene format '" + PrintableExcerpt(ext) + "' (expected .glb, .gltf, .obj, .ply or .ifc)");
+               "unknown scene format '" + PrintableExcerpt(ext) +
+                   "' (expected .glb, .gltf, .obj, .ply or .ifc)");
   }
   mesh.Validate(path);  // before welding, so that NaN vertices are reported, not merged away
   if (ResolveUpAxis(path, options).up == UpAxis::kZUp) ConvertZUpToYUp(&mesh);

@@ -37,7 +37,8 @@ class LineReader {
     const std::string word(Next(field));
     char* end = nullptr;
     const double v = std::strtod(word.c_str(), &end);
-    if (end == word.c_str() || *end != '\0') Fail(field, "expected a number, got '" + PrintableExcerpt(word) + "'");
+    if (end == word.c_str() || *end != '\0')
+      Fail(field, "expected a number, got '" + PrintableExcerpt(word) + "'");
     return v;
   }
   int Count(const char* field) {

@@ -15,11 +15,11 @@ TEST(PrintableExcerptTest, PrintableAsciiAndValidUtf8AreKept) {
 TEST(PrintableExcerptTest, ControlsAndBrokenUtf8AreEscaped) {
   EXPECT_EQ(PrintableExcerpt(std::string("a\0b", 3)), "a\\x00b");
   EXPECT_EQ(PrintableExcerpt("\x1B[2J\n\t\r\x7F"), "\\x1B[2J\\n\\t\\r\\x7F");
-  EXPECT_EQ(PrintableExcerpt("\xFF\xFE"), "\\xFF\\xFE");  // never a UTF-8 byte
-  EXPECT_EQ(PrintableExcerpt("\xC3"), "\\xC3");           // sequence cut short
-  EXPECT_EQ(PrintableExcerpt("\xC0\xAF"), "\\xC0\\xAF");  // overlong '/'
+  EXPECT_EQ(PrintableExcerpt("\xFF\xFE"), "\\xFF\\xFE");           // never a UTF-8 byte
+  EXPECT_EQ(PrintableExcerpt("\xC3"), "\\xC3");                    // sequence cut short
+  EXPECT_EQ(PrintableExcerpt("\xC0\xAF"), "\\xC0\\xAF");           // overlong '/'
   EXPECT_EQ(PrintableExcerpt("\xED\xA0\x80"), "\\xED\\xA0\\x80");  // surrogate
-  EXPECT_EQ(PrintableExcerpt("\xC2\x9B"), "\\xC2\\x9B");  // C1 control (CSI)
+  EXPECT_EQ(PrintableExcerpt("\xC2\x9B"), "\\xC2\\x9B");           // C1 control (CSI)
 }
 
 TEST(PrintableExcerptTest, LongTextIsCutAndSaysHowLongItWas) {

@@ -1,8 +1,10 @@
+#include "safevln/render/render.h"
+
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
-#include <unistd.h>
 
 #include "safevln/core/error.h"
 #include "safevln/core/image.h"
@@ -11,7 +13,6 @@
 #include "safevln/render/panorama.h"
 #include "safevln/render/panorama_io.h"
 #include "safevln/render/ray_scene.h"
-#include "safevln/render/render.h"
 #include "safevln/scene/loader.h"
 #include "safevln/scene/mesh.h"
 
@@ -268,8 +269,8 @@ TEST(RenderDepth, BackFacesInFrontOfAWallAreSkipped) {
   EXPECT_EQ(dist[1], kInfDistance);
   CastOptions both;
   both.culling = FaceCulling::kNone;
-  scene.CastMany({Vec3f::Zero()}, {Vec3f(0, 0, -1), Vec3f(0, 0, 1)}, kInfDistance, &dist,
-                 nullptr, both);
+  scene.CastMany({Vec3f::Zero()}, {Vec3f(0, 0, -1), Vec3f(0, 0, 1)}, kInfDistance, &dist, nullptr,
+                 both);
   EXPECT_NEAR(dist[0], 1.0f, 1e-5f);
   EXPECT_NEAR(dist[1], 1.0f, 1e-5f);
 }

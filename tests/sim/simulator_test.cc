@@ -121,8 +121,7 @@ TEST(Simulator, NonFinitePoseAtAnyEntryPointIsAnInputError) {
   bad.rotation = Quatf(NAN, 0, 0, 0);
   EXPECT_THROW(sim.ObserveAt(bad), InputError);
   EXPECT_THROW(sim.AddObstacle(NavObstacle::Cylinder(Vec3f(NAN, 0, 2), 0.3f, 1.8f)), InputError);
-  EXPECT_THROW(sim.AddObstacle(NavObstacle::Cylinder(Vec3f(2, 0, 2), INFINITY, 1.8f)),
-               InputError);
+  EXPECT_THROW(sim.AddObstacle(NavObstacle::Cylinder(Vec3f(2, 0, 2), INFINITY, 1.8f)), InputError);
   EXPECT_EQ(sim.state().position, start);
   EXPECT_EQ(sim.Obstacles().size(), 0u);
   try {

@@ -17,8 +17,8 @@ struct PanoramaConfig {
   double view_step_deg = 30.0;
   double hfov_deg = 90.0;
   float camera_height_m = 1.25f;
-  int depth_resolution = 256;  // square depth views
-  int rgb_resolution = 224;    // square RGB and semantic views
+  int depth_resolution = 256;            // square depth views
+  int rgb_resolution = 224;              // square RGB and semantic views
   unsigned modalities = kModalityDepth;  // bitwise-or of Modality
   RenderConfig render;
   // Throws ConfigError naming the field.

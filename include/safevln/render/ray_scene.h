@@ -26,9 +26,9 @@ struct CastOptions {
 };
 
 struct RayHit {
-  float distance = 0.0f;  // ray parameter t of the hit (metres when the direction is unit)
-  uint32_t triangle = 0;  // index into the static mesh, or into the obstacle's part mesh
-  int obstacle_id = -1;   // -1 for the static scene, else the id from AddObstacle
+  float distance = 0.0f;         // ray parameter t of the hit (metres when the direction is unit)
+  uint32_t triangle = 0;         // index into the static mesh, or into the obstacle's part mesh
+  int obstacle_id = -1;          // -1 for the static scene, else the id from AddObstacle
   Vec3f normal = Vec3f::Zero();  // unit front-face (CCW) normal of the triangle, world frame
   bool front_face = true;        // the ray arrived from the front side
   TriangleLabel label;
@@ -36,8 +36,8 @@ struct RayHit {
 };
 
 // Not copyable; movable. Every cast throws InputError (field "ray origin"/"ray direction") on a
-// non-finite ray, which Embree would abort on. Casting is thread-safe; AddObstacle/RemoveObstacle must not run
-// concurrently with casts or renders on the same scene.
+// non-finite ray, which Embree would abort on. Casting is thread-safe; AddObstacle/RemoveObstacle
+// must not run concurrently with casts or renders on the same scene.
 class RayScene {
  public:
   explicit RayScene(const Mesh& mesh);

@@ -35,10 +35,10 @@ struct RenderConfig {
 };
 
 struct RenderedView {
-  ImageF depth;              // 1 channel, kModalityDepth
-  ImageU8 rgb;               // 3 channels, kModalityRgb
-  ImageI32 instance_id;      // kModalitySemantic; -1 miss or unlabelled
-  ImageI32 class_id;         // kModalitySemantic; -1 miss or unlabelled
+  ImageF depth;          // 1 channel, kModalityDepth
+  ImageU8 rgb;           // 3 channels, kModalityRgb
+  ImageI32 instance_id;  // kModalitySemantic; -1 miss or unlabelled
+  ImageI32 class_id;     // kModalitySemantic; -1 miss or unlabelled
 };
 
 // Depth value stored for a hit at camera-space z (cfg.near_m <= z), per the config.
