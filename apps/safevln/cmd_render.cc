@@ -92,13 +92,14 @@ void CheckPoseInScene(const std::string& file, const std::string& field, const M
     ThrowInput(file, field,
                "agent at " + FormatPoint(feet) + " lies outside the scene's bounds " +
                    FormatPoint(b.min) + " .. " + FormatPoint(b.max) +
-                   "; the agent must stand inside the scene");
+                   "; the agent must stand inside the scene (pass --position x y z)");
   }
   const Vec3f camera = feet + Vec3f(0.0f, cfg.camera_height_m, 0.0f);
   if (!scene.Cast(camera, Vec3f(0.0f, -1.0f, 0.0f))) {
     ThrowInput(file, field,
                "no floor under the camera at " + FormatPoint(camera) +
-                   " (no up-facing surface below it); expected the agent to stand on a floor");
+                   " (no up-facing surface below it); the agent must stand on a floor (pass "
+                   "--position x y z)");
   }
 }
 

@@ -3,7 +3,7 @@
 # with exit code 2 (1 only when a check ran and found problems), exactly one printable line on
 # stderr naming the flag, and no output left behind; default outputs never replace old ones.
 set -u
-BIN=$1
+BIN=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")  # absolute: some cases run elsewhere
 DATA=$2
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
@@ -108,8 +108,11 @@ else
 fi
 
 # 4. Bytes read from a binary file are escaped in the message.
-printf 'v 0 0 \x1b[31m\xff\xfe\nf 1 2 3\n' > "$TMP/binary.obj"
-expect_error '\x1B[31m\xFF\xFE' "$BIN" scene info "$TMP/binary.obj"
+printf 'ply\nformat ascii 1.0\n\x1b[31m\xff\xfe key\nend_header\n' > "$TMP/binary.ply"
+expect_error "unknown header keyword '\\x1B[31m\\xFF\\xFE'" "$BIN" scene info "$TMP/binary.ply"
+printf 'type \x1b[31m\xff\xfe\nheight 2\nwidth 2\nmap\n..\n..\n' > "$TMP/binary.map"
+printf 'version 1\n' > "$TMP/binary.scen"
+expect_error '\x1B[31m\xFF\xFE' "$BIN" grid solve "$TMP/binary.map" "$TMP/binary.scen"
 
 # Default outputs go under out/<command>/ and never replace an earlier run's files.
 mkdir -p "$TMP/cwd"
