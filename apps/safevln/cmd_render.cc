@@ -63,6 +63,11 @@ std::vector<std::string> PanoramaFiles(const std::string& prefix, unsigned modal
 // out/render/<scene stem>[-N]/ that no earlier run wrote. Every file is checked writable.
 std::string OutputPrefix(const RenderArgs& a) {
   std::string prefix = a.out;
+  if (!prefix.empty() && (prefix.back() == '/' || std::filesystem::is_directory(prefix))) {
+    ThrowInput(prefix, "--out",
+               "is a directory (expected a file prefix: --out DIR/NAME writes DIR/NAME_depth.png, "
+               "...)");
+  }
   if (prefix.empty()) {
     const std::string stem = std::filesystem::path(a.scene).stem().string();
     prefix = FreeOutputPath("out/render/" + stem, OutputKind::kDirectory) + "/panorama";

@@ -53,6 +53,7 @@ expect_error "--views" "$BIN" render panorama "$ROOM" --views 0 --out "$TMP/r/p"
 expect_error "--depth-res" "$BIN" render panorama "$ROOM" --depth-res 100000 --out "$TMP/r/p"
 mkdir -p "$TMP/taken_depth.png"
 expect_error "is a directory" "$BIN" render panorama "$ROOM" --out "$TMP/taken"
+expect_error "is a directory (expected a file prefix" "$BIN" render panorama "$ROOM" --out "$TMP"
 expect_no_file "$TMP/r"
 # Out-of-range values of the episode commands (fail before anything is loaded).
 expect_error "--max-episodes: expected an integer >= 1, got '-5'" "$BIN" eval --max-episodes -5 --data-dir "$TMP"
