@@ -46,6 +46,12 @@ void CullBackFaces(const RTCFilterFunctionNArguments* args) {
   }
 }
 
+// Embree asserts (and aborts the process) on a NaN or infinite ray.
+void CheckRay(const Vec3f& origin, const Vec3f& dir) {
+  CheckFinitePosition(origin, "", "ray origin");
+  CheckFinitePosition(dir, "", "ray direction");
+}
+
 RTCRayHit MakeRayHit(const Vec3f& o, const Vec3f& d, float tnear, float tmax) {
   RTCRayHit rh{};
   rh.ray.org_x = o.x();
@@ -79,9 +85,8 @@ void Intersect16(const int* valid, RTCScene scene, FaceCulling culling, RTCRayHi
   bool any = false;
   for (int i = 0; i < 16; ++i) {
     const bool back = valid[i] == -1 && packet->hit.geomID[i] != RTC_INVALID_GEOMETRY_ID &&
-                      IsBackFace(packet->ray.dir_x[i], packet->ray.dir_y[i],
-                                 packet->ray.dir_z[i], packet->hit.Ng_x[i], packet->hit.Ng_y[i],
-                                 packet->hit.Ng_z[i]);
+                      IsBackFace(packet->ray.dir_x[i], packet->ray.dir_y[i], packet->ray.dir_z[i],
+                                 packet->hit.Ng_x[i], packet->hit.Ng_y[i], packet->hit.Ng_z[i]);
     retry[i] = back ? -1 : 0;
     if (!back) continue;
     any = true;
@@ -138,9 +143,9 @@ std::unique_ptr<GeometryData> RayScene::Impl::Attach(RTCScene target, const Mesh
   auto data = std::make_unique<GeometryData>();
   data->obstacle_id = obstacle_id;
   data->geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* verts = static_cast<float*>(rtcSetNewGeometryBuffer(
-      data->geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-      mesh.vertices.size()));
+  auto* verts = static_cast<float*>(rtcSetNewGeometryBuffer(data->geometry, RTC_BUFFER_TYPE_VERTEX,
+                                                            0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                            mesh.vertices.size()));
   for (size_t i = 0; i < mesh.vertices.size(); ++i) {
     for (int k = 0; k < 3; ++k) verts[3 * i + k] = mesh.vertices[i][k];
   }
@@ -224,6 +229,7 @@ size_t RayScene::NumStaticTriangles() const { return impl_->num_static_triangles
 
 std::optional<RayHit> RayScene::Cast(const Vec3f& origin, const Vec3f& dir, float tmax,
                                      const CastOptions& opt) const {
+  CheckRay(origin, dir);
   RTCRayHit rh = MakeRayHit(origin, dir, opt.tnear, tmax);
   Intersect1(impl_->scene, opt.culling, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
@@ -241,6 +247,7 @@ std::optional<RayHit> RayScene::Cast(const Vec3f& origin, const Vec3f& dir, floa
 
 bool RayScene::Occluded(const Vec3f& origin, const Vec3f& dir, float tmax,
                         const CastOptions& opt) const {
+  CheckRay(origin, dir);
   RTCIntersectContext ctx;
   InitContext(opt.culling, &ctx);
   RTCRay ray = MakeRayHit(origin, dir, opt.tnear, tmax).ray;
@@ -253,6 +260,8 @@ void RayScene::CastMany(const std::vector<Vec3f>& origins, const std::vector<Vec
                         const CastOptions& opt) const {
   SAFEVLN_CHECK(origins.size() == 1 || origins.size() == dirs.size());
   SAFEVLN_CHECK(distances != nullptr);
+  for (const Vec3f& o : origins) CheckFinitePosition(o, "", "ray origin");
+  for (const Vec3f& d : dirs) CheckFinitePosition(d, "", "ray direction");
   const size_t n = dirs.size();
   distances->assign(n, kInfDistance);
   if (obstacle_ids) obstacle_ids->assign(n, -2);

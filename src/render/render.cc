@@ -75,8 +75,8 @@ void WriteMiss(const TileContext& tc, int x, int y) {
   }
 }
 
-void WriteHit(const TileContext& tc, int x, int y, const GeometryData& g, unsigned prim,
-              float t, const Vec3f& dir) {
+void WriteHit(const TileContext& tc, int x, int y, const GeometryData& g, unsigned prim, float t,
+              const Vec3f& dir) {
   if (tc.modalities & kModalityDepth) tc.view->depth.at(x, y) = DepthValue(t, *tc.cfg);
   if (tc.modalities & kModalityRgb) {
     const float cosine = std::max(0.0f, -g.normals[prim].dot(dir.normalized()));
@@ -169,6 +169,11 @@ void RenderConfig::Validate() const {
 void RenderViews(const RayScene& scene, const std::vector<PinholeCamera>& cameras,
                  unsigned modalities, const RenderConfig& cfg, std::vector<RenderedView>* views) {
   cfg.Validate();
+  for (const PinholeCamera& cam : cameras) {  // Embree aborts on NaN rays
+    CheckFinitePosition(cam.position, "", "camera position");
+    CheckFiniteAngle(cam.yaw_rad, "", "camera yaw");
+    CheckFiniteAngle(cam.pitch_rad, "", "camera pitch");
+  }
   views->resize(cameras.size());
   std::vector<TileContext> contexts;
   std::vector<int> first_task;  // prefix sums of tasks per camera

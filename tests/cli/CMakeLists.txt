@@ -14,3 +14,7 @@ add_test(NAME cli_consistency
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consistency_test.sh $<TARGET_FILE:safevln>
                  ${PROJECT_SOURCE_DIR}/../shared/data)
 set_tests_properties(cli_consistency PROPERTIES LABELS fast)
+add_test(NAME cli_flags
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/flags_test.sh $<TARGET_FILE:safevln>
+                 ${PROJECT_SOURCE_DIR}/../shared/data)
+set_tests_properties(cli_flags PROPERTIES LABELS fast)

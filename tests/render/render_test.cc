@@ -1,8 +1,10 @@
+#include "safevln/render/render.h"
+
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
-#include <unistd.h>
 
 #include "safevln/core/error.h"
 #include "safevln/core/image.h"
@@ -11,7 +13,6 @@
 #include "safevln/render/panorama.h"
 #include "safevln/render/panorama_io.h"
 #include "safevln/render/ray_scene.h"
-#include "safevln/render/render.h"
 #include "safevln/scene/loader.h"
 #include "safevln/scene/mesh.h"
 
@@ -268,8 +269,8 @@ TEST(RenderDepth, BackFacesInFrontOfAWallAreSkipped) {
   EXPECT_EQ(dist[1], kInfDistance);
   CastOptions both;
   both.culling = FaceCulling::kNone;
-  scene.CastMany({Vec3f::Zero()}, {Vec3f(0, 0, -1), Vec3f(0, 0, 1)}, kInfDistance, &dist,
-                 nullptr, both);
+  scene.CastMany({Vec3f::Zero()}, {Vec3f(0, 0, -1), Vec3f(0, 0, 1)}, kInfDistance, &dist, nullptr,
+                 both);
   EXPECT_NEAR(dist[0], 1.0f, 1e-5f);
   EXPECT_NEAR(dist[1], 1.0f, 1e-5f);
 }
@@ -561,6 +562,29 @@ TEST(PanoramaIo, WritesStripsOfAllViews) {
     std::remove(f.c_str());
   }
   rmdir(dir);
+}
+
+// Embree aborts the process on a NaN ray; every public entry point refuses one first.
+TEST(RenderInput, NonFinitePosesAndRaysAreInputErrors) {
+  const Mesh m = InwardBox(Vec3f(-2, -1, -2), Vec3f(2, 2, 2));
+  const RayScene scene(m);
+  const PanoramaConfig rig;
+  EXPECT_THROW(RenderPanorama(scene, Vec3f(NAN, 0, 0), 0.0f, rig), InputError);
+  EXPECT_THROW(RenderPanorama(scene, Vec3f(0, 0, 0), INFINITY, rig), InputError);
+  EXPECT_THROW(RenderPanorama(scene, Vec3f(0, -INFINITY, 0), 0.0f, rig), InputError);
+  EXPECT_THROW(RenderView(scene, Camera(8, 8, NAN), kModalityDepth, RawDepth()), InputError);
+  EXPECT_THROW(RenderView(scene, Camera(8, 8, 0, NAN), kModalityDepth, RawDepth()), InputError);
+  EXPECT_THROW(RenderView(scene, Camera(8, 8, 0, 0, Vec3f(0, NAN, 0)), kModalityDepth, RawDepth()),
+               InputError);
+  EXPECT_THROW(scene.Cast(Vec3f(NAN, 0, 0), Vec3f(0, 0, -1)), InputError);
+  EXPECT_THROW(scene.Cast(Vec3f(0, 0, 0), Vec3f(0, INFINITY, -1)), InputError);
+  EXPECT_THROW(scene.Occluded(Vec3f(0, 0, 0), Vec3f(NAN, 0, -1), 10.0f), InputError);
+  std::vector<float> d;
+  EXPECT_THROW(scene.CastMany({Vec3f(0, 0, 0)}, {Vec3f(0, 0, -1), Vec3f(0, NAN, 0)}, 10.0f, &d),
+               InputError);
+  // Finite rays still work: the box wall 2 m ahead.
+  ASSERT_TRUE(scene.Cast(Vec3f(0, 0, 0), Vec3f(0, 0, -1)).has_value());
+  EXPECT_NEAR(scene.Cast(Vec3f(0, 0, 0), Vec3f(0, 0, -1))->distance, 2.0f, 1e-5f);
 }
 
 }  // namespace

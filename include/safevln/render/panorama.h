@@ -17,8 +17,8 @@ struct PanoramaConfig {
   double view_step_deg = 30.0;
   double hfov_deg = 90.0;
   float camera_height_m = 1.25f;
-  int depth_resolution = 256;  // square depth views
-  int rgb_resolution = 224;    // square RGB and semantic views
+  int depth_resolution = 256;            // square depth views
+  int rgb_resolution = 224;              // square RGB and semantic views
   unsigned modalities = kModalityDepth;  // bitwise-or of Modality
   RenderConfig render;
   // Throws ConfigError naming the field.
@@ -38,7 +38,8 @@ float PanoramaViewYaw(float agent_yaw_rad, int view, const PanoramaConfig& cfg);
 std::vector<PinholeCamera> PanoramaCameras(const Vec3f& agent_position, float agent_yaw_rad,
                                            int resolution, const PanoramaConfig& cfg);
 // Renders cfg.modalities; depth and RGB/semantic are traced separately when their
-// resolutions differ, in one pass otherwise.
+// resolutions differ, in one pass otherwise. Throws ConfigError for a bad config and
+// InputError (field "agent position"/"agent yaw") for a non-finite pose.
 Panorama RenderPanorama(const RayScene& scene, const Vec3f& agent_position, float agent_yaw_rad,
                         const PanoramaConfig& cfg);
 // Same, rendering into `pano` and reusing its image buffers (the simulator's per-step call).
