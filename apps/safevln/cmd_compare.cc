@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "command_registry.h"
+#include "flag_checks.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/eval/compare.h"
@@ -64,7 +65,7 @@ void AddCompare(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--permutations", o->cfg.permutation_samples, "Permutation samples")
       ->capture_default_str();
-  c->add_option("--seed", o->cfg.seed, "Seed")->capture_default_str();
+  c->add_option("--seed", o->cfg.seed, "Seed")->capture_default_str()->check(IntRange(0));
   c->add_flag("--common-subset", o->cfg.common_subset,
               "Compare the episodes the runs share when they hold different episode sets "
               "(default: refuse); prints and records how many were compared");

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "command_registry.h"
+#include "flag_checks.h"
 #include "safevln/core/error.h"
 #include "safevln/core/output_path.h"
 #include "safevln/core/progress.h"
@@ -130,7 +131,7 @@ const CommandRegistrar kRegistrar(56, [](CLI::App& app) {
   c->add_option("--noise", a->noise, "reconstruction noise: none, low, medium, high")
       ->check(CLI::IsMember({"none", "low", "medium", "high"}))
       ->capture_default_str();
-  c->add_option("--seed", a->seed, "seed of the noise")->capture_default_str();
+  c->add_option("--seed", a->seed, "seed of the noise")->capture_default_str()->check(IntRange(0));
   c->add_option("--out", a->out, "write the scene as binary PLY");
   c->add_option("--png", a->png, "write a top-down picture (navigable floor tinted green)");
   c->callback([a] { Run(*a); });

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "command_registry.h"
+#include "flag_checks.h"
 #include "run_manifest.h"
 #include "safevln/agent/scan_waypoints.h"
 #include "safevln/core/error.h"
@@ -56,7 +57,6 @@ ScanWaypointConfig MakeConfig(const LidarWaypointOptions& o) {
   if (!(o.min_score >= 0.0f && o.min_score < 1.0f)) {
     throw ConfigError("--min-score", "must be in [0, 1) (0 keeps every NMS pick)");
   }
-  if (o.max_scans < 0) throw ConfigError("--max-scans", "must be >= 0 (0 = all scans)");
   ScanWaypointConfig c;
   c.delta = o.delta;
   c.min_score = o.min_score;
@@ -349,9 +349,11 @@ void AddLidarCommands(CLI::App& app) {
                 "Report waypoints closer than this to a scan hit (m)")
       ->capture_default_str();
   w->add_option("--max-scans", o->max_scans, "Only the first N scans (0 = all)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IntRange(0));
   w->add_option("--pictures", o->pictures, "Scan indices to draw (default: first and middle)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(IntRange(0));
   w->add_flag("--json", o->json, "Print the summary as one JSON object");
   w->add_flag("!--no-progress", o->progress, "No progress bar");
   w->callback([o, w] {

@@ -54,6 +54,8 @@ check "exact timestamps" test "$(cut -d, -f3 "$TMP/p/scans.csv" | tail -n +2 | t
 check "first default run" test -s "$TMP/cwd/out/lidar_waypoints/summary.json"
 check "second default run beside it" test -s "$TMP/cwd/out/lidar_waypoints-2/summary.json"
 expect_exit 2 "--max-scans" "$BIN" lidar waypoints "$TMP/short.log" --max-scans -1 --out "$TMP/m"
+expect_exit 2 "--pictures" "$BIN" lidar waypoints "$TMP/short.log" --pictures -1 --out "$TMP/m"
+expect_exit 2 "--seed" "$BIN" gen floorplan "$DATA/floorplans/simple_rooms.png" --resolution 0.05 --seed -1
 expect_exit 2 "--min-score" "$BIN" lidar waypoints "$TMP/short.log" --min-score 1.5 --out "$TMP/m"
 printf 'x' > "$TMP/afile"
 expect_exit 2 "afile" "$BIN" lidar waypoints "$TMP/short.log" --out "$TMP/afile/sub"
