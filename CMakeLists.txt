@@ -20,8 +20,29 @@ option(SAFEVLN_BUILD_TESTS "Build the unit tests" ON)
 option(SAFEVLN_BUILD_BENCH "Build the Google Benchmark binaries" ON)
 option(SAFEVLN_WITH_TORCH "Build the LibTorch modules (nn and the learning parts)" ON)
 
+option(SAFEVLN_SANITIZE "Instrument every target with AddressSanitizer + UBSan (scripts/test --sanitize)" OFF)
+option(SAFEVLN_FUZZ "Add the libFuzzer harnesses in fuzz/; clang only, implies SAFEVLN_SANITIZE (scripts/fuzz)" OFF)
+
 # Warnings apply to our targets only (third-party headers are included as SYSTEM).
 set(SAFEVLN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wno-unused-parameter)
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  set(SAFEVLN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)  # no =local
+endif()
+
+# Sanitizer trees: any UBSan report is fatal, like an ASan one.
+if(SAFEVLN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SAFEVLN_FUZZ needs clang (CC=clang CXX=clang++) for libFuzzer")
+  endif()
+  set(SAFEVLN_SANITIZE ON)
+  # Coverage instrumentation for the libraries; only the fuzz/ executables link libFuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(SAFEVLN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(nlohmann_json REQUIRED)
@@ -83,6 +104,10 @@ endif()
 
 if(SAFEVLN_BUILD_TESTS)
   add_subdirectory(tests/cli)
+endif()
+
+if(SAFEVLN_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(SAFEVLN_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)

@@ -25,10 +25,14 @@ bool IsGzip(const std::string& b) {
 }  // namespace
 
 std::string ReadFileBytes(const std::string& path) {
+  // A directory opens as an ifstream on Linux and then reads as zero bytes.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) ThrowInput(path, "", "is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in) ThrowInput(path, "", std::string("cannot open file: ") + std::strerror(errno));
   std::ostringstream ss;
-  ss << in.rdbuf();
+  if (in.peek() != std::ifstream::traits_type::eof()) ss << in.rdbuf();
+  if (in.bad() || !ss) ThrowInput(path, "", "read failed");
   std::string bytes = ss.str();
   if (IsGzip(bytes)) return Gunzip(bytes, path);
   return bytes;

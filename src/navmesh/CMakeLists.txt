@@ -2,6 +2,6 @@
 find_package(Recast REQUIRED)
 safevln_module(navmesh
   SOURCES navmesh.cc navmesh_build.cc navmesh_index.cc navmesh_io.cc navmesh_query.cc
-          navmesh_settings.cc
+          navmesh_settings.cc navmesh_tile_check.cc
   DEPS safevln_core safevln_scene
   PRIVATE_DEPS Recast::Recast Recast::Detour Recast::DetourTileCache)

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "navmesh_state.h"
+#include "navmesh_tile_check.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/navmesh/navmesh.h"
@@ -96,6 +97,10 @@ size_t FindSettingsBlock(const std::string& path, const std::string& bytes, size
 
 navmesh_internal::DtNavMeshPtr ReadTiles(const std::string& path, const std::string& bytes,
                                          const SetHeader& header, size_t offset) {
+  if (const std::string problem = navmesh_internal::NavMeshParamsProblem(header.params);
+      !problem.empty()) {
+    ThrowInput(path, "params", problem);
+  }
   navmesh_internal::DtNavMeshPtr nav(dtAllocNavMesh());
   if (!nav || dtStatusFailed(nav->init(&header.params))) {
     ThrowInput(path, "params", "Detour rejected the navmesh parameters (maxTiles/maxPolys)");
@@ -115,13 +120,18 @@ navmesh_internal::DtNavMeshPtr ReadTiles(const std::string& path, const std::str
     }
     auto* data = static_cast<unsigned char*>(dtAlloc(th.data_size, DT_ALLOC_PERM));
     std::memcpy(data, bytes.data() + offset, th.data_size);
+    if (const std::string problem = navmesh_internal::TileDataProblem(data, th.data_size);
+        !problem.empty()) {
+      dtFree(data);
+      ThrowInput(path, field, "damaged Detour tile data: " + problem);
+    }
     offset += th.data_size;
     const dtStatus st = nav->addTile(data, th.data_size, DT_TILE_FREE_DATA, th.tile_ref, nullptr);
     if (dtStatusFailed(st)) {
       dtFree(data);
       ThrowInput(path, field,
-                 (st & DT_WRONG_VERSION) ? "Detour tile data version is not " +
-                                               std::to_string(DT_NAVMESH_VERSION)
+                 (st & DT_WRONG_VERSION)
+                     ? "Detour tile data version is not " + std::to_string(DT_NAVMESH_VERSION)
                  : (st & DT_WRONG_MAGIC) ? std::string("Detour tile data has a wrong magic")
                                          : std::string("Detour rejected the tile data"));
     }
@@ -156,9 +166,9 @@ void NavMesh::Save(const std::string& path) const {
 NavMesh NavMesh::Load(const std::string& path) {
   const std::string bytes = ReadFileBytes(path);
   if (bytes.size() < sizeof(SetHeader)) {
-    ThrowInput(path, "header", "truncated: " + std::to_string(bytes.size()) +
-                                   " bytes, a .navmesh header needs " +
-                                   std::to_string(sizeof(SetHeader)));
+    ThrowInput(path, "header",
+               "truncated: " + std::to_string(bytes.size()) + " bytes, a .navmesh header needs " +
+                   std::to_string(sizeof(SetHeader)));
   }
   const SetHeader header = ReadPod<SetHeader>(bytes, 0);
   if (header.magic != kSetMagic) ThrowInput(path, "magic", "expected 'MSET' (.navmesh file)");
@@ -166,8 +176,9 @@ NavMesh NavMesh::Load(const std::string& path) {
     ThrowInput(path, "version", "expected 1 or 2, got " + std::to_string(header.version));
   }
   if (header.num_tiles < 0 || header.num_tiles > header.params.maxTiles) {
-    ThrowInput(path, "numTiles", "expected 0.." + std::to_string(header.params.maxTiles) +
-                                     ", got " + std::to_string(header.num_tiles));
+    ThrowInput(path, "numTiles",
+               "expected 0.." + std::to_string(header.params.maxTiles) + ", got " +
+                   std::to_string(header.num_tiles));
   }
   auto state = std::make_unique<NavMeshState>();
   size_t offset = sizeof(SetHeader);

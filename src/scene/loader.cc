@@ -145,6 +145,7 @@ UpAxisChoice ResolveUpAxis(const std::string& path, const LoadOptions& options) 
 
 Mesh LoadMesh(const std::string& path, const LoadOptions& options) {
   namespace si = scene_internal;
+  if (std::filesystem::is_directory(path)) ThrowInput(path, "", "is a directory");
   if (!std::filesystem::is_regular_file(path)) ThrowInput(path, "file", "no such file");
   const std::string ext = LowerExtension(path);
   Mesh mesh;

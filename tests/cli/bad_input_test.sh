@@ -37,6 +37,15 @@ expect_error "no navigable area" "$BIN" scene info "$TMP/wall.obj"
 cp "$DATA/scenes/simple_room.glb" "$TMP/room.glb"
 head -c 200 /dev/zero | tr '\0' 'x' > "$TMP/room.navmesh"
 expect_error "room.navmesh: magic" "$BIN" scene info "$TMP/room.glb" --up y
+# A generated house whose .navmesh keeps its magic and sizes but has damaged tile counts
+# (polyCount's low bytes): named, not handed to Detour.
+"$BIN" gen houses --count 1 --no-png --quiet --out "$TMP/h" >/dev/null
+printf '\xff\xff' | dd of="$TMP/h/house_000/house_000.navmesh" bs=1 seek=76 conv=notrunc 2>/dev/null
+expect_error "house_000.navmesh: tile 0: damaged Detour tile data" \
+  "$BIN" scene info "$TMP/h/house_000/house_000.ply"
+# A directory where a file is expected.
+expect_error "$TMP: is a directory" "$BIN" data check "$TMP"
+expect_error "is a directory" "$BIN" scene info "$TMP/h"
 # Truncated gzip episode file and a malformed episode.
 head -c 20000 "$DATA/r2r-ce/val_unseen.json.gz" > "$TMP/val.json.gz"
 expect_error "val.json.gz" "$BIN" data check "$TMP/val.json.gz"

@@ -111,6 +111,24 @@ TEST(FileIo, MalformedJsonIsInputError) {
   EXPECT_THROW(ReadJsonFile(path + ".missing"), InputError);
 }
 
+// A directory opens as a stream on Linux and reads as nothing; it must not pass as an empty
+// file (an empty file is still read as zero bytes).
+TEST(FileIo, DirectoryIsNamedAsSuch) {
+  const std::string dir = ::testing::TempDir() + "/a_directory.json";
+  MakeDirs(dir);
+  try {
+    ReadFileBytes(dir);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), dir);
+    EXPECT_EQ(e.problem(), "is a directory");
+  }
+  EXPECT_THROW(ReadJsonFile(dir), InputError);
+  const std::string empty = ::testing::TempDir() + "/empty.bin";
+  WriteFileAtomic(empty, "");
+  EXPECT_EQ(ReadFileBytes(empty), "");
+}
+
 TEST(Image, PngRoundTrip) {
   ImageU8 img(5, 3, 3);
   for (size_t i = 0; i < img.data.size(); ++i) img.data[i] = static_cast<uint8_t>(i * 7);

@@ -9,6 +9,7 @@
 #include "safevln/core/file_io.h"
 #include "safevln/core/rng.h"
 #include "safevln/navmesh/navmesh.h"
+#include "safevln/scene/loader.h"
 
 namespace safevln {
 namespace {
@@ -122,6 +123,47 @@ TEST(NavMeshIoTest, MalformedFilesThrowInputError) {
   ExpectInputError(bad_tile, "tile 0");
 
   ExpectInputError(TempPath("does_not_exist.navmesh"), "");
+}
+
+// Detour takes tile data on trust; a file whose header, magic and sizes are fine but whose
+// tile counts or indices are damaged must be rejected before Detour indexes with them.
+TEST(NavMeshIoTest, DamagedTileDataIsInputError) {
+  const NavMesh built = NavMesh::Build(LoadMesh(SAFEVLN_SHARED_DATA "/scenes/simple_room.glb"));
+  const std::string good = TempPath("simple_room.navmesh");
+  built.Save(good);
+  const std::string bytes = ReadFileBytes(good);
+  // Set header (40 bytes), tile header (8), then dtMeshHeader (100): polyCount at +24,
+  // vertCount at +28; then the vertices (12 bytes each) and the polygons, whose vertex
+  // indices follow their 4-byte firstLink.
+  constexpr size_t kTile = 48;
+  int vert_count = 0;
+  std::memcpy(&vert_count, bytes.data() + kTile + 28, sizeof(int));
+  ASSERT_GT(vert_count, 2);
+  const size_t first_poly_verts = kTile + 100 + 12 * static_cast<size_t>(vert_count) + 4;
+  auto damaged = [&](size_t offset, const std::string& patch, const std::string& name) {
+    std::string b = bytes;
+    b.replace(offset, patch.size(), patch);
+    const std::string path = TempPath(name);
+    WriteFileAtomic(path, b);
+    return path;
+  };
+  auto expect_problem = [](const std::string& path, const std::string& problem) {
+    ExpectInputError(path, "tile 0");
+    try {
+      NavMesh::Load(path);
+    } catch (const InputError& e) {
+      EXPECT_NE(e.problem().find(problem), std::string::npos) << e.what();
+    }
+  };
+  // vertCount's low bytes ff ff: the vertex array would run past the tile data.
+  expect_problem(damaged(kTile + 28, "\xff\xff", "vertcount.navmesh"), "vertCount 65535");
+  expect_problem(damaged(kTile + 24, std::string("\xff\xff\xff\xff", 4), "negative.navmesh"),
+                 "polyCount is negative");
+  // The first polygon's first vertex index past the vertex array.
+  expect_problem(damaged(first_poly_verts, "\xff\xff", "vertindex.navmesh"),
+                 "polygon 0: vertex index outside");
+  // The undamaged file still loads.
+  EXPECT_EQ(NavMesh::Load(good).NumPolygons(), built.NumPolygons());
 }
 
 }  // namespace
