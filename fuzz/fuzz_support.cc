@@ -10,17 +10,18 @@
 namespace safevln::fuzz {
 namespace {
 
-// One directory per process: libFuzzer's -jobs/-fork workers must not share input files.
+// One directory per process: libFuzzer's -jobs/-fork workers must not share input files. The
+// path is never destroyed, so that the exit handler removing the directory can still use it.
 const std::string& TempDir() {
-  static const std::string dir = [] {
+  static const std::string* dir = [] {
     const char* base = std::getenv("TMPDIR");
-    std::string d =
-        std::string(base && *base ? base : "/tmp") + "/safevln_fuzz." + std::to_string(::getpid());
-    std::filesystem::create_directories(d);
+    auto* d = new std::string(std::string(base && *base ? base : "/tmp") + "/safevln_fuzz." +
+                              std::to_string(::getpid()));
+    std::filesystem::create_directories(*d);
     std::atexit([] { std::filesystem::remove_all(TempDir()); });
     return d;
   }();
-  return dir;
+  return *dir;
 }
 
 }  // namespace

@@ -130,10 +130,12 @@ def grid_seeds(out, data):
 
 
 def house_seeds(out, houses):
-    """Files `safevln gen houses` wrote (PLY, .navmesh, connectivity, semantics)."""
+    """Files `safevln gen houses` and `scene convert` wrote (PLY, OBJ, .navmesh,
+    connectivity, semantics)."""
     for path in glob.glob(os.path.join(houses, "**", "*"), recursive=True):
         name = os.path.basename(path)
         reader = ("ply" if name.endswith(".ply") else
+                  "obj" if name.endswith(".obj") else
                   "navmesh" if name.endswith(".navmesh") else
                   "semantics" if name.endswith(".semantic.json") else
                   "connectivity" if name.endswith("_connectivity.json") else None)

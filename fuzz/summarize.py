@@ -2,7 +2,7 @@
 """Summarises a scripts/fuzz run: <out>/summary.md and summary.json from each harness's
 <out>/<reader>/{log,time,rc,artifacts/}. Exits 1 when a harness crashed (or failed to run).
 
-Usage: summarize.py --out DIR --corpus DIR --bin DIR --seconds N READER...
+Usage: summarize.py --out DIR --corpus DIR --bin DIR --budget TEXT READER...
 """
 import argparse
 import json
@@ -58,8 +58,8 @@ def summarize(out, corpus, reader):
     }
 
 
-def markdown(rows, seconds):
-    lines = ["# Fuzz run (%d s per harness)" % seconds, "",
+def markdown(rows, budget):
+    lines = ["# Fuzz run (%s per harness)" % budget, "",
              "| reader | CPU s | executions | crashes | corpus files | corpus bytes |",
              "|---|---:|---:|---:|---:|---:|"]
     for r in rows:
@@ -79,15 +79,15 @@ def main():
     p.add_argument("--out", required=True)
     p.add_argument("--corpus", required=True)
     p.add_argument("--bin", required=True, help="directory of the <reader>_fuzz executables")
-    p.add_argument("--seconds", type=int, required=True)
+    p.add_argument("--budget", required=True, help='what each harness got, e.g. "600 s"')
     p.add_argument("readers", nargs="+")
     a = p.parse_args()
     rows = [summarize(a.out, a.corpus, r) for r in a.readers]
-    text = markdown(rows, a.seconds)
+    text = markdown(rows, a.budget)
     with open(os.path.join(a.out, "summary.md"), "w") as f:
         f.write(text)
     with open(os.path.join(a.out, "summary.json"), "w") as f:
-        json.dump({"seconds_per_harness": a.seconds, "harnesses": rows}, f, indent=2)
+        json.dump({"budget_per_harness": a.budget, "harnesses": rows}, f, indent=2)
         f.write("\n")
     sys.stdout.write(text)
     crashed = [r for r in rows if r["crashes"]]

@@ -105,6 +105,8 @@ nlohmann::json ReadJsonFile(const std::string& path) {
     return nlohmann::json::parse(bytes);
   } catch (const nlohmann::json::parse_error& e) {
     ThrowInput(path, "json", "malformed JSON at byte " + std::to_string(e.byte));
+  } catch (const nlohmann::json::out_of_range&) {
+    ThrowInput(path, "json", "a number does not fit in a double");  // e.g. 1e400
   }
 }
 

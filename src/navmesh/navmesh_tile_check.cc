@@ -19,7 +19,17 @@ struct TileArrays {
   const dtOffMeshConnection* off_mesh = nullptr;
 };
 
+// Detour allocates one dtMeshTile per slot up front; Habitat scenes use a single tile.
+constexpr int kMaxTiles = 1 << 16;
+
 size_t Align4(size_t n) { return (n + 3) & ~size_t{3}; }
+
+// Bits of dtNavMesh's tile/polygon reference fields: log2 of the next power of two.
+int Log2Ceil(int n) {
+  int bits = 0;
+  while ((int64_t{1} << bits) < n) ++bits;
+  return bits;
+}
 
 bool AllFinite(const float* v, size_t n) {
   for (size_t i = 0; i < n; ++i) {
@@ -141,6 +151,14 @@ std::string NavMeshParamsProblem(const dtNavMeshParams& p) {
   }
   if (!(p.tileWidth > 0 && p.tileHeight > 0)) return "tile size must be positive";
   if (p.maxTiles < 1 || p.maxPolys < 1) return "maxTiles and maxPolys must be >= 1";
+  // dtNavMesh::init allocates maxTiles tile slots before it checks that tile and polygon
+  // indices fit its 32-bit references (at least 10 bits must remain for the salt).
+  if (Log2Ceil(p.maxTiles) + Log2Ceil(p.maxPolys) > 22) {
+    return "maxTiles x maxPolys do not fit 32-bit polygon references";
+  }
+  if (p.maxTiles > kMaxTiles) {
+    return "maxTiles " + std::to_string(p.maxTiles) + " exceeds " + std::to_string(kMaxTiles);
+  }
   return "";
 }
 

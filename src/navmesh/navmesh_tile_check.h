@@ -13,7 +13,8 @@ namespace safevln {
 namespace navmesh_internal {
 
 // "" when `params` describe a tile grid Detour can query (finite origin, positive finite tile
-// size, at least one tile and polygon), else what is wrong.
+// size, at least one tile and polygon, references that fit 32 bits, at most 65536 tiles),
+// else what is wrong.
 std::string NavMeshParamsProblem(const dtNavMeshParams& params);
 
 // "" when `size` bytes of Detour tile data (dtMeshHeader and the arrays behind it) are

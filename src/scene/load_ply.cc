@@ -52,6 +52,30 @@ size_t TypeSize(PlyType t) {
   return 0;
 }
 
+// Whether an ASCII value fits its declared integer type (binary values fit by construction;
+// float properties are checked where they are used).
+bool FitsType(double v, PlyType t) {
+  auto in = [v](double lo, double hi) { return v >= lo && v <= hi && v == std::floor(v); };
+  switch (t) {
+    case PlyType::kInt8:
+      return in(-128, 127);
+    case PlyType::kUint8:
+      return in(0, 255);
+    case PlyType::kInt16:
+      return in(-32768, 32767);
+    case PlyType::kUint16:
+      return in(0, 65535);
+    case PlyType::kInt32:
+      return in(-2147483648.0, 2147483647.0);
+    case PlyType::kUint32:
+      return in(0, 4294967295.0);
+    case PlyType::kFloat32:
+    case PlyType::kFloat64:
+      return true;
+  }
+  return false;
+}
+
 struct PlyProperty {
   std::string name;
   PlyType type = PlyType::kFloat32;
@@ -97,7 +121,10 @@ PlyHeader ParseHeader(const std::string& path, const std::string& bytes) {
     std::string key;
     in >> key;
     if (line_no == 1 || key.empty() || key == "obj_info") continue;
-    if (key == "end_header") break;
+    if (key == "end_header") {
+      h.header_lines = line_no;
+      break;
+    }
     if (key == "comment") {
       std::string tag, kind;
       int id;
@@ -157,11 +184,10 @@ PlyHeader ParseHeader(const std::string& path, const std::string& bytes) {
     } else {
       fail(line_no, "unknown header keyword '" + key.substr(0, 32) + "'");
     }
-    h.header_lines = line_no;
   }
   if (!has_format) ThrowInput(path, "ply", "header has no format line");
   h.data_offset = at;
-  h.header_lines += 1;
+  h.header_lines += 1;  // the body's first line
   return h;
 }
 
@@ -177,7 +203,7 @@ class PlyBody {
     count_ = count;
   }
 
-  double Read(PlyType t) { return format_ == PlyFormat::kAscii ? ReadAscii() : ReadBinary(t); }
+  double Read(PlyType t) { return format_ == PlyFormat::kAscii ? ReadAscii(t) : ReadBinary(t); }
 
  private:
   [[noreturn]] void Truncated() const {
@@ -186,7 +212,7 @@ class PlyBody {
                    std::to_string(count_) + " is incomplete)");
   }
 
-  double ReadAscii() {
+  double ReadAscii(PlyType t) {
     while (pos_ < bytes_.size() && std::isspace(static_cast<unsigned char>(bytes_[pos_]))) {
       if (bytes_[pos_] == '\n') ++line_;
       ++pos_;
@@ -202,6 +228,10 @@ class PlyBody {
     if (r.ec != std::errc() || r.ptr != e) {
       ThrowInput(path_, "ply: line " + std::to_string(line_),
                  "bad number '" + bytes_.substr(start, std::min<size_t>(pos_ - start, 32)) + "'");
+    }
+    if (!FitsType(v, t)) {
+      ThrowInput(path_, "ply: line " + std::to_string(line_),
+                 "value " + std::string(b, e) + " does not fit its property type");
     }
     return v;
   }
@@ -328,7 +358,13 @@ class PlyReader {
       if (p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index")) {
         idx = std::move(values);
       } else if (!p.is_list) {
-        const int v = static_cast<int>(values[0]);
+        const bool used = p.name == "instance_id" || p.name == "object_id" ||
+                          p.name == "segment_id" || p.name == "class_id" ||
+                          p.name == "category_id" || p.name == "material_id";
+        if (used && !(values[0] >= -2147483648.0 && values[0] <= 2147483647.0)) {
+          ThrowInput(path_, "ply: face " + std::to_string(index), p.name + " out of range");
+        }
+        const int v = used ? static_cast<int>(values[0]) : 0;
         if (p.name == "instance_id" || p.name == "object_id" || p.name == "segment_id") {
           label.instance_id = v;
         } else if (p.name == "class_id" || p.name == "category_id") {

@@ -109,6 +109,9 @@ TEST(FileIo, MalformedJsonIsInputError) {
   WriteFileAtomic(path, "{\"a\": [1, 2,");
   EXPECT_THROW(ReadJsonFile(path), InputError);
   EXPECT_THROW(ReadJsonFile(path + ".missing"), InputError);
+  // nlohmann reports a number beyond double as out_of_range, not as a parse error.
+  WriteFileAtomic(path, "{\"a\": 1e400}");
+  EXPECT_THROW(ReadJsonFile(path), InputError);
 }
 
 // A directory opens as a stream on Linux and reads as nothing; it must not pass as an empty

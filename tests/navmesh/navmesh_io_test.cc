@@ -162,6 +162,8 @@ TEST(NavMeshIoTest, DamagedTileDataIsInputError) {
   // The first polygon's first vertex index past the vertex array.
   expect_problem(damaged(first_poly_verts, "\xff\xff", "vertindex.navmesh"),
                  "polygon 0: vertex index outside");
+  // maxTiles (set header + 32) that Detour would allocate 2^30 tile slots for.
+  ExpectInputError(damaged(32, std::string("\x00\x00\x00\x40", 4), "maxtiles.navmesh"), "params");
   // The undamaged file still loads.
   EXPECT_EQ(NavMesh::Load(good).NumPolygons(), built.NumPolygons());
 }

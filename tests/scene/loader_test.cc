@@ -389,10 +389,33 @@ TEST(BadInput, BadIndicesAndTruncatedPlyAreRejected) {
   EXPECT_NE(what.find("truncated"), std::string::npos) << what;
 }
 
+// An ASCII value must fit its declared type: -2 is no uchar, 1e20 no instance id.
+TEST(BadInput, AsciiPlyValueOutsideItsTypeIsRejected) {
+  TempDir dir;
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nproperty uchar red\nelement face 1\n"
+      "property list uchar int vertex_indices\nproperty float instance_id\nend_header\n";
+  std::string what =
+      ExpectInputError(dir.Write("red.ply", head + "0 0 0 -2\n1 0 0 0\n0 0 1 0\n3 0 1 2 0\n"));
+  EXPECT_NE(what.find("line 12:"), std::string::npos) << what;  // 11 header lines
+  EXPECT_NE(what.find("-2 does not fit"), std::string::npos) << what;
+  what = ExpectInputError(dir.Write("half.ply", head + "0 0 0 1.5\n1 0 0 0\n0 0 1 0\n3 0 1 2 0\n"));
+  EXPECT_NE(what.find("1.5 does not fit"), std::string::npos) << what;
+  what =
+      ExpectInputError(dir.Write("inst.ply", head + "0 0 0 9\n1 0 0 0\n0 0 1 0\n3 0 1 2 1e20\n"));
+  EXPECT_NE(what.find("instance_id out of range"), std::string::npos) << what;
+  EXPECT_EQ(LoadMesh(dir.Write("ok.ply", head + "0 0 0 255\n1 0 0 0\n0 0 1 0\n3 0 1 2 4\n"))
+                .NumTriangles(),
+            1u);
+}
+
 TEST(BadInput, MissingFileAndUnknownExtension) {
   TempDir dir;
   std::string what = ExpectInputError(dir.File("nope.glb"));
   EXPECT_NE(what.find("no such file"), std::string::npos) << what;
+  what = ExpectInputError(dir.File(""));
+  EXPECT_NE(what.find("is a directory"), std::string::npos) << what;
   what = ExpectInputError(dir.Write("scene.xyz", "v 0 0 0\n"));
   EXPECT_NE(what.find(".xyz"), std::string::npos) << what;
 }
