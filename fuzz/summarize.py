@@ -38,6 +38,8 @@ def summarize(out, corpus, reader):
         log = f.read()
     user, system, wall = (float(x) for x in open(os.path.join(d, "time")).read().split()[-3:])
     rc = int(open(os.path.join(d, "rc")).read())
+    if rc == 72 and "libFuzzer: run interrupted" in log:
+        rc = 0  # stopped by scripts/fuzz --cpu-seconds (libFuzzer's exit code for SIGINT)
     found = os.listdir(os.path.join(d, "artifacts"))
     artifacts = sorted(os.path.join(d, "artifacts", a) for a in found
                        if a.startswith(FINDING_PREFIXES))
