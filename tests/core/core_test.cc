@@ -109,6 +109,27 @@ TEST(FileIo, MalformedJsonIsInputError) {
   WriteFileAtomic(path, "{\"a\": [1, 2,");
   EXPECT_THROW(ReadJsonFile(path), InputError);
   EXPECT_THROW(ReadJsonFile(path + ".missing"), InputError);
+  // nlohmann reports a number beyond double as out_of_range, not as a parse error.
+  WriteFileAtomic(path, "{\"a\": 1e400}");
+  EXPECT_THROW(ReadJsonFile(path), InputError);
+}
+
+// A directory opens as a stream on Linux and reads as nothing; it must not pass as an empty
+// file (an empty file is still read as zero bytes).
+TEST(FileIo, DirectoryIsNamedAsSuch) {
+  const std::string dir = ::testing::TempDir() + "/a_directory.json";
+  MakeDirs(dir);
+  try {
+    ReadFileBytes(dir);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), dir);
+    EXPECT_EQ(e.problem(), "is a directory");
+  }
+  EXPECT_THROW(ReadJsonFile(dir), InputError);
+  const std::string empty = ::testing::TempDir() + "/empty.bin";
+  WriteFileAtomic(empty, "");
+  EXPECT_EQ(ReadFileBytes(empty), "");
 }
 
 TEST(Image, PngRoundTrip) {
