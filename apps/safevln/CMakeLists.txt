@@ -9,3 +9,6 @@ foreach(m ${SAFEVLN_MODULES})
   endif()
 endforeach()
 set_target_properties(safevln PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# The manifests' git_commit is the commit of this checkout, wherever the binary is run from.
+set_property(SOURCE run_manifest.cc APPEND PROPERTY COMPILE_DEFINITIONS
+             SAFEVLN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

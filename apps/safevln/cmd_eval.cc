@@ -1,6 +1,9 @@
 // `safevln eval` and `safevln viz episode`: agents over R2R-CE episode files.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <map>
+#include <system_error>
 
 #include "command_registry.h"
 #include "eval_args.h"
@@ -8,7 +11,10 @@
 #include "safevln/agent/learned_planner.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/output_path.h"
+#include "safevln/core/sha256.h"
 #include "safevln/eval/episode_viz.h"
+#include "safevln/eval/run_journal.h"
 #include "safevln/eval/waypoint_eval.h"
 #include "safevln/nn/waypoint_model.h"
 
@@ -111,6 +117,7 @@ LoadedEpisodes LoadEvalEpisodes(const EvalArgs& a) {
   }
   out.file = ReadEpisodes(out.source);
   if (!gt_path.empty()) out.gt = ReadGroundTruth(gt_path);
+  out.gt_source = gt_path;
   return out;
 }
 
@@ -238,57 +245,143 @@ AgentFactory AgentByName(EvalArgs& a) {
 
 namespace {
 
+// The episode set's short name: the split, or the episode file's name without extensions.
+std::string EpisodeSetName(const EvalArgs& a) {
+  if (a.episodes.empty()) return a.split;
+  std::string base = a.episodes.substr(a.episodes.find_last_of('/') + 1);
+  return base.substr(0, base.find('.'));
+}
+
+// Short text of a number for a directory name: 0.1 -> "0.1", 2 -> "2".
+std::string NameNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%g", v);
+  return buf;
+}
+
+// out/eval/<episodes>_<agent>[_<safe-vln>][_dyn<P>[<mode>]][_<lidar>][_<controller>]
+// [_<planner>][_<waypoints>]_seed<S>[_max<N>]: the settings that change results most, so that
+// runs with different ones never share a default directory (FreeOutputPath separates the
+// rest).
+std::string DefaultEvalDir(const EvalArgs& a) {
+  std::string name = "out/eval/" + EpisodeSetName(a) + "_" + a.agent;
+  if (a.agent == "etpnav") {
+    const EtpNavArgs& e = a.etpnav;
+    name += "_" + e.safe_vln;
+    if (e.dynamic >= 0) {
+      name += "_dyn" + NameNumber(e.dynamic) + (e.dynamic_mode == "physical" ? "" : e.dynamic_mode);
+    }
+    if (e.lidar != "2d") name += "_" + e.lidar;
+    if (e.controller != "straight") name += "_" + e.controller;
+    if (e.planner != "auto") name += "_" + e.planner;
+    if (e.waypoints != "auto") name += "_" + e.waypoints;
+  }
+  name += "_seed" + std::to_string(a.run.seed);
+  if (a.run.max_episodes >= 0) name += "_max" + std::to_string(a.run.max_episodes);
+  return name;
+}
+
+// {file name: sha256} of the model files in an agent model directory.
+nlohmann::json ModelDirHashes(const std::string& dir) {
+  nlohmann::json out = nlohmann::json::object();
+  std::error_code ec;
+  for (const auto& f : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = f.path().filename().string();
+    if (f.is_regular_file() && name.size() > 5 && name.substr(name.size() - 5) == ".ckpt") {
+      out[name] = FileSha256(f.path().string());
+    }
+  }
+  return out;
+}
+
+// Everything that changes an eval run's results (and the thread count, which does not and is
+// ignored when a run is resumed), recorded in run_config.json and in metrics.json's "meta":
+// flags, and the sha256 of the episode, ground-truth and model files read.
+nlohmann::json EvalRunConfig(const EvalArgs& a, const LoadedEpisodes& eps) {
+  nlohmann::json m = {{"agent", a.agent},
+                      {"episodes_file", eps.source},
+                      {"episodes_sha256", FileSha256(eps.source)},
+                      {"gt", eps.gt.has_value()},
+                      {"seed", a.run.seed},
+                      {"threads", a.run.num_threads},
+                      {"sliding", a.run.sim.allow_sliding},
+                      {"build_navmesh", a.run.build_navmesh},
+                      {"max_episodes", a.run.max_episodes}};
+  if (eps.gt) m["gt_sha256"] = FileSha256(eps.gt_source);
+  if (a.agent != "etpnav") return m;
+  const EtpNavArgs& e = a.etpnav;
+  m["safe_vln"] = e.safe_vln;
+  m["dynamic"] = e.dynamic;
+  m["dynamic_mode"] = e.dynamic_mode;
+  if (e.dynamic_max_route_increase >= 0.0f) {
+    m["dynamic_max_route_increase"] = e.dynamic_max_route_increase;
+  }
+  m["lidar_height"] = e.lidar_height;
+  m["lidar"] = e.lidar;
+  m["controller"] = e.controller;
+  m["delta"] = e.delta;
+  m["mask_clearance"] = e.mask_clearance;
+  m["reselections_per_step"] = e.reselections_per_step;
+  if (e.detour_beyond_m > 0.0f) {  // rule 5 on; default runs keep their metadata
+    m["detour_beyond_m"] = e.detour_beyond_m;
+    m["detour_actions"] = e.detour_actions;
+  }
+  m["planner"] = e.planner;
+  const std::string agent_dir = e.agent_model.empty() ? DefaultAgentModelDir() : e.agent_model;
+  m["agent_model"] = agent_dir;
+  m["agent_model_sha256"] = ModelDirHashes(agent_dir);
+  m["waypoints"] = e.waypoints;
+  const std::string waypoint_model =
+      e.waypoint_model.empty() ? DefaultWaypointModelPath() : e.waypoint_model;
+  m["waypoint_model"] = waypoint_model;
+  if (FileExists(waypoint_model)) m["waypoint_model_sha256"] = FileSha256(waypoint_model);
+  m["waypoint_logit_scale_override"] = e.waypoint_logit_scale;
+  return m;
+}
+
 void AddEval(CLI::App& app) {
   auto a = std::make_shared<EvalArgs>();
   auto out = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
+  auto resume = std::make_shared<bool>(false);
   CLI::App* c = app.add_subcommand(
       "eval", "Run an agent over a split: per-episode JSON, aggregate table, CSV and JSON");
   AddEvalFlags(c, *a);
-  c->add_option("--out", *out, "Output directory (default out/eval/<split>_<agent>)");
+  c->add_option("--out", *out,
+                "Output directory. Default out/eval/<split>_<agent>_<settings>_seed<S>, or its "
+                "first free -2, -3, ... variant when that already holds a run, so a default "
+                "never replaces results; an explicit --out holding a run (finished or not) is "
+                "replaced unless --resume");
   c->add_flag("--json", *json, "Print the aggregate as one JSON object");
-  c->callback([a, out, json] {
+  c->add_flag("--resume", *resume,
+              "Continue the interrupted run in --out (default: the default directory itself): "
+              "finished episodes (episodes.jsonl) are kept, the rest run; refused when the "
+              "recorded configuration differs. Results equal an uninterrupted run's except "
+              "the wall-clock fields (metrics.json seconds and threads used, the agent stats "
+              "decision_ms_median and sensor_ms_median)");
+  c->callback([a, out, json, resume] {
+    const std::string base = out->empty() ? DefaultEvalDir(*a) : *out;
+    CheckOutputWritable(base, OutputKind::kDirectory, "--out");
     const AgentFactory factory = AgentByName(*a);
     const LoadedEpisodes eps = LoadEvalEpisodes(*a);
+    CheckSceneFiles(eps.file, eps.scenes, a->run.max_episodes);  // before anything is written
+    const nlohmann::json meta = EvalRunConfig(*a, eps);
+    const std::string dir =
+        !out->empty() || *resume ? base : FreeOutputPath(base, OutputKind::kDirectory);
+    CheckOutputWritable(dir, OutputKind::kDirectory, "--out");
+    const std::map<int, EpisodeResult> done = BeginRun(dir, meta, *resume, {"threads"});
+    if (*resume) {
+      std::fprintf(stderr, "resuming %s: %zu episodes already finished\n", dir.c_str(),
+                   done.size());
+    }
+    EpisodeJournal journal(dir);
     a->run.progress = !*json;
+    a->run.done = &done;
+    a->run.on_finished = [&journal](const EpisodeResult& r) { journal.Append(r); };
     const RunResult run =
         RunEpisodes(eps.file, eps.gt ? &*eps.gt : nullptr, eps.scenes, factory, a->run);
-    const std::string name = a->episodes.empty() ? a->split : "episodes";
-    const std::string dir = out->empty() ? "out/eval/" + name + "_" + a->agent : *out;
-    const nlohmann::json meta = {{"agent", a->agent},
-                                 {"episodes_file", eps.source},
-                                 {"gt", eps.gt.has_value()},
-                                 {"seed", a->run.seed},
-                                 {"threads", a->run.num_threads},
-                                 {"sliding", a->run.sim.allow_sliding},
-                                 {"max_episodes", a->run.max_episodes}};
-    nlohmann::json full_meta = meta;
-    if (a->agent == "etpnav") {
-      full_meta["safe_vln"] = a->etpnav.safe_vln;
-      full_meta["dynamic"] = a->etpnav.dynamic;
-      full_meta["dynamic_mode"] = a->etpnav.dynamic_mode;
-      if (a->etpnav.dynamic_max_route_increase >= 0.0f) {
-        full_meta["dynamic_max_route_increase"] = a->etpnav.dynamic_max_route_increase;
-      }
-      full_meta["lidar_height"] = a->etpnav.lidar_height;
-      full_meta["lidar"] = a->etpnav.lidar;
-      full_meta["controller"] = a->etpnav.controller;
-      full_meta["delta"] = a->etpnav.delta;
-      full_meta["mask_clearance"] = a->etpnav.mask_clearance;
-      full_meta["reselections_per_step"] = a->etpnav.reselections_per_step;
-      if (a->etpnav.detour_beyond_m > 0.0f) {  // rule 5 on; default runs keep their metadata
-        full_meta["detour_beyond_m"] = a->etpnav.detour_beyond_m;
-        full_meta["detour_actions"] = a->etpnav.detour_actions;
-      }
-      full_meta["planner"] = a->etpnav.planner;
-      full_meta["agent_model"] =
-          a->etpnav.agent_model.empty() ? DefaultAgentModelDir() : a->etpnav.agent_model;
-      full_meta["waypoints"] = a->etpnav.waypoints;
-      full_meta["waypoint_model"] =
-          a->etpnav.waypoint_model.empty() ? DefaultWaypointModelPath() : a->etpnav.waypoint_model;
-      full_meta["waypoint_logit_scale_override"] = a->etpnav.waypoint_logit_scale;
-    }
-    WriteRunOutputs(dir, a->agent, run, full_meta);
+    const std::string name = EpisodeSetName(*a);
+    WriteRunOutputs(dir, a->agent, run, meta);
     if (*json) {
       std::printf("%s\n", ReadJsonFile(dir + "/metrics.json").dump().c_str());
       return;

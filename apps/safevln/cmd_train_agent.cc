@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <set>
 
@@ -12,12 +13,14 @@
 #include "safevln/agent/planner_training.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/output_path.h"
 #include "safevln/core/progress.h"
 #include "safevln/data/benchmark.h"
 #include "safevln/data/episode.h"
 #include "safevln/eval/episode_runner.h"
 #include "safevln/eval/metrics.h"
 #include "safevln/eval/waypoint_eval.h"
+#include "safevln/nn/kernel_dispatch.h"
 #include "safevln/nn/rgb_data.h"
 #include "safevln/nn/waypoint_model.h"
 
@@ -169,7 +172,8 @@ PlannerValidator MakeValidator(const TrainAgentArgs& a, const EtpNavConfig& agen
 }
 
 void Export(const TrainAgentArgs& a, const PlannerTrainResult& r, const std::string& rgb_path,
-            const std::string& depth_path, const std::string& command, double seconds) {
+            const std::string& depth_path, const std::string& command, double seconds,
+            const nlohmann::json& kernels) {
   const std::string d = a.export_dir;
   MakeDirs(d);
   WriteFileAtomic(d + "/" + kPlannerFile, ReadFileBytes(r.best_path));
@@ -189,8 +193,25 @@ void Export(const TrainAgentArgs& a, const PlannerTrainResult& r, const std::str
       if (m.contains("config") && m["config"].contains(key)) data[key] = m["config"][key];
     }
   }
+  nlohmann::json data_sha256 = nlohmann::json::object();
+  for (const std::string& split : SplitList(a.train_splits)) {
+    data_sha256[split] = FileRecord(BenchmarkSplitFile(a.data_dir, split, ".json.gz"));
+  }
+  data_sha256[a.val_split] = FileRecord(BenchmarkSplitFile(a.data_dir, a.val_split, ".json.gz"));
+  if (FileExists(a.data_dir + "/manifest.json")) {
+    data_sha256["benchmark_manifest"] = FileRecord(a.data_dir + "/manifest.json");
+  }
+  nlohmann::json start_models = {{"depth_encoder", FileRecord(depth_path)}};
+  if (!a.rgb_encoder.empty()) start_models["rgb_encoder"] = FileRecord(a.rgb_encoder);
+  if (a.waypoints == "learned") {
+    start_models["waypoint_model"] =
+        FileRecord(a.waypoint_model.empty() ? DefaultWaypointModelPath() : a.waypoint_model);
+  }
   WriteJsonFile(d + "/manifest.json",
                 {{"command", command},
+                 {"data_sha256", data_sha256},
+                 {"start_models_sha256", start_models},
+                 {"kernel_dispatch", kernels},
                  {"seed", a.train.seed},
                  {"data", data},
                  {"git_commit", GitCommit()},
@@ -204,6 +225,85 @@ void Export(const TrainAgentArgs& a, const PlannerTrainResult& r, const std::str
                  {"log", r.log}});
   std::printf("exported %s/{%s,%s,%s,manifest.json}\n", d.c_str(), kPlannerFile, kRgbEncoderFile,
               kDepthEncoderFile);
+}
+
+void CheckInputFile(const std::string& path, const char* flag) {
+  if (!path.empty() && !FileExists(path)) ThrowInput(path, flag, "not found");
+}
+
+// The whole configuration of `train agent`, checked before any encoder is trained or file
+// written: every numeric flag (through the configs' Validate, reported by flag), the names, the
+// input files and the output paths.
+void CheckTrainAgentArgs(const TrainAgentArgs& a) {
+  if (a.val_episodes < 0) ThrowInput("", "--val-episodes", "must be >= 0 (0 = none)");
+  if (a.max_train_episodes < 0) ThrowInput("", "--max-train-episodes", "must be >= 0 (0 = all)");
+  if (a.rgb_max_houses < 0) ThrowInput("", "--rgb-max-houses", "must be >= 0 (0 = all)");
+  if (a.train.stop_after_rounds < 0) ThrowInput("", "--stop-after-rounds", "must be >= 0");
+  if (a.waypoints != "learned" && a.waypoints != "geometric") {
+    ThrowInput("", "--waypoints",
+               "unknown value '" + a.waypoints + "' (expected learned or geometric)");
+  }
+  // The embedding size and vocabulary come from the encoders and the episodes later; stand-ins
+  // that pass let every flag be checked now (the feature slice is checked again then).
+  PlannerTrainConfig t = a.train;
+  t.model.vocab_size = std::max(t.model.vocab_size, 2);
+  t.model.embedding_dim =
+      std::max(t.model.embedding_dim, t.model.feature_offset + std::max(1, t.model.feature_count));
+  const std::map<std::string, std::string> flags = {
+      {"train.rounds", "--rounds"},
+      {"train.epochs_per_round", "--epochs-per-round"},
+      {"train.first_round_epochs", "--first-round-epochs"},
+      {"train.episodes_per_round", "--episodes-per-round"},
+      {"train.teacher_prob", "--teacher-prob"},
+      {"train.teacher_decay", "--teacher-decay"},
+      {"train.dynamic", "--dynamic"},
+      {"train.threads", "--threads"},
+      {"train.torch_threads", "--torch-threads"},
+      {"train.out_dir", "--out"},
+      {"train.batch_size", "--batch-size"},
+      {"train.lr", "--lr"},
+      {"loss.lambda1", "--lambda1"},
+      {"loss.lambda2", "--lambda2"},
+      {"planner.feature_offset", "--feature-offset"},
+      {"planner.input_dropout", "--input-dropout"},
+      {"planner.num_heads", "--d-model"},
+      {"planner.text_layers", "--text-layers"},
+      {"planner.graph_layers", "--graph-layers"},
+      {"planner.dropout", "--dropout"},
+      {"rgb_data.panoramas_per_viewpoint", "--rgb-panoramas"},
+      {"rgb_data.views_per_viewpoint", "--rgb-views"},
+      {"rgb_train.epochs", "--rgb-epochs"}};
+  ValidateAsFlags(
+      [&] {
+        t.Validate();
+        a.rgb_data.Validate();
+        if (a.rgb_encoder.empty()) a.rgb_train.Validate();
+      },
+      flags);
+  for (const std::string& split : SplitList(a.train_splits)) {
+    const std::string file = BenchmarkSplitFile(a.data_dir, split, ".json.gz");
+    if (split.empty() || !FileExists(file)) {
+      ThrowInput(file, "--train-splits", "split '" + split + "' not found under --data-dir");
+    }
+  }
+  if (a.val_episodes > 0) {
+    const std::string file = BenchmarkSplitFile(a.data_dir, a.val_split, ".json.gz");
+    if (!FileExists(file)) ThrowInput(file, "--val-split", "split not found under --data-dir");
+  }
+  const std::string depth = a.depth_encoder.empty() ? DefaultWaypointModelPath() : a.depth_encoder;
+  if (!FileExists(depth)) {
+    ThrowInput(depth, "--depth-encoder", "not found; run `safevln train waypoint` first");
+  }
+  CheckInputFile(a.rgb_encoder, "--rgb-encoder");
+  if (a.waypoints == "learned") {
+    CheckInputFile(a.waypoint_model.empty() ? DefaultWaypointModelPath() : a.waypoint_model,
+                   "--waypoint-model");
+  }
+  if (!a.train.reuse_buffers_dir.empty() && !FileExists(a.train.reuse_buffers_dir)) {
+    ThrowInput(a.train.reuse_buffers_dir, "--reuse-buffers", "directory not found");
+  }
+  CheckOutputWritable(a.train.out_dir, OutputKind::kDirectory, "--out");
+  if (!a.export_dir.empty()) CheckOutputWritable(a.export_dir, OutputKind::kDirectory, "--export");
 }
 
 void AddTrainAgent(CLI::App& app) {
@@ -297,8 +397,10 @@ void AddTrainAgent(CLI::App& app) {
                 "Stop after N rounds in this call");
   c->add_flag("--no-progress", a->no_progress, "");
   c->callback([a, c] {
+    const nlohmann::json kernels = PinTrainingKernels();  // before any tensor operation
     Stopwatch watch;
     if (a->no_reselect_loss) a->train.optim.loss.lambda2 = 0.0f;
+    CheckTrainAgentArgs(*a);
     a->train.progress = !a->no_progress;
     a->rgb_train.seed = a->train.seed;
     a->rgb_data.seed = a->train.seed;
@@ -335,7 +437,8 @@ void AddTrainAgent(CLI::App& app) {
     std::printf("planner training: %zu rounds logged, %.0f s; best %s\n", r.log.size(), r.seconds,
                 r.best_path.c_str());
     if (!a->export_dir.empty() && FileExists(r.best_path)) {
-      Export(*a, r, rgb_path, depth_path, CommandLine(c, "safevln train agent"), watch.Seconds());
+      Export(*a, r, rgb_path, depth_path, CommandLine(c, "safevln train agent"), watch.Seconds(),
+             kernels);
     }
   });
 }

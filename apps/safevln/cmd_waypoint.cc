@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -15,9 +16,11 @@
 #include "safevln/agent/waypoint_source.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/output_path.h"
 #include "safevln/core/rng.h"
 #include "safevln/eval/waypoint_eval.h"
 #include "safevln/eval/waypoint_figures.h"
+#include "safevln/nn/kernel_dispatch.h"
 #include "safevln/nn/waypoint_calibration.h"
 #include "safevln/nn/waypoint_data.h"
 #include "safevln/nn/waypoint_model.h"
@@ -93,14 +96,37 @@ std::string HexHash(const std::string& s) {
 
 // The rendered samples of a split, from `cache_dir` when built before with the same houses and
 // data config.
+nlohmann::json SampleSource(const HouseArgs& houses, const std::string& split,
+                            const WaypointSampleConfig& dc) {
+  return {{"houses", HouseSource(houses, split)}, {"data", dc.ToJson()}};
+}
+
+std::string SampleCachePath(const HouseArgs& houses, const std::string& cache_dir,
+                            const std::string& split, const WaypointSampleConfig& dc) {
+  return cache_dir + "/" + split + "_" + HexHash(SampleSource(houses, split, dc).dump()) + ".bin";
+}
+
 WaypointDataset SampleCache(const HouseArgs& houses, const std::string& cache_dir,
                             const std::string& split, const WaypointSampleConfig& dc,
                             bool progress) {
   MakeDirs(cache_dir);
-  const nlohmann::json src = {{"houses", HouseSource(houses, split)}, {"data", dc.ToJson()}};
-  const std::string path = cache_dir + "/" + split + "_" + HexHash(src.dump()) + ".bin";
   return LoadOrBuildWaypointCache(
-      path, [&] { return LoadHouses(houses, split); }, dc, src, 2, progress);
+      SampleCachePath(houses, cache_dir, split, dc), [&] { return LoadHouses(houses, split); }, dc,
+      SampleSource(houses, split, dc), 2, progress);
+}
+
+// sha256 of what a split's samples come from (the benchmark's manifest and episode file, when
+// the benchmark is used) and of the rendered samples themselves (the cache file): equal hashes
+// on two machines mean the same training data.
+nlohmann::json SplitHashes(const HouseArgs& houses, const std::string& cache_dir,
+                           const std::string& split, const WaypointSampleConfig& dc) {
+  nlohmann::json j = {{"samples_cache", FileRecord(SampleCachePath(houses, cache_dir, split, dc))}};
+  if (UseBenchmark(houses, split)) {
+    j["episodes"] = FileRecord(houses.data_dir + "/" + split + "/" + split + ".json.gz");
+    const std::string manifest = houses.data_dir + "/manifest.json";
+    if (FileExists(manifest)) j["benchmark_manifest"] = FileRecord(manifest);
+  }
+  return j;
 }
 
 struct TrainArgs {
@@ -111,6 +137,58 @@ struct TrainArgs {
   std::string loss = "mse";
   std::string export_dir;
 };
+
+void CheckHouseArgs(const HouseArgs& h) {
+  if (h.houses_train < 1) ThrowInput("", "--houses-train", "must be >= 1");
+  if (h.houses_val < 1) ThrowInput("", "--houses-val", "must be >= 1");
+  if (h.max_houses < 0) ThrowInput("", "--max-houses", "must be >= 0 (0 = all)");
+}
+
+// The whole configuration of `train waypoint`, checked before anything is rendered or written:
+// every numeric flag, the loss name and the output paths. Returns the training config.
+WaypointTrainConfig CheckTrainWaypointArgs(const TrainArgs& a) {
+  WaypointTrainConfig cfg = a.train;
+  if (a.loss == "ce") {
+    cfg.loss = WaypointLoss::kSoftCrossEntropy;
+  } else if (a.loss == "ce-softmax") {
+    cfg.loss = WaypointLoss::kSoftmaxCrossEntropy;
+  } else if (a.loss != "mse") {
+    ThrowInput("", "--loss", "expected mse, ce or ce-softmax");
+  }
+  cfg.model.input_resolution = a.data.resolution;
+  // best.ckpt is chosen among predictor epochs: without one there is nothing to select.
+  if (cfg.epochs < 1) ThrowInput("", "--epochs", "must be >= 1");
+  CheckHouseArgs(a.houses);
+  const std::map<std::string, std::string> flags = {
+      {"model.input_resolution", "--resolution"},
+      {"model.encoder_channels", "--encoder-channels"},
+      {"model.embedding_dim", "--embedding"},
+      {"model.num_heads", "--heads"},
+      {"model.num_layers", "--layers"},
+      {"model.ff_dim", "--ff"},
+      {"model.dropout", "--dropout"},
+      {"train.epochs", "--pretrain-epochs"},
+      {"train.batch_size", "--batch"},
+      {"train.lr", "--lr"},
+      {"train.beyond_weight", "--beyond-weight"},
+      {"train.beyond_floor", "--beyond-floor"},
+      {"train.weight_decay", "--weight-decay"},
+      {"train.threads", "--threads"},
+      {"train.out_dir", "--out"},
+      {"data.resolution", "--resolution"},
+      {"data.yaws_per_viewpoint", "--yaws"},
+      {"data.jitter_m", "--jitter"}};
+  ValidateAsFlags(
+      [&] {
+        a.data.Validate();
+        cfg.Validate();
+      },
+      flags);
+  CheckOutputWritable(cfg.out_dir, OutputKind::kDirectory, "--out");
+  CheckOutputWritable(a.cache_dir, OutputKind::kDirectory, "--cache-dir");
+  if (!a.export_dir.empty()) CheckOutputWritable(a.export_dir, OutputKind::kDirectory, "--export");
+  return cfg;
+}
 
 void AddTrainWaypoint(CLI::App& app) {
   auto a = std::make_shared<TrainArgs>();
@@ -163,16 +241,8 @@ void AddTrainWaypoint(CLI::App& app) {
   c->add_option("--export", a->export_dir,
                 "Copy best.ckpt to DIR/waypoint.ckpt and write DIR/manifest.json");
   c->callback([a, c] {
-    WaypointTrainConfig cfg = a->train;
-    if (a->loss == "ce") {
-      cfg.loss = WaypointLoss::kSoftCrossEntropy;
-    } else if (a->loss == "ce-softmax") {
-      cfg.loss = WaypointLoss::kSoftmaxCrossEntropy;
-    } else if (a->loss != "mse") {
-      ThrowInput("", "--loss", "expected mse, ce or ce-softmax");
-    }
-    cfg.model.input_resolution = a->data.resolution;
-    cfg.Validate();
+    const nlohmann::json kernels = PinTrainingKernels();  // before any tensor operation
+    const WaypointTrainConfig cfg = CheckTrainWaypointArgs(*a);
     auto cache = [&](const std::string& split, const WaypointSampleConfig& dc) {
       return SampleCache(a->houses, a->cache_dir, split, dc, cfg.progress);
     };
@@ -202,6 +272,10 @@ void AddTrainWaypoint(CLI::App& app) {
           {"seed", cfg.seed},
           {"train_config", cfg.ToJson()},
           {"data", {{"train", train_data.source}, {"val", val_data.source}}},
+          {"data_sha256",
+           {{"train", SplitHashes(a->houses, a->cache_dir, "train", a->data)},
+            {"val", SplitHashes(a->houses, a->cache_dir, val_split, vc)}}},
+          {"kernel_dispatch", kernels},
           {"train_samples", train_data.samples.size()},
           {"val_samples", val_data.samples.size()},
           {"git_commit", GitCommit()},

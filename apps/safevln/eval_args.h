@@ -57,6 +57,7 @@ struct LoadedEpisodes {
   std::optional<GroundTruth> gt;
   SceneResolver scenes;
   std::string source;
+  std::string gt_source;  // "" when no ground-truth file is used
 };
 // Resolves --split/--data-dir or --episodes/--scenes-dir; throws InputError for missing files.
 LoadedEpisodes LoadEvalEpisodes(const EvalArgs& a);

@@ -3,17 +3,40 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
-namespace safevln::cli {
+#include "safevln/core/error.h"
+#include "safevln/core/sha256.h"
 
-std::string GitCommit() {
+#ifndef SAFEVLN_SOURCE_DIR
+#define SAFEVLN_SOURCE_DIR "."
+#endif
+
+namespace safevln::cli {
+namespace {
+
+// stdout of `command` with trailing whitespace removed; ok = exit status 0.
+std::string RunCommand(const std::string& command, bool* ok) {
   std::string out;
-  if (FILE* p = popen("git rev-parse HEAD 2>/dev/null", "r")) {
-    char buf[128];
+  *ok = false;
+  if (FILE* p = popen(command.c_str(), "r")) {
+    char buf[256];
     while (std::fgets(buf, sizeof(buf), p)) out += buf;
-    pclose(p);
+    *ok = pclose(p) == 0;
   }
   while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
   return out;
+}
+
+}  // namespace
+
+std::string GitCommit() {
+  const std::string dir = SAFEVLN_SOURCE_DIR;
+  const std::string git = "git -c safe.directory='*' -C '" + dir + "' ";
+  bool ok = false;
+  const std::string head = RunCommand(git + "rev-parse --verify HEAD 2>/dev/null", &ok);
+  if (!ok || head.empty()) return "not a git checkout: " + dir;
+  const std::string changes =
+      RunCommand(git + "status --porcelain --untracked-files=no 2>/dev/null", &ok);
+  return ok && changes.empty() ? head : head + "-dirty";
 }
 
 std::string CommandLine(const CLI::App* c, const std::string& prefix) {
@@ -25,6 +48,20 @@ std::string CommandLine(const CLI::App* c, const std::string& prefix) {
     for (const auto& r : o->results()) s += " " + r;
   }
   return s;
+}
+
+nlohmann::json FileRecord(const std::string& path) {
+  return {{"path", path}, {"sha256", FileSha256(path)}};
+}
+
+void ValidateAsFlags(const std::function<void()>& validate,
+                     const std::map<std::string, std::string>& flags) {
+  try {
+    validate();
+  } catch (const ConfigError& e) {
+    const auto it = flags.find(e.field());
+    ThrowInput("", it == flags.end() ? e.field() : it->second, e.problem());
+  }
 }
 
 }  // namespace safevln::cli

@@ -1,6 +1,11 @@
-// What the training commands record in a model manifest about how they were run.
+// What the training and evaluation commands check and record about how they are run: their
+// configuration in terms of flags, the source commit, the command line and the hashes of the
+// files (models, data) a run read.
 #pragma once
 
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace CLI {
@@ -9,11 +14,24 @@ class App;
 
 namespace safevln::cli {
 
-// `git rev-parse HEAD` of the working directory ("" outside a checkout).
+// The commit of the source checkout this binary was built from (SAFEVLN_SOURCE_DIR, not the
+// working directory, so that runs started elsewhere still record it), with "-dirty" appended
+// when tracked files differ from it. Never empty: "not a git checkout: <dir>" when git or the
+// repository is missing.
 std::string GitCommit();
 
 // The options given to `c` as one command line, e.g. "safevln train agent --seed 1" for
 // prefix "safevln train agent". Flags appear without their "true".
 std::string CommandLine(const CLI::App* c, const std::string& prefix);
+
+// {"path": path, "sha256": hex} of a file a run read (raw bytes; throws InputError when it
+// cannot be read).
+nlohmann::json FileRecord(const std::string& path);
+
+// Runs `validate` (config structs' Validate()) and turns a ConfigError into
+// InputError("", flag, problem) naming the flag that sets the field (`flags`: config field ->
+// flag; an unmapped field keeps its config name). For checks before any work starts.
+void ValidateAsFlags(const std::function<void()>& validate,
+                     const std::map<std::string, std::string>& flags);
 
 }  // namespace safevln::cli

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "safevln/core/check.h"
@@ -15,6 +16,7 @@
 #include "safevln/core/file_io.h"
 #include "safevln/core/progress.h"
 #include "safevln/core/rng.h"
+#include "safevln/nn/train_state.h"
 #include "safevln/nn/waypoint_model.h"
 #include "safevln/scene/loader.h"
 
@@ -267,6 +269,10 @@ PlannerTrainResult TrainLearnedPlanner(const EpisodeFile& train, const std::stri
   }
   SimConfig sim = sim_in;
   ConfigureSimForLearnedAgent(encoders, &sim);
+  // A resume with fewer or more rounds is allowed (a finished round does not depend on the
+  // total); everything else must match, thread counts too (training threads change the bits).
+  const TrainStateStore store(dir, config.ToJson(), {"rounds"});
+  if (!config.resume) std::remove(store.state_path().c_str());  // an old run is replaced
   WriteJsonFile(dir + "/config.json", config.ToJson());
 
   int start_round = 0;
@@ -274,13 +280,14 @@ PlannerTrainResult TrainLearnedPlanner(const EpisodeFile& train, const std::stri
   std::pair<double, double> best{-1.0, -1.0};
   std::shared_ptr<PlannerModel> model;
   std::vector<PlannerSample> buffer;
-  const std::string state_path = dir + "/state.json";
-  if (config.resume && FileExists(state_path)) {
-    const nlohmann::json st = ReadJsonFile(state_path);
-    start_round = st.value("rounds_done", 0);
-    log = st.value("log", nlohmann::json::array());
-    best = {st.value("best_success", -1.0), st.value("best_spl", -1.0)};
-    model = std::make_shared<PlannerModel>(PlannerModel::Load(result.last_path));
+  const std::optional<CommittedTrainState> saved =
+      config.resume ? store.Load() : std::optional<CommittedTrainState>();
+  if (saved) {
+    start_round = saved->steps_done;
+    log = saved->data.at("log");
+    best = {saved->data.at("best_success").get<double>(), saved->data.at("best_spl").get<double>()};
+    model = std::make_shared<PlannerModel>(
+        PlannerModel::Load(store.PathFor(start_round, "model.ckpt")));
     for (int r = 0; r < start_round; ++r) {
       for (PlannerSample& s : LoadPlannerSamples(BufferPath(dir, r)))
         buffer.push_back(std::move(s));
@@ -289,8 +296,7 @@ PlannerTrainResult TrainLearnedPlanner(const EpisodeFile& train, const std::stri
     model = std::make_shared<PlannerModel>(PlannerModel::Create(config.model, config.seed));
   }
   PlannerTrainer trainer(model.get(), config.optim);
-  if (start_round > 0 && FileExists(dir + "/last_optim.pt"))
-    trainer.LoadState(dir + "/last_optim.pt");
+  if (saved && start_round > 0) trainer.LoadState(store.PathFor(start_round, "optim.pt"));
 
   int rounds_this_call = 0;
   for (int round = start_round; round < config.rounds; ++round) {
@@ -337,8 +343,11 @@ PlannerTrainResult TrainLearnedPlanner(const EpisodeFile& train, const std::stri
                             {"rollout_seconds", rs.seconds},
                             {"buffer", buffer.size()},
                             {"epochs", epochs}};
-    model->Save(result.last_path, {{"round", round + 1}, {"train", config.ToJson()}});
-    trainer.SaveState(dir + "/last_optim.pt");
+    // The round's files first, then the commit that names them (train_state.h).
+    const std::string step_model = store.PathFor(round + 1, "model.ckpt");
+    model->Save(step_model, {{"round", round + 1}, {"train", config.ToJson()}});
+    trainer.SaveState(store.PathFor(round + 1, "optim.pt"));
+    WriteFileAtomic(result.last_path, ReadFileBytes(step_model));
     if (validate) {
       SetTorchThreads(1);
       LearnedAgentModels vm = encoders;
@@ -357,10 +366,8 @@ PlannerTrainResult TrainLearnedPlanner(const EpisodeFile& train, const std::stri
     log.push_back(entry);
     if (config.progress) std::fprintf(stderr, "planner round %s\n", entry.dump().c_str());
     WriteJsonFile(dir + "/train_log.json", log);
-    WriteJsonFile(state_path, {{"rounds_done", round + 1},
-                               {"log", log},
-                               {"best_success", best.first},
-                               {"best_spl", best.second}});
+    store.Commit(round + 1,
+                 {{"log", log}, {"best_success", best.first}, {"best_spl", best.second}});
     ++rounds_this_call;
   }
   SetTorchThreads(config.threads);

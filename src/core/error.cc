@@ -16,7 +16,7 @@ InputError::InputError(std::string file, std::string field, std::string problem)
       problem_(std::move(problem)) {}
 
 ConfigError::ConfigError(const std::string& field, const std::string& problem)
-    : std::runtime_error("config: " + field + ": " + problem) {}
+    : std::runtime_error("config: " + field + ": " + problem), field_(field), problem_(problem) {}
 
 void ThrowInput(const std::string& file, const std::string& field, const std::string& problem) {
   throw InputError(file, field, problem);

@@ -75,6 +75,12 @@ EpisodeResult RunOne(Simulator& sim, NavigationAgent& agent, const Episode& e,
   return r;
 }
 
+const EpisodeResult* FindDone(const std::map<int, EpisodeResult>* done, int episode_id) {
+  if (!done) return nullptr;
+  const auto it = done->find(episode_id);
+  return it == done->end() ? nullptr : &it->second;
+}
+
 }  // namespace
 
 std::string SceneResolver::MeshPath(const std::string& scene_id) const {
@@ -91,25 +97,53 @@ void RunConfig::Validate() const {
   sim.Validate();
 }
 
-RunResult RunEpisodes(const EpisodeFile& file, const GroundTruth* gt, const SceneResolver& scenes,
-                      const AgentFactory& make_agent, const RunConfig& cfg) {
-  cfg.Validate();
+std::vector<const Episode*> SelectEpisodes(const EpisodeFile& file, int max_episodes) {
   std::vector<const Episode*> sorted;
   for (const Episode& e : file.episodes) sorted.push_back(&e);
   std::sort(sorted.begin(), sorted.end(),
             [](const Episode* a, const Episode* b) { return a->episode_id < b->episode_id; });
-  if (cfg.max_episodes >= 0 && sorted.size() > static_cast<size_t>(cfg.max_episodes)) {
-    sorted.resize(cfg.max_episodes);
+  if (max_episodes >= 0 && sorted.size() > static_cast<size_t>(max_episodes)) {
+    sorted.resize(max_episodes);
   }
+  return sorted;
+}
+
+void CheckSceneFiles(const EpisodeFile& file, const SceneResolver& scenes, int max_episodes) {
+  std::map<std::string, int> first_episode;
+  for (const Episode* e : SelectEpisodes(file, max_episodes)) {
+    first_episode.emplace(e->scene_id, e->episode_id);
+  }
+  for (const auto& [scene, id] : first_episode) {
+    if (!FileExists(scenes.MeshPath(scene))) {
+      ThrowInput(
+          scenes.MeshPath(scene), "scene_id",
+          "scene file not found (from episode " + std::to_string(id) + "; check --scenes-dir)");
+    }
+  }
+}
+
+RunResult RunEpisodes(const EpisodeFile& file, const GroundTruth* gt, const SceneResolver& scenes,
+                      const AgentFactory& make_agent, const RunConfig& cfg) {
+  cfg.Validate();
+  CheckSceneFiles(file, scenes, cfg.max_episodes);
+  const std::vector<const Episode*> sorted = SelectEpisodes(file, cfg.max_episodes);
+  RunResult run;
+  run.episodes.resize(sorted.size());
   std::map<std::string, std::vector<size_t>> by_scene;
-  for (size_t i = 0; i < sorted.size(); ++i) by_scene[sorted[i]->scene_id].push_back(i);
+  size_t reused = 0;
+  for (size_t i = 0; i < sorted.size(); ++i) {
+    if (const EpisodeResult* prior = FindDone(cfg.done, sorted[i]->episode_id)) {
+      run.episodes[i] = *prior;
+      ++reused;
+    } else {
+      by_scene[sorted[i]->scene_id].push_back(i);
+    }
+  }
+  if (cfg.done && reused != cfg.done->size()) {
+    throw ConfigError("eval.done", "finished episodes that are not in this run's episode list");
+  }
   std::vector<WorkItem> items;
   for (const auto& [scene, idx] : by_scene) {
-    if (!FileExists(scenes.MeshPath(scene))) {
-      ThrowInput(scenes.MeshPath(scene), "scene_id",
-                 "scene file not found (from episode " +
-                     std::to_string(sorted[idx.front()]->episode_id) + "; check --scenes-dir)");
-    }
     for (size_t k = 0; k < idx.size(); k += kEpisodesPerItem) {
       items.push_back(
           {scene, std::vector<size_t>(idx.begin() + k,
@@ -117,15 +151,14 @@ RunResult RunEpisodes(const EpisodeFile& file, const GroundTruth* gt, const Scen
     }
   }
 
-  RunResult run;
-  run.episodes.resize(sorted.size());
   run.num_threads = std::max(1, std::min<int>(cfg.num_threads, static_cast<int>(items.size())));
   MeshCache meshes(scenes);
   std::atomic<size_t> next{0};
   std::atomic<bool> failed{false};
   std::exception_ptr error;
   std::mutex error_mu;
-  ProgressBar bar("episodes", sorted.size(), cfg.progress);
+  std::mutex finished_mu;
+  ProgressBar bar("episodes", sorted.size() - reused, cfg.progress);
   Stopwatch watch;
   auto worker = [&] {
     std::string current_scene;
@@ -144,6 +177,10 @@ RunResult RunEpisodes(const EpisodeFile& file, const GroundTruth* gt, const Scen
         }
         for (size_t idx : item.episodes) {
           run.episodes[idx] = RunOne(*sim, *agent, *sorted[idx], gt, cfg);
+          if (cfg.on_finished) {
+            std::lock_guard<std::mutex> lock(finished_mu);
+            cfg.on_finished(run.episodes[idx]);
+          }
           bar.Advance(1);
         }
       }

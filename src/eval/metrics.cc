@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "safevln/core/check.h"
+#include "safevln/core/error.h"
 
 namespace safevln {
 
@@ -75,19 +76,20 @@ EpisodeMetrics ComputeEpisodeMetrics(const EpisodeTrace& trace, const NavMesh& n
   }
   m.sdtw = m.success * m.ndtw;
   m.steps = static_cast<double>(trace.collided.size());
-  m.collisions = static_cast<double>(std::count(trace.collided.begin(), trace.collided.end(), true));
+  m.collisions =
+      static_cast<double>(std::count(trace.collided.begin(), trace.collided.end(), true));
   m.collision_rate = m.steps > 0 ? m.collisions / m.steps : 0;
   return m;
 }
 
 const std::vector<std::string>& MetricNames() {
   static const std::vector<std::string> kNames = {
-      "path_length", "distance_to_goal", "oracle_success", "success", "spl", "ndtw", "sdtw",
-      "collisions", "collision_rate", "steps_taken"};
+      "path_length", "distance_to_goal", "oracle_success", "success",    "spl", "ndtw",
+      "sdtw",        "collisions",       "collision_rate", "steps_taken"};
   return kNames;
 }
 
-double MetricValue(const EpisodeMetrics& m, const std::string& name) {
+double& MetricRef(EpisodeMetrics& m, const std::string& name) {
   if (name == "path_length") return m.path_length;
   if (name == "distance_to_goal") return m.distance_to_goal;
   if (name == "oracle_success") return m.oracle_success;
@@ -98,8 +100,12 @@ double MetricValue(const EpisodeMetrics& m, const std::string& name) {
   if (name == "collisions") return m.collisions;
   if (name == "collision_rate") return m.collision_rate;
   if (name == "steps_taken") return m.steps;
-  SAFEVLN_CHECK(false && "unknown metric");
-  return 0;
+  throw ConfigError("metrics." + name, "unknown metric");
+}
+
+double MetricValue(const EpisodeMetrics& m, const std::string& name) {
+  EpisodeMetrics copy = m;  // one name table for reading and writing
+  return MetricRef(copy, name);
 }
 
 EpisodeMetrics MeanMetrics(const std::vector<EpisodeMetrics>& episodes) {

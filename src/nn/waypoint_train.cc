@@ -4,13 +4,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/json_number.h"
 #include "safevln/core/progress.h"
 #include "safevln/core/rng.h"
+#include "safevln/nn/train_state.h"
 #include "waypoint_net.h"
 
 namespace safevln {
@@ -215,8 +218,11 @@ WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train, const W
   WaypointTrainResult result;
   result.best_path = dir + "/best.ckpt";
   result.last_path = dir + "/last.ckpt";
-  const std::string state_path = dir + "/state.json", log_path = dir + "/train_log.json";
-  const std::string optim_path = dir + "/last_optim.pt";
+  const std::string log_path = dir + "/train_log.json";
+  // Everything must match, the thread count too: it changes the result bits (the order of
+  // LibTorch's parallel reductions; docs/model-card.md).
+  const TrainStateStore store(dir, config.ToJson(), {});
+  if (!config.resume) std::remove(store.state_path().c_str());  // an old run is replaced
   WriteJsonFile(dir + "/config.json", config.ToJson());
 
   WaypointPredictor model = WaypointPredictor::Create(config.model, config.seed);
@@ -224,14 +230,15 @@ WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train, const W
   int start = 0;
   double best = std::numeric_limits<double>::infinity();
   std::string saved_phase;
-  if (config.resume && FileExists(state_path)) {
-    const nlohmann::json st = ReadJsonFile(state_path);
-    model = WaypointPredictor::Load(result.last_path);
-    start = st.at("next_epoch").get<int>();
-    best = st.value("best", best);
-    saved_phase = st.value("phase", "");
-    if (FileExists(log_path)) log = ReadJsonFile(log_path);
-    std::fprintf(stderr, "resuming at epoch %d from %s\n", start, result.last_path.c_str());
+  const std::optional<CommittedTrainState> saved =
+      config.resume ? store.Load() : std::optional<CommittedTrainState>();
+  if (saved) {
+    start = saved->steps_done;
+    model = WaypointPredictor::Load(store.PathFor(start, "model.ckpt"));
+    best = saved->data.at("best").is_null() ? best : saved->data.at("best").get<double>();
+    saved_phase = saved->data.at("phase").get<std::string>();
+    log = saved->data.at("log");
+    std::fprintf(stderr, "resuming after epoch %d from %s\n", start, store.state_path().c_str());
   }
   WaypointNet& live = model.impl().net;
 
@@ -250,8 +257,8 @@ WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train, const W
       opt = std::make_unique<torch::optim::AdamW>(
           Params(live, pretrain, config.freeze_encoder),
           torch::optim::AdamWOptions(config.lr).weight_decay(config.weight_decay));
-      if (epoch == start && saved_phase == phase && FileExists(optim_path)) {
-        std::istringstream in(ReadFileBytes(optim_path));
+      if (saved && epoch == start && saved_phase == phase) {
+        std::istringstream in(ReadFileBytes(store.PathFor(start, "optim.pt")));
         torch::serialize::InputArchive a;
         a.load_from(in);
         opt->load(a);
@@ -342,18 +349,21 @@ WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train, const W
                                  {"phase", phase},
                                  {"val_loss", val_loss},
                                  {"metrics", entry.value("metrics", nlohmann::json())}};
-    model.Save(result.last_path, meta);
-    WriteFileAtomic(optim_path, StreamToString([&](std::ostream& s) {
+    // The step's files first, then the commit that names them (train_state.h).
+    const std::string step_model = store.PathFor(epoch + 1, "model.ckpt");
+    model.Save(step_model, meta);
+    WriteFileAtomic(store.PathFor(epoch + 1, "optim.pt"), StreamToString([&](std::ostream& s) {
                       torch::serialize::OutputArchive a;
                       opt->save(a);
                       a.save_to(s);
                     }));
+    WriteFileAtomic(result.last_path, ReadFileBytes(step_model));
     if (!pretrain && score < best) {
       best = score;
-      model.Save(result.best_path, meta);
+      WriteFileAtomic(result.best_path, ReadFileBytes(step_model));
     }
     WriteJsonFile(log_path, log);
-    WriteJsonFile(state_path, {{"next_epoch", epoch + 1}, {"best", best}, {"phase", phase}});
+    store.Commit(epoch + 1, {{"best", FiniteOrNull(best)}, {"phase", phase}, {"log", log}});
     std::fprintf(stderr, "epoch %d %s: train %.4f val %.4f%s (%.0f s)\n", epoch + 1, phase.c_str(),
                  entry["train_loss"].get<double>(), val_loss,
                  entry.contains("metrics") ? (" " + entry["metrics"].dump()).c_str() : "",

@@ -6,3 +6,12 @@ add_test(NAME cli_lidar_waypoints
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lidar_waypoints_test.sh $<TARGET_FILE:safevln>
                  ${PROJECT_SOURCE_DIR}/../shared/data)
 set_tests_properties(cli_lidar_waypoints PROPERTIES LABELS fast)
+add_test(NAME cli_outputs
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outputs_test.sh $<TARGET_FILE:safevln>)
+set_tests_properties(cli_outputs PROPERTIES LABELS slow)
+add_test(NAME cli_resume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:safevln>)
+set_tests_properties(cli_resume PROPERTIES LABELS slow)
+add_test(NAME cli_check_retrain
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_retrain_test.sh $<TARGET_FILE:safevln>)
+set_tests_properties(cli_check_retrain PROPERTIES LABELS fast)

@@ -25,6 +25,12 @@ class InputError : public std::runtime_error {
 class ConfigError : public std::runtime_error {
  public:
   ConfigError(const std::string& field, const std::string& problem);
+  const std::string& field() const { return field_; }
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string field_;
+  std::string problem_;
 };
 
 [[noreturn]] void ThrowInput(const std::string& file, const std::string& field,

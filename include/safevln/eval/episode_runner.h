@@ -25,23 +25,28 @@ struct SceneResolver {
   std::string NavMeshPath(const std::string& scene_id) const;
 };
 
-struct RunConfig {
-  int num_threads = 2;
-  uint64_t seed = 0;        // agent randomness: DeriveSeed(seed, episode_id)
-  int max_episodes = -1;    // first N episodes of the file (after sorting by id); -1 = all
-  bool build_navmesh = false;  // ignore .navmesh files and build from the mesh
-  bool progress = true;
-  SimConfig sim;
-  MetricsConfig metrics;
-  void Validate() const;
-};
-
 struct EpisodeResult {
   int episode_id = 0;
   std::string scene_id;
   EpisodeMetrics metrics;
   EpisodeTrace trace;
   nlohmann::json agent_stats;
+};
+
+struct RunConfig {
+  int num_threads = 2;
+  uint64_t seed = 0;           // agent randomness: DeriveSeed(seed, episode_id)
+  int max_episodes = -1;       // first N episodes of the file (after sorting by id); -1 = all
+  bool build_navmesh = false;  // ignore .navmesh files and build from the mesh
+  bool progress = true;
+  SimConfig sim;
+  MetricsConfig metrics;
+  // Results of episodes an interrupted run already finished (by id; run_journal.h): used as
+  // they are, not run again. Null = none.
+  const std::map<int, EpisodeResult>* done = nullptr;
+  // Called once per episode finished by this call (serialised, from the worker threads).
+  std::function<void(const EpisodeResult&)> on_finished;
+  void Validate() const;
 };
 
 struct RunResult {
@@ -54,6 +59,12 @@ struct RunResult {
 };
 
 using AgentFactory = std::function<std::unique_ptr<NavigationAgent>()>;
+
+// The episodes a run uses: sorted by id, the first `max_episodes` (< 0 = all).
+std::vector<const Episode*> SelectEpisodes(const EpisodeFile& file, int max_episodes);
+// Throws InputError naming the first missing scene file of those episodes (the check
+// RunEpisodes makes first; callers that write before running make it themselves earlier).
+void CheckSceneFiles(const EpisodeFile& file, const SceneResolver& scenes, int max_episodes);
 
 // `gt` may be null: nDTW then uses the reference path densified every 0.25 m. Throws
 // InputError naming the missing scene file (before any episode runs).

@@ -59,5 +59,7 @@ EpisodeMetrics MeanMetrics(const std::vector<EpisodeMetrics>& episodes);
 // Field names in ETPNav-style result files, in print order, and value access by name.
 const std::vector<std::string>& MetricNames();
 double MetricValue(const EpisodeMetrics& m, const std::string& name);
+// The field itself (e.g. to read results back); throws ConfigError for an unknown name.
+double& MetricRef(EpisodeMetrics& m, const std::string& name);
 
 }  // namespace safevln
