@@ -185,6 +185,7 @@ WaypointTrainConfig CheckTrainWaypointArgs(const TrainArgs& a) {
       },
       flags);
   CheckOutputWritable(cfg.out_dir, OutputKind::kDirectory, "--out");
+  if (cfg.resume) WaypointTrainState(cfg).Load();  // a differing recorded run is refused now
   CheckOutputWritable(a.cache_dir, OutputKind::kDirectory, "--cache-dir");
   if (!a.export_dir.empty()) CheckOutputWritable(a.export_dir, OutputKind::kDirectory, "--export");
   return cfg;

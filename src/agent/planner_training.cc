@@ -357,9 +357,15 @@ PlannerTrainResult TrainLearnedPlanner(const EpisodeFile& train, const std::stri
     const auto score = validate ? Score(entry["val"]) : std::make_pair(1.0 * round, 0.0);
     if (score > best) {
       best = score;
-      model->Save(result.best_path, {{"round", round + 1},
-                                     {"train", config.ToJson()},
-                                     {"val", entry.value("val", nlohmann::json())}});
+      // Without the validation's wall-clock fields (they stay in the log): the checkpoint's
+      // bytes depend on the training only, so a resumed run's equal an uninterrupted one's.
+      nlohmann::json val = entry.value("val", nlohmann::json());
+      if (val.is_object()) {
+        val.erase("seconds");
+        val.erase("decision_ms");
+      }
+      model->Save(result.best_path,
+                  {{"round", round + 1}, {"train", config.ToJson()}, {"val", val}});
       entry["best"] = true;
     }
     entry["seconds"] = round_watch.Seconds();

@@ -13,11 +13,10 @@ namespace fs = std::filesystem;
 
 TrainStateStore::TrainStateStore(std::string dir, nlohmann::json config,
                                  std::set<std::string> config_ignored)
-    : dir_(std::move(dir)), config_(std::move(config)), ignored_(std::move(config_ignored)) {
-  MakeDirs(dir_ + "/resume");
-}
+    : dir_(std::move(dir)), config_(std::move(config)), ignored_(std::move(config_ignored)) {}
 
 std::string TrainStateStore::PathFor(int step, const std::string& name) const {
+  MakeDirs(dir_ + "/resume");
   return dir_ + "/resume/" + std::to_string(step) + "_" + name;
 }
 

@@ -13,7 +13,6 @@
 #include "safevln/core/json_number.h"
 #include "safevln/core/progress.h"
 #include "safevln/core/rng.h"
-#include "safevln/nn/train_state.h"
 #include "waypoint_net.h"
 
 namespace safevln {
@@ -202,6 +201,12 @@ nlohmann::json WaypointTrainConfig::ToJson() const {
           {"threads", threads}};
 }
 
+TrainStateStore WaypointTrainState(const WaypointTrainConfig& config) {
+  // Everything must match, the thread count too: it changes the result bits (the order of
+  // LibTorch's parallel reductions; docs/model-card.md).
+  return TrainStateStore(config.out_dir, config.ToJson(), {});
+}
+
 WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train, const WaypointDataset& val,
                                            const WaypointTrainConfig& config,
                                            const WaypointValidator& validate) {
@@ -219,9 +224,7 @@ WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train, const W
   result.best_path = dir + "/best.ckpt";
   result.last_path = dir + "/last.ckpt";
   const std::string log_path = dir + "/train_log.json";
-  // Everything must match, the thread count too: it changes the result bits (the order of
-  // LibTorch's parallel reductions; docs/model-card.md).
-  const TrainStateStore store(dir, config.ToJson(), {});
+  const TrainStateStore store = WaypointTrainState(config);
   if (!config.resume) std::remove(store.state_path().c_str());  // an old run is replaced
   WriteJsonFile(dir + "/config.json", config.ToJson());
 

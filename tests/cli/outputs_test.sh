@@ -69,7 +69,8 @@ touch afile
 expect_error "--out" afile/x "$BIN" eval --agent oracle --out afile/x
 expect_error "--out" out/eval/none "$BIN" eval --agent oracle --out afile
 
-TA="$BIN train agent --data-dir data/benchmark --waypoints geometric --no-progress --out ta"
+TA0="$BIN train agent --data-dir data/benchmark --waypoints geometric --no-progress"
+TA="$TA0 --out ta"
 expect_error "--rounds" ta $TA --rounds 0
 expect_error "--epochs-per-round" ta $TA --epochs-per-round 0
 expect_error "--lr" ta $TA --lr 0
@@ -79,10 +80,10 @@ expect_error "--rgb-epochs" ta $TA --rgb-epochs -1
 expect_error "--threads" ta $TA --threads 0
 expect_error "--train-splits" ta $TA --train-splits train,nosuch
 expect_error "--export" ta $TA --export afile
-expect_error "--out" ta/x $TA --out afile/x
+expect_error "--out" ta $TA0 --out afile/x
 
-TW="$BIN train waypoint --generate --houses-train 1 --houses-val 1 --no-progress --out tw"
-TW="$TW --cache-dir cache"
+TW0="$BIN train waypoint --generate --houses-val 1 --no-progress --out tw"
+TW="$TW0 --houses-train 1 --cache-dir cache"
 expect_error "--epochs" tw $TW --epochs 0
 expect_error "--batch" tw $TW --batch 0
 expect_error "--lr" tw $TW --lr -1
@@ -91,9 +92,9 @@ expect_error "--yaws" tw $TW --yaws 0
 expect_error "--resolution" tw $TW --resolution 8
 expect_error "--heads" tw $TW --heads 3
 expect_error "--loss" tw $TW --loss l1
-expect_error "--houses-train" tw $TW --houses-train 0
+expect_error "--houses-train" tw $TW0 --cache-dir cache --houses-train 0
 expect_error "--export" tw $TW --export afile
-expect_error "--cache-dir" tw $TW --cache-dir afile/c
+expect_error "--cache-dir" tw $TW0 --houses-train 1 --cache-dir afile/c
 [ -e cache ] && bad "a failed train waypoint left its cache dir"
 
 exit $fail

@@ -44,13 +44,13 @@ lines() { [ -f "$1" ] && wc -l <"$1" || echo 0; }
   >/dev/null 2>gen.err || { cat gen.err; exit 1; }
 
 # --- eval
-EV="$BIN eval --agent etpnav --safe-vln full --dynamic 0.1 --json"
+EV="$BIN eval --agent etpnav --safe-vln full --dynamic 0.1 --dynamic-mode logical --json"
 $EV --threads 1 --out ref >/dev/null 2>ref.err || { cat ref.err; exit 1; }
 kill_when '[ "$(lines part/episodes.jsonl)" -ge 3 ]' $EV --threads 1 --out part
 [ -e part/metrics.json ] || [ -e part/results.json ] && bad "a killed eval looks complete"
 printf '{"episode_id": 99, "scene' >>part/episodes.jsonl  # a line torn by the kill
-$EV --threads 2 --out part --safe-vln off --resume >/dev/null 2>err.txt
-[ $? -eq 2 ] && [ "$(grep -c . err.txt)" -eq 1 ] && grep -q safe_vln err.txt &&
+$EV --threads 2 --out part --seed 9 --resume >/dev/null 2>err.txt
+[ $? -eq 2 ] && [ "$(grep -c . err.txt)" -eq 1 ] && grep -q "seed" err.txt &&
   ok "resume with another config refused: $(cat err.txt)" || bad "config change: $(cat err.txt)"
 $EV --threads 2 --out part --resume >/dev/null 2>resume.err || { bad "eval resume"; cat resume.err; }
 grep -q "already finished" resume.err || bad "eval resume did not resume"

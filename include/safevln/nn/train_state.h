@@ -20,10 +20,10 @@ struct CommittedTrainState {
 class TrainStateStore {
  public:
   // `config` is recorded with every commit and compared on Load; keys in `config_ignored`
-  // (e.g. thread counts) may differ between the runs. Creates <dir>/resume.
+  // may differ between the runs. Touches nothing until PathFor or Commit.
   TrainStateStore(std::string dir, nlohmann::json config, std::set<std::string> config_ignored);
 
-  // Where a step's file `name` goes before Commit(steps_done = step).
+  // Where a step's file `name` goes before Commit(steps_done = step); creates <dir>/resume.
   std::string PathFor(int step, const std::string& name) const;
   // Records `steps_done` (its files written at PathFor(steps_done, ...)) and `data`; then
   // removes the files of earlier steps.

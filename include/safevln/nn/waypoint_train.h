@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "safevln/nn/train_state.h"
 #include "safevln/nn/waypoint_data.h"
 #include "safevln/nn/waypoint_model.h"
 
@@ -66,8 +67,13 @@ struct WaypointTrainResult {
   double epoch_seconds = 0;  // summed over every logged epoch, across resumes
 };
 
-// Outputs in config.out_dir: last.ckpt (+ last_optim.pt, state.json) after every epoch,
-// best.ckpt, train_log.json, config.json. With resume, continues from state.json.
+// The resumable state of a run in config.out_dir (train_state.h); Load() checks that a
+// recorded run has this configuration, e.g. before any data is rendered.
+TrainStateStore WaypointTrainState(const WaypointTrainConfig& config);
+
+// Outputs in config.out_dir: last.ckpt after every epoch, best.ckpt, train_log.json,
+// config.json, and the resume state (state.json + resume/, train_state.h). With resume,
+// continues after the last committed epoch.
 WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train, const WaypointDataset& val,
                                            const WaypointTrainConfig& config,
                                            const WaypointValidator& validate = nullptr);
