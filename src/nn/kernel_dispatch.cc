@@ -1,5 +1,6 @@
 #include "safevln/nn/kernel_dispatch.h"
 
+#include <cstdio>
 #include <cstdlib>
 
 namespace safevln {
@@ -13,6 +14,11 @@ constexpr const char* kVariables[] = {"ATEN_CPU_CAPABILITY", "DNNL_MAX_CPU_ISA",
 nlohmann::json PinTrainingKernels() {
   setenv("ATEN_CPU_CAPABILITY", "avx2", /*overwrite=*/0);
   setenv("DNNL_MAX_CPU_ISA", "AVX2", /*overwrite=*/0);
+  if (!std::getenv("OPENBLAS_CORETYPE")) {
+    std::fprintf(stderr,
+                 "note: OPENBLAS_CORETYPE is unset, so OpenBLAS picks its kernels by CPU and the "
+                 "result bits depend on the machine; set OPENBLAS_CORETYPE=Haswell to pin them\n");
+  }
   return KernelDispatch();
 }
 
