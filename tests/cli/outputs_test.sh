@@ -33,11 +33,13 @@ cmp -s "$first/metrics.csv" "$first-2/metrics.csv" || bad "same configuration, d
 "$BIN" eval --agent oracle --seed 4 --max-episodes 2 --json >/dev/null 2>&1 || bad "seed 4"
 [ -f out/eval/val_unseen_oracle_seed4_max2/metrics.json ] && ok "seed and max-episodes named" ||
   bad "seed 4 default dir: $(ls out/eval)"
+# The small benchmark's vocabulary is not the learned planner's, so the teacher plans here.
 for mode in off full; do
-  "$BIN" eval --agent etpnav --safe-vln $mode --max-episodes 1 --threads 1 --json \
+  "$BIN" eval --agent etpnav --planner teacher --safe-vln $mode --max-episodes 1 --threads 1 --json \
     >/dev/null 2>"etp_$mode.err" || { bad "etpnav $mode"; cat "etp_$mode.err"; }
 done
-off=out/eval/val_unseen_etpnav_off_seed0_max1 full=out/eval/val_unseen_etpnav_full_seed0_max1
+off=out/eval/val_unseen_etpnav_off_teacher_seed0_max1
+full=out/eval/val_unseen_etpnav_full_teacher_seed0_max1
 [ -f $off/metrics.json ] && [ -f $full/metrics.json ] && ok "safe-vln off and full apart" ||
   bad "etpnav default dirs: $(ls out/eval)"
 
