@@ -67,15 +67,20 @@ nlohmann::json EpisodeRecordJson(const EpisodeResult& r) {
     obstacles.push_back(
         {{"base_center", {c.x(), c.y(), c.z()}}, {"radius", o.radius}, {"height", o.height}});
   }
-  return {{"episode_id", r.episode_id}, {"scene_id", r.scene_id},
-          {"metrics", metrics},         {"agent_stats", r.agent_stats},
-          {"obstacles", obstacles},     {"initial_geodesic_m", r.trace.initial_geodesic_m}};
+  return {{"episode_id", r.episode_id},
+          {"scene_id", r.scene_id},
+          {"instruction_text", r.instruction_text},
+          {"metrics", metrics},
+          {"agent_stats", r.agent_stats},
+          {"obstacles", obstacles},
+          {"initial_geodesic_m", r.trace.initial_geodesic_m}};
 }
 
 EpisodeResult EpisodeFromRecord(const nlohmann::json& j) {
   EpisodeResult r;
   r.episode_id = j.at("episode_id").get<int>();
   r.scene_id = j.at("scene_id").get<std::string>();
+  r.instruction_text = j.at("instruction_text").get<std::string>();
   for (const std::string& name : MetricNames()) {
     MetricRef(r.metrics, name) = NumberOrNan(j.at("metrics").at(name));
   }

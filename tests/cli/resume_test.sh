@@ -6,10 +6,11 @@
 set -u
 BIN=$1
 TMP=$(mktemp -d)
-trap 'kill -9 $pid 2>/dev/null; rm -rf "$TMP"' EXIT
+pid=0
+# Only a started child is killed: `kill -9 0` would kill this script's whole process group.
+trap '[ "$pid" -gt 0 ] && kill -9 "$pid" 2>/dev/null; rm -rf "$TMP"' EXIT
 cd "$TMP" || exit 1
 fail=0
-pid=0
 ok() { echo "ok: $*"; }
 bad() { echo "FAIL: $*"; fail=1; }
 
@@ -44,7 +45,8 @@ lines() { [ -f "$1" ] && wc -l <"$1" || echo 0; }
   >/dev/null 2>gen.err || { cat gen.err; exit 1; }
 
 # --- eval
-EV="$BIN eval --agent etpnav --safe-vln full --dynamic 0.1 --dynamic-mode logical --json"
+# The small benchmark's vocabulary is not the learned planner's, so the teacher plans here.
+EV="$BIN eval --agent etpnav --planner teacher --safe-vln full --dynamic 0.1 --dynamic-mode logical --json"
 $EV --threads 1 --out ref >/dev/null 2>ref.err || { cat ref.err; exit 1; }
 kill_when '[ "$(lines part/episodes.jsonl)" -ge 3 ]' $EV --threads 1 --out part
 [ -e part/metrics.json ] || [ -e part/results.json ] && bad "a killed eval looks complete"
