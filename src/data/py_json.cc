@@ -134,13 +134,17 @@ std::string DumpPython(const nlohmann::ordered_json& j, bool compact) {
 nlohmann::json ReadPythonJsonFile(const std::string& path) {
   const std::string bytes = ReadFileBytes(path);
   try {
-    return nlohmann::json::parse(bytes);
-  } catch (const nlohmann::json::parse_error& e) {
     try {
-      return nlohmann::json::parse(QuoteNonFiniteWords(bytes));
-    } catch (const nlohmann::json::parse_error&) {
-      ThrowInput(path, "json", "malformed JSON at byte " + std::to_string(e.byte));
+      return nlohmann::json::parse(bytes);
+    } catch (const nlohmann::json::parse_error& e) {
+      try {
+        return nlohmann::json::parse(QuoteNonFiniteWords(bytes));
+      } catch (const nlohmann::json::parse_error&) {
+        ThrowInput(path, "json", "malformed JSON at byte " + std::to_string(e.byte));
+      }
     }
+  } catch (const nlohmann::json::out_of_range&) {
+    ThrowInput(path, "json", "a number does not fit in a double");  // e.g. 1e400
   }
 }
 

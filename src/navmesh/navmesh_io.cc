@@ -1,6 +1,7 @@
 // Habitat .navmesh files: NavMeshSetHeader {magic 'MSET', version, numTiles, dtNavMeshParams},
 // [v2: habitat-sim's NavMeshSettings struct written raw], then per tile {dtTileRef (32-bit),
 // dataSize, Detour tile data}. Little-endian, as written by habitat-sim on x86/ARM.
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -70,7 +71,8 @@ void ParseHabitatSettings(const std::string& bytes, size_t offset, size_t size,
   s->region_merge_size = f[7];
   s->edge_max_len = f[8];
   s->edge_max_error = f[9];
-  s->verts_per_poly = static_cast<int>(f[10]);
+  // A float far outside int's range cannot be cast (undefined); -1 fails Validate() instead.
+  s->verts_per_poly = std::fabs(f[10]) < 1e6f ? static_cast<int>(f[10]) : -1;
   s->detail_sample_dist = f[11];
   s->detail_sample_max_error = f[12];
   const size_t bools = size == 80 ? 76 : 52;

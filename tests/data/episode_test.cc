@@ -318,3 +318,22 @@ TEST_F(BadFile, TruncatedGzipAndMalformedJsonAreInputErrors) {
 
 }  // namespace
 }  // namespace safevln
+
+namespace safevln {
+namespace {
+
+// A fuzzer-found episode file with the number 0.499999E9999999983: it must be an InputError
+// naming the file (nlohmann's out_of_range used to escape the Python-JSON reader).
+TEST(ReadEpisodes, NumberBeyondDoubleIsAnInputError) {
+  const std::string path =
+      std::string(SAFEVLN_SOURCE_DIR) + "/tests/data/regress/number_beyond_double.json";
+  try {
+    ReadEpisodes(path);
+    FAIL() << "read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path);
+  }
+}
+
+}  // namespace
+}  // namespace safevln

@@ -170,3 +170,23 @@ TEST(NavMeshIoTest, DamagedTileDataIsInputError) {
 
 }  // namespace
 }  // namespace safevln
+
+namespace safevln {
+namespace {
+
+// A fuzzer-found file whose settings block stores verts_per_poly as -3.5e25: casting it to int
+// was undefined behaviour; it must be one InputError/ConfigError, never a crash.
+TEST(NavMeshIoTest, SettingsFloatBeyondIntIsRefused) {
+  const std::string path =
+      std::string(SAFEVLN_SOURCE_DIR) + "/tests/navmesh/regress/verts_per_poly_1e25.navmesh";
+  ASSERT_TRUE(FileExists(path));
+  try {
+    NavMesh::Load(path);
+    FAIL() << "loaded";
+  } catch (const InputError&) {
+  } catch (const ConfigError&) {
+  }
+}
+
+}  // namespace
+}  // namespace safevln
