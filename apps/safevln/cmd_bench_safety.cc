@@ -7,6 +7,9 @@
 
 #include "command_registry.h"
 #include "flag_checks.h"
+#include "run_manifest.h"
+#include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
 #include "safevln/core/rng.h"
 #include "safevln/eval/safety_bench.h"
 #include "safevln/scene/house_generator.h"
@@ -68,7 +71,8 @@ void PrintTable(const SafetyBenchResult& r) {
 void AddBenchSafety(CLI::App& bench) {
   struct Opts {
     SafetyBenchConfig cfg;
-    std::string movingai_dir = "/work/shared/data/movingai";
+    // The benchmark maps of the shared data beside the source checkout (tests use the same).
+    std::string movingai_dir = SourceDir() + "/../shared/data/movingai";
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
@@ -89,14 +93,21 @@ void AddBenchSafety(CLI::App& bench) {
   c->add_option("--seed", o->cfg.seed, "House and pose seed (as `safevln bench sim`)")
       ->capture_default_str()
       ->check(IntRange(0));
-  c->add_option("--movingai-dir", o->movingai_dir,
-                "Directory with the MovingAI maps (empty: skip them)")
-      ->capture_default_str();
+  CLI::Option* movingai =
+      c->add_option("--movingai-dir", o->movingai_dir,
+                    "Directory with the MovingAI maps (default: ../shared/data/movingai beside the "
+                    "source checkout; empty: skip them)");
   c->add_flag("--json", o->json, "Print one JSON object");
-  c->callback([o] {
+  c->callback([o, movingai] {
     Rng rng(DeriveSeed(o->cfg.seed, 0));
     const Mesh house = GenerateHouse(HouseConfig(), rng);
     SafetyBenchConfig cfg = o->cfg;
+    if (!o->movingai_dir.empty() && !FileExists(o->movingai_dir)) {
+      if (movingai->count() > 0) ThrowInput(o->movingai_dir, "--movingai-dir", "not found");
+      std::fprintf(stderr, "note: %s not found: the MovingAI rows are skipped\n",
+                   o->movingai_dir.c_str());
+      o->movingai_dir.clear();
+    }
     if (!o->movingai_dir.empty()) cfg.maps = StandardMovingAiMaps(o->movingai_dir);
     const SafetyBenchResult r = RunSafetyBench(house, cfg);
     if (o->json) {

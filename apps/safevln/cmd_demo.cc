@@ -151,8 +151,8 @@ void AddDemo(CLI::App& app) {
       ->capture_default_str()
       ->check(RealRange(0.0, INFINITY));
   c->add_option("--waypoint-model", d->eval.etpnav.waypoint_model,
-                "Waypoint predictor checkpoint (default models/waypoint; the predictor shipped "
-                "before session 8 is models/waypoint_ce/waypoint.ckpt)");
+                "Waypoint predictor checkpoint (default models/waypoint; the predictor without "
+                "the hinge is models/waypoint_ce/waypoint.ckpt)");
   c->add_option("--agent-model", d->eval.etpnav.agent_model,
                 "Learned planner model directory (default models/agent)");
   c->add_option("--out", d->demo.out_dir,

@@ -216,7 +216,7 @@ void Export(const TrainAgentArgs& a, const PlannerTrainResult& r, const std::str
                  {"data", data},
                  {"git_commit", GitCommit()},
                  {"train", a.train.ToJson()},
-                 {"depth_encoder_source", depth_path},
+                 {"depth_encoder_source", RecordedPath(depth_path)},
                  {"validation",
                   {{"split", a.val_split}, {"episodes", a.val_episodes}, {"metrics", best_val}}},
                  {"train_splits", a.train_splits},

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
 
 #include "safevln/core/error.h"
 #include "safevln/core/sha256.h"
@@ -50,8 +51,21 @@ std::string CommandLine(const CLI::App* c, const std::string& prefix) {
   return s;
 }
 
+std::string SourceDir() { return SAFEVLN_SOURCE_DIR; }
+
+std::string RecordedPath(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path root = fs::weakly_canonical(SourceDir(), ec);
+  const fs::path p = fs::weakly_canonical(path, ec);
+  if (ec || root.empty()) return path;
+  const fs::path rel = p.lexically_relative(root);
+  if (rel.empty() || *rel.begin() == "..") return path;
+  return rel.string();
+}
+
 nlohmann::json FileRecord(const std::string& path) {
-  return {{"path", path}, {"sha256", FileSha256(path)}};
+  return {{"path", RecordedPath(path)}, {"sha256", FileSha256(path)}};
 }
 
 void ValidateAsFlags(const std::function<void()>& validate,

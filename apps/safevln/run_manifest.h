@@ -24,8 +24,15 @@ std::string GitCommit();
 // prefix "safevln train agent". Flags appear without their "true".
 std::string CommandLine(const CLI::App* c, const std::string& prefix);
 
-// {"path": path, "sha256": hex} of a file a run read (raw bytes; throws InputError when it
-// cannot be read).
+// The source checkout this binary was built from (manifests record paths relative to it).
+std::string SourceDir();
+
+// `path` as a manifest records it: relative to the source checkout when it lies inside it
+// (models/waypoint/waypoint.ckpt, not the build machine's absolute path), else as given.
+std::string RecordedPath(const std::string& path);
+
+// {"path": RecordedPath(path), "sha256": hex} of a file a run read (raw bytes; throws InputError
+// when it cannot be read).
 nlohmann::json FileRecord(const std::string& path);
 
 // Runs `validate` (config structs' Validate()) and turns a ConfigError into

@@ -1,29 +1,17 @@
-add_test(NAME cli_bad_input
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_test.sh $<TARGET_FILE:safevln>
-                 ${PROJECT_SOURCE_DIR}/../shared/data)
-set_tests_properties(cli_bad_input PROPERTIES LABELS fast)
-add_test(NAME cli_lidar_waypoints
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lidar_waypoints_test.sh $<TARGET_FILE:safevln>
-                 ${PROJECT_SOURCE_DIR}/../shared/data)
-set_tests_properties(cli_lidar_waypoints PROPERTIES LABELS fast)
-add_test(NAME cli_readers
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readers_test.sh $<TARGET_FILE:safevln>
-                 ${PROJECT_SOURCE_DIR}/../shared/data)
-set_tests_properties(cli_readers PROPERTIES LABELS fast)
-add_test(NAME cli_consistency
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consistency_test.sh $<TARGET_FILE:safevln>
-                 ${PROJECT_SOURCE_DIR}/../shared/data)
-set_tests_properties(cli_consistency PROPERTIES LABELS fast)
-add_test(NAME cli_flags
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/flags_test.sh $<TARGET_FILE:safevln>
-                 ${PROJECT_SOURCE_DIR}/../shared/data)
-set_tests_properties(cli_flags PROPERTIES LABELS fast)
-add_test(NAME cli_outputs
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outputs_test.sh $<TARGET_FILE:safevln>)
-set_tests_properties(cli_outputs PROPERTIES LABELS slow)
-add_test(NAME cli_resume
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:safevln>)
-set_tests_properties(cli_resume PROPERTIES LABELS slow)
-add_test(NAME cli_check_retrain
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_retrain_test.sh $<TARGET_FILE:safevln>)
-set_tests_properties(cli_check_retrain PROPERTIES LABELS fast)
+# safevln_cli_test(<script stem> <label>): tests/cli/<stem>_test.sh run as ctest cli_<stem>
+# with the safevln binary and the shared data directory as its arguments.
+function(safevln_cli_test stem label)
+  add_test(NAME cli_${stem}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/${stem}_test.sh $<TARGET_FILE:safevln>
+                   ${PROJECT_SOURCE_DIR}/../shared/data)
+  set_tests_properties(cli_${stem} PROPERTIES LABELS ${label})
+endfunction()
+
+safevln_cli_test(bad_input fast)
+safevln_cli_test(lidar_waypoints fast)
+safevln_cli_test(readers fast)
+safevln_cli_test(consistency fast)
+safevln_cli_test(flags fast)
+safevln_cli_test(outputs slow)
+safevln_cli_test(resume slow)
+safevln_cli_test(check_retrain fast)
