@@ -86,7 +86,8 @@ HeatmapPrediction GeometricHeatmapPredictor::Predict(const Panorama& panorama,
   Lidar3DConfig scan_cfg;
   scan_cfg.max_range_m = config_.max_range_m;
   scan_cfg.vertical_fov_rad = 2.0f * config_.vertical_half_fov_rad;
-  const HeadingRanges ranges = BinScanByHeading(lidar_->Scan3D(panorama.depth, scan_cfg));
+  const HeadingRanges ranges =
+      BinScanByHeading(lidar_->Scan3D(panorama.depth, scan_cfg), {}, false);
   std::vector<float> free(PolarGrid::kNumHeadings);
   for (int a = 0; a < PolarGrid::kNumHeadings; ++a) {
     // A row no beam covered carries no evidence; treat it as blocked rather than open.
@@ -108,9 +109,8 @@ int ViewFacing(float rel_heading_rad, const PanoramaConfig& rig) {
 }
 
 WaypointProposal ProposeWaypoints(HeatmapPredictor& predictor, const Panorama& panorama,
-                                  const PanoramaConfig& rig, const Vec3f& position,
-                                  float yaw_rad, const PolarGrid* mask,
-                                  const WaypointConfig& config) {
+                                  const PanoramaConfig& rig, const Vec3f& position, float yaw_rad,
+                                  const PolarGrid* mask, const WaypointConfig& config) {
   HeatmapPrediction pred = predictor.Predict(panorama, rig);
   WaypointProposal p;
   p.heatmap = pred.heatmap;

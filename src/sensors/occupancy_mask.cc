@@ -9,7 +9,7 @@
 
 namespace safevln {
 
-HeadingRanges BinScanByHeading(const LaserScan& scan, const MaskConfig& config) {
+HeadingRanges BinScanByHeading(const LaserScan& scan, const MaskConfig& config, bool with_hits) {
   HeadingRanges out;
   out.range.fill(std::numeric_limits<float>::infinity());
   out.covered.fill(false);
@@ -22,8 +22,9 @@ HeadingRanges BinScanByHeading(const LaserScan& scan, const MaskConfig& config) 
     out.covered[row] = true;
     if (kind != BeamKind::kHit) continue;
     out.range[row] = std::min(out.range[row], scan.ranges[i]);
-    out.hits.emplace_back(static_cast<float>(scan.ranges[i] * std::cos(ccw)),
-                          static_cast<float>(scan.ranges[i] * std::sin(ccw)));
+    if (with_hits)
+      out.hits.emplace_back(static_cast<float>(scan.ranges[i] * std::cos(ccw)),
+                            static_cast<float>(scan.ranges[i] * std::sin(ccw)));
   }
   return out;
 }
@@ -64,7 +65,8 @@ PolarGrid MaskFromHeadingRanges(const HeadingRanges& ranges, float clearance_m) 
 }
 
 PolarGrid OccupancyMask(const LaserScan& scan, const MaskConfig& config) {
-  return MaskFromHeadingRanges(BinScanByHeading(scan, config), config.clearance_m);
+  return MaskFromHeadingRanges(BinScanByHeading(scan, config, config.clearance_m > 0.0f),
+                               config.clearance_m);
 }
 
 PolarGrid FuseMasks(const PolarGrid& a, const PolarGrid& b, MaskNorm norm) {

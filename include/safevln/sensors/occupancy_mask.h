@@ -43,7 +43,10 @@ struct HeadingRanges {
 // Centre of heatmap cell (row a, column d) in the agent frame (x forward, y left, metres).
 Vec2f CellCentre(int heading_row, int range_column);
 
-HeadingRanges BinScanByHeading(const LaserScan& scan, const MaskConfig& config = {});
+// `with_hits` = false leaves HeadingRanges::hits empty: the paper's mask (clearance 0) runs
+// every decision step and needs only the per-row ranges.
+HeadingRanges BinScanByHeading(const LaserScan& scan, const MaskConfig& config = {},
+                               bool with_hits = true);
 PolarGrid MaskFromHeadingRanges(const HeadingRanges& ranges, float clearance_m = 0.0f);
 PolarGrid OccupancyMask(const LaserScan& scan, const MaskConfig& config = {});
 
