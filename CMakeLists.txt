@@ -41,6 +41,11 @@ endif()
 if(SAFEVLN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer)
+  # Sanitizer trees carry debug line tables, and ccache would then key every object on the
+  # build directory: clones elsewhere (CI) could not share the cache.
+  if(CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_NOHASHDIR=1 ${CCACHE_PROGRAM})
+  endif()
   add_link_options(-fsanitize=address,undefined)
 endif()
 
