@@ -83,8 +83,21 @@ void ResolveWaypoints(const EtpNavArgs& e, ResolvedAgentChoice* out) {
                                    "; the geometric waypoint source ran instead";
 }
 
-void CheckVocabFitsPlanner(const ResolvedAgentChoice& c, int num_vocab,
-                           const std::string& episodes_path) {
+std::string CheckVocabFitsPlanner(const ResolvedAgentChoice& c, const Vocab& episodes_vocab,
+                                  const std::string& episodes_path) {
+  if (c.planner_dir.empty()) return "";
+  if (c.planner_vocab) {
+    const std::string diff = VocabDifference(episodes_vocab, *c.planner_vocab);
+    if (!diff.empty()) {
+      ThrowInput(episodes_path, "instruction_vocab",
+                 "not the vocabulary the learned planner in " + c.planner_dir +
+                     " was trained on: " + diff + " (" + kVocabFile +
+                     "); the token ids would name other words (evaluate it on episodes with its "
+                     "training vocab, or use --planner teacher)");
+    }
+    return "words";
+  }
+  const int num_vocab = episodes_vocab.num_vocab;
   for (int planner_vocab : c.planner_vocab_sizes) {
     if (planner_vocab == num_vocab) continue;
     ThrowInput(episodes_path, "instruction_vocab",
@@ -93,6 +106,9 @@ void CheckVocabFitsPlanner(const ResolvedAgentChoice& c, int num_vocab,
                    " words: the token ids would name other words (evaluate it on episodes "
                    "with its training vocab, or use --planner teacher)");
   }
+  std::fprintf(stderr, "note: instruction vocab checked by size only (%s has no %s)\n",
+               c.planner_dir.c_str(), kVocabFile);
+  return std::string("size only: ") + c.planner_dir + " has no " + kVocabFile;
 }
 
 void AnnounceFallbacks(const ResolvedAgentChoice& c) {

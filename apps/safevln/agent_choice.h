@@ -6,8 +6,11 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "safevln/data/vocab.h"
 
 namespace safevln::cli {
 
@@ -18,10 +21,12 @@ struct ResolvedAgentChoice {
   std::string planner_fallback_reason;  // why `auto` chose the teacher; "" when it did not
   std::string waypoints;                // learned | geometric
   std::string waypoints_fallback_reason;
-  // Learned planner: its directory and the vocab size of each planner (the ensemble's members
-  // after the first), which the episodes' instruction_vocab must match.
+  // Learned planner: its directory, the vocab size of each planner (the ensemble's members
+  // after the first) and, when the directory records it (vocab.json), the training vocabulary
+  // itself, which the episodes' instruction_vocab must match.
   std::string planner_dir;
   std::vector<int> planner_vocab_sizes;
+  std::optional<Vocab> planner_vocab;
   // {planner_resolved, waypoints_resolved[, *_fallback_reason]}; {} for baseline agents.
   nlohmann::json ToJson() const;
 };
@@ -36,10 +41,12 @@ void ResolvePlanner(const EtpNavArgs& e, ResolvedAgentChoice* out);
 // loader.
 void ResolveWaypoints(const EtpNavArgs& e, ResolvedAgentChoice* out);
 // Throws InputError(episodes_path, "instruction_vocab") when `c` is a learned planner that was
-// trained on a vocab of another size than the episodes' `num_vocab` words: the file's token ids
-// would name other words (ids past the planner's vocab all read as <unk>).
-void CheckVocabFitsPlanner(const ResolvedAgentChoice& c, int num_vocab,
-                           const std::string& episodes_path);
+// trained on another vocabulary than the episodes' (compared word by word when the model
+// directory records its vocab, else by size): the file's token ids would name other words.
+// Returns how it checked ("words", or "size only: <why>", announced on stderr), "" when `c` has
+// no learned planner.
+std::string CheckVocabFitsPlanner(const ResolvedAgentChoice& c, const Vocab& episodes_vocab,
+                                  const std::string& episodes_path);
 // One stderr line per fallback of `c`.
 void AnnounceFallbacks(const ResolvedAgentChoice& c);
 

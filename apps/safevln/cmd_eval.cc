@@ -134,7 +134,7 @@ LoadedEpisodes LoadEvalEpisodes(const EvalArgs& a) {
     if (gt_path.empty() && FileExists(auto_gt)) gt_path = auto_gt;
   }
   out.file = ReadEpisodes(out.source);
-  CheckVocabFitsPlanner(a.resolved, out.file.vocab.num_vocab, out.source);
+  out.vocab_check = CheckVocabFitsPlanner(a.resolved, out.file.vocab, out.source);
   if (!gt_path.empty()) {
     out.gt = ReadGroundTruth(gt_path);
     CheckGroundTruthMatches(out.file, out.source, *out.gt, gt_path);
@@ -250,6 +250,7 @@ AgentFactory AgentByName(EvalArgs& a) {
     for (const auto& p : models.planners()) {
       a.resolved.planner_vocab_sizes.push_back(p->config().vocab_size);
     }
+    a.resolved.planner_vocab = models.vocab;
     ConfigureSimForLearnedAgent(models, &a.run.sim);
     return [config, models, waypoints]() -> std::unique_ptr<NavigationAgent> {
       return MakeLearnedEtpNavAgent(config, models, waypoints);
@@ -354,6 +355,7 @@ nlohmann::json EvalRunConfig(const EvalArgs& a, const LoadedEpisodes& eps) {
   if (FileExists(waypoint_model)) m["waypoint_model_sha256"] = FileSha256(waypoint_model);
   m["waypoint_logit_scale_override"] = e.waypoint_logit_scale;
   m.update(a.resolved.ToJson());  // what --planner / --waypoints auto chose, and why
+  if (!eps.vocab_check.empty()) m["planner_vocab_check"] = eps.vocab_check;
   return m;
 }
 

@@ -179,6 +179,11 @@ void Export(const TrainAgentArgs& a, const PlannerTrainResult& r, const std::str
   WriteFileAtomic(d + "/" + kPlannerFile, ReadFileBytes(r.best_path));
   WriteFileAtomic(d + "/" + kRgbEncoderFile, ReadFileBytes(rgb_path));
   WriteFileAtomic(d + "/" + kDepthEncoderFile, ReadFileBytes(depth_path));
+  // The words the planner's token ids stand for, so that eval can refuse episodes that
+  // number them differently.
+  const std::string train_file =
+      BenchmarkSplitFile(a.data_dir, SplitList(a.train_splits).front(), ".json.gz");
+  WriteEpisodes(d + "/" + kVocabFile, EpisodeFile{{}, ReadEpisodes(train_file).vocab});
   nlohmann::json best_val;
   for (const auto& e : r.log) {
     if (e.value("best", false)) best_val = e.value("val", nlohmann::json());
@@ -223,8 +228,8 @@ void Export(const TrainAgentArgs& a, const PlannerTrainResult& r, const std::str
                  {"waypoints", a.waypoints},
                  {"train_seconds", seconds},
                  {"log", r.log}});
-  std::printf("exported %s/{%s,%s,%s,manifest.json}\n", d.c_str(), kPlannerFile, kRgbEncoderFile,
-              kDepthEncoderFile);
+  std::printf("exported %s/{%s,%s,%s,%s,manifest.json}\n", d.c_str(), kPlannerFile, kRgbEncoderFile,
+              kDepthEncoderFile, kVocabFile);
 }
 
 void CheckInputFile(const std::string& path, const char* flag) {

@@ -60,6 +60,8 @@ struct LoadedEpisodes {
   SceneResolver scenes;
   std::string source;
   std::string gt_source;  // "" when no ground-truth file is used
+  // How the episodes' vocab was checked against the learned planner's ("" without one).
+  std::string vocab_check;
 };
 // Resolves --split/--data-dir or --episodes/--scenes-dir; throws InputError for missing files.
 LoadedEpisodes LoadEvalEpisodes(const EvalArgs& a);

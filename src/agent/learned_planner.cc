@@ -11,6 +11,7 @@
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/data/episode.h"
 
 namespace safevln {
 
@@ -70,6 +71,7 @@ LearnedAgentModels LoadLearnedAgentModels(const std::string& dir) {
         LoadMatchingPlanner(dir + "/" + EnsemblePlannerFile(k), m.view_feature_dim()));
   }
   if (FileExists(dir + "/manifest.json")) m.manifest = ReadJsonFile(dir + "/manifest.json");
+  if (FileExists(dir + "/" + kVocabFile)) m.vocab = ReadEpisodes(dir + "/" + kVocabFile).vocab;
   return m;
 }
 

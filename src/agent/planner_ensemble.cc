@@ -7,6 +7,7 @@
 #include "safevln/agent/learned_planner.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/data/episode.h"
 
 namespace safevln {
 namespace {
@@ -27,6 +28,25 @@ void RequireSameBytes(const std::string& reference, const std::string& candidate
   }
 }
 
+// The members' common training vocabulary: their vocab.json files must agree; an ensemble gets
+// one only when every member has one (a member without it may have read other words).
+std::optional<Vocab> CommonVocab(const std::vector<std::string>& dirs,
+                                 const std::vector<std::optional<Vocab>>& vocabs) {
+  for (size_t i = 1; i < vocabs.size(); ++i) {
+    if (!vocabs[i] || !vocabs.front()) continue;
+    const std::string diff = VocabDifference(*vocabs[i], *vocabs.front());
+    if (!diff.empty()) {
+      ThrowInput(dirs[i] + "/" + kVocabFile, "instruction_vocab",
+                 "ensemble members must share their training vocabulary: " + diff + " (" +
+                     dirs.front() + "/" + kVocabFile + ")");
+    }
+  }
+  for (const auto& v : vocabs) {
+    if (!v) return std::nullopt;
+  }
+  return vocabs.front();
+}
+
 }  // namespace
 
 int WritePlannerEnsemble(const std::vector<std::string>& member_dirs, const std::string& out_dir,
@@ -34,6 +54,7 @@ int WritePlannerEnsemble(const std::vector<std::string>& member_dirs, const std:
   if (member_dirs.empty()) ThrowInput(out_dir, "members", "at least one member directory");
   std::vector<std::string> planners;
   nlohmann::json members = nlohmann::json::array();
+  std::vector<std::optional<Vocab>> vocabs;
   for (const std::string& dir : member_dirs) {
     const LearnedAgentModels m = LoadLearnedAgentModels(dir);  // validates every file
     for (const char* f : {kRgbEncoderFile, kDepthEncoderFile}) {
@@ -41,7 +62,9 @@ int WritePlannerEnsemble(const std::vector<std::string>& member_dirs, const std:
     }
     for (const std::string& p : PlannerFiles(dir)) planners.push_back(p);
     members.push_back({{"dir", dir}, {"manifest", m.manifest}});
+    vocabs.push_back(m.vocab);
   }
+  const std::optional<Vocab> vocab = CommonVocab(member_dirs, vocabs);
   // Read everything first: out_dir may be one of the members.
   std::vector<std::string> planner_bytes;
   for (const std::string& p : planners) planner_bytes.push_back(ReadFileBytes(p));
@@ -59,6 +82,8 @@ int WritePlannerEnsemble(const std::vector<std::string>& member_dirs, const std:
   }
   WriteFileAtomic(out_dir + "/" + kRgbEncoderFile, rgb);
   WriteFileAtomic(out_dir + "/" + kDepthEncoderFile, depth);
+  std::remove((out_dir + "/" + kVocabFile).c_str());
+  if (vocab) WriteEpisodes(out_dir + "/" + kVocabFile, EpisodeFile{{}, *vocab});
   manifest["members"] = members;
   manifest["planners"] = count;
   WriteJsonFile(out_dir + "/manifest.json", manifest);

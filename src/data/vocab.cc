@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <map>
 
+#include "safevln/core/printable.h"
+
 namespace safevln {
 
 Vocab Vocab::FromWordList(std::vector<std::string> words) {
@@ -31,6 +33,24 @@ int Vocab::WordToIndex(const std::string& word) const {
 bool Vocab::operator==(const Vocab& o) const {
   return word_list == o.word_list && word2idx == o.word2idx && num_vocab == o.num_vocab &&
          unk_index == o.unk_index && pad_index == o.pad_index;
+}
+
+std::string VocabDifference(const Vocab& a, const Vocab& b) {
+  const size_t n = std::min(a.word_list.size(), b.word_list.size());
+  for (size_t i = 0; i < n; ++i) {
+    if (a.word_list[i] != b.word_list[i]) {
+      return "word " + std::to_string(i) + " is \"" + PrintableExcerpt(a.word_list[i]) +
+             "\" here but \"" + PrintableExcerpt(b.word_list[i]) + "\" in the other";
+    }
+  }
+  if (a.word_list.size() != b.word_list.size()) {
+    return std::to_string(a.word_list.size()) + " words here but " +
+           std::to_string(b.word_list.size()) + " in the other";
+  }
+  if (a.unk_index != b.unk_index || a.pad_index != b.pad_index) {
+    return "the same words, but other <unk>/<pad> indices";
+  }
+  return "";
 }
 
 std::vector<int> TokenizeAndIndex(const Vocab& vocab, const std::string& text) {

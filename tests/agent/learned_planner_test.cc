@@ -12,6 +12,7 @@
 #include "safevln/agent/planner_training.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/data/episode.h"
 #include "safevln/navmesh/navmesh.h"
 #include "safevln/scene/loader.h"
 
@@ -214,6 +215,44 @@ TEST(PlannerEnsemble, WritesLoadsAndRejectsMembersWithOtherEncoders) {
   }
   EXPECT_FALSE(FileExists(bad + "/manifest.json"));
   EXPECT_THROW(WritePlannerEnsemble({root + "/missing"}, bad, {}), InputError);
+}
+
+// The members' training vocabulary travels with the ensemble; members that read other words
+// cannot form one, and a member that never recorded its vocabulary leaves the ensemble without.
+TEST(PlannerEnsemble, CarriesTheMembersVocabularyAndRefusesAnother) {
+  const std::string root = ::testing::TempDir() + "/planner_ensemble_vocab";
+  const LearnedAgentModels a = SmallModels(1);
+  const Vocab words = Vocab::FromWordList({"<pad>", "<unk>", "go", "left", "stop"});
+  Vocab swapped = Vocab::FromWordList({"<pad>", "<unk>", "left", "go", "stop"});
+  const auto save = [&a](const std::string& dir, const Vocab* vocab) {
+    MakeDirs(dir);
+    a.planner->Save(dir + "/" + kPlannerFile);
+    a.rgb->Save(dir + "/" + kRgbEncoderFile);
+    a.depth->Save(dir + "/" + kDepthEncoderFile);
+    if (vocab) WriteEpisodes(dir + "/" + kVocabFile, EpisodeFile{{}, *vocab});
+  };
+  save(root + "/a", &words);
+  save(root + "/b", &words);
+  save(root + "/swapped", &swapped);
+  save(root + "/none", nullptr);
+
+  WritePlannerEnsemble({root + "/a", root + "/b"}, root + "/ens", {});
+  const LearnedAgentModels e = LoadLearnedAgentModels(root + "/ens");
+  ASSERT_TRUE(e.vocab.has_value());
+  EXPECT_EQ(*e.vocab, words);
+  EXPECT_EQ(VocabDifference(*e.vocab, words), "");
+
+  try {
+    WritePlannerEnsemble({root + "/a", root + "/swapped"}, root + "/bad", {});
+    FAIL() << "members with other vocabularies were accepted";
+  } catch (const InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("word 2 is"), std::string::npos) << err.what();
+  }
+  EXPECT_FALSE(FileExists(root + "/bad/manifest.json"));
+
+  WritePlannerEnsemble({root + "/a", root + "/none"}, root + "/ens", {});
+  EXPECT_FALSE(FileExists(root + "/ens/" + kVocabFile));
+  EXPECT_FALSE(LoadLearnedAgentModels(root + "/ens").vocab.has_value());
 }
 
 class RolloutTest : public ::testing::Test {

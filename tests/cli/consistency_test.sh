@@ -4,6 +4,7 @@
 set -u
 BIN=$1
 DATA=$2
+REPO=$(cd "$(dirname "$0")/../.." && pwd)
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 fail=0
@@ -85,11 +86,34 @@ expect 2 "val_unseen_gt.json.gz: episode 1" \
   "$BIN" eval --split tiny --data-dir bench --gt "$DATA/r2r-ce/val_unseen_gt.json.gz" --out g
 [ -e g ] && { echo "FAIL: a refused eval wrote g/"; fail=1; }
 
-# 4. The learned planner reads a 100-word vocab; the tiny split has its own, smaller one.
-expect 2 "tiny.json.gz: instruction_vocab: 68 words, but the learned planner" \
+# 4. The learned planner reads the 100 words of its vocab.json; the tiny split has its own,
+# smaller vocab, and a vocab of the same size with two words swapped numbers them otherwise.
+expect 2 "tiny.json.gz: instruction_vocab: not the vocabulary the learned planner" \
   "$BIN" eval --agent etpnav --split tiny --data-dir bench --out v
 expect_ok "$BIN" eval --agent etpnav --planner teacher --split tiny --data-dir bench \
   --max-episodes 1 --out v
+gunzip -c "$EPS" > tiny.json
+$PY - "$REPO/models/agent/vocab.json" <<'PYEOF'
+import json, sys
+d = json.load(open("tiny.json"))
+v = json.load(open(sys.argv[1]))["instruction_vocab"]
+w = v["word_list"]
+w[5], w[6] = w[6], w[5]
+v["word2idx_dict"] = v["stoi"] = {x: i for i, x in enumerate(w)}
+v["itos"] = w
+d["instruction_vocab"] = v
+json.dump(d, open("swapped.json", "w"))
+PYEOF
+expect 2 "swapped.json: instruction_vocab: not the vocabulary the learned planner in" \
+  "$BIN" eval --agent etpnav --episodes swapped.json --scenes-dir bench --out v2
+grep -q 'word 5 is' "$TMP/err" || { echo "FAIL: the message does not name word 5"; fail=1; }
+# A model directory without vocab.json: checked by size, said on stderr and in the run config.
+mkdir -p novocab && cp "$REPO"/models/agent/*.ckpt novocab/
+expect_ok "$BIN" eval --agent etpnav --agent-model novocab --episodes swapped.json \
+  --scenes-dir bench --max-episodes 1 --out v3
+grep -q "checked by size only" "$TMP/err" || { echo "FAIL: size-only check not announced"; fail=1; }
+grep -q '"planner_vocab_check": "size only' v3/run_config.json ||
+  { echo "FAIL: size-only check not recorded"; fail=1; }
 
 # 5. Impossible episodes: data check reports them (exit 1), eval refuses them (exit 2).
 gunzip -c "$EPS" > eps.json

@@ -119,6 +119,18 @@ TEST(Vocab, FromWordListPrependsUnkLikeVocabDict) {
   EXPECT_EQ(v.WordToIndex("zebra"), 0);
 }
 
+TEST(Vocab, DifferenceNamesTheFirstWordOrTheSizes) {
+  const Vocab a = Vocab::FromWordList({"<pad>", "<unk>", "go", "left"});
+  EXPECT_EQ(VocabDifference(a, a), "");
+  EXPECT_EQ(VocabDifference(a, Vocab::FromWordList({"<pad>", "<unk>", "go", "right"})),
+            "word 3 is \"left\" here but \"right\" in the other");
+  EXPECT_EQ(VocabDifference(a, Vocab::FromWordList({"<pad>", "<unk>", "go"})),
+            "4 words here but 3 in the other");
+  Vocab other_pad = a;
+  other_pad.pad_index = -1;
+  EXPECT_NE(VocabDifference(a, other_pad), "");
+}
+
 TEST(Vocab, RealVocabHasVlnCeSpecialIndices) {
   const Vocab& v = ValUnseen().vocab;
   EXPECT_EQ(v.num_vocab, 2504);

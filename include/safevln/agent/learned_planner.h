@@ -15,12 +15,14 @@
 
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "safevln/agent/etpnav_agent.h"
 #include "safevln/agent/planner.h"
 #include "safevln/agent/waypoint_source.h"
+#include "safevln/data/vocab.h"
 #include "safevln/nn/planner_model.h"
 #include "safevln/nn/rgb_encoder.h"
 #include "safevln/nn/waypoint_model.h"
@@ -34,6 +36,9 @@ struct LearnedAgentModels {
   std::shared_ptr<const RgbEncoder> rgb;
   std::shared_ptr<const WaypointPredictor> depth;
   nlohmann::json manifest;  // {} when not loaded from a directory
+  // The instruction vocabulary the planners were trained on (vocab.json); empty when the
+  // directory has none (models exported before it was recorded).
+  std::optional<Vocab> vocab;
   // Size of one view feature: depth embedding + RGB features.
   int view_feature_dim() const;
   // planner followed by the ensemble members.
@@ -43,6 +48,8 @@ struct LearnedAgentModels {
 constexpr const char* kPlannerFile = "planner.ckpt";
 constexpr const char* kRgbEncoderFile = "rgb_encoder.ckpt";
 constexpr const char* kDepthEncoderFile = "depth_encoder.ckpt";
+// The training vocabulary: an R2R-CE episode file with no episodes, only its instruction_vocab.
+constexpr const char* kVocabFile = "vocab.json";
 // File of ensemble member k >= 2: planner_<k>.ckpt.
 std::string EnsemblePlannerFile(int k);
 

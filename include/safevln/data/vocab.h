@@ -30,6 +30,10 @@ struct Vocab {
   bool operator!=(const Vocab& o) const { return !(*this == o); }
 };
 
+// "" when `a` and `b` are the same vocabulary; else where they first differ, e.g. "word 17 is
+// \"lamp\" here but \"chair\" in the other" or "100 words here but 2504 in the other".
+std::string VocabDifference(const Vocab& a, const Vocab& b);
+
 // VLN-CE's fixed instruction length: instruction_tokens are right-padded with PAD (0) to it.
 constexpr int kInstructionLength = 200;
 
