@@ -14,3 +14,4 @@ target_link_libraries(safevln_nn
   PUBLIC safevln_core safevln_scene safevln_render safevln_navmesh safevln_sensors safevln_data
   PRIVATE ${TORCH_LIBRARIES})
 target_link_options(safevln_nn INTERFACE "LINKER:--as-needed")
+target_link_options(safevln_nn PRIVATE "LINKER:--exclude-libs,ALL")
