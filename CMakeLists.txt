@@ -62,6 +62,18 @@ function(safevln_module name)
   target_link_libraries(safevln_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
 endfunction()
 
+# safevln_needs_torch_backend(<target> <deps>...): a target linking nn (or agent/eval, which
+# use it) may run a network, so building it builds libsafevln_nn_torch.so, which safevln_nn
+# loads at run time (no link dependency carries that).
+function(safevln_needs_torch_backend target)
+  foreach(dep ${ARGN})
+    if(dep MATCHES "^safevln_(nn|agent|eval)$" AND TARGET safevln_nn_torch)
+      add_dependencies(${target} safevln_nn_torch)
+      return()
+    endif()
+  endforeach()
+endfunction()
+
 if(SAFEVLN_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
@@ -72,6 +84,7 @@ if(SAFEVLN_BUILD_TESTS)
     add_executable(${name} ${T_SOURCES})
     target_compile_options(${name} PRIVATE ${SAFEVLN_WARNINGS})
     target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
+    safevln_needs_torch_backend(${name} ${T_DEPS})
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
     target_compile_definitions(${name} PRIVATE
       SAFEVLN_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"

@@ -9,6 +9,9 @@ foreach(src ${BENCH_SOURCES})
   target_compile_definitions(${name} PRIVATE
     SAFEVLN_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
   target_link_libraries(${name} PRIVATE benchmark::benchmark benchmark::benchmark_main)
+  if(TARGET safevln_nn_torch)
+    add_dependencies(${name} safevln_nn_torch)  # loaded at run time by safevln_nn
+  endif()
   foreach(m ${SAFEVLN_MODULES})
     if(TARGET safevln_${m})
       target_link_libraries(${name} PRIVATE safevln_${m})

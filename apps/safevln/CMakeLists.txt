@@ -12,3 +12,19 @@ set_target_properties(safevln PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINA
 # The manifests' git_commit is the commit of this checkout, wherever the binary is run from.
 set_property(SOURCE run_manifest.cc APPEND PROPERTY COMPILE_DEFINITIONS
              SAFEVLN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The CLI never links LibTorch: safevln_nn loads libsafevln_nn_torch.so when a command first
+# creates or loads a model, so build it with the CLI.
+if(TARGET safevln_nn_torch)
+  add_dependencies(safevln safevln_nn_torch)
+endif()
+
+# Installed layout: bin/safevln, lib/libsafevln_nn.so, lib/libsafevln_nn_torch.so (found beside
+# libsafevln_nn.so at run time).
+set_target_properties(safevln PROPERTIES INSTALL_RPATH "$ORIGIN/../lib")
+install(TARGETS safevln RUNTIME DESTINATION bin)
+if(TARGET safevln_nn)
+  install(TARGETS safevln_nn LIBRARY DESTINATION lib)
+endif()
+if(TARGET safevln_nn_torch)
+  install(TARGETS safevln_nn_torch LIBRARY DESTINATION lib)
+endif()

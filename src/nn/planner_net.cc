@@ -1,4 +1,5 @@
-// The planner network (text encoder x graph transformer) and its checkpoints.
+// The planner network (text encoder x graph transformer) and its checkpoints (the torch half
+// of PlannerModel, planner_model.cc).
 #include "planner_net.h"
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "torch_backend_impl.h"
 
 namespace safevln {
 namespace {
@@ -19,66 +21,7 @@ constexpr char kCkptMagic[8] = {'S', 'V', 'P', 'L', 'C', 'K', 'P', 'T'};
 constexpr uint32_t kCkptVersion = 1;
 constexpr int kUnk = 1;
 
-int GetInt(const nlohmann::json& j, const char* key, const std::string& file) {
-  if (!j.contains(key) || !j[key].is_number_integer()) ThrowInput(file, key, "expected integer");
-  return j[key].get<int>();
-}
-
 }  // namespace
-
-void PlannerModelConfig::Validate() const {
-  if (vocab_size < 2) throw ConfigError("planner.vocab_size", ">= 2");
-  if (max_tokens < 1) throw ConfigError("planner.max_tokens", ">= 1");
-  if (embedding_dim < 1) throw ConfigError("planner.embedding_dim", ">= 1");
-  if (feature_offset < 0 || feature_count < 0 || input_dim() < 1 ||
-      feature_offset + input_dim() > embedding_dim) {
-    throw ConfigError("planner.feature_offset", "slice must lie inside the embedding");
-  }
-  if (!(input_dropout >= 0 && input_dropout < 1)) {
-    throw ConfigError("planner.input_dropout", "[0, 1)");
-  }
-  if (num_heads < 1 || d_model % num_heads != 0) {
-    throw ConfigError("planner.num_heads", "must divide d_model");
-  }
-  if (text_layers < 1) throw ConfigError("planner.text_layers", ">= 1");
-  if (graph_layers < 1) throw ConfigError("planner.graph_layers", ">= 1");
-  if (ff_dim < 1) throw ConfigError("planner.ff_dim", ">= 1");
-  if (max_step_id < 1) throw ConfigError("planner.max_step_id", ">= 1");
-  if (!(dropout >= 0 && dropout < 1)) throw ConfigError("planner.dropout", "[0, 1)");
-}
-
-nlohmann::json PlannerModelConfig::ToJson() const {
-  return {{"vocab_size", vocab_size},         {"max_tokens", max_tokens},
-          {"embedding_dim", embedding_dim},   {"d_model", d_model},
-          {"num_heads", num_heads},           {"text_layers", text_layers},
-          {"graph_layers", graph_layers},     {"ff_dim", ff_dim},
-          {"max_step_id", max_step_id},       {"dropout", dropout},
-          {"feature_offset", feature_offset}, {"feature_count", feature_count},
-          {"input_dropout", input_dropout}};
-}
-
-PlannerModelConfig PlannerModelConfig::FromJson(const nlohmann::json& j, const std::string& file) {
-  PlannerModelConfig c;
-  c.vocab_size = GetInt(j, "vocab_size", file);
-  c.max_tokens = GetInt(j, "max_tokens", file);
-  c.embedding_dim = GetInt(j, "embedding_dim", file);
-  c.d_model = GetInt(j, "d_model", file);
-  c.num_heads = GetInt(j, "num_heads", file);
-  c.text_layers = GetInt(j, "text_layers", file);
-  c.graph_layers = GetInt(j, "graph_layers", file);
-  c.ff_dim = GetInt(j, "ff_dim", file);
-  c.max_step_id = GetInt(j, "max_step_id", file);
-  c.dropout = j.value("dropout", 0.0f);
-  c.feature_offset = j.value("feature_offset", 0);
-  c.feature_count = j.value("feature_count", 0);
-  c.input_dropout = j.value("input_dropout", 0.0f);
-  try {
-    c.Validate();
-  } catch (const ConfigError& e) {
-    ThrowInput(file, "config", e.what());
-  }
-  return c;
-}
 
 AttentionImpl::AttentionImpl(int d_model, int h) : heads(h) {
   wq = register_module("wq", nn::Linear(d_model, d_model));
@@ -257,40 +200,35 @@ torch::Tensor PlannerLossTensor(const torch::Tensor& logits, const PlannerBatch&
   return -(c.lambda1 * term(b.best) + c.lambda2 * term(b.second));
 }
 
-PlannerModel::PlannerModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-PlannerModel::PlannerModel(PlannerModel&&) noexcept = default;
-PlannerModel& PlannerModel::operator=(PlannerModel&&) noexcept = default;
-PlannerModel::~PlannerModel() = default;
-
-PlannerModel PlannerModel::Create(const PlannerModelConfig& config, uint64_t seed) {
-  config.Validate();
+std::unique_ptr<PlannerModel::Impl> TorchBackendImpl::CreatePlannerModel(
+    const PlannerModelConfig& config, uint64_t seed) const {
   torch::manual_seed(seed);
-  auto impl = std::make_unique<Impl>();
+  auto impl = std::make_unique<TorchPlannerModel>();
   impl->config = config;
   impl->net = PlannerNet(config);
   impl->net->eval();
-  return PlannerModel(std::move(impl));
+  return impl;
 }
 
-void PlannerModel::Save(const std::string& path, const nlohmann::json& meta) const {
-  nn_internal::SaveCheckpoint(path, kCkptMagic, kCkptVersion, impl_->config.ToJson(), meta,
-                              *impl_->net);
+void TorchPlannerModel::Save(const std::string& path, const nlohmann::json& meta) const {
+  nn_internal::SaveCheckpoint(path, kCkptMagic, kCkptVersion, config.ToJson(), meta, *net);
 }
 
-PlannerModel PlannerModel::Load(const std::string& path) {
+std::unique_ptr<PlannerModel::Impl> TorchBackendImpl::LoadPlannerModel(
+    const std::string& path) const {
   const std::string bytes = ReadFileBytes(path);
   const nn_internal::CheckpointContents ckpt = nn_internal::ParseCheckpoint(
       path, bytes, kCkptMagic, kCkptVersion, "not a safevln planner checkpoint");
-  auto impl = std::make_unique<Impl>();
+  auto impl = std::make_unique<TorchPlannerModel>();
   impl->config = PlannerModelConfig::FromJson(ckpt.config, path);
   impl->meta = ckpt.meta;
   impl->net = PlannerNet(impl->config);
   nn_internal::LoadWeights(path, ckpt.weights, *impl->net);
   impl->net->eval();
-  return PlannerModel(std::move(impl));
+  return impl;
 }
 
-EncodedInstruction PlannerModel::EncodeInstruction(const std::vector<int>& tokens) const {
+EncodedInstruction TorchPlannerModel::EncodeInstruction(const std::vector<int>& tokens) const {
   c10::InferenceMode guard;
   PlannerSample s;
   s.tokens = tokens;
@@ -299,9 +237,9 @@ EncodedInstruction PlannerModel::EncodeInstruction(const std::vector<int>& token
   s.step_ids = {0};
   s.selectable = {1};
   s.pair_distances = {0.0f};
-  const PlannerBatch b = MakePlannerBatch({&s}, impl_->config);
+  const PlannerBatch b = MakePlannerBatch({&s}, config);
   auto enc = std::make_shared<EncodedInstruction::Impl>();
-  enc->text = impl_->net->EncodeText(b.tokens, b.text_valid);
+  enc->text = net->EncodeText(b.tokens, b.text_valid);
   enc->valid = b.text_valid;
   return EncodedInstruction(std::move(enc));
 }
@@ -314,36 +252,30 @@ std::vector<float> Row(const torch::Tensor& logits, int64_t i, int n) {
 }
 }  // namespace
 
-std::vector<float> PlannerModel::Score(const PlannerSample& sample,
-                                       const EncodedInstruction& text) const {
+std::vector<float> TorchPlannerModel::Score(const PlannerSample& sample,
+                                            const EncodedInstruction& text) const {
   c10::InferenceMode guard;
-  const PlannerBatch b = MakePlannerBatch({&sample}, impl_->config, false);
-  const auto logits = impl_->net->ScoreNodes(b, text.impl().text, text.impl().valid);
+  const PlannerBatch b = MakePlannerBatch({&sample}, config, false);
+  const auto logits = net->ScoreNodes(b, text.impl().text, text.impl().valid);
   return Row(logits, 0, sample.num_nodes());
 }
 
-std::vector<float> PlannerModel::Score(const PlannerSample& sample) const {
-  return ScoreBatch({&sample}).front();
-}
-
-std::vector<std::vector<float>> PlannerModel::ScoreBatch(
+std::vector<std::vector<float>> TorchPlannerModel::ScoreBatch(
     const std::vector<const PlannerSample*>& samples) const {
   c10::InferenceMode guard;
   std::vector<std::vector<float>> out;
   if (samples.empty()) return out;
-  const PlannerBatch b = MakePlannerBatch(samples, impl_->config);
-  const auto logits = impl_->net->forward(b);
+  const PlannerBatch b = MakePlannerBatch(samples, config);
+  const auto logits = net->forward(b);
   for (size_t i = 0; i < samples.size(); ++i) {
     out.push_back(Row(logits, static_cast<int64_t>(i), samples[i]->num_nodes()));
   }
   return out;
 }
 
-const PlannerModelConfig& PlannerModel::config() const { return impl_->config; }
-const nlohmann::json& PlannerModel::meta() const { return impl_->meta; }
-int64_t PlannerModel::NumParameters() const {
+int64_t TorchPlannerModel::NumParameters() const {
   int64_t n = 0;
-  for (const auto& p : impl_->net->parameters()) n += p.numel();
+  for (const auto& p : net->parameters()) n += p.numel();
   return n;
 }
 

@@ -7,6 +7,7 @@
 
 #include "safevln/nn/planner_model.h"
 #include "safevln/nn/planner_train.h"
+#include "torch_backend.h"
 
 namespace safevln {
 
@@ -73,11 +74,22 @@ struct PlannerNetImpl : torch::nn::Module {
 };
 TORCH_MODULE(PlannerNet);
 
-struct PlannerModel::Impl {
-  PlannerModelConfig config;
-  nlohmann::json meta;
+struct TorchPlannerModel final : PlannerModel::Impl {
   mutable PlannerNet net{nullptr};
+
+  void Save(const std::string& path, const nlohmann::json& meta) const override;
+  EncodedInstruction EncodeInstruction(const std::vector<int>& tokens) const override;
+  std::vector<float> Score(const PlannerSample& sample,
+                           const EncodedInstruction& text) const override;
+  std::vector<std::vector<float>> ScoreBatch(
+      const std::vector<const PlannerSample*>& samples) const override;
+  int64_t NumParameters() const override;
 };
+
+// The torch half of a planner (every PlannerModel is one).
+inline TorchPlannerModel& TorchImpl(PlannerModel& model) {
+  return static_cast<TorchPlannerModel&>(model.impl());
+}
 
 struct EncodedInstruction::Impl {
   torch::Tensor text;   // [1, L, D]

@@ -1,4 +1,5 @@
-// Imitation-learning updates of the planner on stored samples.
+// Imitation-learning updates of the planner on stored samples (the torch half of
+// PlannerTrainer, planner_trainer.cc).
 #include "safevln/nn/planner_train.h"
 
 #include <algorithm>
@@ -11,60 +12,23 @@
 #include "safevln/core/file_io.h"
 #include "safevln/core/progress.h"
 #include "safevln/core/rng.h"
+#include "torch_backend_impl.h"
 
 namespace safevln {
 
-void PlannerLossConfig::Validate() const {
-  if (!(lambda1 >= 0 && std::isfinite(lambda1))) throw ConfigError("loss.lambda1", ">= 0");
-  if (!(lambda2 >= 0 && std::isfinite(lambda2))) throw ConfigError("loss.lambda2", ">= 0");
-  if (lambda1 + lambda2 <= 0) throw ConfigError("loss.lambda1", "lambda1 + lambda2 > 0");
-}
+namespace {
 
-void PlannerOptimConfig::Validate() const {
-  loss.Validate();
-  if (batch_size < 1) throw ConfigError("train.batch_size", ">= 1");
-  if (!(lr > 0)) throw ConfigError("train.lr", "> 0");
-  if (!(weight_decay >= 0)) throw ConfigError("train.weight_decay", ">= 0");
-}
-
-double PlannerLoss(const std::vector<float>& logits, const PlannerSample& s,
-                   const PlannerLossConfig& c) {
-  SAFEVLN_CHECK(static_cast<int>(logits.size()) == s.num_nodes());
-  double mx = -1e300;
-  for (int i = 0; i < s.num_nodes(); ++i) {
-    if (s.selectable[i]) mx = std::max(mx, static_cast<double>(logits[i]));
-  }
-  double z = 0;
-  for (int i = 0; i < s.num_nodes(); ++i) {
-    if (s.selectable[i]) z += std::exp(logits[i] - mx);
-  }
-  auto logp = [&](int i) { return logits[i] - mx - std::log(z); };
-  double loss = 0;
-  if (s.best >= 0 && s.selectable[s.best]) loss -= c.lambda1 * logp(s.best);
-  if (s.second >= 0 && s.selectable[s.second]) loss -= c.lambda2 * logp(s.second);
-  return loss;
-}
-
-struct PlannerTrainer::Impl {
+struct TorchPlannerTrainer final : PlannerTrainer::Impl {
   PlannerModel* model = nullptr;
   PlannerOptimConfig config;
   std::unique_ptr<torch::optim::AdamW> opt;
+
+  PlannerEpochStats TrainEpoch(const std::vector<PlannerSample>& samples, uint64_t seed,
+                               bool progress) override;
+  PlannerEpochStats Evaluate(const std::vector<PlannerSample>& samples) const override;
+  void SaveState(const std::string& path) const override;
+  void LoadState(const std::string& path) override;
 };
-
-PlannerTrainer::PlannerTrainer(PlannerModel* model, const PlannerOptimConfig& config)
-    : impl_(std::make_unique<Impl>()) {
-  SAFEVLN_CHECK(model != nullptr);
-  config.Validate();
-  impl_->model = model;
-  impl_->config = config;
-  impl_->opt = std::make_unique<torch::optim::AdamW>(
-      model->impl().net->parameters(),
-      torch::optim::AdamWOptions(config.lr).weight_decay(config.weight_decay));
-}
-
-PlannerTrainer::~PlannerTrainer() = default;
-
-namespace {
 
 std::vector<const PlannerSample*> Labelled(const std::vector<PlannerSample>& samples) {
   std::vector<const PlannerSample*> out;
@@ -105,18 +69,29 @@ int64_t Correct(const torch::Tensor& logits, const PlannerBatch& b) {
 
 }  // namespace
 
-PlannerEpochStats PlannerTrainer::TrainEpoch(const std::vector<PlannerSample>& samples,
-                                             uint64_t seed, bool progress) {
-  auto& net = impl_->model->impl().net;
-  const auto& mc = impl_->model->config();
+std::unique_ptr<PlannerTrainer::Impl> TorchBackendImpl::CreatePlannerTrainer(
+    PlannerModel* model, const PlannerOptimConfig& config) const {
+  auto impl = std::make_unique<TorchPlannerTrainer>();
+  impl->model = model;
+  impl->config = config;
+  impl->opt = std::make_unique<torch::optim::AdamW>(
+      TorchImpl(*model).net->parameters(),
+      torch::optim::AdamWOptions(config.lr).weight_decay(config.weight_decay));
+  return impl;
+}
+
+PlannerEpochStats TorchPlannerTrainer::TrainEpoch(const std::vector<PlannerSample>& samples,
+                                                  uint64_t seed, bool progress) {
+  auto& net = TorchImpl(*model).net;
+  const auto& mc = model->config();
   const std::vector<const PlannerSample*> order =
-      BucketedOrder(Labelled(samples), impl_->config.batch_size, seed);
+      BucketedOrder(Labelled(samples), config.batch_size, seed);
   torch::manual_seed(DeriveSeed(seed, 7));
   net->train();
   PlannerEpochStats st;
   double loss_sum = 0;
   int64_t correct = 0;
-  const size_t bs = static_cast<size_t>(impl_->config.batch_size);
+  const size_t bs = static_cast<size_t>(config.batch_size);
   ProgressBar bar("planner epoch", order.size(), progress);
   for (size_t k = 0; k < order.size(); k += bs) {
     const std::vector<const PlannerSample*> batch(
@@ -124,14 +99,14 @@ PlannerEpochStats PlannerTrainer::TrainEpoch(const std::vector<PlannerSample>& s
         order.begin() + static_cast<long>(std::min(order.size(), k + bs)));
     const PlannerBatch b = MakePlannerBatch(batch, mc);
     const auto logits = net->forward(b);
-    const auto per = PlannerLossTensor(logits, b, impl_->config.loss);
+    const auto per = PlannerLossTensor(logits, b, config.loss);
     const auto loss = per.mean();
-    impl_->opt->zero_grad();
+    opt->zero_grad();
     loss.backward();
-    if (impl_->config.grad_clip > 0) {
-      torch::nn::utils::clip_grad_norm_(net->parameters(), impl_->config.grad_clip);
+    if (config.grad_clip > 0) {
+      torch::nn::utils::clip_grad_norm_(net->parameters(), config.grad_clip);
     }
-    impl_->opt->step();
+    opt->step();
     loss_sum += per.sum().item<double>();
     correct += Correct(logits.detach(), b);
     st.samples += static_cast<int>(batch.size());
@@ -146,9 +121,9 @@ PlannerEpochStats PlannerTrainer::TrainEpoch(const std::vector<PlannerSample>& s
   return st;
 }
 
-PlannerEpochStats PlannerTrainer::Evaluate(const std::vector<PlannerSample>& samples) const {
+PlannerEpochStats TorchPlannerTrainer::Evaluate(const std::vector<PlannerSample>& samples) const {
   c10::InferenceMode guard;
-  auto& net = impl_->model->impl().net;
+  auto& net = TorchImpl(*model).net;
   const std::vector<const PlannerSample*> all = Labelled(samples);
   PlannerEpochStats st;
   double loss_sum = 0;
@@ -158,9 +133,9 @@ PlannerEpochStats PlannerTrainer::Evaluate(const std::vector<PlannerSample>& sam
     const std::vector<const PlannerSample*> batch(
         all.begin() + static_cast<long>(k),
         all.begin() + static_cast<long>(std::min(all.size(), k + bs)));
-    const PlannerBatch b = MakePlannerBatch(batch, impl_->model->config());
+    const PlannerBatch b = MakePlannerBatch(batch, model->config());
     const auto logits = net->forward(b);
-    loss_sum += PlannerLossTensor(logits, b, impl_->config.loss).sum().item<double>();
+    loss_sum += PlannerLossTensor(logits, b, config.loss).sum().item<double>();
     correct += Correct(logits, b);
     st.samples += static_cast<int>(batch.size());
   }
@@ -169,20 +144,20 @@ PlannerEpochStats PlannerTrainer::Evaluate(const std::vector<PlannerSample>& sam
   return st;
 }
 
-void PlannerTrainer::SaveState(const std::string& path) const {
+void TorchPlannerTrainer::SaveState(const std::string& path) const {
   torch::serialize::OutputArchive archive;
-  impl_->opt->save(archive);
+  opt->save(archive);
   std::ostringstream blob;
   archive.save_to(blob);
   WriteFileAtomic(path, blob.str());
 }
 
-void PlannerTrainer::LoadState(const std::string& path) {
+void TorchPlannerTrainer::LoadState(const std::string& path) {
   try {
     torch::serialize::InputArchive archive;
     std::istringstream in(ReadFileBytes(path));
     archive.load_from(in);
-    impl_->opt->load(archive);
+    opt->load(archive);
   } catch (const c10::Error& e) {
     ThrowInput(path, "optimizer", std::string("cannot load: ") + e.what_without_backtrace());
   }

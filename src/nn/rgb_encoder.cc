@@ -1,4 +1,5 @@
-// The RGB view encoder: network, checkpoints, TorchScript loading and label pretraining.
+// The RGB view encoder: network, checkpoints, TorchScript loading and label pretraining (the
+// torch half of RgbEncoder, rgb_model.cc).
 #include "safevln/nn/rgb_encoder.h"
 
 #include <torch/script.h>
@@ -15,6 +16,7 @@
 #include "safevln/core/file_io.h"
 #include "safevln/core/progress.h"
 #include "safevln/core/rng.h"
+#include "torch_backend_impl.h"
 
 namespace safevln {
 namespace {
@@ -64,12 +66,6 @@ struct RgbNetImpl : nn::Module {
 };
 TORCH_MODULE(RgbNet);
 
-int GetInt(const nlohmann::json& j, const char* key, const std::string& file) {
-  if (!j.contains(key) || !j[key].is_number_integer()) ThrowInput(file, key, "expected integer");
-  return j[key].get<int>();
-}
-
-// 3-channel views -> float [N, 3, R, R] in [0, 1] (nearest-sampled).
 torch::Tensor ViewsToTensor(const std::vector<ImageU8>& views, int r) {
   auto t = torch::empty({static_cast<int64_t>(views.size()), 3, r, r});
   float* out = t.data_ptr<float>();
@@ -98,12 +94,7 @@ std::vector<std::vector<float>> Rows(torch::Tensor t) {
   return out;
 }
 
-}  // namespace
-
-struct RgbEncoder::Impl {
-  RgbEncoderConfig config;
-  nlohmann::json meta;
-  int feature_dim = 0;
+struct TorchRgbEncoder final : RgbEncoder::Impl {
   mutable RgbNet net{nullptr};
   mutable std::optional<torch::jit::Module> script;
   torch::Tensor Forward(const torch::Tensor& x) const {
@@ -113,90 +104,55 @@ struct RgbEncoder::Impl {
     }
     return net->Features(x);
   }
+
+  bool is_torchscript() const override { return script.has_value(); }
+  void Save(const std::string& path, const nlohmann::json& meta) const override;
+  std::vector<std::vector<float>> Encode(const std::vector<ImageU8>& views) const override;
+  std::vector<RgbLabelPrediction> PredictLabels(const std::vector<ImageU8>& views) const override;
 };
 
-void RgbEncoderConfig::Validate() const {
-  if (input_resolution < 8 || input_resolution > 512) {
-    throw ConfigError("rgb.input_resolution", "8..512");
-  }
-  if (channels.empty()) throw ConfigError("rgb.channels", "non-empty");
-  for (int c : channels) {
-    if (c < 1) throw ConfigError("rgb.channels", "positive");
-  }
-  if (embedding_dim < 1) throw ConfigError("rgb.embedding_dim", ">= 1");
+// The torch half of an encoder (every RgbEncoder is one).
+const TorchRgbEncoder& TorchImpl(const RgbEncoder& encoder) {
+  return static_cast<const TorchRgbEncoder&>(encoder.impl());
 }
 
-nlohmann::json RgbEncoderConfig::ToJson() const {
-  return {{"input_resolution", input_resolution},
-          {"channels", channels},
-          {"embedding_dim", embedding_dim},
-          {"object_classes", object_classes},
-          {"room_types", room_types},
-          {"view_room_head", view_room_head}};
-}
+}  // namespace
 
-RgbEncoderConfig RgbEncoderConfig::FromJson(const nlohmann::json& j, const std::string& file) {
-  RgbEncoderConfig c;
-  c.input_resolution = GetInt(j, "input_resolution", file);
-  c.embedding_dim = GetInt(j, "embedding_dim", file);
-  for (const char* key : {"channels", "object_classes", "room_types"}) {
-    if (!j.contains(key) || !j[key].is_array()) ThrowInput(file, key, "expected an array");
-  }
-  try {
-    c.channels = j["channels"].get<std::vector<int>>();
-    c.object_classes = j["object_classes"].get<std::vector<std::string>>();
-    c.room_types = j["room_types"].get<std::vector<std::string>>();
-    c.view_room_head = j.value("view_room_head", false);
-    c.Validate();
-  } catch (const nlohmann::json::exception& e) {
-    ThrowInput(file, "config", e.what());
-  } catch (const ConfigError& e) {
-    ThrowInput(file, "config", e.what());
-  }
-  return c;
-}
-
-RgbEncoder::RgbEncoder(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-RgbEncoder::RgbEncoder(RgbEncoder&&) noexcept = default;
-RgbEncoder& RgbEncoder::operator=(RgbEncoder&&) noexcept = default;
-RgbEncoder::~RgbEncoder() = default;
-
-RgbEncoder RgbEncoder::Create(const RgbEncoderConfig& config, uint64_t seed) {
-  config.Validate();
+std::unique_ptr<RgbEncoder::Impl> TorchBackendImpl::CreateRgbEncoder(const RgbEncoderConfig& config,
+                                                                     uint64_t seed) const {
   torch::manual_seed(seed);
-  auto impl = std::make_unique<Impl>();
+  auto impl = std::make_unique<TorchRgbEncoder>();
   impl->config = config;
   impl->feature_dim = config.feature_dim();
   impl->net = RgbNet(config);
   impl->net->eval();
-  return RgbEncoder(std::move(impl));
+  return impl;
 }
 
-void RgbEncoder::Save(const std::string& path, const nlohmann::json& meta) const {
-  SAFEVLN_CHECK(!impl_->script);
-  nn_internal::SaveCheckpoint(path, kCkptMagic, kCkptVersion, impl_->config.ToJson(), meta,
-                              *impl_->net);
+void TorchRgbEncoder::Save(const std::string& path, const nlohmann::json& meta) const {
+  SAFEVLN_CHECK(!script);
+  nn_internal::SaveCheckpoint(path, kCkptMagic, kCkptVersion, config.ToJson(), meta, *net);
 }
 
 namespace {
 
-RgbEncoder::Impl LoadScript(const std::string& path, const std::string& bytes) {
-  RgbEncoder::Impl impl;
+std::unique_ptr<TorchRgbEncoder> LoadScript(const std::string& path, const std::string& bytes) {
+  auto impl = std::make_unique<TorchRgbEncoder>();
   try {
     std::istringstream in(bytes);
-    impl.script = torch::jit::load(in);
-    impl.script->eval();
-    if (impl.script->hasattr("input_resolution")) {
-      impl.config.input_resolution =
-          static_cast<int>(impl.script->attr("input_resolution").toInt());
+    impl->script = torch::jit::load(in);
+    impl->script->eval();
+    if (impl->script->hasattr("input_resolution")) {
+      impl->config.input_resolution =
+          static_cast<int>(impl->script->attr("input_resolution").toInt());
     }
     c10::InferenceMode guard;
-    const int r = impl.config.input_resolution;
-    const auto out = impl.Forward(torch::zeros({1, 3, r, r}));
+    const int r = impl->config.input_resolution;
+    const auto out = impl->Forward(torch::zeros({1, 3, r, r}));
     if (out.dim() != 2 || out.size(0) != 1) {
       ThrowInput(path, "forward", "expected features [N, F] for input [N, 3, R, R]");
     }
-    impl.feature_dim = static_cast<int>(out.size(1));
+    impl->feature_dim = static_cast<int>(out.size(1));
   } catch (const c10::Error& e) {
     ThrowInput(path, "torchscript", std::string("cannot load: ") + e.what_without_backtrace());
   }
@@ -205,51 +161,38 @@ RgbEncoder::Impl LoadScript(const std::string& path, const std::string& bytes) {
 
 }  // namespace
 
-RgbEncoder RgbEncoder::Load(const std::string& path) {
+std::unique_ptr<RgbEncoder::Impl> TorchBackendImpl::LoadRgbEncoder(const std::string& path) const {
   const std::string bytes = ReadFileBytes(path);
-  if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] == 'K') {
-    return RgbEncoder(std::make_unique<Impl>(LoadScript(path, bytes)));
-  }
+  if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] == 'K') return LoadScript(path, bytes);
   const nn_internal::CheckpointContents ckpt = nn_internal::ParseCheckpoint(
       path, bytes, kCkptMagic, kCkptVersion,
       "neither a safevln RGB encoder checkpoint nor a TorchScript zip");
-  auto impl = std::make_unique<Impl>();
+  auto impl = std::make_unique<TorchRgbEncoder>();
   impl->config = RgbEncoderConfig::FromJson(ckpt.config, path);
   impl->feature_dim = impl->config.feature_dim();
   impl->meta = ckpt.meta;
   impl->net = RgbNet(impl->config);
   nn_internal::LoadWeights(path, ckpt.weights, *impl->net);
   impl->net->eval();
-  return RgbEncoder(std::move(impl));
+  return impl;
 }
 
-std::vector<std::vector<float>> RgbEncoder::Encode(const std::vector<ImageU8>& views) const {
+std::vector<std::vector<float>> TorchRgbEncoder::Encode(const std::vector<ImageU8>& views) const {
   if (views.empty()) return {};
   c10::InferenceMode guard;
-  return Rows(impl_->Forward(ViewsToTensor(views, input_resolution())));
+  return Rows(Forward(ViewsToTensor(views, config.input_resolution)));
 }
 
-std::vector<RgbLabelPrediction> RgbEncoder::PredictLabels(const std::vector<ImageU8>& views) const {
-  SAFEVLN_CHECK(!impl_->script);
+std::vector<RgbLabelPrediction> TorchRgbEncoder::PredictLabels(
+    const std::vector<ImageU8>& views) const {
+  SAFEVLN_CHECK(!script);
   c10::InferenceMode guard;
-  const auto e = impl_->net->Embed(ViewsToTensor(views, input_resolution()));
-  const auto obj = Rows(torch::sigmoid(impl_->net->objects->forward(e)));
-  const auto room = Rows(torch::softmax(impl_->net->rooms->forward(e), 1));
+  const auto e = net->Embed(ViewsToTensor(views, config.input_resolution));
+  const auto obj = Rows(torch::sigmoid(net->objects->forward(e)));
+  const auto room = Rows(torch::softmax(net->rooms->forward(e), 1));
   std::vector<RgbLabelPrediction> out(views.size());
   for (size_t i = 0; i < views.size(); ++i) out[i] = {obj[i], room[i]};
   return out;
-}
-
-int RgbEncoder::input_resolution() const { return impl_->config.input_resolution; }
-int RgbEncoder::feature_dim() const { return impl_->feature_dim; }
-bool RgbEncoder::is_torchscript() const { return impl_->script.has_value(); }
-const RgbEncoderConfig& RgbEncoder::config() const { return impl_->config; }
-const nlohmann::json& RgbEncoder::meta() const { return impl_->meta; }
-
-void RgbTrainConfig::Validate() const {
-  if (epochs < 0) throw ConfigError("rgb_train.epochs", ">= 0");
-  if (batch_size < 1) throw ConfigError("rgb_train.batch_size", ">= 1");
-  if (!(lr > 0)) throw ConfigError("rgb_train.lr", "> 0");
 }
 
 namespace {
@@ -301,12 +244,13 @@ torch::Tensor LabelLoss(RgbNet& net, const torch::Tensor& x, const torch::Tensor
 
 }  // namespace
 
-nlohmann::json EvaluateRgbEncoder(const RgbEncoder& enc, const std::vector<RgbLabelSample>& s) {
+nlohmann::json TorchBackendImpl::EvaluateRgbEncoder(const RgbEncoder& enc,
+                                                    const std::vector<RgbLabelSample>& s) const {
   SAFEVLN_CHECK(!enc.is_torchscript());
   if (s.empty()) return {{"object_f1", 0.0}, {"object_accuracy", 0.0}, {"room_accuracy", 0.0}};
   c10::InferenceMode guard;
   const LabelTensors t = MakeLabelTensors(s, enc.config());
-  auto& net = enc.impl().net;
+  auto& net = TorchImpl(enc).net;
   double tp = 0, fp = 0, fn = 0, correct_obj = 0, cells = 0, room_ok = 0, room_n = 0;
   double view_ok = 0, view_n = 0;
   for (int64_t k = 0; k < t.rgb.size(0); k += 256) {
@@ -337,12 +281,13 @@ nlohmann::json EvaluateRgbEncoder(const RgbEncoder& enc, const std::vector<RgbLa
           {"view_room_accuracy", view_ok / std::max(1.0, view_n)}};
 }
 
-nlohmann::json TrainRgbEncoder(RgbEncoder* encoder, const std::vector<RgbLabelSample>& train,
-                               const std::vector<RgbLabelSample>& val,
-                               const RgbTrainConfig& config) {
+nlohmann::json TorchBackendImpl::TrainRgbEncoder(RgbEncoder* encoder,
+                                                 const std::vector<RgbLabelSample>& train,
+                                                 const std::vector<RgbLabelSample>& val,
+                                                 const RgbTrainConfig& config) const {
   SAFEVLN_CHECK(encoder && !encoder->is_torchscript());
   config.Validate();
-  auto& net = encoder->impl().net;
+  auto& net = TorchImpl(*encoder).net;
   const LabelTensors t = MakeLabelTensors(train, encoder->config());
   torch::manual_seed(config.seed);
   torch::optim::AdamW opt(net->parameters(),

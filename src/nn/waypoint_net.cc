@@ -1,10 +1,9 @@
-// The waypoint predictor network, checkpoints and TorchScript loading.
+// The waypoint predictor network, checkpoints and TorchScript loading (the torch half of
+// WaypointPredictor, waypoint_model.cc).
 #include "waypoint_net.h"
 
-#include <unistd.h>
-
+#include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <sstream>
@@ -13,6 +12,7 @@
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "torch_backend_impl.h"
 
 namespace safevln {
 namespace {
@@ -21,81 +21,7 @@ namespace nn = torch::nn;
 constexpr char kCkptMagic[8] = {'S', 'V', 'W', 'P', 'C', 'K', 'P', 'T'};
 constexpr uint32_t kCkptVersion = 1;
 
-int GetInt(const nlohmann::json& j, const char* key, const std::string& file) {
-  if (!j.contains(key) || !j[key].is_number_integer()) ThrowInput(file, key, "expected integer");
-  return j[key].get<int>();
-}
-
 }  // namespace
-
-void WaypointModelConfig::Validate() const {
-  if (input_resolution < 16 || input_resolution > 512) {
-    throw ConfigError("model.input_resolution", "16..512");
-  }
-  if (encoder_channels.empty()) throw ConfigError("model.encoder_channels", "non-empty");
-  for (int c : encoder_channels) {
-    if (c < 1) throw ConfigError("model.encoder_channels", "positive");
-  }
-  if ((input_resolution >> encoder_channels.size()) < 1) {
-    throw ConfigError("model.encoder_channels", "too many stride-2 layers for the resolution");
-  }
-  if (embedding_dim < 1) throw ConfigError("model.embedding_dim", ">= 1");
-  if (num_heads < 1 || d_model % num_heads != 0) {
-    throw ConfigError("model.num_heads", "must divide d_model");
-  }
-  if (num_layers < 1) throw ConfigError("model.num_layers", ">= 1");
-  if (ff_dim < 1) throw ConfigError("model.ff_dim", ">= 1");
-  if (neighbour_radius < 0 || neighbour_radius > 6) {
-    throw ConfigError("model.neighbour_radius", "0..6");
-  }
-  if (!(dropout >= 0 && dropout < 1)) throw ConfigError("model.dropout", "[0, 1)");
-  if (!(logit_scale > 0 && std::isfinite(logit_scale))) {
-    throw ConfigError("model.logit_scale", "finite and > 0");
-  }
-}
-
-nlohmann::json WaypointModelConfig::ToJson() const {
-  return {{"input_resolution", input_resolution},
-          {"encoder_channels", encoder_channels},
-          {"embedding_dim", embedding_dim},
-          {"d_model", d_model},
-          {"num_layers", num_layers},
-          {"num_heads", num_heads},
-          {"ff_dim", ff_dim},
-          {"neighbour_radius", neighbour_radius},
-          {"dropout", dropout},
-          {"logit_scale", logit_scale}};
-}
-
-WaypointModelConfig WaypointModelConfig::FromJson(const nlohmann::json& j,
-                                                  const std::string& file) {
-  WaypointModelConfig c;
-  c.input_resolution = GetInt(j, "input_resolution", file);
-  if (!j.contains("encoder_channels") || !j["encoder_channels"].is_array()) {
-    ThrowInput(file, "encoder_channels", "expected an array of integers");
-  }
-  c.encoder_channels = j["encoder_channels"].get<std::vector<int>>();
-  c.embedding_dim = GetInt(j, "embedding_dim", file);
-  c.d_model = GetInt(j, "d_model", file);
-  c.num_layers = GetInt(j, "num_layers", file);
-  c.num_heads = GetInt(j, "num_heads", file);
-  c.ff_dim = GetInt(j, "ff_dim", file);
-  c.neighbour_radius = GetInt(j, "neighbour_radius", file);
-  c.dropout = j.value("dropout", 0.0f);
-  if (j.contains("logit_scale")) {
-    const double s = j["logit_scale"].is_number() ? j["logit_scale"].get<double>() : -1.0;
-    if (!(s > 0 && s <= std::numeric_limits<float>::max())) {
-      ThrowInput(file, "logit_scale", "expected a finite number > 0");
-    }
-    c.logit_scale = static_cast<float>(s);
-  }
-  try {
-    c.Validate();
-  } catch (const ConfigError& e) {
-    ThrowInput(file, "model", e.what());
-  }
-  return c;
-}
 
 DepthEncoderImpl::DepthEncoderImpl(const WaypointModelConfig& c) {
   convs = register_module("convs", nn::Sequential());
@@ -161,7 +87,7 @@ torch::Tensor WaypointNetImpl::Predict(const torch::Tensor& embeddings) {
   return torch::roll(raw, {-5}, {1});
 }
 
-torch::Tensor WaypointPredictor::Impl::Forward(const torch::Tensor& depth) const {
+torch::Tensor TorchWaypointPredictor::Forward(const torch::Tensor& depth) const {
   if (script) {
     std::vector<torch::jit::IValue> in{depth};
     return Scaled(script->forward(in).toTensor());
@@ -169,7 +95,7 @@ torch::Tensor WaypointPredictor::Impl::Forward(const torch::Tensor& depth) const
   return Scaled(net->forward(depth));
 }
 
-torch::Tensor WaypointPredictor::Impl::Scaled(const torch::Tensor& raw_logits) const {
+torch::Tensor TorchWaypointPredictor::Scaled(const torch::Tensor& raw_logits) const {
   return raw_logits * config.logit_scale;
 }
 
@@ -203,30 +129,25 @@ PolarGrid LogitsToGrid(const torch::Tensor& logits) {
   return g;
 }
 
-WaypointPredictor::WaypointPredictor(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-WaypointPredictor::WaypointPredictor(WaypointPredictor&&) noexcept = default;
-WaypointPredictor& WaypointPredictor::operator=(WaypointPredictor&&) noexcept = default;
-WaypointPredictor::~WaypointPredictor() = default;
-
-WaypointPredictor WaypointPredictor::Create(const WaypointModelConfig& config, uint64_t seed) {
-  config.Validate();
+std::unique_ptr<WaypointPredictor::Impl> TorchBackendImpl::CreateWaypointPredictor(
+    const WaypointModelConfig& config, uint64_t seed) const {
   torch::manual_seed(seed);
-  auto impl = std::make_unique<Impl>();
+  auto impl = std::make_unique<TorchWaypointPredictor>();
   impl->config = config;
   impl->net = WaypointNet(config);
   impl->net->eval();
-  return WaypointPredictor(std::move(impl));
+  return impl;
 }
 
-void WaypointPredictor::Save(const std::string& path, const nlohmann::json& meta) const {
-  SAFEVLN_CHECK(!impl_->script);
-  nn_internal::SaveCheckpoint(path, kCkptMagic, kCkptVersion, impl_->config.ToJson(), meta,
-                              *impl_->net);
+void TorchWaypointPredictor::Save(const std::string& path, const nlohmann::json& meta) const {
+  SAFEVLN_CHECK(!script);
+  nn_internal::SaveCheckpoint(path, kCkptMagic, kCkptVersion, config.ToJson(), meta, *net);
 }
 
-WaypointPredictor WaypointPredictor::Load(const std::string& path) {
+std::unique_ptr<WaypointPredictor::Impl> TorchBackendImpl::LoadWaypointPredictor(
+    const std::string& path) const {
   const std::string bytes = ReadFileBytes(path);
-  auto impl = std::make_unique<Impl>();
+  auto impl = std::make_unique<TorchWaypointPredictor>();
   if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] == 'K') {
     try {
       std::istringstream in(bytes);
@@ -239,7 +160,7 @@ WaypointPredictor WaypointPredictor::Load(const std::string& path) {
       impl->config.input_resolution =
           static_cast<int>(impl->script->attr("input_resolution").toInt());
     }
-    return WaypointPredictor(std::move(impl));
+    return impl;
   }
   const nn_internal::CheckpointContents ckpt =
       nn_internal::ParseCheckpoint(path, bytes, kCkptMagic, kCkptVersion,
@@ -249,12 +170,12 @@ WaypointPredictor WaypointPredictor::Load(const std::string& path) {
   impl->net = WaypointNet(impl->config);
   nn_internal::LoadWeights(path, ckpt.weights, *impl->net);
   impl->net->eval();
-  return WaypointPredictor(std::move(impl));
+  return impl;
 }
 
-PolarGrid WaypointPredictor::PredictLogits(const std::vector<ImageF>& depth_views) const {
+PolarGrid TorchWaypointPredictor::PredictLogits(const std::vector<ImageF>& depth_views) const {
   c10::InferenceMode guard;
-  const auto logits = impl_->Forward(DepthViewsToTensor(depth_views, input_resolution()));
+  const auto logits = Forward(DepthViewsToTensor(depth_views, config.input_resolution));
   return LogitsToGrid(logits[0]);
 }
 
@@ -270,85 +191,51 @@ std::vector<std::vector<float>> EmbeddingRows(torch::Tensor emb) {
 }
 }  // namespace
 
-PolarGrid WaypointPredictor::Predict(const std::vector<ImageF>& depth_views,
-                                     std::vector<std::vector<float>>* embeddings) const {
+PolarGrid TorchWaypointPredictor::Predict(const std::vector<ImageF>& depth_views,
+                                          std::vector<std::vector<float>>* embeddings) const {
   c10::InferenceMode guard;
-  const auto depth = DepthViewsToTensor(depth_views, input_resolution());
+  const auto depth = DepthViewsToTensor(depth_views, config.input_resolution);
   torch::Tensor logits;
-  if (impl_->script) {
-    logits = impl_->Forward(depth);
+  if (script) {
+    logits = Forward(depth);
     if (embeddings) *embeddings = EncodeDepth(depth_views);
   } else {
-    const auto emb = impl_->net->Embed(depth);
-    logits = impl_->Scaled(impl_->net->Predict(emb));
+    const auto emb = net->Embed(depth);
+    logits = Scaled(net->Predict(emb));
     if (embeddings) *embeddings = EmbeddingRows(emb[0]);
   }
   return LogitsToGrid(torch::softmax(logits[0].flatten(), 0));
 }
 
-std::vector<PolarGrid> WaypointPredictor::PredictLogitsBatch(
+std::vector<PolarGrid> TorchWaypointPredictor::PredictLogitsBatch(
     const std::vector<std::vector<ImageF>>& panoramas) const {
   c10::InferenceMode guard;
   std::vector<torch::Tensor> parts;
-  for (const auto& p : panoramas) parts.push_back(DepthViewsToTensor(p, input_resolution()));
+  for (const auto& p : panoramas) parts.push_back(DepthViewsToTensor(p, config.input_resolution));
   std::vector<PolarGrid> out;
   if (parts.empty()) return out;
-  const auto logits = impl_->Forward(torch::cat(parts, 0));
+  const auto logits = Forward(torch::cat(parts, 0));
   for (int64_t i = 0; i < logits.size(0); ++i) out.push_back(LogitsToGrid(logits[i]));
   return out;
 }
 
-std::vector<std::vector<float>> WaypointPredictor::EncodeDepth(
+std::vector<std::vector<float>> TorchWaypointPredictor::EncodeDepth(
     const std::vector<ImageF>& depth_views) const {
   c10::InferenceMode guard;
-  const auto depth = DepthViewsToTensor(depth_views, input_resolution());
+  const auto depth = DepthViewsToTensor(depth_views, config.input_resolution);
   torch::Tensor emb;
-  if (impl_->script) {
-    if (!impl_->script->find_method("encode")) return {};
+  if (script) {
+    if (!script->find_method("encode")) return {};
     std::vector<torch::jit::IValue> in{depth};
-    emb = impl_->script->get_method("encode")(in).toTensor();
+    emb = script->get_method("encode")(in).toTensor();
   } else {
-    emb = impl_->net->Embed(depth);
+    emb = net->Embed(depth);
   }
   return EmbeddingRows(emb[0]);
 }
 
-int WaypointPredictor::input_resolution() const { return impl_->config.input_resolution; }
-int WaypointPredictor::embedding_dim() const {
-  return impl_->script ? 0 : impl_->config.embedding_dim;
-}
-bool WaypointPredictor::is_torchscript() const { return impl_->script.has_value(); }
-const WaypointModelConfig& WaypointPredictor::config() const { return impl_->config; }
-const nlohmann::json& WaypointPredictor::meta() const { return impl_->meta; }
-
-void WaypointPredictor::set_logit_scale(float scale) {
-  if (!(scale > 0 && std::isfinite(scale))) {
-    throw ConfigError("model.logit_scale", "finite and > 0");
-  }
-  impl_->config.logit_scale = scale;
-}
-
-void SetTorchThreads(int threads) { torch::set_num_threads(std::max(1, threads)); }
-
-std::string DefaultWaypointModelPath() {
-  const std::string rel = "waypoint/waypoint.ckpt";
-  std::vector<std::string> candidates;
-  if (const char* env = std::getenv("SAFEVLN_MODELS"); env && *env) {
-    candidates.push_back(std::string(env) + "/" + rel);
-  }
-  char buf[4096];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
-  if (n > 0) {
-    std::string exe(buf, static_cast<size_t>(n));
-    const std::string dir = exe.substr(0, exe.find_last_of('/'));
-    candidates.push_back(dir + "/../../models/" + rel);
-    candidates.push_back(dir + "/../models/" + rel);
-  }
-  candidates.push_back("models/" + rel);
-  for (const auto& c : candidates) {
-    if (FileExists(c)) return c;
-  }
-  return candidates.front();
+void TorchBackendImpl::SetThreads(int threads) const {
+  torch::set_num_threads(std::max(1, threads));
 }
 
 }  // namespace safevln

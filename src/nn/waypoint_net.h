@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "safevln/nn/waypoint_model.h"
+#include "torch_backend.h"
 
 namespace safevln {
 
@@ -40,14 +41,30 @@ struct WaypointNetImpl : torch::nn::Module {
 };
 TORCH_MODULE(WaypointNet);
 
-struct WaypointPredictor::Impl {
-  WaypointModelConfig config;
-  nlohmann::json meta;
+struct TorchWaypointPredictor final : WaypointPredictor::Impl {
   mutable WaypointNet net{nullptr};                         // our network, or
   mutable std::optional<torch::jit::Module> script;         // a TorchScript module
   torch::Tensor Forward(const torch::Tensor& depth) const;  // logits, times config.logit_scale
   torch::Tensor Scaled(const torch::Tensor& raw_logits) const;
+
+  bool is_torchscript() const override { return script.has_value(); }
+  void Save(const std::string& path, const nlohmann::json& meta) const override;
+  PolarGrid Predict(const std::vector<ImageF>& depth_views,
+                    std::vector<std::vector<float>>* embeddings) const override;
+  PolarGrid PredictLogits(const std::vector<ImageF>& depth_views) const override;
+  std::vector<PolarGrid> PredictLogitsBatch(
+      const std::vector<std::vector<ImageF>>& panoramas) const override;
+  std::vector<std::vector<float>> EncodeDepth(
+      const std::vector<ImageF>& depth_views) const override;
 };
+
+// The torch half of a predictor (every WaypointPredictor is one).
+inline TorchWaypointPredictor& TorchImpl(WaypointPredictor& model) {
+  return static_cast<TorchWaypointPredictor&>(model.impl());
+}
+inline const TorchWaypointPredictor& TorchImpl(const WaypointPredictor& model) {
+  return static_cast<const TorchWaypointPredictor&>(model.impl());
+}
 
 // Depth views -> [1, 12, 1, R, R] (nearest-sampled to R).
 torch::Tensor DepthViewsToTensor(const std::vector<ImageF>& views, int resolution);

@@ -1,4 +1,5 @@
-// Training loop of the waypoint predictor.
+// Training loop of the waypoint predictor (torch; its configuration is in
+// waypoint_train_config.cc).
 #include "safevln/nn/waypoint_train.h"
 
 #include <algorithm>
@@ -13,13 +14,13 @@
 #include "safevln/core/json_number.h"
 #include "safevln/core/progress.h"
 #include "safevln/core/rng.h"
+#include "torch_backend_impl.h"
 #include "waypoint_net.h"
 
 namespace safevln {
 namespace {
 
 constexpr int kViews = WaypointPredictor::kNumViews;
-constexpr float kMaxRange = 3.25f;
 
 struct Tensors {
   torch::Tensor depth;    // uint8 [N, 12, 1, R, R]
@@ -134,33 +135,8 @@ std::string StreamToString(const std::function<void(std::ostream&)>& f) {
 
 }  // namespace
 
-std::array<float, 10> ViewRangeProfile(const WaypointSample& s, int view) {
-  std::array<float, 10> out{};
-  for (int g = 0; g < 10; ++g) {
-    float m = kMaxRange;
-    for (int j = 0; j < 3; ++j) {
-      const int row = ((10 * view - 15 + 3 * g + j) % 120 + 120) % 120;
-      m = std::min(m, s.obstacle_range[static_cast<size_t>(row)]);
-    }
-    out[static_cast<size_t>(g)] = m / kMaxRange;
-  }
-  return out;
-}
-
-void WaypointTrainConfig::Validate() const {
-  model.Validate();
-  if (epochs < 0 || pretrain_epochs < 0) throw ConfigError("train.epochs", ">= 0");
-  if (batch_size < 1) throw ConfigError("train.batch_size", ">= 1");
-  if (!(lr > 0)) throw ConfigError("train.lr", "> 0");
-  if (!(beyond_weight >= 0)) throw ConfigError("train.beyond_weight", ">= 0");
-  if (!(beyond_floor > 0 && beyond_floor < 1)) throw ConfigError("train.beyond_floor", "in (0, 1)");
-  if (!(weight_decay >= 0)) throw ConfigError("train.weight_decay", ">= 0");
-  if (stop_after_epochs < 0) throw ConfigError("train.stop_after_epochs", ">= 0");
-  if (threads < 1) throw ConfigError("train.threads", ">= 1");
-  if (out_dir.empty()) throw ConfigError("train.out_dir", "non-empty");
-}
-
-double HeatmapLossOf(const PolarGrid& logits, const PolarGrid& target, WaypointLoss loss) {
+double TorchBackendImpl::HeatmapLossOf(const PolarGrid& logits, const PolarGrid& target,
+                                       WaypointLoss loss) const {
   auto tensor = [](const PolarGrid& g) {
     return torch::from_blob(const_cast<float*>(g.data.data()),
                             {1, PolarGrid::kNumHeadings, PolarGrid::kNumRanges})
@@ -169,47 +145,9 @@ double HeatmapLossOf(const PolarGrid& logits, const PolarGrid& target, WaypointL
   return HeatmapLoss(tensor(logits), tensor(target), loss).item<double>();
 }
 
-const char* WaypointLossName(WaypointLoss loss) {
-  switch (loss) {
-    case WaypointLoss::kMse:
-      return "mse";
-    case WaypointLoss::kSoftCrossEntropy:
-      return "ce";
-    case WaypointLoss::kSoftmaxCrossEntropy:
-      return "ce-softmax";
-  }
-  return "?";
-}
-
-nlohmann::json WaypointTrainConfig::ToJson() const {
-  return {{"model", model.ToJson()},
-          {"target",
-           {{"sigma_heading_bins", target.sigma_heading_bins},
-            {"sigma_range_bins", target.sigma_range_bins},
-            {"peak", target.peak}}},
-          {"loss", WaypointLossName(loss)},
-          {"beyond_weight", beyond_weight},
-          {"beyond_floor", beyond_floor},
-          {"epochs", epochs},
-          {"batch_size", batch_size},
-          {"lr", lr},
-          {"weight_decay", weight_decay},
-          {"pretrain_epochs", pretrain_epochs},
-          {"freeze_encoder", freeze_encoder},
-          {"rotate_augment", rotate_augment},
-          {"seed", seed},
-          {"threads", threads}};
-}
-
-TrainStateStore WaypointTrainState(const WaypointTrainConfig& config) {
-  // Everything must match, the thread count too: it changes the result bits (the order of
-  // LibTorch's parallel reductions; docs/model-card.md).
-  return TrainStateStore(config.out_dir, config.ToJson(), {});
-}
-
-WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train, const WaypointDataset& val,
-                                           const WaypointTrainConfig& config,
-                                           const WaypointValidator& validate) {
+WaypointTrainResult TorchBackendImpl::TrainWaypointPredictor(
+    const WaypointDataset& train, const WaypointDataset& val, const WaypointTrainConfig& config,
+    const WaypointValidator& validate) const {
   config.Validate();
   if (train.samples.empty()) throw ConfigError("train.data", "no training samples");
   if (train.resolution != config.model.input_resolution) {
@@ -243,7 +181,7 @@ WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train, const W
     log = saved->data.at("log");
     std::fprintf(stderr, "resuming after epoch %d from %s\n", start, store.state_path().c_str());
   }
-  WaypointNet& live = model.impl().net;
+  WaypointNet& live = TorchImpl(model).net;
 
   const bool hinge = config.beyond_weight > 0.0f;
   const Tensors tr = MakeTensors(train, config.target, hinge);

@@ -55,8 +55,9 @@ class PlannerTrainer {
   void SaveState(const std::string& path) const;  // optimiser state, atomically
   void LoadState(const std::string& path);        // throws InputError
 
+  struct Impl;  // the optimiser (src/nn, torch)
+
  private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 
