@@ -3,7 +3,8 @@
 // oneDNN's AVX-512 convolutions, OpenBLAS's SkylakeX kernels and ATen's scalar fallback each
 // change a training run's result bits (docs/model-card.md). Training pins ATen and oneDNN to
 // AVX2, which every x86-64 CPU of the last decade has. OpenBLAS reads OPENBLAS_CORETYPE when
-// it is loaded, before main, so it can only be pinned from outside (OPENBLAS_CORETYPE=Haswell).
+// it is loaded (with libtorch, when the process makes its first model); it is left to the
+// environment (OPENBLAS_CORETYPE=Haswell), where the user sees and records it.
 #pragma once
 
 #include <nlohmann/json.hpp>
