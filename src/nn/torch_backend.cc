@@ -63,11 +63,6 @@ const TorchBackend& Torch() {
   return *backend;
 }
 
-bool TorchLoaded() {
-  std::lock_guard<std::mutex> lock(g_threads_mutex);
-  return g_loaded;
-}
-
 // A process that has not loaded torch has no torch threads to set: the value is applied when
 // it loads, before its first tensor operation, exactly as if it had been set now.
 void SetTorchThreads(int threads) {

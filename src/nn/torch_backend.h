@@ -114,8 +114,6 @@ class TorchBackend {
 // libsafevln_nn.so, loaded on the first call. Throws InputError(<library path>, ...) with the
 // loader's message when it cannot be loaded (not installed, or its LibTorch is missing).
 const TorchBackend& Torch();
-// Whether Torch() has loaded it (nothing is loaded by asking).
-bool TorchLoaded();
 
 // The name of the function libsafevln_nn_torch.so exports (extern "C", returns the backend).
 constexpr const char* kTorchBackendEntry = "safevln_torch_backend_v1";

@@ -1,6 +1,6 @@
 // libsafevln_nn loads its torch half (and with it libtorch) only when a model is created or
-// loaded: configurations, data helpers and thread settings run without it. Each test runs in a
-// process of its own (gtest_discover_tests), so what is mapped at its start is the binary's.
+// loaded: configurations, data helpers and thread settings run without it. ctest runs each
+// test in a process of its own; run in one process, the tests that load nothing come first.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -55,6 +55,13 @@ TEST(TorchLoading, TorchFreeCallsDoNotMapLibtorch) {
   EXPECT_FALSE(Mapped("libsafevln_nn_torch.so"));
 }
 
+TEST(TorchLoading, ABadConfigIsRefusedBeforeLoading) {
+  WaypointModelConfig c = Small();
+  c.num_heads = 3;  // does not divide d_model
+  EXPECT_THROW(WaypointPredictor::Create(c, 1), ConfigError);
+  EXPECT_FALSE(Mapped("libtorch"));
+}
+
 TEST(TorchLoading, TheFirstModelLoadsTheTorchHalf) {
   ASSERT_FALSE(Mapped("libtorch"));
   SetTorchThreads(1);  // before loading: applied when it loads
@@ -63,13 +70,6 @@ TEST(TorchLoading, TheFirstModelLoadsTheTorchHalf) {
   EXPECT_TRUE(Mapped("libtorch"));
   const PolarGrid h = p.Predict(std::vector<ImageF>(12, ImageF(16, 16)));
   EXPECT_NEAR(h.Sum(), 1.0, 1e-4);
-}
-
-TEST(TorchLoading, ABadConfigIsRefusedBeforeLoading) {
-  WaypointModelConfig c = Small();
-  c.num_heads = 3;  // does not divide d_model
-  EXPECT_THROW(WaypointPredictor::Create(c, 1), ConfigError);
-  EXPECT_FALSE(Mapped("libtorch"));
 }
 
 TEST(TorchLoading, ErrorsOfTheTorchHalfReachTheCaller) {
