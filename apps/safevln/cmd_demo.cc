@@ -66,6 +66,7 @@ DemoRun MakeRun(const DemoArgs& d, const std::string& safe_vln, double dynamic,
                        : safe_vln + (clearance > 0.0f ? "-cspace" : "");
   r.factory = AgentByName(a);
   r.run = a.run;
+  r.label = "etpnav, safe-vln " + safe_vln + " (run " + r.name + ")";
   r.meta = {{"agent", "etpnav"},
             {"safe_vln", safe_vln},
             {"dynamic", dynamic},
@@ -157,7 +158,9 @@ void AddDemo(CLI::App& app) {
                 "Learned planner model directory (default models/agent)");
   c->add_option("--out", d->demo.out_dir,
                 "Output directory (default out/demo, or out/demo-2, ... when taken)");
-  c->add_option("--pictures", d->demo.pictures, "Episodes drawn as PNG")
+  c->add_option("--pictures", d->demo.pictures,
+                "Episodes drawn as PNG for the off and full runs: the largest N-C reduction, a "
+                "success gained, a success lost, then further N-C reductions")
       ->capture_default_str()
       ->check(IntRange(0, 1000));
   c->add_flag("--quick", d->quick, "Only the simulator demo: panorama PNG + oracle episodes");

@@ -1,4 +1,5 @@
-// `safevln eval` and `safevln viz episode`: agents over R2R-CE episode files.
+// `safevln eval`, `safevln viz episode` and `safevln viz video`: agents over R2R-CE episode
+// files.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include "safevln/core/output_path.h"
 #include "safevln/core/sha256.h"
 #include "safevln/eval/episode_validation.h"
+#include "safevln/eval/episode_video.h"
 #include "safevln/eval/episode_viz.h"
 #include "safevln/eval/run_journal.h"
 #include "safevln/eval/waypoint_eval.h"
@@ -357,11 +359,46 @@ nlohmann::json EvalRunConfig(const EvalArgs& a, const LoadedEpisodes& eps) {
   return m;
 }
 
+std::string RunLabel(const EvalArgs& a);
+
+// The episode as `viz video` and `eval --video` film it.
+EpisodeVideoOptions VideoOptionsFor(const EvalArgs& a) {
+  EpisodeVideoOptions o;
+  o.run_label = RunLabel(a);
+  o.success_radius_m = a.run.metrics.success_distance_m;
+  return o;
+}
+
+// `eval --video N`: films the N most colliding episodes again. The agents are deterministic per
+// episode, so each video shows the run's episode; a differing result is reported, not hidden.
+void WriteRunVideos(const EvalArgs& a, const AgentFactory& factory, const LoadedEpisodes& eps,
+                    const RunResult& run, int n, const std::string& dir) {
+  if (n <= 0) return;
+  MakeDirs(dir);
+  for (int id : MostCollidingEpisodes(run, n)) {
+    const std::string path = dir + "/episode_" + std::to_string(id) + ".png";
+    int frames = 0;
+    const EpisodeResult r = WriteEpisodeVideo(eps.file, id, eps.gt ? &*eps.gt : nullptr, eps.scenes,
+                                              factory, a.run, VideoOptionsFor(a), path, &frames);
+    const auto in_run = std::find_if(run.episodes.begin(), run.episodes.end(),
+                                     [id](const EpisodeResult& e) { return e.episode_id == id; });
+    if (in_run != run.episodes.end() && (in_run->metrics.collisions != r.metrics.collisions ||
+                                         in_run->metrics.success != r.metrics.success)) {
+      std::fprintf(
+          stderr, "warning: the video of episode %d differs from the run (%d vs %d collisions)\n",
+          id, static_cast<int>(r.metrics.collisions), static_cast<int>(in_run->metrics.collisions));
+    }
+    std::fprintf(stderr, "wrote %s (%d frames, %d collisions)\n", path.c_str(), frames,
+                 static_cast<int>(r.metrics.collisions));
+  }
+}
+
 void AddEval(CLI::App& app) {
   auto a = std::make_shared<EvalArgs>();
   auto out = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
   auto resume = std::make_shared<bool>(false);
+  auto videos = std::make_shared<int>(0);
   CLI::App* c = app.add_subcommand(
       "eval", "Run an agent over a split: per-episode JSON, aggregate table, CSV and JSON");
   AddEvalFlags(c, *a);
@@ -377,7 +414,12 @@ void AddEval(CLI::App& app) {
               "recorded configuration differs. Results equal an uninterrupted run's except "
               "the wall-clock fields (metrics.json seconds and threads used, the agent stats "
               "decision_ms_median and sensor_ms_median)");
-  c->callback([a, out, json, resume] {
+  c->add_option("--video", *videos,
+                "After the run, write episode videos (animated PNG, `viz video`) of the N "
+                "episodes with the most collisions to <out>/videos/episode_<id>.png")
+      ->capture_default_str()
+      ->check(IntRange(0, 1000));
+  c->callback([a, out, json, resume, videos] {
     const std::string base = out->empty() ? DefaultEvalDir(*a) : *out;
     CheckOutputWritable(base, OutputKind::kDirectory, "--out");
     const AgentFactory factory = AgentByName(*a);
@@ -400,6 +442,7 @@ void AddEval(CLI::App& app) {
         RunEpisodes(eps.file, eps.gt ? &*eps.gt : nullptr, eps.scenes, factory, a->run);
     const std::string name = EpisodeSetName(*a);
     WriteRunOutputs(dir, a->agent, run, meta);
+    WriteRunVideos(*a, factory, eps, run, *videos, dir + "/videos");
     if (*json) {
       std::printf("%s\n", ReadJsonFile(dir + "/metrics.json").dump().c_str());
       return;
@@ -415,43 +458,137 @@ void AddEval(CLI::App& app) {
   });
 }
 
-// out/viz/episode/<split or episode-file stem>_<id>_<agent>.png, or -2, -3, ... when taken.
-std::string DefaultEpisodePng(const EvalArgs& a, int id) {
+// out/viz/episode/<split or episode-file stem>_<id>_<agent>.<ext>, or -2, -3, ... when taken.
+std::string DefaultEpisodeFigure(const EvalArgs& a, int id, const std::string& ext) {
   const std::string source =
       a.episodes.empty() ? a.split : std::filesystem::path(a.episodes).stem().stem().string();
   return FreeOutputPath(
-      "out/viz/episode/" + source + "_" + std::to_string(id) + "_" + a.agent + ".png",
+      "out/viz/episode/" + source + "_" + std::to_string(id) + "_" + a.agent + "." + ext,
       OutputKind::kFile);
+}
+
+// The run as a figure title names it: the agent, and for etpnav its Safe-VLN mode and dynamic
+// obstacles.
+std::string RunLabel(const EvalArgs& a) {
+  std::string label = a.agent;
+  if (a.agent == "etpnav") {
+    label += ", safe-vln " + a.etpnav.safe_vln;
+    if (a.etpnav.dynamic >= 0) {
+      char buf[64];
+      std::snprintf(buf, sizeof(buf), ", dynamic %g (%s)", a.etpnav.dynamic,
+                    a.etpnav.dynamic_mode.c_str());
+      label += buf;
+    }
+  }
+  return label;
+}
+
+struct FigureFlags {
+  std::string out;
+  std::string format;  // "" = by the extension of --out
+  EpisodeFigureOptions options;
+};
+
+void AddFigureFlags(CLI::App* c, FigureFlags& f) {
+  c->add_option("--width", f.options.width_px, "figure width in pixels (300 - 8000)")
+      ->capture_default_str();
+  c->add_option("--dpi", f.options.dpi,
+                "resolution recorded in the file (PNG pHYs, SVG size in inches)")
+      ->capture_default_str();
+  c->add_option("--format", f.format, "png | svg (default: by the extension of --out, else png)");
 }
 
 void AddVizEpisode(CLI::App& app) {
   auto a = std::make_shared<EvalArgs>();
   auto id = std::make_shared<int>(0);
-  auto png = std::make_shared<std::string>();
+  auto fig = std::make_shared<FigureFlags>();
   CLI::App* viz = GetOrAddSubcommand(app, "viz", "Pictures of scenes, episodes and heatmaps");
   CLI::App* c = viz->add_subcommand(
-      "episode", "Top-down PNG of one episode: graph, reference path, trajectory, collisions");
+      "episode",
+      "Top-down figure of one episode: graph, reference path, trajectory, collisions, "
+      "re-selections, with title, legend and scale bar (PNG or SVG)");
   AddEvalFlags(c, *a);
   c->add_option("--episode-id", *id, "Episode id")->required()->check(IntRange(0));
-  c->add_option("--out", *png,
-                "PNG path (default out/viz/episode/<split>_<id>_<agent>.png, or -2, ... when "
-                "taken)");
-  c->callback([a, id, png] {
-    const std::string out = png->empty() ? DefaultEpisodePng(*a, *id) : *png;
+  c->add_option("--out", fig->out,
+                "PNG or SVG path (default out/viz/episode/<split>_<id>_<agent>.png, or -2, ... "
+                "when taken)");
+  AddFigureFlags(c, *fig);
+  c->callback([a, id, fig] {
+    fig->options.Validate();
+    const FigureFormat format = ResolveFigureFormat(fig->out, fig->format, "--format");
+    fig->options.format = format;
+    fig->options.run_label = RunLabel(*a);
+    fig->options.success_radius_m = a->run.metrics.success_distance_m;
+    const std::string out =
+        fig->out.empty()
+            ? DefaultEpisodeFigure(*a, *id, format == FigureFormat::kSvg ? "svg" : "png")
+            : fig->out;
     CheckOutputWritable(out, OutputKind::kFile, "--out");
     const AgentFactory factory = AgentByName(*a);
     const LoadedEpisodes eps = LoadEvalEpisodes(*a);
+    FindEpisode(eps.file, *id);  // before any directory is made
     const size_t slash = out.find_last_of('/');
     if (slash != std::string::npos && slash > 0) MakeDirs(out.substr(0, slash));
     const EpisodeResult r = VisualizeEpisode(eps.file, *id, eps.gt ? &*eps.gt : nullptr, eps.scenes,
-                                             factory, a->run, out);
+                                             factory, a->run, fig->options, out);
     std::printf("episode %d (%s): success %.0f, NE %.2f m, TL %.2f m, %d collisions; wrote %s\n",
-                r.episode_id, a->agent.c_str(), r.metrics.success, r.metrics.distance_to_goal,
+                r.episode_id, RunLabel(*a).c_str(), r.metrics.success, r.metrics.distance_to_goal,
                 r.metrics.path_length, static_cast<int>(r.metrics.collisions), out.c_str());
   });
 }
 
+void AddVizVideo(CLI::App& app) {
+  auto a = std::make_shared<EvalArgs>();
+  auto id = std::make_shared<int>(0);
+  auto out = std::make_shared<std::string>();
+  auto video = std::make_shared<EpisodeVideoOptions>();
+  CLI::App* viz = GetOrAddSubcommand(app, "viz", "Pictures of scenes, episodes and heatmaps");
+  CLI::App* c = viz->add_subcommand(
+      "video",
+      "Animated PNG of one episode: the agent's RGB view beside the top-down map with the "
+      "trajectory growing, collisions and re-selections marked");
+  AddEvalFlags(c, *a);
+  c->add_option("--episode-id", *id, "Episode id")->required()->check(IntRange(0));
+  c->add_option("--out", *out,
+                "APNG path (default out/viz/video/<split>_<id>_<agent>.png, or -2, ... when "
+                "taken)");
+  c->add_option("--view-width", video->view_px, "first-person view width in px (height 3/4)")
+      ->capture_default_str();
+  c->add_option("--frame-ms", video->frame_delay_ms, "display time of one frame in ms")
+      ->capture_default_str();
+  c->add_option("--max-frames", video->max_frames,
+                "longer episodes show every k-th action so that at most this many frames remain")
+      ->capture_default_str();
+  c->callback([a, id, out, video] {
+    video->Validate();
+    const std::string source =
+        a->episodes.empty() ? a->split : std::filesystem::path(a->episodes).stem().stem().string();
+    const std::string path = !out->empty()
+                                 ? *out
+                                 : FreeOutputPath("out/viz/video/" + source + "_" +
+                                                      std::to_string(*id) + "_" + a->agent + ".png",
+                                                  OutputKind::kFile);
+    CheckOutputWritable(path, OutputKind::kFile, "--out");
+    const AgentFactory factory = AgentByName(*a);
+    const LoadedEpisodes eps = LoadEvalEpisodes(*a);
+    FindEpisode(eps.file, *id);
+    const size_t slash = path.find_last_of('/');
+    if (slash != std::string::npos && slash > 0) MakeDirs(path.substr(0, slash));
+    EpisodeVideoOptions o = VideoOptionsFor(*a);
+    o.view_px = video->view_px;
+    o.frame_delay_ms = video->frame_delay_ms;
+    o.max_frames = video->max_frames;
+    int frames = 0;
+    const EpisodeResult r = WriteEpisodeVideo(eps.file, *id, eps.gt ? &*eps.gt : nullptr,
+                                              eps.scenes, factory, a->run, o, path, &frames);
+    std::printf("episode %d (%s): success %.0f, NE %.2f m, %d collisions; wrote %s (%d frames)\n",
+                r.episode_id, o.run_label.c_str(), r.metrics.success, r.metrics.distance_to_goal,
+                static_cast<int>(r.metrics.collisions), path.c_str(), frames);
+  });
+}
+
 const CommandRegistrar kEval(30, AddEval);
+const CommandRegistrar kVizVideo(72, AddVizVideo);
 const CommandRegistrar kViz(70, AddVizEpisode);
 
 }  // namespace

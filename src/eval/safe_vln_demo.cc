@@ -1,6 +1,7 @@
 #include "safevln/eval/safe_vln_demo.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <map>
 #include <sstream>
 
@@ -17,20 +18,6 @@ nlohmann::json ResultsJson(const RunResult& run) {
     j[std::to_string(e.episode_id)] = EpisodeResultJson(e);
   }
   return j;
-}
-
-// Episode ids of `run` with the most colliding steps (ties: lower id).
-std::vector<int> MostColliding(const RunResult& run, int n) {
-  std::vector<const EpisodeResult*> order;
-  for (const EpisodeResult& e : run.episodes) order.push_back(&e);
-  std::stable_sort(order.begin(), order.end(), [](const EpisodeResult* a, const EpisodeResult* b) {
-    return a->metrics.collisions > b->metrics.collisions;
-  });
-  std::vector<int> ids;
-  for (int i = 0; i < n && i < static_cast<int>(order.size()); ++i) {
-    ids.push_back(order[i]->episode_id);
-  }
-  return ids;
 }
 
 void Compare(const std::map<std::string, RunResult>& runs, const std::string& a,
@@ -76,6 +63,53 @@ void DropTableFor(const std::map<std::string, RunResult>& runs, const SafeVlnDem
 
 }  // namespace
 
+std::vector<PicturedEpisode> ChooseDemoEpisodes(const RunResult& baseline, const RunResult& safe,
+                                                int n) {
+  std::map<int, const EpisodeResult*> in_safe;
+  for (const EpisodeResult& e : safe.episodes) in_safe[e.episode_id] = &e;
+  struct Pair {
+    int id;
+    double nc_drop;  // N-C baseline - safe
+    bool gained, lost;
+  };
+  std::vector<Pair> pairs;
+  for (const EpisodeResult& e : baseline.episodes) {
+    const auto it = in_safe.find(e.episode_id);
+    if (it == in_safe.end()) continue;
+    const EpisodeMetrics &a = e.metrics, &b = it->second->metrics;
+    pairs.push_back({e.episode_id, a.collision_rate - b.collision_rate,
+                     a.success == 0 && b.success > 0, a.success > 0 && b.success == 0});
+  }
+  // Largest N-C drop first, ties by id.
+  std::stable_sort(pairs.begin(), pairs.end(),
+                   [](const Pair& x, const Pair& y) { return x.nc_drop > y.nc_drop; });
+  std::vector<PicturedEpisode> out;
+  auto taken = [&](int id) {
+    return std::any_of(out.begin(), out.end(), [id](const auto& p) { return p.episode_id == id; });
+  };
+  auto describe = [](const Pair& p) {
+    char buf[96];
+    std::snprintf(buf, sizeof(buf), "N-C %+.1f points", -100.0 * p.nc_drop);
+    return std::string(buf);
+  };
+  auto add_first = [&](bool (*want)(const Pair&), const std::string& why) {
+    for (const Pair& p : pairs) {
+      if (static_cast<int>(out.size()) < n && want(p) && !taken(p.id)) {
+        out.push_back({p.id, why + " (" + describe(p) + ")"});
+        return;
+      }
+    }
+  };
+  add_first([](const Pair&) { return true; }, "largest N-C reduction");
+  add_first([](const Pair& p) { return p.gained; }, "success gained");
+  add_first([](const Pair& p) { return p.lost; }, "success lost");
+  for (const Pair& p : pairs) {
+    if (static_cast<int>(out.size()) >= n) break;
+    if (!taken(p.id)) out.push_back({p.id, "next largest N-C reduction (" + describe(p) + ")"});
+  }
+  return out;
+}
+
 nlohmann::json RunSafeVlnDemo(const EpisodeFile& episodes, const GroundTruth* gt,
                               const SceneResolver& scenes, const std::vector<DemoRun>& runs,
                               const SafeVlnDemoConfig& config, std::string* report) {
@@ -98,16 +132,28 @@ nlohmann::json RunSafeVlnDemo(const EpisodeFile& episodes, const GroundTruth* gt
   for (const auto& [a, b] : config.comparisons) Compare(results, a, b, md, summary);
   DropTableFor(results, config, md, summary);
   WriteFileAtomic(config.out_dir + "/table.md", md.str());
-  // Pictures: the baseline's most colliding episodes, drawn for the first two runs.
-  if (!runs.empty() && config.pictures > 0) {
-    const std::vector<int> ids = MostColliding(results.at(runs[0].name), config.pictures);
-    for (size_t k = 0; k < runs.size() && k < 2; ++k) {
-      for (int id : ids) {
+  // Pictures: the episodes where the two runs differ most (see ChooseDemoEpisodes), drawn for
+  // both.
+  if (config.pictures > 0 && results.count(config.baseline) && results.count(config.safe)) {
+    const std::vector<PicturedEpisode> chosen =
+        ChooseDemoEpisodes(results.at(config.baseline), results.at(config.safe), config.pictures);
+    md << "\n### Pictured episodes (" << config.baseline << " vs " << config.safe << ")\n\n";
+    for (const PicturedEpisode& p : chosen) {
+      nlohmann::json entry = {{"episode_id", p.episode_id}, {"why", p.why}};
+      md << "- episode " << p.episode_id << ": " << p.why << ":";
+      for (const std::string& name : {config.baseline, config.safe}) {
+        const DemoRun& run = *std::find_if(runs.begin(), runs.end(),
+                                           [&](const DemoRun& r) { return r.name == name; });
         const std::string png =
-            config.out_dir + "/episode_" + std::to_string(id) + "_" + runs[k].name + ".png";
-        VisualizeEpisode(episodes, id, gt, scenes, runs[k].factory, runs[k].run, png);
-        summary["pictures"].push_back(png);
+            config.out_dir + "/episode_" + std::to_string(p.episode_id) + "_" + name + ".png";
+        EpisodeFigureOptions fig = config.figure;
+        fig.run_label = run.label.empty() ? name : run.label;
+        VisualizeEpisode(episodes, p.episode_id, gt, scenes, run.factory, run.run, fig, png);
+        entry["files"].push_back(png);
+        md << " " << png;
       }
+      md << "\n";
+      summary["pictures"].push_back(entry);
     }
   }
   WriteJsonFile(config.out_dir + "/summary.json", summary);

@@ -1,6 +1,6 @@
 // The paper's comparison as one job: the same agent without and with Safe-VLN, with and without
 // dynamic obstacles, on the same episodes; the safety table, paired comparisons and top-down
-// pictures of the episodes with the most collisions.
+// pictures of the episodes where the runs differ most.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "safevln/eval/episode_runner.h"
+#include "safevln/eval/episode_viz.h"
 
 namespace safevln {
 
@@ -17,11 +18,13 @@ struct DemoRun {
   AgentFactory factory;
   RunConfig run;
   nlohmann::json meta;  // recorded beside the outputs
+  std::string label;    // figure titles (default: name)
 };
 
 struct SafeVlnDemoConfig {
   std::string out_dir = "out/demo";
-  int pictures = 3;  // episodes drawn for the first two runs
+  int pictures = 3;  // episodes drawn for the baseline and the Safe-VLN run (ChooseDemoEpisodes)
+  EpisodeFigureOptions figure;
   // The dynamic-SR-drop table compares these runs: the static baseline and Safe-VLN runs and
   // their runs with dynamic obstacles (one per seed; missing runs are left out).
   std::string baseline = "off";
@@ -33,8 +36,19 @@ struct SafeVlnDemoConfig {
       {"off", "full"}, {"off+dynamic", "full+dynamic"}, {"off", "full-cspace"}};
 };
 
+struct PicturedEpisode {
+  int episode_id = 0;
+  std::string why;
+};
+// The `n` episodes of two runs on the same episodes that show their difference: the largest
+// N-C reduction (baseline minus safe), then a success the safe run gains and one it loses
+// (when there are such), then further largest N-C reductions; distinct, ties by lower id.
+std::vector<PicturedEpisode> ChooseDemoEpisodes(const RunResult& baseline, const RunResult& safe,
+                                                int n);
+
 // Runs every DemoRun on `episodes`, writes <out>/<run>/..., <out>/table.md, <out>/compare.md,
-// <out>/summary.json and <out>/episode_<id>_<run>.png; returns summary.json's content and
+// <out>/summary.json and <out>/episode_<id>_<run>.png (for the baseline and safe runs; the
+// report says which episodes and why); returns summary.json's content and
 // fills `report` with the text to print.
 nlohmann::json RunSafeVlnDemo(const EpisodeFile& episodes, const GroundTruth* gt,
                               const SceneResolver& scenes, const std::vector<DemoRun>& runs,
