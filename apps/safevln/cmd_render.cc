@@ -141,7 +141,7 @@ void RunPanorama(RenderArgs a) {
       a.pano.render.num_threads);
   const size_t slash = prefix.find_last_of('/');
   if (slash != std::string::npos && slash > 0) MakeDirs(prefix.substr(0, slash));
-  for (const auto& f : WritePanoramaPngs(prefix, pano, a.pano.render)) {
+  for (const auto& f : WritePanoramaPngs(prefix, pano, a.pano)) {
     std::printf("wrote %s\n", f.c_str());
   }
 }

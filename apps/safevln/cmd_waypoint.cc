@@ -552,11 +552,13 @@ void AddEvalWaypoint(CLI::App& app) {
       pc.x_label = "delta";
       pc.title = "Waypoint collisions vs delta";
       pc.y_label = "W-C (%)";
-      const ImageU8 a_img = DrawLinePlot(pc, wc);
+      Canvas sweep(2 * pc.width, pc.height);
+      DrawLinePlot(sweep, 0, 0, pc, wc);
       pc.title = "Target-to-prediction distance vs delta";
       pc.y_label = "distance (m)";
-      const ImageU8 b_img = DrawLinePlot(pc, dist);
-      WritePng(a->out + "/delta_sweep.png", HStack({a_img, b_img}));
+      DrawLinePlot(sweep, pc.width, 0, pc, dist);
+      WriteFigure(a->out + "/delta_sweep.png", sweep, FigureFormat::kPng);
+      WriteFigure(a->out + "/delta_sweep.svg", sweep, FigureFormat::kSvg);
       WriteFileAtomic(a->out + "/delta_sweep.csv", WaypointEvalCsv(rows));
     }
     if (a->json) {
@@ -578,6 +580,7 @@ struct VizHeatmapArgs {
   int house = 0, viewpoint = 0;
   float yaw_deg = 0;
   std::string out = "heatmap.png";
+  std::string format;  // "" = by the extension of --out
   float logit_scale = 0;
 };
 
@@ -585,7 +588,9 @@ void AddVizHeatmap(CLI::App& app) {
   auto a = std::make_shared<VizHeatmapArgs>();
   CLI::App* viz = GetOrAddSubcommand(app, "viz", "Pictures of scenes, episodes and heatmaps");
   CLI::App* c = viz->add_subcommand(
-      "heatmap", "PNG of H, M and H* with the chosen candidates at one viewpoint");
+      "heatmap",
+      "Figure (PNG or SVG) of H, M and H* with the chosen candidates and the targets at one "
+      "viewpoint: range rings, colour bars, legend, delta");
   AddHouseFlags(c, a->houses);
   c->add_option("--split", a->split, "Benchmark split")->capture_default_str();
   c->add_option("--waypoint-model", a->model, "Checkpoint or TorchScript module");
@@ -594,12 +599,14 @@ void AddVizHeatmap(CLI::App& app) {
   c->add_option("--house", a->house, "House index in the split")->capture_default_str();
   c->add_option("--viewpoint", a->viewpoint, "Viewpoint index")->capture_default_str();
   c->add_option("--yaw-deg", a->yaw_deg, "Agent yaw (deg, CCW)")->capture_default_str();
-  c->add_option("--out", a->out, "PNG path")->capture_default_str();
+  c->add_option("--out", a->out, "PNG or SVG path")->capture_default_str();
+  c->add_option("--format", a->format, "png | svg (default: by the extension of --out)");
   c->add_option("--logit-scale", a->logit_scale,
                 "Multiply the predictor's raw logits by this (0 = the model's own)")
       ->capture_default_str();
   c->callback([a] {
     CheckLogitScaleFlag(a->logit_scale, "--logit-scale");
+    const FigureFormat format = ResolveFigureFormat(a->out, a->format, "--format");
     const MaskSpec spec = ParseMaskSpec(a->mask);
     const auto model = LoadWaypointModel(a->model, a->logit_scale);
     HouseArgs ha = a->houses;
@@ -636,7 +643,10 @@ void AddVizHeatmap(CLI::App& app) {
     const Heatmap fused = spec.none() ? heat : FuseHeatmap(heat, mask, a->delta);
     const auto cands = ExtractCandidates(fused, floor, yaw);
     const auto targets = NeighbourTargets(h, a->viewpoint, floor, yaw, WaypointSampleConfig{});
-    WritePng(a->out, DrawHeatmapFigure(heat, mask, fused, cands, targets));
+    WriteFigure(a->out,
+                DrawHeatmapFigure(heat, mask, fused, cands, targets,
+                                  {spec.none() ? 0.0 : a->delta, spec.none() ? "" : a->mask}),
+                format);
     std::printf("%s viewpoint %d: %zu candidates, %zu targets, p_o %.3f; wrote %s\n",
                 h.name.c_str(), a->viewpoint, cands.size(), targets.size(),
                 OccupiedProportion(mask), a->out.c_str());

@@ -83,7 +83,7 @@ nlohmann::json RunDemo(const DemoConfig& config, bool progress) {
                                        config.max_geodesic_m);
     if (!ep) ThrowInput("demo house", "episodes", "no start/goal pair within the geodesic range");
     sim.Reset(ep->start, QuatFromYaw(ep->start_yaw_rad));
-    if (i == 0) WritePanoramaPngs(config.out_dir + "/panorama", sim.Observe(), sim_config.panorama.render);
+    if (i == 0) WritePanoramaPngs(config.out_dir + "/panorama", sim.Observe(), sim_config.panorama);
     EpisodeTrace trace;
     trace.positions.push_back(sim.state().position);
     GreedyGeodesicFollower follower(sim, ep->goal);

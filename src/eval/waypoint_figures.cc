@@ -1,7 +1,4 @@
-// Line plots and heatmap figures drawn directly into RGB images.
 #include "safevln/eval/waypoint_figures.h"
-
-#include <stb/stb_easy_font.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,42 +7,47 @@
 namespace safevln {
 namespace {
 
-const uint8_t kBlack[3] = {0, 0, 0};
-const uint8_t kGrey[3] = {200, 200, 200};
-const uint8_t kWhite[3] = {255, 255, 255};
+const Rgb kBlack{0, 0, 0}, kGrey{200, 200, 200}, kWhite{255, 255, 255};
+const Rgb kPick{255, 0, 160}, kOccupied{40, 40, 40}, kFree{235, 235, 235};
 
-void Put(ImageU8& img, int x, int y, const uint8_t rgb[3]) {
-  if (x < 0 || y < 0 || x >= img.width || y >= img.height) return;
-  for (int c = 0; c < 3; ++c) img.at(x, y, c) = rgb[c];
+Rgb ToRgb(const uint8_t c[3]) { return {c[0], c[1], c[2]}; }
+
+Rgb Turbo(float t) {
+  uint8_t c[3];
+  TurboColor(t, c);
+  return ToRgb(c);
 }
 
-void FillRect(ImageU8& img, int x0, int y0, int x1, int y1, const uint8_t rgb[3]) {
-  for (int y = std::max(0, y0); y < std::min(img.height, y1); ++y) {
-    for (int x = std::max(0, x0); x < std::min(img.width, x1); ++x) Put(img, x, y, rgb);
-  }
-}
+}  // namespace
 
-void Line(ImageU8& img, double x0, double y0, double x1, double y1, const uint8_t rgb[3],
-          int thick = 1) {
-  const int n = static_cast<int>(std::max(std::abs(x1 - x0), std::abs(y1 - y0))) + 1;
-  for (int i = 0; i <= n; ++i) {
-    const double t = static_cast<double>(i) / n;
-    const int x = static_cast<int>(std::lround(x0 + t * (x1 - x0)));
-    const int y = static_cast<int>(std::lround(y0 + t * (y1 - y0)));
-    FillRect(img, x - thick / 2, y - thick / 2, x - thick / 2 + thick, y - thick / 2 + thick, rgb);
-  }
-}
-
-void Disc(ImageU8& img, double cx, double cy, double r, const uint8_t rgb[3], bool ring = false) {
-  for (int y = static_cast<int>(cy - r - 1); y <= static_cast<int>(cy + r + 1); ++y) {
-    for (int x = static_cast<int>(cx - r - 1); x <= static_cast<int>(cx + r + 1); ++x) {
-      const double d = std::hypot(x + 0.5 - cx, y + 0.5 - cy);
-      if (d <= r && (!ring || d >= r - 2.0)) Put(img, x, y, rgb);
+std::vector<double> NiceTicks(double lo, double hi, int target) {
+  if (!(hi > lo)) return {lo};
+  const double raw = (hi - lo) / std::max(1, target);
+  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = decade;
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * decade >= raw) {
+      step = m * decade;
+      break;
     }
   }
+  std::vector<double> ticks;
+  for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step) {
+    ticks.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
+  }
+  return ticks;
 }
 
-std::string FormatTick(double v, bool log) {
+std::vector<double> DecadeTicks(double lo, double hi) {
+  constexpr double kTol = 4.3e-4;  // log10(1.001): within 0.1% of a power of ten
+  const int e0 = static_cast<int>(std::floor(std::log10(lo) + kTol));
+  const int e1 = static_cast<int>(std::ceil(std::log10(hi) - kTol));
+  std::vector<double> ticks;
+  for (int e = e0; e <= std::max(e0, e1); ++e) ticks.push_back(std::pow(10.0, e));
+  return ticks;
+}
+
+std::string TickLabel(double v, bool log) {
   char buf[32];
   if (log) {
     std::snprintf(buf, sizeof(buf), "1e%d", static_cast<int>(std::lround(std::log10(v))));
@@ -55,140 +57,161 @@ std::string FormatTick(double v, bool log) {
   return buf;
 }
 
-}  // namespace
-
-void DrawText(ImageU8& img, int x, int y, const std::string& text, const uint8_t rgb[3],
-              int scale) {
-  static char buffer[99999];
-  std::string copy = text;
-  const int quads = stb_easy_font_print(0, 0, copy.data(), nullptr, buffer, sizeof(buffer));
-  const float* v = reinterpret_cast<const float*>(buffer);
-  for (int q = 0; q < quads; ++q) {
-    const float* a = v + q * 16;  // 4 vertices x (x, y, z, colour)
-    const float qx0 = a[0], qy0 = a[1], qx1 = a[8], qy1 = a[9];
-    FillRect(img, x + static_cast<int>(qx0 * scale), y + static_cast<int>(qy0 * scale),
-             x + static_cast<int>(qx1 * scale), y + static_cast<int>(qy1 * scale), rgb);
-  }
-}
-
-int TextWidth(const std::string& text, int scale) {
-  std::string copy = text;
-  return stb_easy_font_width(copy.data()) * scale;
-}
-
-ImageU8 DrawLinePlot(const LinePlotConfig& config, const std::vector<PlotSeries>& series) {
-  ImageU8 img(config.width, config.height, 3, 255);
-  const int left = 80, right = 170, top = 40, bottom = 60;
-  const int pw = config.width - left - right, ph = config.height - top - bottom;
+void DrawLinePlot(Canvas& c, int x0, int y0, const LinePlotConfig& config,
+                  const std::vector<PlotSeries>& series) {
+  int legend_w = 0;
+  for (const PlotSeries& s : series) legend_w = std::max(legend_w, Canvas::TextWidth(s.label));
+  const int left = x0 + 70, top = y0 + 40, bottom = 60, right = legend_w + 50;
+  const int pw = config.width - 70 - right, ph = config.height - 40 - bottom;
   double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
-  auto tx = [&](double x) { return config.log_x ? std::log10(x) : x; };
   for (const auto& s : series) {
     for (size_t i = 0; i < s.x.size(); ++i) {
-      xmin = std::min(xmin, tx(s.x[i]));
-      xmax = std::max(xmax, tx(s.x[i]));
-      ymin = std::min(ymin, s.y[i]);
-      ymax = std::max(ymax, s.y[i]);
+      xmin = std::min(xmin, s.x[i]), xmax = std::max(xmax, s.x[i]);
+      ymin = std::min(ymin, s.y[i]), ymax = std::max(ymax, s.y[i]);
     }
   }
-  if (!(xmax > xmin)) xmax = xmin + 1;
-  if (!(ymax > ymin)) ymax = ymin + 1;
-  const double pad = 0.08 * (ymax - ymin);
-  ymin -= pad;
-  ymax += pad;
-  auto px = [&](double x) { return left + (tx(x) - xmin) / (xmax - xmin) * pw; };
-  auto py = [&](double y) { return top + ph - (y - ymin) / (ymax - ymin) * ph; };
-  // Ticks and grid.
-  const int ny = 5;
-  for (int i = 0; i <= ny; ++i) {
-    const double y = ymin + (ymax - ymin) * i / ny;
-    Line(img, left, py(y), left + pw, py(y), kGrey);
-    const std::string t = FormatTick(y, false);
-    DrawText(img, left - 8 - TextWidth(t), static_cast<int>(py(y)) - 4, t, kBlack);
-  }
+  if (!(xmax >= xmin)) xmin = config.log_x ? 1 : 0, xmax = xmin;  // no data
+  if (!(ymax >= ymin)) ymin = 0, ymax = 1;
+  if (ymax == ymin) ymin -= 0.5, ymax += 0.5;
+  const std::vector<double> yt =
+      NiceTicks(ymin - 0.05 * (ymax - ymin), ymax + 0.05 * (ymax - ymin));
+  ymin = std::min(ymin, yt.front()), ymax = std::max(ymax, yt.back());
+  std::vector<double> xt;
   if (config.log_x) {
-    for (int e = static_cast<int>(std::ceil(xmin - 1e-9)); e <= std::floor(xmax + 1e-9); ++e) {
-      const double x = std::pow(10.0, e);
-      Line(img, px(x), top, px(x), top + ph, kGrey);
-      const std::string t = FormatTick(x, true);
-      DrawText(img, static_cast<int>(px(x)) - TextWidth(t) / 2, top + ph + 8, t, kBlack);
-    }
+    xt = DecadeTicks(xmin, xmax);
+    xmin = xt.front(), xmax = xt.back() > xt.front() ? xt.back() : xt.front() * 10;
   } else {
-    for (int i = 0; i <= 5; ++i) {
-      const double x = xmin + (xmax - xmin) * i / 5;
-      Line(img, px(x), top, px(x), top + ph, kGrey);
-      const std::string t = FormatTick(x, false);
-      DrawText(img, static_cast<int>(px(x)) - TextWidth(t) / 2, top + ph + 8, t, kBlack);
-    }
+    if (xmax == xmin) xmin -= 0.5, xmax += 0.5;
+    xt = NiceTicks(xmin, xmax);
+    xmin = std::min(xmin, xt.front()), xmax = std::max(xmax, xt.back());
   }
-  Line(img, left, top, left, top + ph, kBlack, 2);
-  Line(img, left, top + ph, left + pw, top + ph, kBlack, 2);
+  auto tx = [&](double x) { return config.log_x ? std::log10(x) : x; };
+  auto px = [&](double x) { return left + (tx(x) - tx(xmin)) / (tx(xmax) - tx(xmin)) * pw; };
+  auto py = [&](double y) { return top + ph - (y - ymin) / (ymax - ymin) * ph; };
+  for (double y : yt) {
+    c.Line({static_cast<double>(left), py(y)}, {static_cast<double>(left + pw), py(y)}, kGrey);
+    c.Text(left - 8, py(y) - 4, TickLabel(y, false), kBlack, 1, TextAnchor::kEnd);
+  }
+  for (double x : xt) {
+    c.Line({px(x), static_cast<double>(top)}, {px(x), static_cast<double>(top + ph)}, kGrey);
+    c.Line({px(x), static_cast<double>(top + ph)}, {px(x), top + ph + 5.0}, kBlack);
+    c.Text(px(x), top + ph + 9, TickLabel(x, config.log_x), kBlack, 1, TextAnchor::kMiddle);
+  }
+  c.Line({static_cast<double>(left), static_cast<double>(top)},
+         {static_cast<double>(left), static_cast<double>(top + ph)}, kBlack, 2);
+  c.Line({static_cast<double>(left), static_cast<double>(top + ph)},
+         {static_cast<double>(left + pw), static_cast<double>(top + ph)}, kBlack, 2);
   for (size_t k = 0; k < series.size(); ++k) {
     const PlotSeries& s = series[k];
-    for (size_t i = 0; i < s.x.size(); ++i) {
-      if (i > 0) Line(img, px(s.x[i - 1]), py(s.y[i - 1]), px(s.x[i]), py(s.y[i]), s.rgb, 2);
-      Disc(img, px(s.x[i]), py(s.y[i]), 4, s.rgb);
-    }
+    std::vector<Point2> pts;
+    for (size_t i = 0; i < s.x.size(); ++i) pts.push_back({px(s.x[i]), py(s.y[i])});
+    c.Polyline(pts, ToRgb(s.rgb), 2);
+    for (const Point2& p : pts) c.Circle(p, 4, {ToRgb(s.rgb), {}, 1});
     const int ly = top + 10 + 22 * static_cast<int>(k);
-    FillRect(img, left + pw + 15, ly, left + pw + 35, ly + 4, s.rgb);
-    DrawText(img, left + pw + 42, ly - 4, s.label, kBlack);
+    c.Rect(left + pw + 15, ly, 20, 4, {ToRgb(s.rgb), {}, 1});
+    c.Text(left + pw + 42, ly - 3, s.label, kBlack);
   }
-  DrawText(img, left + pw / 2 - TextWidth(config.title, 2) / 2, 8, config.title, kBlack, 2);
-  DrawText(img, left + pw / 2 - TextWidth(config.x_label) / 2, config.height - 24,
-           config.x_label, kBlack);
-  DrawText(img, 6, top - 22, config.y_label, kBlack);
-  return img;
+  c.Text(left + pw / 2.0, y0 + 8, config.title, kBlack, 2, TextAnchor::kMiddle);
+  c.Text(left + pw / 2.0, top + ph + 30, config.x_label, kBlack, 1, TextAnchor::kMiddle);
+  c.Text(x0 + 6, top - 22, config.y_label, kBlack);
 }
 
-ImageU8 DrawHeatmapFigure(const Heatmap& h, const PolarGrid& mask, const Heatmap& fused,
-                          const std::vector<WaypointCandidate>& candidates,
-                          const std::vector<PolarTarget>& targets, int radius_px) {
-  const int margin = 20, title = 30, size = 2 * radius_px + 2 * margin;
+Canvas DrawHeatmapFigure(const Heatmap& h, const PolarGrid& mask, const Heatmap& fused,
+                         const std::vector<WaypointCandidate>& candidates,
+                         const std::vector<PolarTarget>& targets, const HeatmapFigureText& text,
+                         int radius_px) {
+  const int margin = 20, title = 34, bar_w = 90, legend_h = 70;
+  const int disc = 2 * radius_px + 2 * margin, panel_w = disc + bar_w;
   const float range_m = PolarGrid::RangeOfColumn(PolarGrid::kNumRanges - 1);
-  auto panel = [&](const PolarGrid& g, bool is_mask, const std::string& name, bool marks) {
-    ImageU8 img(size, size + title, 3, 255);
+  Canvas c(3 * panel_w, title + disc + legend_h);
+  auto panel = [&](int index, const PolarGrid& g, bool is_mask, const std::string& name,
+                   bool marks) {
+    const int x0 = index * panel_w;
     float mx = 0;
     for (float v : g.data) mx = std::max(mx, v);
-    const double c = margin + radius_px;
-    for (int y = 0; y < size; ++y) {
-      for (int x = 0; x < size; ++x) {
-        const double dx = x + 0.5 - c, dy = y + 0.5 - c;
+    const double cx = margin + radius_px, cy = margin + radius_px;
+    ImageU8 img(disc, disc, 3, 255);
+    for (int y = 0; y < disc; ++y) {
+      for (int x = 0; x < disc; ++x) {
+        const double dx = x + 0.5 - cx, dy = y + 0.5 - cy;
         const double r = std::hypot(dx, dy) / radius_px * range_m;
         if (r > range_m) continue;
-        const int d = std::clamp(static_cast<int>(std::ceil(r / 0.25)) - 1, 0, 11);
+        const int d = std::clamp(static_cast<int>(std::ceil(r / PolarGrid::kRangeStepM)) - 1, 0,
+                                 PolarGrid::kNumRanges - 1);
         const int a = HeadingRowOfClockwiseAngle(std::atan2(dx, -dy));
-        uint8_t rgb[3];
-        if (is_mask) {
-          const uint8_t v = g.at(a, d) < 0 ? 40 : 235;
-          rgb[0] = rgb[1] = rgb[2] = v;
-        } else {
-          TurboColor(mx > 0 ? std::sqrt(g.at(a, d) / mx) : 0.0f, rgb);
-        }
-        Put(img, x, y + title, rgb);
+        const Rgb col = is_mask ? (g.at(a, d) < 0 ? kOccupied : kFree)
+                                : Turbo(mx > 0 ? std::sqrt(g.at(a, d) / mx) : 0.0f);
+        img.at(x, y, 0) = col.r, img.at(x, y, 1) = col.g, img.at(x, y, 2) = col.b;
       }
     }
-    auto at = [&](float cw, float dist, double* ox, double* oy) {
+    c.Image(x0, title, img);
+    const Point2 centre{x0 + cx, title + cy};
+    const Rgb ring = is_mask ? Rgb{120, 120, 120} : kWhite;
+    for (int m = 1; m <= static_cast<int>(range_m); ++m) {
+      const double rp = m / range_m * radius_px;
+      c.Circle(centre, rp, {{}, ring, 1});
+      // Just inside the ring, straight behind the agent (inside the disc, readable).
+      c.Text(centre.x + 3, centre.y + rp - 10, std::to_string(m) + " m", is_mask ? kBlack : kWhite);
+    }
+    c.Line(centre, {centre.x, centre.y - radius_px * 0.15}, is_mask ? kBlack : kWhite, 2);
+    auto at = [&](float cw, float dist) {
       const double rp = dist / range_m * radius_px;
-      *ox = c + rp * std::sin(cw);
-      *oy = c - rp * std::cos(cw) + title;
+      return Point2{centre.x + rp * std::sin(cw), centre.y - rp * std::cos(cw)};
     };
-    Line(img, c, c + title, c, c + title - radius_px * 0.15, kWhite, 2);  // heading
     if (marks) {
-      double ox, oy;
       for (const auto& t : targets) {
-        at(t.cw_rad, t.distance_m, &ox, &oy);
-        Disc(img, ox, oy, 9, kWhite, true);
+        c.Circle(at(t.cw_rad, t.distance_m), 10, {{}, kBlack, 1});
+        c.Circle(at(t.cw_rad, t.distance_m), 9, {{}, kWhite, 2});
       }
-      const uint8_t red[3] = {255, 0, 160};
       for (const auto& k : candidates) {
-        at(static_cast<float>(k.heading_bin * PolarGrid::kHeadingBinRad), k.distance_m, &ox, &oy);
-        Disc(img, ox, oy, 5, red);
+        c.Circle(at(static_cast<float>(k.heading_bin * PolarGrid::kHeadingBinRad), k.distance_m), 5,
+                 {kPick, kBlack, 1});
       }
     }
-    DrawText(img, size / 2 - TextWidth(name, 2) / 2, 6, name, kBlack, 2);
-    return img;
+    c.Text(x0 + disc / 2.0, 8, name, kBlack, 2, TextAnchor::kMiddle);
+    // Colour bar (H, H*) or the two mask values (M).
+    const int bx = x0 + disc, by = title + margin, bh = 2 * radius_px;
+    if (is_mask) {
+      c.Rect(bx, by, 14, 14, {kOccupied, kBlack, 1});
+      c.Text(bx + 20, by + 3, "M = -1", kBlack);
+      c.Text(bx + 20, by + 15, "occupied", kBlack);
+      c.Rect(bx, by + 40, 14, 14, {kFree, kBlack, 1});
+      c.Text(bx + 20, by + 43, "M = 0", kBlack);
+      c.Text(bx + 20, by + 55, "free", kBlack);
+      return;
+    }
+    ImageU8 bar(14, bh, 3);
+    for (int y = 0; y < bh; ++y) {
+      const Rgb col = Turbo(1.0f - (y + 0.5f) / bh);
+      for (int x = 0; x < 14; ++x)
+        bar.at(x, y, 0) = col.r, bar.at(x, y, 1) = col.g, bar.at(x, y, 2) = col.b;
+    }
+    c.Image(bx, by, bar);
+    c.Rect(bx, by, 14, bh, {{}, kBlack, 1});
+    for (int i = 0; i <= 4; ++i) {  // colour position t shows the value max * t^2
+      const double t = i / 4.0, y = by + (1.0 - t) * bh;
+      char label[32];
+      std::snprintf(label, sizeof(label), "%.3g", mx * t * t);
+      c.Line({bx + 14.0, y}, {bx + 18.0, y}, kBlack);
+      c.Text(bx + 21, y - 3, label, kBlack);
+    }
+    c.Text(bx, by + bh + 6, "sqrt scale", kBlack);
   };
-  return HStack({panel(h, false, "H (predicted)", true), panel(mask, true, "M (occupancy)", false),
-                 panel(fused, false, "H* = norm(H + dM)", true)});
+  panel(0, h, false, "H (predicted)", true);
+  panel(1, mask, true, "M (occupancy)", false);
+  panel(2, fused, false, "H* = norm(H + dM)", true);
+  const int ly = title + disc + 14;
+  c.Circle({30, ly + 6.0}, 5, {kPick, kBlack, 1});
+  c.Text(42, ly + 2, "NMS pick (candidate waypoint)", kBlack);
+  c.Circle({30, ly + 30.0}, 9, {{}, kBlack, 3});
+  c.Text(42, ly + 26, "target (ground-truth neighbour)", kBlack);
+  c.Line({320, ly + 12.0}, {320, ly + 0.0}, kBlack, 2);
+  c.Text(330, ly + 2, "agent heading (up); rings every 1 m", kBlack);
+  char delta[160];
+  std::snprintf(delta, sizeof(delta), "H* = norm(H + delta M), delta = %g, mask %s", text.delta,
+                text.mask_name.empty() ? "none (H* = H)" : text.mask_name.c_str());
+  c.Text(320, ly + 26, delta, kBlack);
+  return c;
 }
 
 }  // namespace safevln

@@ -93,37 +93,5 @@ TEST(SoftmaxHeatmap, SumsToOneAndKeepsOrder) {
   EXPECT_NEAR(h.at(3, 4) / h.at(9, 1), std::exp(3.0f), 1e-2);
 }
 
-int NonWhite(const ImageU8& img) {
-  int n = 0;
-  for (size_t i = 0; i < img.data.size(); i += 3) {
-    if (img.data[i] != 255 || img.data[i + 1] != 255 || img.data[i + 2] != 255) ++n;
-  }
-  return n;
-}
-
-TEST(Figures, TextPlotAndHeatmapPanelsAreDrawn) {
-  ImageU8 img(100, 30, 3, 255);
-  const uint8_t black[3] = {0, 0, 0};
-  DrawText(img, 2, 2, "W-C 1e-4", black);
-  EXPECT_GT(NonWhite(img), 20);
-  EXPECT_GT(TextWidth("abcd"), TextWidth("ab"));
-  PlotSeries s;
-  s.label = "2d@1.0";
-  s.x = {1e-6, 1e-4, 1e-2};
-  s.y = {10, 5, 4};
-  LinePlotConfig pc;
-  pc.log_x = true;
-  pc.title = "t";
-  const ImageU8 plot = DrawLinePlot(pc, {s});
-  EXPECT_EQ(plot.width, pc.width);
-  EXPECT_GT(NonWhite(plot), 1000);
-  Heatmap h;
-  h.at(0, 5) = 1.0f;
-  const ImageU8 fig = DrawHeatmapFigure(h, PolarGrid{}, h, {}, {{0.0f, 1.5f}}, 50);
-  EXPECT_EQ(fig.width, 3 * (100 + 40));
-  // The hot cell straight ahead of the agent (up in the panel) is coloured, not background.
-  EXPECT_NE(fig.at(70, 30 + 70 - 50 * 1.5 / 3.0, 0), 255);
-}
-
 }  // namespace
 }  // namespace safevln

@@ -545,6 +545,29 @@ TEST(Render, ReusedBuffersEqualFreshRenders) {
   EXPECT_EQ(reused.depth.size(), 12u);
 }
 
+TEST(PanoramaIo, StripsOfDifferentResolutionsGetEqualHeights) {
+  Panorama p;
+  p.depth.assign(12, ImageF(128, 128, 1, 0.5f));
+  p.rgb.assign(12, ImageU8(224, 224, 3, 90));
+  const PanoramaFigureLayout l = PanoramaLayout(p);
+  EXPECT_EQ(l.tile_px, 224);
+  PanoramaConfig cfg;
+  const Canvas depth =
+      PanoramaFigure({p.depth.size(), ColorizeDepth(p.depth[0])}, cfg, l, "d", true);
+  const Canvas rgb = PanoramaFigure(p.rgb, cfg, l, "rgb", false);
+  EXPECT_EQ(depth.height(), rgb.height());
+  EXPECT_EQ(depth.width(), 12 * 224);
+  // View labels and the depth bar's metre ticks (normalised depth over [0, 10] m).
+  const std::string svg = depth.Svg();
+  for (const char* s : {">view 0<", ">view 11<", ">330 deg cw<", ">0<", ">10<", "depth (m)"}) {
+    EXPECT_NE(svg.find(s), std::string::npos) << s;
+  }
+  // A separator between views 0 and 1.
+  EXPECT_EQ(rgb.raster().at(224, l.label_h + 50, 0), 255);
+  EXPECT_EQ(rgb.raster().at(223, l.label_h + 50, 0), 255);
+  EXPECT_EQ(rgb.raster().at(100, l.label_h + 50, 0), 90);
+}
+
 TEST(PanoramaIo, WritesStripsOfAllViews) {
   RayScene scene(InwardBox(Vec3f(-3, 0, -2), Vec3f(2, 2.6f, 4)));
   PanoramaConfig cfg;
@@ -553,12 +576,14 @@ TEST(PanoramaIo, WritesStripsOfAllViews) {
   const Panorama p = RenderPanorama(scene, Vec3f::Zero(), 0.0f, cfg);
   char dir[] = "/tmp/render_test_XXXXXX";
   ASSERT_NE(mkdtemp(dir), nullptr);
-  const auto files = WritePanoramaPngs(std::string(dir) + "/pano", p, cfg.render);
+  const auto files = WritePanoramaPngs(std::string(dir) + "/pano", p, cfg);
   ASSERT_EQ(files.size(), 3u);
+  const PanoramaFigureLayout layout = PanoramaLayout(p);
+  EXPECT_EQ(layout.tile_px, 96);  // 16 px views are shown enlarged, with room for labels
   for (const auto& f : files) {
     const ImageU8 img = ReadImage8(f, 3);
-    EXPECT_EQ(img.width, 12 * 16);
-    EXPECT_EQ(img.height, 16);
+    EXPECT_EQ(img.width, 12 * layout.tile_px);
+    EXPECT_EQ(img.height, layout.Height());  // every strip equally high
     std::remove(f.c_str());
   }
   rmdir(dir);

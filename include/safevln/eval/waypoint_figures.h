@@ -1,5 +1,6 @@
 // Pictures for the waypoint experiments: a line plot with axes, ticks and labels (the delta
 // sweep), and the paper-style heatmap illustration H | M | H* with candidates and targets.
+// Both are drawn on a Canvas, so they can be written as PNG or SVG.
 #pragma once
 
 #include <cstdint>
@@ -7,15 +8,10 @@
 #include <vector>
 
 #include "safevln/agent/heatmap.h"
-#include "safevln/core/image.h"
+#include "safevln/core/canvas.h"
 #include "safevln/nn/waypoint_data.h"
 
 namespace safevln {
-
-// Text with stb_easy_font (about 6 x 12 px per character at scale 1); (x, y) is the top-left.
-void DrawText(ImageU8& img, int x, int y, const std::string& text, const uint8_t rgb[3],
-              int scale = 1);
-int TextWidth(const std::string& text, int scale = 1);
 
 struct PlotSeries {
   std::string label;
@@ -25,19 +21,37 @@ struct PlotSeries {
 
 struct LinePlotConfig {
   std::string title, x_label, y_label;
-  bool log_x = false;
+  bool log_x = false;  // x > 0; ticks at every power of ten from below the data to above it
   int width = 720, height = 440;
 };
 
-// RGB line plot with markers, axes, ticks (decades on a log axis), tick labels, axis labels,
-// a title and a legend.
-ImageU8 DrawLinePlot(const LinePlotConfig& config, const std::vector<PlotSeries>& series);
+// Round tick values covering [lo, hi]: steps of 1, 2 or 5 x 10^k, about `target` of them.
+std::vector<double> NiceTicks(double lo, double hi, int target = 5);
+// The powers of ten from 10^floor(log10 lo) to 10^ceil(log10 hi) (lo, hi > 0; a value within
+// 0.1% of a power counts as that power), e.g. 1e-6 ... 1e-2 for deltas 1e-6 ... 1e-2.
+std::vector<double> DecadeTicks(double lo, double hi);
+// "1e-4" for a power of ten, else "%.3g".
+std::string TickLabel(double v, bool log);
+
+// A line plot with markers, axes, ticks (decades on a log axis, round values otherwise), every
+// tick labelled, axis labels, a title and a legend, in the config.width x config.height
+// rectangle at (x0, y0) of `canvas`.
+void DrawLinePlot(Canvas& canvas, int x0, int y0, const LinePlotConfig& config,
+                  const std::vector<PlotSeries>& series);
+
+struct HeatmapFigureText {
+  double delta = 0;       // mask weight of H* = norm(H + delta M)
+  std::string mask_name;  // e.g. "2d@1.0" ("" = no mask)
+};
 
 // Three top-down polar panels (agent heading up, clockwise = clockwise on screen, 3 m radius):
-// the predicted heatmap H, the occupancy mask M (occupied cells dark) and the fused H*, with
-// the NMS candidates (filled discs) and the ground-truth targets (rings) on H and H*.
-ImageU8 DrawHeatmapFigure(const Heatmap& h, const PolarGrid& mask, const Heatmap& fused,
-                          const std::vector<WaypointCandidate>& candidates,
-                          const std::vector<PolarTarget>& targets, int radius_px = 150);
+// the predicted heatmap H, the occupancy mask M (occupied cells, M = -1, dark) and the fused H*,
+// with range rings labelled in metres, colour bars with values (H and H*: turbo over
+// sqrt(value / max), ticks at the values), the NMS candidates (filled discs) and the
+// ground-truth targets (rings) on H and H*, and a legend that names delta.
+Canvas DrawHeatmapFigure(const Heatmap& h, const PolarGrid& mask, const Heatmap& fused,
+                         const std::vector<WaypointCandidate>& candidates,
+                         const std::vector<PolarTarget>& targets, const HeatmapFigureText& text,
+                         int radius_px = 150);
 
 }  // namespace safevln
