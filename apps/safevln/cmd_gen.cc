@@ -2,6 +2,7 @@
 // `safevln gen houses`: seeded houses as PLY + navmesh (+ top-down PNG) for inspection.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -70,7 +71,12 @@ void WriteTopDown(const HouseFiles& f, const std::string& png) {
     }
   }
   for (const Viewpoint& v : g.viewpoints) DrawDisc(map, v.position, 3.0f, node);
-  WritePng(png, map.image);
+  const std::string name = std::filesystem::path(f.ply).stem().string();
+  WriteFigure(png,
+              MapFigure(map, "House " + name, {"x (m)", 1.0f}, {"z (m)", 1.0f},
+                        {"navigation graph: viewpoints red, unobstructed edges blue; navigable "
+                         "floor tinted green"}),
+              FigureFormat::kPng);
 }
 
 void RunHouses(const GenArgs& a) {

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -102,8 +103,13 @@ void Run(const FloorPlanArgs& a) {
     const RayScene scene(mesh);
     const float mpp = std::max(0.02f, a.resolution);
     const TopDownMap map = RenderTopDown(scene, nav, b, mpp, 0.9f * a.wall_height);
-    WritePng(a.png, map.image);
-    std::printf("%-18s %s (%d x %d)\n", "wrote", a.png.c_str(), map.image.width, map.image.height);
+    const Canvas figure =
+        MapFigure(map, "Floor plan " + std::filesystem::path(a.image).filename().string(),
+                  {"x (m)", 1.0f}, {"z (m)", 1.0f},
+                  {"navigable floor tinted green; walls and objects brighter the higher they are"});
+    WriteFigure(a.png, figure, FigureFormat::kPng);
+    std::printf("%-18s %s (%d x %d; map %d x %d px at %.3f m/px)\n", "wrote", a.png.c_str(),
+                figure.width(), figure.height(), map.image.width, map.image.height, mpp);
   }
 }
 

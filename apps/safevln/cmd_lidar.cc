@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -301,9 +302,13 @@ void RunLidarWaypoints(LidarWaypointOptions o) {
   // A rerun into the same directory must not leave the old summary beside new files.
   std::remove((o.out + "/summary.json").c_str());
   for (const size_t i : o.pictures) {
-    WritePng(o.out + "/scan_" + std::to_string(i) + ".png", DrawScanWaypoints(records[i].proposal));
+    WriteFigure(o.out + "/scan_" + std::to_string(i) + ".png",
+                ScanWaypointsFigure(records[i].proposal, "Scan " + std::to_string(i)),
+                FigureFormat::kPng);
   }
-  WritePng(o.out + "/map.png", DrawLogMap(world));
+  const std::string log_name = std::filesystem::path(o.log).filename().string();
+  WriteFigure(o.out + "/map.png", LogMapFigure(world, "Safe waypoints of " + log_name),
+              FigureFormat::kPng);
   WriteFileAtomic(o.out + "/waypoints.csv", WaypointsCsv(records));
   WriteFileAtomic(o.out + "/scans.csv", ScansCsv(records));
   const nlohmann::json summary = Summary(o, records, LaserParams(lasers));

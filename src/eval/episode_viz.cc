@@ -159,18 +159,6 @@ std::string NumbersLine(const EpisodeDrawing& d) {
 
 }  // namespace
 
-ScaleBar ChooseScaleBar(double metres_per_pixel, double target_px) {
-  const double target_m = target_px * metres_per_pixel;
-  double best = 1;
-  for (int e = -3; e <= 4; ++e) {
-    for (double m : {1.0, 2.0, 5.0}) {
-      const double v = m * std::pow(10.0, e);
-      if (std::abs(std::log(v / target_m)) < std::abs(std::log(best / target_m))) best = v;
-    }
-  }
-  return {best, best / metres_per_pixel};
-}
-
 void EpisodeFigureOptions::Validate() const {
   if (width_px < 300 || width_px > 8000) ThrowInput("", "--width", "must be in [300, 8000] px");
   if (!(dpi >= 10 && dpi <= 2400)) ThrowInput("", "--dpi", "must be in [10, 2400]");

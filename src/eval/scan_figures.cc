@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "safevln/eval/topdown.h"
@@ -51,7 +52,7 @@ void ShadeMaskedCells(const ScanWaypoints& proposal, TopDownMap* map) {
 
 }  // namespace
 
-ImageU8 DrawScanWaypoints(const ScanWaypoints& proposal, float metres_per_pixel) {
+TopDownMap DrawScanWaypoints(const ScanWaypoints& proposal, float metres_per_pixel) {
   TopDownMap map = BlankMap(3.5f, metres_per_pixel);
   ShadeMaskedCells(proposal, &map);
   for (const Vec2f& h : proposal.hits) {
@@ -64,11 +65,32 @@ ImageU8 DrawScanWaypoints(const ScanWaypoints& proposal, float metres_per_pixel)
   }
   DrawDisc(map, AgentToPicture(0, 0), 5.0f, kRobot);
   DrawPolyline(map, {AgentToPicture(0, 0), AgentToPicture(0.3f, 0)}, kRobot, 3);
-  return map.image;
+  return map;
 }
 
-ImageU8 DrawLogMap(const std::vector<LoggedWaypoints>& log, float metres_per_pixel,
-                   int max_side_px) {
+Canvas ScanWaypointsFigure(const ScanWaypoints& proposal, const std::string& title) {
+  // Picture x = -left = right of the robot; picture z = -forward.
+  return MapFigure(DrawScanWaypoints(proposal), title, {"right of the robot (m)", 1.0f},
+                   {"forward (m)", -1.0f},
+                   {"black: scan hits; pink: occupied cells of the mask M; blue: robot, heading up",
+                    "green discs: safe waypoints; orange: waypoints inside the mask"});
+}
+
+std::vector<std::vector<Vec2f>> TrajectoryPieces(const std::vector<LoggedWaypoints>& log,
+                                                 double max_step_m) {
+  std::vector<std::vector<Vec2f>> pieces;
+  for (size_t i = 0; i < log.size(); ++i) {
+    const Vec2f p(static_cast<float>(log[i].pose.x), static_cast<float>(log[i].pose.y));
+    const bool jump = i > 0 && std::hypot(log[i].pose.x - log[i - 1].pose.x,
+                                          log[i].pose.y - log[i - 1].pose.y) > max_step_m;
+    if (pieces.empty() || jump) pieces.emplace_back();
+    pieces.back().push_back(p);
+  }
+  return pieces;
+}
+
+TopDownMap DrawLogMap(const std::vector<LoggedWaypoints>& log, float metres_per_pixel,
+                      int max_side_px) {
   float lo_x = std::numeric_limits<float>::infinity(), lo_y = lo_x, hi_x = -lo_x, hi_y = -lo_x;
   auto grow = [&](const Vec2f& p) {
     lo_x = std::min(lo_x, p.x()), hi_x = std::max(hi_x, p.x());
@@ -79,7 +101,11 @@ ImageU8 DrawLogMap(const std::vector<LoggedWaypoints>& log, float metres_per_pix
     for (const Vec2f& h : s.hits_world) grow(h);
     for (const Vec2f& w : s.waypoints_world) grow(w);
   }
-  if (!(lo_x <= hi_x)) return ImageU8(1, 1, 3, 255);
+  if (!(lo_x <= hi_x)) {
+    TopDownMap empty;
+    empty.image = ImageU8(1, 1, 3, 255);
+    return empty;
+  }
   constexpr float kBorderM = 0.5f;
   const float side_m = std::max(hi_x - lo_x, hi_y - lo_y) + 2 * kBorderM;
   metres_per_pixel = std::max(metres_per_pixel, side_m / static_cast<float>(max_side_px));
@@ -93,15 +119,26 @@ ImageU8 DrawLogMap(const std::vector<LoggedWaypoints>& log, float metres_per_pix
   for (const LoggedWaypoints& s : log) {
     for (const Vec2f& h : s.hits_world) DrawDisc(map, WorldToPicture(h), 0.5f, kWallGrey);
   }
-  std::vector<Vec3f> trajectory;
-  for (const LoggedWaypoints& s : log) {
-    trajectory.push_back(WorldToPicture(Vec2f(s.pose.x, s.pose.y)));
+  for (const std::vector<Vec2f>& piece : TrajectoryPieces(log)) {
+    std::vector<Vec3f> trajectory;
+    for (const Vec2f& p : piece) trajectory.push_back(WorldToPicture(p));
+    if (trajectory.size() == 1) DrawDisc(map, trajectory[0], 1.0f, kRobot);
+    DrawPolyline(map, trajectory, kRobot, 2);
   }
-  DrawPolyline(map, trajectory, kRobot, 2);
   for (const LoggedWaypoints& s : log) {
     for (const Vec2f& w : s.waypoints_world) DrawDisc(map, WorldToPicture(w), 1.5f, kFree);
   }
-  return map.image;
+  return map;
+}
+
+Canvas LogMapFigure(const std::vector<LoggedWaypoints>& log, const std::string& title,
+                    float metres_per_pixel, int max_side_px) {
+  char jumps[160];
+  std::snprintf(jumps, sizeof(jumps),
+                "blue: robot trajectory, not drawn across pose jumps (steps > %g m): %zu",
+                kPoseJumpM, TrajectoryPieces(log).size() - (log.empty() ? 0 : 1));
+  return MapFigure(DrawLogMap(log, metres_per_pixel, max_side_px), title, {"x (m)", 1.0f},
+                   {"y (m)", -1.0f}, {"grey: scan hits; green: safe waypoints", jumps});
 }
 
 }  // namespace safevln

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+
+#include "safevln/core/ticks.h"
 
 namespace safevln {
 
@@ -22,7 +25,8 @@ TopDownMap RenderTopDown(const RayScene& scene, const NavMesh& navmesh, const Aa
   const float depth_span = std::max(0.5f, cut_height_m + 1.0f);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
-      const Vec3f o(map.x0 + (x + 0.5f) * metres_per_pixel, top, map.z0 + (y + 0.5f) * metres_per_pixel);
+      const Vec3f o(map.x0 + (x + 0.5f) * metres_per_pixel, top,
+                    map.z0 + (y + 0.5f) * metres_per_pixel);
       const auto hit = scene.Cast(o, Vec3f(0, -1, 0), depth_span + 2.0f);
       uint8_t* px = &map.image.at(x, y);
       if (!hit) continue;
@@ -57,10 +61,53 @@ void DrawPolyline(TopDownMap& map, const std::vector<Vec3f>& points, const uint8
     const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm())));
     for (int s = 0; s <= n; ++s) {
       const Vec2f p = a + (b - a) * (static_cast<float>(s) / n);
-      const Vec3f world(map.x0 + p.x() * map.metres_per_pixel, 0, map.z0 + p.y() * map.metres_per_pixel);
+      const Vec3f world(map.x0 + p.x() * map.metres_per_pixel, 0,
+                        map.z0 + p.y() * map.metres_per_pixel);
       DrawDisc(map, world, 0.5f * thickness, rgb);
     }
   }
+}
+
+Canvas MapFigure(const TopDownMap& map, const std::string& title, const MapAxis& horizontal,
+                 const MapAxis& vertical, const std::vector<std::string>& legend) {
+  const Rgb black{0, 0, 0};
+  const int left = 80, top = 40, right = 30;
+  const int w = map.image.width, h = map.image.height;
+  const int legend_y = top + h + 70;
+  int width = std::max(left + w + right, left + Canvas::TextWidth(title, 2) + 10);
+  for (const std::string& line : legend)
+    width = std::max(width, left + Canvas::TextWidth(line) + 10);
+  Canvas c(width, legend_y + 16 * static_cast<int>(legend.size()) + 10);
+  c.Text(left, 10, title, black, 2);
+  c.Image(left, top, map.image);
+  c.Rect(left, top, w, h, {{}, black, 1});
+  const double mpp = map.metres_per_pixel;
+  // Ticks at round values of the labelled coordinate (sign x map coordinate).
+  auto axis_ticks = [](double a, double b, float sign) {
+    std::vector<double> t =
+        NiceTicks(std::min(sign * a, sign * b), std::max(sign * a, sign * b), 6);
+    return t;
+  };
+  for (double v : axis_ticks(map.x0, map.x0 + w * mpp, horizontal.sign)) {
+    const double px = left + (v / horizontal.sign - map.x0) / mpp;
+    c.Line({px, top + h + 0.0}, {px, top + h + 5.0}, black);
+    c.Text(px, top + h + 8, TickLabel(v, false), black, 1, TextAnchor::kMiddle);
+  }
+  c.Text(left + w / 2.0, top + h + 22, horizontal.name, black, 1, TextAnchor::kMiddle);
+  for (double v : axis_ticks(map.z0, map.z0 + h * mpp, vertical.sign)) {
+    const double py = top + (v / vertical.sign - map.z0) / mpp;
+    c.Line({left - 5.0, py}, {left + 0.0, py}, black);
+    c.Text(left - 8, py - 3, TickLabel(v, false), black, 1, TextAnchor::kEnd);
+  }
+  c.Text(4, top - 14, vertical.name, black);
+  const ScaleBar bar = ChooseScaleBar(mpp, 0.25 * w);
+  const double by = top + h + 40;
+  c.Rect(left, by, bar.pixels, 4, {black, {}, 1});
+  char label[32];
+  std::snprintf(label, sizeof(label), "%g m", bar.metres);
+  c.Text(left + bar.pixels + 8, by - 2, label, black);
+  for (size_t i = 0; i < legend.size(); ++i) c.Text(left, legend_y + 16.0 * i, legend[i], black);
+  return c;
 }
 
 }  // namespace safevln

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "safevln/core/ticks.h"
+
 namespace safevln {
 namespace {
 
@@ -19,43 +21,6 @@ Rgb Turbo(float t) {
 }
 
 }  // namespace
-
-std::vector<double> NiceTicks(double lo, double hi, int target) {
-  if (!(hi > lo)) return {lo};
-  const double raw = (hi - lo) / std::max(1, target);
-  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = decade;
-  for (double m : {1.0, 2.0, 5.0, 10.0}) {
-    if (m * decade >= raw) {
-      step = m * decade;
-      break;
-    }
-  }
-  std::vector<double> ticks;
-  for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step) {
-    ticks.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
-  }
-  return ticks;
-}
-
-std::vector<double> DecadeTicks(double lo, double hi) {
-  constexpr double kTol = 4.3e-4;  // log10(1.001): within 0.1% of a power of ten
-  const int e0 = static_cast<int>(std::floor(std::log10(lo) + kTol));
-  const int e1 = static_cast<int>(std::ceil(std::log10(hi) - kTol));
-  std::vector<double> ticks;
-  for (int e = e0; e <= std::max(e0, e1); ++e) ticks.push_back(std::pow(10.0, e));
-  return ticks;
-}
-
-std::string TickLabel(double v, bool log) {
-  char buf[32];
-  if (log) {
-    std::snprintf(buf, sizeof(buf), "1e%d", static_cast<int>(std::lround(std::log10(v))));
-  } else {
-    std::snprintf(buf, sizeof(buf), "%.3g", v);
-  }
-  return buf;
-}
 
 void DrawLinePlot(Canvas& c, int x0, int y0, const LinePlotConfig& config,
                   const std::vector<PlotSeries>& series) {

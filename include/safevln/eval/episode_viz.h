@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "safevln/core/canvas.h"
+#include "safevln/core/ticks.h"
 #include "safevln/data/episode.h"
 #include "safevln/data/nav_graph.h"
 #include "safevln/eval/episode_runner.h"
@@ -14,13 +15,6 @@
 #include "safevln/scene/mesh.h"
 
 namespace safevln {
-
-// A scale bar of a round length (1, 2 or 5 x 10^k m) close to `target_px` long.
-struct ScaleBar {
-  double metres = 0;
-  double pixels = 0;  // metres / metres_per_pixel
-};
-ScaleBar ChooseScaleBar(double metres_per_pixel, double target_px);
 
 struct EpisodeFigureOptions {
   int width_px = 1000;  // whole figure; the map takes what the legend leaves

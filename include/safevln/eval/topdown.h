@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "safevln/core/canvas.h"
 #include "safevln/core/image.h"
 #include "safevln/navmesh/navmesh.h"
 #include "safevln/render/ray_scene.h"
@@ -12,8 +13,8 @@
 namespace safevln {
 
 struct TopDownMap {
-  ImageU8 image;  // RGB
-  float x0 = 0, z0 = 0;        // world coordinates of the image's top-left corner
+  ImageU8 image;         // RGB
+  float x0 = 0, z0 = 0;  // world coordinates of the image's top-left corner
   float metres_per_pixel = 0.05f;
   // Pixel coordinates of a world point (x right, z down in the image).
   Vec2f ToPixel(const Vec3f& p) const;
@@ -27,5 +28,19 @@ TopDownMap RenderTopDown(const RayScene& scene, const NavMesh& navmesh, const Aa
 void DrawPolyline(TopDownMap& map, const std::vector<Vec3f>& points, const uint8_t rgb[3],
                   int thickness = 1);
 void DrawDisc(TopDownMap& map, const Vec3f& centre, float radius_px, const uint8_t rgb[3]);
+
+// A map axis as a figure labels it: tick value = sign x the map's x (horizontal) or z
+// (vertical) coordinate, in metres.
+struct MapAxis {
+  std::string name;
+  float sign = 1.0f;
+};
+
+// The map as a figure: a title above, axes in metres with round ticks along the bottom and the
+// left, a scale bar below the map, and `legend` lines (text) under it.
+Canvas MapFigure(const TopDownMap& map, const std::string& title,
+                 const MapAxis& horizontal = {"x (m)", 1.0f},
+                 const MapAxis& vertical = {"z (m)", 1.0f},
+                 const std::vector<std::string>& legend = {});
 
 }  // namespace safevln

@@ -9,6 +9,7 @@
 
 #include "safevln/agent/heatmap.h"
 #include "safevln/core/canvas.h"
+#include "safevln/core/ticks.h"
 #include "safevln/nn/waypoint_data.h"
 
 namespace safevln {
@@ -24,14 +25,6 @@ struct LinePlotConfig {
   bool log_x = false;  // x > 0; ticks at every power of ten from below the data to above it
   int width = 720, height = 440;
 };
-
-// Round tick values covering [lo, hi]: steps of 1, 2 or 5 x 10^k, about `target` of them.
-std::vector<double> NiceTicks(double lo, double hi, int target = 5);
-// The powers of ten from 10^floor(log10 lo) to 10^ceil(log10 hi) (lo, hi > 0; a value within
-// 0.1% of a power counts as that power), e.g. 1e-6 ... 1e-2 for deltas 1e-6 ... 1e-2.
-std::vector<double> DecadeTicks(double lo, double hi);
-// "1e-4" for a power of ten, else "%.3g".
-std::string TickLabel(double v, bool log);
 
 // A line plot with markers, axes, ticks (decades on a log axis, round values otherwise), every
 // tick labelled, axis labels, a title and a legend, in the config.width x config.height
