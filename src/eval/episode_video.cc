@@ -98,7 +98,8 @@ EpisodeResult WriteEpisodeVideo(const EpisodeFile& file, int episode_id, const G
   l.view_h = camera.height;
   l.gap = 8;
   const Vec3f size = files.mesh.Bounds().Size();
-  const float mpp = std::max(size.z() / l.view_h, size.x() / (1.5f * l.view_h));
+  // A hair coarser, so that rounding up never makes the map taller than the view.
+  const float mpp = 1.001f * std::max(size.z() / l.view_h, size.x() / (1.5f * l.view_h));
   const TopDownMap map = EpisodeBaseMap(scene, files.navmesh, files.mesh, episode, mpp);
   l.width = l.view_w + l.gap + map.image.width;
   l.height = l.header_h + std::max(l.view_h, map.image.height);

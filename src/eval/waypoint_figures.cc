@@ -38,9 +38,9 @@ void DrawLinePlot(Canvas& c, int x0, int y0, const LinePlotConfig& config,
   if (!(xmax >= xmin)) xmin = config.log_x ? 1 : 0, xmax = xmin;  // no data
   if (!(ymax >= ymin)) ymin = 0, ymax = 1;
   if (ymax == ymin) ymin -= 0.5, ymax += 0.5;
-  const std::vector<double> yt =
-      NiceTicks(ymin - 0.05 * (ymax - ymin), ymax + 0.05 * (ymax - ymin));
-  ymin = std::min(ymin, yt.front()), ymax = std::max(ymax, yt.back());
+  const double pad = 0.05 * (ymax - ymin);  // the extreme points stay off the axes
+  ymin -= pad, ymax += pad;
+  const std::vector<double> yt = NiceTicks(ymin, ymax, 8);
   std::vector<double> xt;
   if (config.log_x) {
     xt = DecadeTicks(xmin, xmax);
