@@ -230,7 +230,7 @@ Canvas DrawEpisodeFigure(const RayScene& scene, const NavMesh& navmesh, const Me
   const int margin = 10 * u;
   const std::vector<LegendEntry> legend = LegendEntries(d, o.success_radius_m);
   const int legend_w = LegendWidth(legend, u);
-  const int map_w = std::max(100, o.width_px - legend_w - 3 * margin);
+  const int map_w = std::max(100, o.width_px - legend_w - 4 * margin);
   const Aabb bounds = mesh.Bounds();
   const float mpp = std::max(1e-3f, bounds.Size().x() / static_cast<float>(map_w));
   const TopDownMap map = EpisodeBaseMap(scene, navmesh, mesh, *d.episode, mpp);

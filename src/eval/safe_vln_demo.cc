@@ -71,6 +71,7 @@ std::vector<PicturedEpisode> ChooseDemoEpisodes(const RunResult& baseline, const
     int id;
     double nc_drop;  // N-C baseline - safe
     bool gained, lost;
+    const EpisodeMetrics *a, *b;
   };
   std::vector<Pair> pairs;
   for (const EpisodeResult& e : baseline.episodes) {
@@ -78,7 +79,7 @@ std::vector<PicturedEpisode> ChooseDemoEpisodes(const RunResult& baseline, const
     if (it == in_safe.end()) continue;
     const EpisodeMetrics &a = e.metrics, &b = it->second->metrics;
     pairs.push_back({e.episode_id, a.collision_rate - b.collision_rate,
-                     a.success == 0 && b.success > 0, a.success > 0 && b.success == 0});
+                     a.success == 0 && b.success > 0, a.success > 0 && b.success == 0, &a, &b});
   }
   // Largest N-C drop first, ties by id.
   std::stable_sort(pairs.begin(), pairs.end(),
@@ -87,10 +88,17 @@ std::vector<PicturedEpisode> ChooseDemoEpisodes(const RunResult& baseline, const
   auto taken = [&](int id) {
     return std::any_of(out.begin(), out.end(), [id](const auto& p) { return p.episode_id == id; });
   };
+  // "N-C 75.3% -> 19.7%, success 0 -> 1" (baseline -> safe).
   auto describe = [](const Pair& p) {
-    char buf[96];
-    std::snprintf(buf, sizeof(buf), "N-C %+.1f points", -100.0 * p.nc_drop);
+    char buf[128];
+    std::snprintf(buf, sizeof(buf), "N-C %.1f%% -> %.1f%%, success %.0f -> %.0f",
+                  100.0 * p.a->collision_rate, 100.0 * p.b->collision_rate, p.a->success,
+                  p.b->success);
     return std::string(buf);
+  };
+  auto reduction = [](const Pair& p, const char* which) {
+    return p.nc_drop > 0 ? std::string(which) + " N-C reduction"
+                         : std::string("no N-C reduction left (") + which + " N-C change)";
   };
   auto add_first = [&](bool (*want)(const Pair&), const std::string& why) {
     for (const Pair& p : pairs) {
@@ -100,12 +108,13 @@ std::vector<PicturedEpisode> ChooseDemoEpisodes(const RunResult& baseline, const
       }
     }
   };
-  add_first([](const Pair&) { return true; }, "largest N-C reduction");
+  if (!pairs.empty()) add_first([](const Pair&) { return true; }, reduction(pairs[0], "largest"));
   add_first([](const Pair& p) { return p.gained; }, "success gained");
   add_first([](const Pair& p) { return p.lost; }, "success lost");
   for (const Pair& p : pairs) {
     if (static_cast<int>(out.size()) >= n) break;
-    if (!taken(p.id)) out.push_back({p.id, "next largest N-C reduction (" + describe(p) + ")"});
+    if (!taken(p.id))
+      out.push_back({p.id, reduction(p, "next largest") + " (" + describe(p) + ")"});
   }
   return out;
 }

@@ -143,10 +143,15 @@ TEST(DemoPictures, LargestReductionThenGainedThenLost) {
   EXPECT_EQ(p[1].episode_id, 3);  // success gained
   EXPECT_EQ(p[2].episode_id, 2);  // success lost
   EXPECT_EQ(p[3].episode_id, 4);  // the next N-C reduction
-  EXPECT_NE(p[0].why.find("largest N-C reduction (N-C -40.0 points)"), std::string::npos);
+  EXPECT_EQ(p[0].why, "largest N-C reduction (N-C 50.0% -> 10.0%, success 0 -> 0)");
   EXPECT_NE(p[1].why.find("success gained"), std::string::npos);
   EXPECT_NE(p[2].why.find("success lost"), std::string::npos);
+  EXPECT_EQ(p[3].why, "next largest N-C reduction (N-C 30.0% -> 10.0%, success 1 -> 1)");
   EXPECT_EQ(ChooseDemoEpisodes(off, full, 1).size(), 1u);
+  // Equal runs: nothing is called a reduction.
+  const std::vector<PicturedEpisode> same = ChooseDemoEpisodes(off, off, 2);
+  ASSERT_EQ(same.size(), 2u);
+  EXPECT_EQ(same[0].why.rfind("no N-C reduction left", 0), 0u) << same[0].why;
 }
 
 TEST(VideoChoice, MostCollidingFirstTiesByLowerId) {
