@@ -72,6 +72,22 @@ for s in ['Episode $ID - oracle', 'start', 'goal', 'success radius (3 m)', 'refe
 [ $? -eq 2 ] && [ ! -e bad.png ] && grep -q -- "--format" bad.err && ok "--format svg with .png refused" ||
   bad "format mismatch: $(cat bad.err)"
 
+# Bad figure flags: exit 2, one line naming the flag, nothing written.
+for args in "viz episode --width 10 --out w.png" "viz episode --dpi 0 --out w.png" \
+  "viz episode --format jpg --out w.png" "viz video --view-width 5 --out w.png" \
+  "viz video --frame-ms 1 --out w.png" "viz heatmap --format gif --house 0 --out w.png"; do
+  flag=$(echo "$args" | grep -o -- '--[a-z-]*' | head -1)
+  # shellcheck disable=SC2086
+  case $args in viz\ heatmap*) extra=() ;; *) extra=(--episode-id "$ID") ;; esac
+  "$BIN" $args "${extra[@]}" >/dev/null 2>flag.err
+  rc=$?
+  if [ $rc -eq 2 ] && [ "$(wc -l <flag.err)" -eq 1 ] && grep -q -- "$flag" flag.err && [ ! -e w.png ]; then
+    ok "$args: refused"
+  else
+    bad "$args: exit $rc, $(cat flag.err)"
+  fi
+done
+
 # Episode video, and eval --video.
 runs "$BIN" viz video --agent oracle --episode-id "$ID" --view-width 128 --out video.png
 n=$(apng_frames video.png)
