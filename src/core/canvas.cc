@@ -274,10 +274,11 @@ void Canvas::Text(double x, double y, const std::string& text, Rgb colour, int s
   const double left = anchor == TextAnchor::kStart    ? x
                       : anchor == TextAnchor::kMiddle ? x - 0.5 * w
                                                       : x - w;
-  static char buffer[1 << 17];  // ~270 bytes per character
-  std::string copy = text.substr(0, 400);
-  const int quads = stb_easy_font_print(0, 0, copy.data(), nullptr, buffer, sizeof(buffer));
-  const float* v = reinterpret_cast<const float*>(buffer);
+  std::string copy = text;
+  std::vector<float> buffer(100 * (text.size() + 1));  // up to ~270 bytes per character
+  const int quads = stb_easy_font_print(0, 0, copy.data(), nullptr, buffer.data(),
+                                        static_cast<int>(buffer.size() * sizeof(float)));
+  const float* v = buffer.data();
   for (int q = 0; q < quads; ++q) {
     const float* c = v + q * 16;  // 4 vertices x (x, y, z, colour)
     const int qx0 = static_cast<int>(std::lround(left + c[0] * size));

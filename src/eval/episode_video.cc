@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 
 #include "safevln/core/apng.h"
 #include "safevln/core/error.h"
@@ -17,6 +18,14 @@ const Rgb kText{0, 0, 0}, kCollisionFrame{220, 0, 0}, kHeading{0, 0, 0};
 struct VideoLayout {
   int header_h = 0, view_w = 0, view_h = 0, gap = 0, width = 0, height = 0;
 };
+
+// The key, under the view (the map's marks are those of the episode figure).
+const char* const kKey[] = {
+    "orange: trajectory; blue dashed: reference path",
+    "red dots: collisions (red frame: this step collided)",
+    "purple: re-selections; star: goal, dashed: success radius",
+};
+constexpr int kKeyLineH = 12;
 
 std::string StatusLine(const Episode& e, const EpisodeVideoOptions& o, int step, int num_actions,
                        int collisions, int reselections) {
@@ -51,6 +60,9 @@ ImageU8 DrawFrame(const VideoLayout& l, const TopDownMap& map, const NavGraph& g
   if (view >= 0 && !rec.steps[view].rgb.empty()) c.Image(0, l.header_h, rec.steps[view].rgb);
   if (step > 0 && t.collided[step - 1]) {
     c.Rect(1, l.header_h + 1, l.view_w - 2, l.view_h - 2, {{}, kCollisionFrame, 4});
+  }
+  for (size_t i = 0; i < std::size(kKey); ++i) {
+    c.Text(4, l.header_h + l.view_h + 6 + kKeyLineH * static_cast<int>(i), kKey[i], kText);
   }
   const MapPlacement at{&map, l.view_w + l.gap, l.header_h};
   c.Image(at.map_x, at.map_y, map.image);
@@ -98,11 +110,13 @@ EpisodeResult WriteEpisodeVideo(const EpisodeFile& file, int episode_id, const G
   l.view_h = camera.height;
   l.gap = 8;
   const Vec3f size = files.mesh.Bounds().Size();
-  // A hair coarser, so that rounding up never makes the map taller than the view.
-  const float mpp = 1.001f * std::max(size.z() / l.view_h, size.x() / (1.5f * l.view_h));
+  // The map fits a box as high as the view is wide (a hair coarser, so that rounding up never
+  // makes it larger).
+  const float mpp = 1.001f * std::max(size.z() / l.view_w, size.x() / (1.5f * l.view_w));
   const TopDownMap map = EpisodeBaseMap(scene, files.navmesh, files.mesh, episode, mpp);
   l.width = l.view_w + l.gap + map.image.width;
-  l.height = l.header_h + std::max(l.view_h, map.image.height);
+  const int key_h = 6 + kKeyLineH * static_cast<int>(std::size(kKey));
+  l.height = l.header_h + std::max(l.view_h + key_h, map.image.height);
   const EpisodeDrawing drawing{&episode, &result, recording->ReselectionSteps()};
   const int num_actions = static_cast<int>(result.trace.collided.size());
   const int stride = std::max(1, (num_actions + o.max_frames - 2) / (o.max_frames - 1));

@@ -92,8 +92,9 @@ done
 runs "$BIN" viz video --agent oracle --episode-id "$ID" --view-width 128 --out video.png
 n=$(apng_frames video.png)
 [ "${n:-0}" -ge 2 ] && ok "viz video: APNG with $n frames" || bad "video.png frames: $n"
-[ "$(png_size video.png | cut -d' ' -f2)" = $((30 + 96)) ] && ok "video height = status + view" ||
-  bad "video.png size $(png_size video.png)"
+read -r vw vh <<<"$(png_size video.png)"
+[ "${vw:-0}" -gt 128 ] && [ "${vh:-0}" -ge $((30 + 96)) ] && ok "video $vw x $vh: view beside map" ||
+  bad "video.png size $vw x $vh"
 runs "$BIN" eval --agent oracle --max-episodes 2 --video 1 --out run
 v=$(ls run/videos/episode_*.png 2>/dev/null | head -1)
 [ -n "$v" ] && [ "$(apng_frames "$v")" -ge 2 ] && ok "eval --video 1 wrote $v" || bad "eval --video"

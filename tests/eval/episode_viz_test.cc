@@ -217,8 +217,10 @@ TEST_F(RoomEpisode, VideoHasOneFramePerActionPlusTheHeldEnd) {
   EXPECT_EQ(static_cast<int>(info.frames.size()), frames);
   EXPECT_EQ(info.frames[0].width, info.width);
   EXPECT_EQ(info.frames[0].delay_num, 250);
-  EXPECT_GT(info.width, 96);        // the view and the map side by side
-  EXPECT_EQ(info.height, 30 + 72);  // status line + the 96 x 72 view (the map is not taller)
+  // Status line, then the 96 x 72 view (with its 3-line key below) beside the map, which fits a
+  // box 96 px high and 144 px wide: the 6.4 x 4.4 m room at 1.001 x 4.4 / 96 m/px is 140 x 96.
+  EXPECT_EQ(info.width, 96 + 8 + 140);
+  EXPECT_EQ(info.height, 30 + 72 + 6 + 3 * 12);
   // Fewer frames when asked: every k-th action.
   o.max_frames = 4;
   WriteEpisodeVideo(file_, 5, nullptr, scenes_, oracle_, cfg, o, path, &frames);
