@@ -232,7 +232,9 @@ Canvas DrawEpisodeFigure(const RayScene& scene, const NavMesh& navmesh, const Me
   const int legend_w = LegendWidth(legend, u);
   const int map_w = std::max(100, o.width_px - legend_w - 4 * margin);
   const Aabb bounds = mesh.Bounds();
-  const float mpp = std::max(1e-3f, bounds.Size().x() / static_cast<float>(map_w));
+  // The map takes the width left of the legend, and is at most 1.25 times as high as wide.
+  const float mpp = std::max({1e-3f, bounds.Size().x() / static_cast<float>(map_w),
+                              bounds.Size().z() / (1.25f * static_cast<float>(map_w))});
   const TopDownMap map = EpisodeBaseMap(scene, navmesh, mesh, *d.episode, mpp);
   const std::string title = TitleLine(d, o), numbers = NumbersLine(d);
   const int title_size = FitTextSize(title, o.width_px - 2 * margin, u + 1);
