@@ -27,8 +27,8 @@ struct DemoArgs {
   SafeVlnDemoConfig demo;
   double dynamic = 0.1;
   int dynamic_seeds = 2;  // seeds seed .. seed + n - 1 of the dynamic runs
-  // The extra "full-cspace" run: Safe-VLN with the configuration-space mask (0 = skip it).
-  float cspace_clearance = 0.25f;
+  // The extra "full-cspace" run: Safe-VLN with the configuration-space mask ("none" = skip it).
+  std::string cspace_mask = "2d@1.0,c=0.25";
   float cspace_delta = 0.01f;
   bool quick = false;
   DemoConfig quick_cfg;
@@ -48,22 +48,23 @@ std::string DynamicRunName(const std::string& safe_vln, int seed_index, uint64_t
   return safe_vln + "+dynamic" + (seed_index == 0 ? "" : "-seed" + std::to_string(seed));
 }
 
+// `cspace_mask` non-empty: the full-cspace run (that mask, --cspace-delta).
 DemoRun MakeRun(const DemoArgs& d, const std::string& safe_vln, double dynamic,
-                float clearance = 0.0f, int seed_index = 0) {
+                const std::string& cspace_mask = "", int seed_index = 0) {
   EvalArgs a = d.eval;
   a.run.seed += static_cast<uint64_t>(seed_index);
   a.agent = "etpnav";
   a.etpnav.safe_vln = safe_vln;
   a.etpnav.dynamic = dynamic;
-  if (clearance > 0.0f) {
-    a.etpnav.mask_clearance = clearance;
+  if (!cspace_mask.empty()) {
+    a.etpnav.mask = cspace_mask;
     a.etpnav.delta = d.cspace_delta;
   }
   a.run.build_navmesh = dynamic > 0;  // physical obstacles are carved into a built navmesh
   a.run.progress = true;
   DemoRun r;
   r.name = dynamic > 0 ? DynamicRunName(safe_vln, seed_index, a.run.seed)
-                       : safe_vln + (clearance > 0.0f ? "-cspace" : "");
+                       : safe_vln + (cspace_mask.empty() ? "" : "-cspace");
   r.factory = AgentByName(a);
   r.run = a.run;
   r.meta = {{"agent", "etpnav"},
@@ -74,7 +75,7 @@ DemoRun MakeRun(const DemoArgs& d, const std::string& safe_vln, double dynamic,
             {"seed", a.run.seed},
             {"threads", a.run.num_threads},
             {"delta", a.etpnav.delta},
-            {"mask_clearance", a.etpnav.mask_clearance},
+            {"mask", a.etpnav.mask},
             {"waypoint_model", a.etpnav.waypoint_model.empty() ? DefaultWaypointModelPath()
                                                                : a.etpnav.waypoint_model},
             {"agent_model",
@@ -83,19 +84,20 @@ DemoRun MakeRun(const DemoArgs& d, const std::string& safe_vln, double dynamic,
 }
 
 void RunMain(const DemoArgs& d) {
-  EnsureBenchmark(d.eval.data_dir);
-  const LoadedEpisodes eps = LoadEvalEpisodes(d.eval);
+  // The runs first: a bad flag fails before the benchmark is generated.
   std::vector<DemoRun> runs = {MakeRun(d, "off", 0), MakeRun(d, "full", 0)};
   SafeVlnDemoConfig demo = d.demo;
   demo.baseline_dynamic.clear();
   demo.safe_dynamic.clear();
   for (int k = 0; d.dynamic > 0 && k < d.dynamic_seeds; ++k) {
-    runs.push_back(MakeRun(d, "off", d.dynamic, 0.0f, k));
+    runs.push_back(MakeRun(d, "off", d.dynamic, "", k));
     demo.baseline_dynamic.push_back(runs.back().name);
-    runs.push_back(MakeRun(d, "full", d.dynamic, 0.0f, k));
+    runs.push_back(MakeRun(d, "full", d.dynamic, "", k));
     demo.safe_dynamic.push_back(runs.back().name);
   }
-  if (d.cspace_clearance > 0.0f) runs.push_back(MakeRun(d, "full", 0, d.cspace_clearance));
+  if (d.cspace_mask != "none") runs.push_back(MakeRun(d, "full", 0, d.cspace_mask));
+  EnsureBenchmark(d.eval.data_dir);
+  const LoadedEpisodes eps = LoadEvalEpisodes(d.eval);
   std::string report;
   RunSafeVlnDemo(eps.file, eps.gt ? &*eps.gt : nullptr, eps.scenes, runs, demo, &report);
   std::printf("%s\nwrote %s/{table.md,summary.json,<run>/,episode_*.png}\n", report.c_str(),
@@ -142,11 +144,9 @@ void AddDemo(CLI::App& app) {
                 "first are named <mode>+dynamic-seed<S>): the SR drop is averaged over them")
       ->capture_default_str()
       ->check(IntRange(1, 100));
-  c->add_option("--cspace-clearance", d->cspace_clearance,
-                "Clearance (m) of the extra full-cspace run (configuration-space mask; 0 = "
-                "skip the run)")
-      ->capture_default_str()
-      ->check(RealRange(0.0, 3.0, Ends::kOpenMax));
+  c->add_option("--cspace-mask", d->cspace_mask,
+                "Mask SPEC of the extra full-cspace run (as eval --mask; a ,c=<m> clearance "
+                "makes it a configuration-space mask; none = skip the run)");
   c->add_option("--cspace-delta", d->cspace_delta, "Mask weight delta of the full-cspace run")
       ->capture_default_str()
       ->check(RealRange(0.0, INFINITY));

@@ -41,12 +41,12 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
                 "route to the goal by more than M m (a protocol variant; default: no limit, "
                 "only a person that cuts the route off is taken away)")
       ->check(RealRange(0.0, INFINITY));
-  c->add_option("--lidar-height", a.etpnav.lidar_height, "etpnav: LiDAR height in m (1.0 / 1.5)")
-      ->capture_default_str()
-      ->check(RealRange(0.0, 3.0, Ends::kOpen));
-  c->add_option("--lidar", a.etpnav.lidar,
-                "etpnav: LiDAR of the occupancy mask: 2d | 3d | 2d+3d (M = norm(M2D + M3D))")
-      ->capture_default_str();
+  c->add_option("--mask", a.etpnav.mask,
+                "etpnav: occupancy mask SPEC: 2d@H | 3d@H | 2d+3d | 2d@H+3d@H (H = LiDAR height "
+                "in m, one height for both; M = norm(M2D + M3D) when fused), optionally with "
+                ",c=<m> (also mask cells within this many m of a LiDAR hit: a configuration-space "
+                "mask), or none (no LiDAR, no p_o; not with --safe-vln mask|full). --safe-vln "
+                "mask|full fuses it into the heatmap; otherwise it is only measured (p_o)");
   c->add_option("--controller", a.etpnav.controller,
                 "etpnav: low-level controller: straight (rotate-then-forward) | jps (JPS on the "
                 "50 x 50 egocentric depth grid, the \"ETPNav w/ JPS\" baseline)")
@@ -54,10 +54,6 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
   c->add_option("--delta", a.etpnav.delta, "etpnav: mask weight in H* = norm(H + delta M)")
       ->capture_default_str()
       ->check(RealRange(0.0, INFINITY));
-  c->add_option("--mask-clearance", a.etpnav.mask_clearance,
-                "etpnav: also mask cells within this many m of a LiDAR hit (0 = the paper's mask)")
-      ->capture_default_str()
-      ->check(RealRange(0.0, 3.0, Ends::kOpenMax));
   c->add_option("--reselections-per-step", a.etpnav.reselections_per_step,
                 "etpnav, --safe-vln reselect|full: re-selections from the same scores within one "
                 "planning step after a stall or a logical dynamic failure; then (or at once "
@@ -153,6 +149,48 @@ AgentFactory AgentByName(const std::string& name) {
 
 namespace {
 
+// `--mask SPEC` into the agent's occupancy sensor; InputError naming --mask for what the
+// agent's one-rig sensor cannot do.
+MaskSpec ParseAgentMask(const std::string& text) {
+  MaskSpec m;
+  try {
+    m = ParseMaskSpec(text);
+  } catch (const ConfigError& e) {
+    ThrowInput("", "--mask", e.problem());
+  }
+  if (m.use_2d && m.use_3d && m.height_2d_m != m.height_3d_m) {
+    ThrowInput("", "--mask",
+               "'" + text +
+                   "': the agent's 2-D and 3-D LiDAR share one height (write 2d@H+3d@H "
+                   "with the same H)");
+  }
+  return m;
+}
+
+void ApplyAgentMask(const std::string& text, SafeVlnMode mode, EtpNavConfig* c) {
+  const MaskSpec m = ParseAgentMask(text);
+  if (m.none()) {
+    if (MaskOn(mode)) {
+      ThrowInput("", "--mask", "none, but --safe-vln mask|full fuses the mask (drop one)");
+    }
+    c->track_occupancy = false;
+    return;
+  }
+  c->occupancy.use_2d = m.use_2d;
+  c->occupancy.use_3d = m.use_3d;
+  c->occupancy.lidar_height_m = m.use_2d ? m.height_2d_m : m.height_3d_m;
+  c->occupancy.mask.clearance_m = m.clearance_m;
+}
+
+// A name for the mask in a default directory: "" for the default mask.
+std::string MaskDirSuffix(const std::string& text) {
+  const MaskSpec m = ParseAgentMask(text);
+  const MaskSpec d = ParseMaskSpec(kDefaultAgentMask);
+  const bool is_default = m.use_2d == d.use_2d && m.use_3d == d.use_3d &&
+                          m.height_2d_m == d.height_2d_m && m.clearance_m == d.clearance_m;
+  return is_default ? "" : "_" + text;
+}
+
 EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
   EtpNavConfig c;
   const auto mode = ParseSafeVlnMode(e.safe_vln);
@@ -175,12 +213,7 @@ EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
   if (e.dynamic_max_route_increase >= 0.0f) {
     c.dynamic.max_route_increase_m = e.dynamic_max_route_increase;
   }
-  c.occupancy.lidar_height_m = e.lidar_height;
-  if (e.lidar != "2d" && e.lidar != "3d" && e.lidar != "2d+3d") {
-    ThrowInput("", "--lidar", "unknown value '" + e.lidar + "' (expected 2d, 3d or 2d+3d)");
-  }
-  c.occupancy.use_2d = e.lidar != "3d";
-  c.occupancy.use_3d = e.lidar != "2d";
+  ApplyAgentMask(e.mask, c.safe_vln, &c);
   const auto controller = ParseLowLevelController(e.controller);
   if (!controller) {
     ThrowInput("", "--controller",
@@ -188,7 +221,6 @@ EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
   }
   c.low_level = *controller;
   c.waypoints.delta = e.delta;
-  c.occupancy.mask.clearance_m = e.mask_clearance;
   c.reselection.max_per_planning_step = e.reselections_per_step;
   if (e.detour_beyond_m > 0.0f && e.detour_beyond_m < c.reselection.detour_radius_m) {
     ThrowInput("", "--detour-beyond", "must be 0 (off) or >= the arrival radius 0.5 m");
@@ -288,7 +320,7 @@ std::string DefaultEvalDir(const EvalArgs& a) {
     if (e.dynamic >= 0) {
       name += "_dyn" + NameNumber(e.dynamic) + (e.dynamic_mode == "physical" ? "" : e.dynamic_mode);
     }
-    if (e.lidar != "2d") name += "_" + e.lidar;
+    name += MaskDirSuffix(e.mask);
     if (e.controller != "straight") name += "_" + e.controller;
     if (e.planner != "auto") name += "_" + e.planner;
     if (e.waypoints != "auto") name += "_" + e.waypoints;
@@ -333,11 +365,16 @@ nlohmann::json EvalRunConfig(const EvalArgs& a, const LoadedEpisodes& eps) {
   if (e.dynamic_max_route_increase >= 0.0f) {
     m["dynamic_max_route_increase"] = e.dynamic_max_route_increase;
   }
-  m["lidar_height"] = e.lidar_height;
-  m["lidar"] = e.lidar;
+  const MaskSpec mask = ParseAgentMask(e.mask);
+  m["mask"] = e.mask;
+  m["lidar_height"] = mask.use_2d ? mask.height_2d_m : mask.height_3d_m;
+  m["lidar"] = mask.none()                  ? "none"
+               : mask.use_2d && mask.use_3d ? "2d+3d"
+               : mask.use_2d                ? "2d"
+                                            : "3d";
   m["controller"] = e.controller;
   m["delta"] = e.delta;
-  m["mask_clearance"] = e.mask_clearance;
+  m["mask_clearance"] = mask.clearance_m;
   m["reselections_per_step"] = e.reselections_per_step;
   if (e.detour_beyond_m > 0.0f) {  // rule 5 on; default runs keep their metadata
     m["detour_beyond_m"] = e.detour_beyond_m;

@@ -23,7 +23,8 @@ namespace {
 
 struct GenArgs {
   BenchmarkConfig config;
-  bool quiet = false;
+  bool no_progress = false;  // gen benchmark
+  bool quiet = false;        // gen houses
   bool tiny_only = false;
   bool no_tiny = false;
   // gen houses
@@ -34,7 +35,7 @@ struct GenArgs {
 
 void RunBenchmark(GenArgs& a) {
   BenchmarkConfig c = a.config;
-  c.progress = !a.quiet;
+  c.progress = !a.no_progress;
   if (a.no_tiny) c.tiny = false;
   if (a.tiny_only) {
     c.houses_train = c.houses_val_unseen = c.houses_test = c.houses_train_aug =
@@ -147,7 +148,7 @@ CommandRegistrar reg(55, [](CLI::App& app) {
       ->check(IntRange(1, kMaxThreads));
   bench->add_flag("--tiny-only", a->tiny_only, "write only the tiny split");
   bench->add_flag("--no-tiny", a->no_tiny, "skip the tiny split");
-  bench->add_flag("--quiet", a->quiet, "no progress bar");
+  bench->add_flag("--no-progress", a->no_progress, "No progress bar");
   bench->callback([a] { RunBenchmark(*a); });
 
   auto* houses = gen->add_subcommand("houses", "Seeded houses: PLY + navmesh + connectivity + PNG");
@@ -158,7 +159,8 @@ CommandRegistrar reg(55, [](CLI::App& app) {
   houses->add_option("--out", a->houses_out,
                      "output directory (default out/houses, or out/houses-2, ... when taken)");
   houses->add_flag("!--no-png", a->png, "skip the top-down PNG");
-  houses->add_flag("--quiet", a->quiet, "no progress output");
+  houses->add_flag("--quiet", a->quiet,
+                   "No progress bar and no per-house lines (only the final summary line)");
   houses->callback([a] { RunHouses(*a); });
 });
 

@@ -318,7 +318,7 @@ void ValidateCalibrateArgs(const CalibrateArgs& a, bool torchscript) {
   if (torchscript && !a.out.empty()) {
     ThrowInput(a.out, "--out",
                "a TorchScript module is not rewritten; omit --out and pass the printed scale "
-               "as --waypoint-logit-scale (eval) or --logit-scale (eval waypoint)");
+               "as --waypoint-logit-scale (eval, eval waypoint)");
   }
   if (!torchscript && a.out.empty()) ThrowInput("", "--out", "expected the output checkpoint");
 }
@@ -342,7 +342,7 @@ std::string ManifestFor(const std::string& out) {
 
 // Fits the logit scale on rendered samples and writes the model with it (and the fit into the
 // checkpoint's metadata and its manifest). A TorchScript module is not rewritten: its scale is
-// printed for --waypoint-logit-scale / --logit-scale instead.
+// printed for --waypoint-logit-scale instead.
 void RunCalibrateWaypoint(const CalibrateArgs& a, const CLI::App* c) {
   const std::string in = a.model.empty() ? DefaultWaypointModelPath() : a.model;
   WaypointPredictor model = WaypointPredictor::Load(in);
@@ -371,10 +371,8 @@ void RunCalibrateWaypoint(const CalibrateArgs& a, const CLI::App* c) {
       in.c_str(), static_cast<long long>(fit.samples), a.split.c_str(), fit.scale, fit.bias, fit.r2,
       fit.mse_raw, fit.mse_fit, entropy_scale, entropy_nats, a.entropy_reference.c_str());
   if (model.is_torchscript()) {
-    std::printf(
-        "%s scale %.6g: pass --waypoint-logit-scale %.6g to eval, --logit-scale %.6g to "
-        "eval waypoint\n",
-        a.method.c_str(), scale, scale, scale);
+    std::printf("%s scale %.6g: pass --waypoint-logit-scale %.6g to eval or eval waypoint\n",
+                a.method.c_str(), scale, scale);
     return;
   }
   model.set_logit_scale(static_cast<float>(scale));
@@ -445,7 +443,7 @@ struct EvalWaypointArgs {
   bool json = false;
   int max_viewpoints = 0;
   uint64_t seed = 1;
-  float logit_scale = 0;
+  float waypoint_logit_scale = 0;
 };
 
 void AddEvalWaypoint(CLI::App& app) {
@@ -477,12 +475,12 @@ void AddEvalWaypoint(CLI::App& app) {
   c->add_flag("--json", a->json, "Print the result as one JSON object");
   c->add_option("--max-viewpoints", a->max_viewpoints, "Viewpoints per house (0 = all)");
   c->add_option("--seed", a->seed, "Seed of the agent yaws")->capture_default_str();
-  c->add_option("--logit-scale", a->logit_scale,
+  c->add_option("--waypoint-logit-scale", a->waypoint_logit_scale,
                 "Multiply the learned predictor's raw logits by this (0 = the model's own "
                 "scale, see `safevln calibrate waypoint`)")
       ->capture_default_str();
   c->callback([a] {
-    CheckLogitScaleFlag(a->logit_scale, "--logit-scale");
+    CheckLogitScaleFlag(a->waypoint_logit_scale, "--waypoint-logit-scale");
     WaypointEvalConfig cfg;
     cfg.masks.clear();
     for (const auto& m : a->masks) cfg.masks.push_back(ParseMaskSpec(m));
@@ -500,7 +498,7 @@ void AddEvalWaypoint(CLI::App& app) {
     std::unique_ptr<HeatmapPredictor> learned, geometric;
     std::vector<NamedPredictor> preds;
     if (a->predictors == "learned" || a->predictors == "both") {
-      model = LoadWaypointModel(a->model, a->logit_scale);
+      model = LoadWaypointModel(a->model, a->waypoint_logit_scale);
       cfg.depth_resolution = model->input_resolution();
       learned = std::make_unique<LearnedHeatmapPredictor>(model, false);
       preds.push_back({"learned", learned.get()});

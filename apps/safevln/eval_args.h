@@ -14,17 +14,19 @@
 
 namespace safevln::cli {
 
+// The agent's default mask: the paper's 2-D LiDAR at 1.0 m, no clearance.
+inline constexpr const char* kDefaultAgentMask = "2d@1.0";
+
 // Flags of `--agent etpnav`, parsed into EtpNavConfig by AgentByName.
 struct EtpNavArgs {
   std::string safe_vln = "off";              // off | mask | reselect | full
   double dynamic = -1.0;                     // --dynamic P; < 0 = no dynamic obstacles
   std::string dynamic_mode = "physical";     // physical | logical | invisible
   float dynamic_max_route_increase = -1.0f;  // m; < 0 = no limit
-  float lidar_height = 1.0f;
-  std::string lidar = "2d";             // 2d | 3d | 2d+3d (the LiDAR scans fused into the mask)
+  // The occupancy mask (MaskSpec grammar of waypoint_eval.h): LiDAR kinds, height, clearance.
+  std::string mask = std::string(kDefaultAgentMask);
   std::string controller = "straight";  // straight | jps (the "ETPNav w/ JPS" row)
   float delta = 1e-4f;
-  float mask_clearance = 0.0f;  // m; > 0 = configuration-space mask
   // Re-selections after stalls within one planning step (0 = plan again where it stalled).
   int reselections_per_step = ReselectionConfig().max_per_planning_step;
   float detour_beyond_m = ReselectionConfig().detour_beyond_m;  // > 0 = rule 5 on

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "command_registry.h"
+#include "help_formatter.h"
 #include "safevln/core/error.h"
 #include "safevln/core/printable.h"
 
@@ -69,6 +70,9 @@ int main(int argc, char** argv) {
       "indoor scenes"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "safevln 0.1.0");
+  // Inherited by every subcommand created below: one --help layout, every default shown.
+  app.formatter(std::make_shared<safevln::cli::HelpFormatter>());
+  app.option_defaults()->always_capture_default();
   auto& registry = safevln::cli::CommandRegistry();
   std::stable_sort(registry.begin(), registry.end(),
                    [](const auto& a, const auto& b) { return a.order < b.order; });

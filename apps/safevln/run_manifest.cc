@@ -51,6 +51,27 @@ std::string CommandLine(const CLI::App* c, const std::string& prefix) {
   return s;
 }
 
+nlohmann::json FlagValues(const CLI::App* c) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const CLI::Option* o : c->get_options()) {
+    const std::string name = o->get_name();
+    if (name == "--help" || name == "--version") continue;
+    if (o->get_expected_max() == 0) {  // a flag
+      out[name] = o->count() > 0;
+      continue;
+    }
+    const bool vector = o->get_expected_max() > 1;
+    if (o->count() > 0) {
+      out[name] = vector ? nlohmann::json(o->results()) : nlohmann::json(o->results().back());
+    } else if (o->get_default_str().empty()) {
+      out[name] = nullptr;
+    } else {
+      out[name] = o->get_default_str();
+    }
+  }
+  return out;
+}
+
 std::string SourceDir() { return SAFEVLN_SOURCE_DIR; }
 
 std::string RecordedPath(const std::string& path) {

@@ -24,6 +24,11 @@ std::string GitCommit();
 // prefix "safevln train agent". Flags appear without their "true".
 std::string CommandLine(const CLI::App* c, const std::string& prefix);
 
+// Every option of `c` (not --help) with its value after defaults, keyed by flag name: the given
+// values, else the default (CLI11's captured default text; null when it has none); a vector
+// option as an array; a flag as true / false. The "every flag" part of a run's configuration.
+nlohmann::json FlagValues(const CLI::App* c);
+
 // The source checkout this binary was built from (manifests record paths relative to it).
 std::string SourceDir();
 

@@ -148,9 +148,33 @@ void EtpNavAgent::Reset(Simulator& sim, const EpisodeContext& ctx) {
   decision_ms_.clear();
   sensor_ms_.clear();
   decisions_.clear();
+  last_event_.clear();
 }
 
 Action EtpNavAgent::Act(Simulator& sim) {
+  const EventCounts before = CountEvents();
+  const Action a = ChooseAction(sim);
+  const EventCounts after = CountEvents();
+  last_event_.clear();
+  auto note = [this](bool happened, const char* name) {
+    if (!happened) return;
+    if (!last_event_.empty()) last_event_ += "+";
+    last_event_ += name;
+  };
+  note(after.stalls > before.stalls, "stall");
+  note(after.reselections > before.reselections, "reselection");
+  note(after.planning_steps > before.planning_steps, "decision");
+  note(after.dynamic_events > before.dynamic_events, "dynamic_obstacle");
+  note(after.tryouts > before.tryouts, "tryout");
+  return a;
+}
+
+EtpNavAgent::EventCounts EtpNavAgent::CountEvents() const {
+  return {stalls_, reselections_, planning_steps_, static_cast<int>(dynamic_.events().size()),
+          controller_.tryouts()};
+}
+
+Action EtpNavAgent::ChooseAction(Simulator& sim) {
   const AgentState now = sim.state();
   jps_sim_ = &sim;
   for (int guard = 0; guard < kMaxInnerLoops; ++guard) {

@@ -8,8 +8,11 @@
 #include <sstream>
 #include <thread>
 
+#include "safevln/core/check.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/json_number.h"
+#include "safevln/core/number_text.h"
 #include "safevln/core/progress.h"
 #include "safevln/core/rng.h"
 #include "safevln/scene/loader.h"
@@ -59,6 +62,7 @@ EpisodeResult RunOne(Simulator& sim, NavigationAgent& agent, const Episode& e,
   sim.Reset(e.start_position, e.start_rotation);
   agent.Reset(sim, {&e, DeriveSeed(cfg.seed, static_cast<uint64_t>(e.episode_id))});
   r.trace.positions.push_back(sim.state().position);
+  r.steps.headings_rad.push_back(sim.state().Yaw());
   // After the agent's Reset, which removes the previous episode's dynamic obstacles.
   r.trace.initial_geodesic_m =
       sim.navmesh().GeodesicDistance(e.start_position, e.goals.front().position);
@@ -68,6 +72,9 @@ EpisodeResult RunOne(Simulator& sim, NavigationAgent& agent, const Episode& e,
     r.trace.positions.push_back(s.state.position);
     r.trace.collided.push_back(s.collided);
     r.trace.called_stop = a == Action::kStop;
+    r.steps.headings_rad.push_back(s.state.Yaw());
+    r.steps.actions.push_back(a);
+    r.steps.events.push_back(agent.LastActEvent());
   }
   r.trace.obstacles = sim.Obstacles();
   r.metrics = ComputeEpisodeMetrics(r.trace, sim.navmesh(), e.goals.front().position,
@@ -222,9 +229,73 @@ std::map<std::string, double> MeanAgentStats(const std::vector<EpisodeResult>& e
   return sum;
 }
 
+namespace {
+
+nlohmann::json PositionJson(const Vec3f& p) {
+  return {FiniteOrNull(p.x()), FiniteOrNull(p.y()), FiniteOrNull(p.z())};
+}
+
+Vec3f PositionFromJson(const nlohmann::json& j) {
+  return Vec3f(j.at(0).get<float>(), j.at(1).get<float>(), j.at(2).get<float>());
+}
+
+Action ActionFromName(const std::string& name) {
+  for (Action a : {Action::kStop, Action::kMoveForward, Action::kTurnLeft, Action::kTurnRight}) {
+    if (name == ActionName(a)) return a;
+  }
+  ThrowInput("", "action", "unknown action '" + name + "'");
+}
+
+}  // namespace
+
+nlohmann::json TrajectoryJson(const EpisodeResult& r) {
+  const EpisodeTrace& t = r.trace;
+  const StepLog& log = r.steps;
+  SAFEVLN_CHECK(t.positions.size() == t.collided.size() + 1 &&
+                log.headings_rad.size() == t.positions.size() &&
+                log.actions.size() == t.collided.size() && log.events.size() == t.collided.size());
+  nlohmann::json steps = nlohmann::json::array();
+  for (size_t i = 0; i < t.collided.size(); ++i) {
+    steps.push_back({{"t", i},
+                     {"position", PositionJson(t.positions[i])},
+                     {"heading_rad", FiniteOrNull(log.headings_rad[i])},
+                     {"action", ActionName(log.actions[i])},
+                     {"collided", static_cast<bool>(t.collided[i])},
+                     {"event", log.events[i].empty() ? nlohmann::json(nullptr)
+                                                     : nlohmann::json(log.events[i])}});
+  }
+  return {{"episode_id", r.episode_id},
+          {"scene_id", r.scene_id},
+          {"steps", steps},
+          {"final",
+           {{"position", PositionJson(t.positions.back())},
+            {"heading_rad", FiniteOrNull(log.headings_rad.back())}}}};
+}
+
+void TrajectoryFromJson(const nlohmann::json& j, EpisodeResult* r) {
+  EpisodeTrace& t = r->trace;
+  StepLog& log = r->steps;
+  t.positions.clear();
+  t.collided.clear();
+  log = StepLog();
+  for (const nlohmann::json& s : j.at("steps")) {
+    t.positions.push_back(PositionFromJson(s.at("position")));
+    log.headings_rad.push_back(s.at("heading_rad").get<float>());
+    log.actions.push_back(ActionFromName(s.at("action").get<std::string>()));
+    t.collided.push_back(s.at("collided").get<bool>());
+    const nlohmann::json& e = s.at("event");
+    log.events.push_back(e.is_null() ? "" : e.get<std::string>());
+  }
+  const nlohmann::json& f = j.at("final");
+  t.positions.push_back(PositionFromJson(f.at("position")));
+  log.headings_rad.push_back(f.at("heading_rad").get<float>());
+  t.called_stop = !log.actions.empty() && log.actions.back() == Action::kStop;
+}
+
 nlohmann::json EpisodeResultJson(const EpisodeResult& r) {
   nlohmann::json j;
-  for (const std::string& name : MetricNames()) j[name] = MetricValue(r.metrics, name);
+  for (const std::string& name : MetricNames())
+    j[name] = FiniteOrNull(MetricValue(r.metrics, name));
   j["scene_id"] = r.scene_id;
   j["instruction_text"] = r.instruction_text;
   for (const auto& [k, v] : r.agent_stats.items()) j[k] = v;
@@ -239,15 +310,15 @@ nlohmann::json EpisodeResultJson(const EpisodeResult& r) {
 
 std::string MetricsTable(const std::vector<std::pair<std::string, EpisodeMetrics>>& rows) {
   std::ostringstream s;
-  s << "| run | TL (m) | NE (m) | OSR | SR | SPL | nDTW* | sDTW* | N-C | steps |\n"
+  s << "| run | TL (m) | NE (m) | OSR (%) | SR (%) | SPL (%) | nDTW* (%) | sDTW* (%) | N-C (%) "
+       "| steps |\n"
     << "|---|---|---|---|---|---|---|---|---|---|\n";
-  char buf[256];
   for (const auto& [name, m] : rows) {
-    std::snprintf(
-        buf, sizeof(buf), "| %s | %.2f | %.2f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n",
-        name.c_str(), m.path_length, m.distance_to_goal, 100 * m.oracle_success, 100 * m.success,
-        100 * m.spl, 100 * m.ndtw, 100 * m.sdtw, 100 * m.collision_rate, m.steps);
-    s << buf;
+    s << "| " << name << " | " << TableCell(m.path_length, 2) << " | "
+      << TableCell(m.distance_to_goal, 2) << " | " << PercentTableCell(m.oracle_success, 1) << " | "
+      << PercentTableCell(m.success, 1) << " | " << PercentTableCell(m.spl, 1) << " | "
+      << PercentTableCell(m.ndtw, 1) << " | " << PercentTableCell(m.sdtw, 1) << " | "
+      << PercentTableCell(m.collision_rate, 1) << " | " << TableCell(m.steps, 1) << " |\n";
   }
   s << "\nOSR, SR, SPL, nDTW, sDTW and N-C in %. *DTW is exact (the reference uses fastdtw).\n";
   return s.str();
@@ -255,31 +326,26 @@ std::string MetricsTable(const std::vector<std::pair<std::string, EpisodeMetrics
 
 std::string SafetyTable(const std::vector<SafetyRow>& rows) {
   std::ostringstream s;
-  s << "| run | SR | W-C | N-C | D-C SR | p_o | re-sel. | decision ms |\n"
+  s << "| run | SR (%) | W-C (%) | N-C (%) | D-C SR (%) | p_o (%) | re-sel. | decision ms |\n"
     << "|---|---|---|---|---|---|---|---|\n";
-  auto stat = [](const SafetyRow& r, const char* key, double scale, const char* fmt) {
+  auto stat = [](const SafetyRow& r, const char* key, double scale, int decimals) {
     const auto it = r.agent_means.find(key);
-    if (it == r.agent_means.end()) return std::string("-");
-    char buf[64];
-    std::snprintf(buf, sizeof(buf), fmt, it->second * scale);
-    return std::string(buf);
+    if (it == r.agent_means.end()) return std::string(kUndefinedCell);
+    return TableCell(it->second * scale, decimals);
   };
-  char buf[64];
   for (const SafetyRow& r : rows) {
     const auto dyn = r.agent_means.find("dynamic_probability");
     const bool dynamic = dyn != r.agent_means.end() && dyn->second > 0.0;
-    std::snprintf(buf, sizeof(buf), "%.1f", 100 * r.metrics.success);
-    const std::string sr = buf;
-    std::snprintf(buf, sizeof(buf), "%.1f", 100 * r.metrics.collision_rate);
-    s << "| " << r.name << " | " << (dynamic ? "-" : sr) << " | "
-      << stat(r, "waypoint_collision", 100, "%.1f") << " | " << buf << " | " << (dynamic ? sr : "-")
-      << " | " << stat(r, "occupied_proportion", 100, "%.1f") << " | "
-      << stat(r, "reselections", 1, "%.2f") << " | " << stat(r, "decision_ms_median", 1, "%.1f")
-      << " |\n";
+    const std::string sr = PercentTableCell(r.metrics.success, 1);
+    s << "| " << r.name << " | " << (dynamic ? kUndefinedCell : sr) << " | "
+      << stat(r, "waypoint_collision", 100, 1) << " | "
+      << PercentTableCell(r.metrics.collision_rate, 1) << " | " << (dynamic ? sr : kUndefinedCell)
+      << " | " << stat(r, "occupied_proportion", 100, 1) << " | " << stat(r, "reselections", 1, 2)
+      << " | " << stat(r, "decision_ms_median", 1, 1) << " |\n";
   }
   s << "\nSR, W-C, N-C, D-C SR and p_o in %. D-C SR is the SR of a run with dynamic obstacles "
        "(its SR column is then \"-\"). Re-selections per episode; decision ms = per-episode "
-       "median, averaged.\n";
+       "median, averaged. \"-\" = undefined or not reported.\n";
   return s.str();
 }
 
@@ -294,13 +360,13 @@ void WriteRunOutputs(const std::string& dir, const std::string& name, const RunR
   for (const EpisodeResult& e : run.episodes) {
     results[std::to_string(e.episode_id)] = EpisodeResultJson(e);
     csv << e.episode_id;
-    for (const std::string& n : MetricNames()) csv << "," << MetricValue(e.metrics, n);
+    for (const std::string& n : MetricNames()) csv << "," << ExactNumber(MetricValue(e.metrics, n));
     csv << "\n";
   }
   nlohmann::json aggregate;
-  for (const std::string& n : MetricNames()) aggregate[n] = MetricValue(run.mean, n);
+  for (const std::string& n : MetricNames()) aggregate[n] = FiniteOrNull(MetricValue(run.mean, n));
   for (const auto& [k, v] : run.agent_means) {
-    aggregate[aggregate.contains(k) ? "agent_" + k : k] = v;
+    aggregate[aggregate.contains(k) ? "agent_" + k : k] = FiniteOrNull(v);
   }
   nlohmann::json summary = {{"name", name},
                             {"episodes", run.episodes.size()},
@@ -310,6 +376,9 @@ void WriteRunOutputs(const std::string& dir, const std::string& name, const RunR
                             {"dtw", "exact"},
                             {"meta", meta}};
   WriteJsonFile(dir + "/results.json", results);
+  std::string trajectories;
+  for (const EpisodeResult& e : run.episodes) trajectories += TrajectoryJson(e).dump() + "\n";
+  WriteFileAtomic(dir + "/trajectories.jsonl", trajectories);
   WriteFileAtomic(dir + "/metrics.csv", csv.str());
   std::string table = MetricsTable({{name, run.mean}});
   if (!run.agent_means.empty()) table += "\n" + SafetyTable({{name, run.mean, run.agent_means}});

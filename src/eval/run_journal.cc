@@ -18,7 +18,7 @@ constexpr const char* kConfigFile = "/run_config.json";
 constexpr const char* kJournalFile = "/episodes.jsonl";
 // metrics.json first: it is the completion marker.
 constexpr const char* kFinalFiles[] = {"/metrics.json", "/results.json", "/metrics.csv",
-                                       "/table.md"};
+                                       "/table.md", "/trajectories.jsonl"};
 
 double NumberOrNan(const nlohmann::json& v) {
   return v.is_number() ? v.get<double>() : std::numeric_limits<double>::quiet_NaN();
@@ -73,7 +73,8 @@ nlohmann::json EpisodeRecordJson(const EpisodeResult& r) {
           {"metrics", metrics},
           {"agent_stats", r.agent_stats},
           {"obstacles", obstacles},
-          {"initial_geodesic_m", r.trace.initial_geodesic_m}};
+          {"initial_geodesic_m", r.trace.initial_geodesic_m},
+          {"trajectory", TrajectoryJson(r)}};
 }
 
 EpisodeResult EpisodeFromRecord(const nlohmann::json& j) {
@@ -92,6 +93,7 @@ EpisodeResult EpisodeFromRecord(const nlohmann::json& j) {
         o.at("radius").get<float>(), o.at("height").get<float>()));
   }
   r.trace.initial_geodesic_m = NumberOrNan(j.at("initial_geodesic_m"));
+  TrajectoryFromJson(j.at("trajectory"), &r);
   return r;
 }
 

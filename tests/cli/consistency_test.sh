@@ -28,7 +28,7 @@ expect_ok() {  # expect_ok <command...>
 }
 
 cd "$TMP" || exit 1
-"$BIN" gen benchmark --tiny-only --out bench --quiet >/dev/null || exit 1
+"$BIN" gen benchmark --tiny-only --out bench --no-progress >/dev/null || exit 1
 EPS=bench/tiny/tiny.json.gz
 
 # 1. A model directory the user named must hold the models; no silent teacher fallback.

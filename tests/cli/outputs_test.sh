@@ -14,7 +14,7 @@ ok() { echo "ok: $*"; }
 bad() { echo "FAIL: $*"; fail=1; }
 
 "$BIN" gen benchmark --out data/benchmark --seed 3 --houses-train 1 --houses-val-unseen 1 \
-  --houses-test 1 --paths-train 2 --paths-val-seen 1 --paths-unseen 2 --no-tiny --quiet \
+  --houses-test 1 --paths-train 2 --paths-val-seen 1 --paths-unseen 2 --no-tiny --no-progress \
   >/dev/null 2>gen.err || { cat gen.err; exit 1; }
 
 # Two default runs of the same configuration: the second lands beside the first, which stays

@@ -41,7 +41,7 @@ same_json() {
 lines() { [ -f "$1" ] && wc -l <"$1" || echo 0; }
 
 "$BIN" gen benchmark --out data/benchmark --seed 5 --houses-train 2 --houses-val-unseen 1 \
-  --houses-test 1 --paths-train 2 --paths-val-seen 1 --paths-unseen 4 --no-tiny --quiet \
+  --houses-test 1 --paths-train 2 --paths-val-seen 1 --paths-unseen 4 --no-tiny --no-progress \
   >/dev/null 2>gen.err || { cat gen.err; exit 1; }
 
 # --- eval

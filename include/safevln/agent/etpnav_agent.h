@@ -105,6 +105,7 @@ class EtpNavAgent : public NavigationAgent {
   // detours_reached (rule 5 on only), blocked_waypoints, navigation_collisions, dynamic_probability
   // (0 when off), and the strings safe_vln, planner, waypoints, dynamic_mode.
   nlohmann::json EpisodeStats() const override;
+  std::string LastActEvent() const override { return last_event_; }
 
   const TopoGraph& graph() const { return graph_; }
   const std::vector<DecisionRecord>& decisions() const { return decisions_; }
@@ -114,6 +115,13 @@ class EtpNavAgent : public NavigationAgent {
 
  private:
   enum class Mode { kDecide, kTravel, kStopping };
+  // Act() without the event bookkeeping.
+  Action ChooseAction(Simulator& sim);
+  // The counters LastActEvent() compares before and after one Act().
+  struct EventCounts {
+    int stalls, reselections, planning_steps, dynamic_events, tryouts;
+  };
+  EventCounts CountEvents() const;
   void Decide(Simulator& sim);
   void GoToGhost(Simulator& sim, int ghost_id);
   void StartStopReturn();
@@ -181,6 +189,7 @@ class EtpNavAgent : public NavigationAgent {
   OccupiedProportionMeter po_;
   std::vector<double> decision_ms_, sensor_ms_;
   std::vector<DecisionRecord> decisions_;
+  std::string last_event_;  // of the last Act()
 };
 
 // The geometric waypoint source and the teacher planner unless factories are given.

@@ -27,6 +27,10 @@ class NavigationAgent {
   // Agent-specific per-episode numbers (re-selections, planning time, ...), merged into the
   // episode's result record.
   virtual nlohmann::json EpisodeStats() const { return nlohmann::json::object(); }
+  // What the agent did while choosing its last action, for the per-step trajectory record:
+  // "" = nothing notable, else event names joined by '+' (etpnav: stall, reselection,
+  // decision, dynamic_obstacle, tryout, in that order). Recording it changes no behaviour.
+  virtual std::string LastActEvent() const { return ""; }
 };
 
 struct BaselineAgentConfig {

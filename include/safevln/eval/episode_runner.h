@@ -25,12 +25,20 @@ struct SceneResolver {
   std::string NavMeshPath(const std::string& scene_id) const;
 };
 
+// Per step what the trajectory file records beside the trace's positions and collisions.
+struct StepLog {
+  std::vector<float> headings_rad;  // as trace.positions: the start first, then one per action
+  std::vector<Action> actions;      // one per action
+  std::vector<std::string> events;  // one per action: NavigationAgent::LastActEvent(), "" = none
+};
+
 struct EpisodeResult {
   int episode_id = 0;
   std::string scene_id;
   std::string instruction_text;  // with scene_id: tells runs on different episodes apart
   EpisodeMetrics metrics;
   EpisodeTrace trace;
+  StepLog steps;
   nlohmann::json agent_stats;
 };
 
@@ -78,6 +86,15 @@ std::map<std::string, double> MeanAgentStats(const std::vector<EpisodeResult>& e
 
 // Result record of one episode with ETPNav's field names, plus scene_id and instruction_text.
 nlohmann::json EpisodeResultJson(const EpisodeResult& r);
+// One line of trajectories.jsonl: {"episode_id", "scene_id", "steps": [{"t", "position",
+// "heading_rad", "action", "collided", "event"}], "final": {"position", "heading_rad"}}. Step t
+// holds the pose the agent took action t from (world frame, y up; heading = yaw about +y), so
+// steps[0] is the episode start; "final" is the pose after the last action. "event" is null or
+// LastActEvent()'s text.
+nlohmann::json TrajectoryJson(const EpisodeResult& r);
+// The trace positions, collisions and step log back from TrajectoryJson's "steps" and "final"
+// (the journal keeps them so that a resumed run writes the same file). Throws InputError.
+void TrajectoryFromJson(const nlohmann::json& j, EpisodeResult* r);
 // Markdown table, one row per named run.
 std::string MetricsTable(const std::vector<std::pair<std::string, EpisodeMetrics>>& rows);
 // The Safe-VLN safety columns of a run: SR, W-C (agent stat waypoint_collision), N-C, D-C SR
@@ -91,10 +108,11 @@ struct SafetyRow {
 };
 std::string SafetyTable(const std::vector<SafetyRow>& rows);
 
-// Writes <dir>/results.json (per episode, keyed by id), <dir>/metrics.json (aggregate +
-// `meta`; the aggregate also holds every agent mean, prefixed "agent_" when the name clashes
-// with a metric), <dir>/metrics.csv and <dir>/table.md (plus the safety table when the agent
-// reported stats), each atomically.
+// Writes <dir>/results.json (per episode, keyed by id), <dir>/trajectories.jsonl (one
+// TrajectoryJson line per episode, by id), <dir>/metrics.json (aggregate + `meta`; the
+// aggregate also holds every agent mean, prefixed "agent_" when the name clashes with a
+// metric), <dir>/metrics.csv and <dir>/table.md (plus the safety table when the agent reported
+// stats), each atomically, metrics.json last.
 void WriteRunOutputs(const std::string& dir, const std::string& name, const RunResult& run,
                      const nlohmann::json& meta);
 

@@ -5,8 +5,8 @@
 // An output directory holds <dir>/run_config.json (the configuration, written before the
 // first episode), <dir>/episodes.jsonl (one JSON line per finished episode, appended and
 // flushed to disk as each finishes; a torn last line from a kill is dropped on resume) and,
-// only when every episode is done, the final files (results.json, metrics.csv, table.md and
-// last metrics.json, each atomic). A directory without metrics.json never looks complete.
+// only when every episode is done, the final files (results.json, trajectories.jsonl,
+// metrics.csv, table.md and last metrics.json, each atomic). A directory without metrics.json never looks complete.
 #pragma once
 
 #include <cstdio>
@@ -21,7 +21,7 @@
 namespace safevln {
 
 // Everything of an episode's result that the final files use (metrics, scene, agent stats,
-// dynamic obstacles), as one JSON object, and back. The trace's positions are not kept.
+// dynamic obstacles, the trajectory), as one JSON object, and back.
 nlohmann::json EpisodeRecordJson(const EpisodeResult& r);
 EpisodeResult EpisodeFromRecord(const nlohmann::json& j);
 
