@@ -96,7 +96,8 @@ void AddBenchSafety(CLI::App& bench) {
   CLI::Option* movingai =
       c->add_option("--movingai-dir", o->movingai_dir,
                     "Directory with the MovingAI maps (default: ../shared/data/movingai beside the "
-                    "source checkout; empty: skip them)");
+                    "source checkout; empty: skip them)")
+          ->default_str("");
   c->add_flag("--json", o->json, "Print one JSON object");
   c->callback([o, movingai] {
     Rng rng(DeriveSeed(o->cfg.seed, 0));

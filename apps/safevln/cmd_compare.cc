@@ -47,6 +47,7 @@ void AddCompare(CLI::App& app) {
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
+  o->cfg.seed = kDefaultSeed;
   CLI::App* c = app.add_subcommand(
       "compare",
       "Paired comparison of two runs (results.json or run dirs): differences with "

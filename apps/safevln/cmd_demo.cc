@@ -11,9 +11,11 @@
 #include "command_registry.h"
 #include "eval_args.h"
 #include "flag_checks.h"
+#include "run_manifest.h"
 #include "safevln/agent/learned_planner.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/output_path.h"
+#include "safevln/core/sha256.h"
 #include "safevln/data/benchmark.h"
 #include "safevln/eval/demo.h"
 #include "safevln/eval/safe_vln_demo.h"
@@ -75,16 +77,25 @@ DemoRun MakeRun(const DemoArgs& d, const std::string& safe_vln, double dynamic,
             {"seed", a.run.seed},
             {"threads", a.run.num_threads},
             {"delta", a.etpnav.delta},
-            {"mask", a.etpnav.mask},
-            {"waypoint_model", a.etpnav.waypoint_model.empty() ? DefaultWaypointModelPath()
-                                                               : a.etpnav.waypoint_model},
-            {"agent_model",
-             a.etpnav.agent_model.empty() ? DefaultAgentModelDir() : a.etpnav.agent_model}};
+            {"mask", a.etpnav.mask}};
+  r.meta.update(EtpNavModelRecord(a.etpnav));
   return r;
 }
 
-void RunMain(const DemoArgs& d) {
+// What every run of one demo shares in its recorded configuration: the demo's flags, the
+// source commit and the episode and ground-truth files read.
+nlohmann::json SharedRecord(const LoadedEpisodes& eps, const CLI::App* c) {
+  nlohmann::json m = {{"flags", FlagValues(c)},
+                      {"git_commit", GitCommit()},
+                      {"episodes_file", RecordedPath(eps.source)},
+                      {"episodes_sha256", FileSha256(eps.source)}};
+  if (eps.gt) m["gt_sha256"] = FileSha256(eps.gt_source);
+  return m;
+}
+
+void RunMain(const DemoArgs& d, const CLI::App* c) {
   // The runs first: a bad flag fails before the benchmark is generated.
+  if (d.cspace_mask != "none") ParseAgentMask(d.cspace_mask, "--cspace-mask");
   std::vector<DemoRun> runs = {MakeRun(d, "off", 0), MakeRun(d, "full", 0)};
   SafeVlnDemoConfig demo = d.demo;
   demo.baseline_dynamic.clear();
@@ -98,14 +109,21 @@ void RunMain(const DemoArgs& d) {
   if (d.cspace_mask != "none") runs.push_back(MakeRun(d, "full", 0, d.cspace_mask));
   EnsureBenchmark(d.eval.data_dir);
   const LoadedEpisodes eps = LoadEvalEpisodes(d.eval);
+  const nlohmann::json shared = SharedRecord(eps, c);
+  for (DemoRun& r : runs) r.meta.update(shared);
   std::string report;
   RunSafeVlnDemo(eps.file, eps.gt ? &*eps.gt : nullptr, eps.scenes, runs, demo, &report);
   std::printf("%s\nwrote %s/{table.md,summary.json,<run>/,episode_*.png}\n", report.c_str(),
               d.demo.out_dir.c_str());
 }
 
-void RunQuick(const DemoArgs& d) {
+void RunQuick(const DemoArgs& d, const CLI::App* c) {
   const nlohmann::json report = RunDemo(d.quick_cfg, true);
+  const std::string config_path = d.quick_cfg.out_dir + "/config.json";
+  nlohmann::json config = ReadJsonFile(config_path);
+  config["flags"] = FlagValues(c);
+  config["git_commit"] = GitCommit();
+  WriteJsonFile(config_path, config);
   std::printf("%s\n", DemoTable(report).c_str());
   std::printf(
       "wrote %s/{metrics.json,metrics.csv,episodes.json,config.json,"
@@ -127,7 +145,6 @@ void AddDemo(CLI::App& app) {
   c->add_option("--data-dir", d->eval.data_dir, "Benchmark root (generated when missing)")
       ->capture_default_str();
   c->add_option("--max-episodes", d->eval.run.max_episodes, "First N episodes (by id); -1 = all")
-      ->capture_default_str()
       ->check(IntAtLeastOrAll(1, -1));
   c->add_option("--threads", d->eval.run.num_threads, "Worker threads")
       ->capture_default_str()
@@ -167,9 +184,9 @@ void AddDemo(CLI::App& app) {
     CheckOutputWritable(d->demo.out_dir, OutputKind::kDirectory, "--out");
     d->quick_cfg.out_dir = d->demo.out_dir;
     if (d->quick) {
-      RunQuick(*d);
+      RunQuick(*d, c);
     } else {
-      RunMain(*d);
+      RunMain(*d, c);
     }
   });
 }

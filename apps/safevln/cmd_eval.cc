@@ -3,16 +3,20 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <system_error>
 
 #include "command_registry.h"
 #include "eval_args.h"
 #include "flag_checks.h"
+#include "run_manifest.h"
 #include "safevln/agent/etpnav_agent.h"
 #include "safevln/agent/learned_planner.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/number_text.h"
 #include "safevln/core/output_path.h"
+#include "safevln/core/peak_memory.h"
 #include "safevln/core/sha256.h"
 #include "safevln/eval/episode_validation.h"
 #include "safevln/eval/episode_viz.h"
@@ -30,6 +34,7 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
   c->add_option("--dynamic", a.etpnav.dynamic,
                 "etpnav: probability that a selected waypoint becomes blocked (D-C SR runs; "
                 "the paper uses 0.1); off when not given")
+      ->default_str("off")
       ->check(RealRange(0.0, 1.0));
   c->add_option("--dynamic-mode", a.etpnav.dynamic_mode,
                 "etpnav: physical (an obstacle appears) | logical (only marked unreachable) | "
@@ -40,6 +45,7 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
                 "etpnav, physical obstacles: take away a person that would lengthen the agent's "
                 "route to the goal by more than M m (a protocol variant; default: no limit, "
                 "only a person that cuts the route off is taken away)")
+      ->default_str("no limit")
       ->check(RealRange(0.0, INFINITY));
   c->add_option("--mask", a.etpnav.mask,
                 "etpnav: occupancy mask SPEC: 2d@H | 3d@H | 2d+3d | 2d@H+3d@H (H = LiDAR height "
@@ -102,6 +108,7 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
       ->check(IntRange(0));
   c->add_option("--max-episodes", a.run.max_episodes,
                 "Only the first N episodes (by id); default: all")
+      ->default_str("all")
       ->check(IntRange(1));
   c->add_flag(
       "--no-sliding", [&a](int64_t) { a.run.sim.allow_sliding = false; },
@@ -140,6 +147,35 @@ LoadedEpisodes LoadEvalEpisodes(const EvalArgs& a) {
   return out;
 }
 
+namespace {
+
+// {file name: sha256} of the model files in an agent model directory.
+nlohmann::json ModelDirHashes(const std::string& dir) {
+  nlohmann::json out = nlohmann::json::object();
+  std::error_code ec;
+  for (const auto& f : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = f.path().filename().string();
+    if (f.is_regular_file() && name.size() > 5 && name.substr(name.size() - 5) == ".ckpt") {
+      out[name] = FileSha256(f.path().string());
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json EtpNavModelRecord(const EtpNavArgs& e) {
+  nlohmann::json m;
+  const std::string agent_dir = e.agent_model.empty() ? DefaultAgentModelDir() : e.agent_model;
+  m["agent_model"] = agent_dir;
+  m["agent_model_sha256"] = ModelDirHashes(agent_dir);
+  const std::string waypoint_model =
+      e.waypoint_model.empty() ? DefaultWaypointModelPath() : e.waypoint_model;
+  m["waypoint_model"] = waypoint_model;
+  if (FileExists(waypoint_model)) m["waypoint_model_sha256"] = FileSha256(waypoint_model);
+  return m;
+}
+
 AgentFactory AgentByName(const std::string& name) {
   if (!MakeBaselineAgent(name)) {
     ThrowInput("", "--agent", "unknown agent '" + name + "' (expected oracle, random or forward)");
@@ -147,25 +183,25 @@ AgentFactory AgentByName(const std::string& name) {
   return [name] { return MakeBaselineAgent(name); };
 }
 
-namespace {
+namespace {}  // namespace
 
-// `--mask SPEC` into the agent's occupancy sensor; InputError naming --mask for what the
-// agent's one-rig sensor cannot do.
-MaskSpec ParseAgentMask(const std::string& text) {
+MaskSpec ParseAgentMask(const std::string& text, const char* flag) {
   MaskSpec m;
   try {
     m = ParseMaskSpec(text);
   } catch (const ConfigError& e) {
-    ThrowInput("", "--mask", e.problem());
+    ThrowInput("", flag, e.problem());
   }
   if (m.use_2d && m.use_3d && m.height_2d_m != m.height_3d_m) {
-    ThrowInput("", "--mask",
+    ThrowInput("", flag,
                "'" + text +
                    "': the agent's 2-D and 3-D LiDAR share one height (write 2d@H+3d@H "
                    "with the same H)");
   }
   return m;
 }
+
+namespace {
 
 void ApplyAgentMask(const std::string& text, SafeVlnMode mode, EtpNavConfig* c) {
   const MaskSpec m = ParseAgentMask(text);
@@ -330,24 +366,14 @@ std::string DefaultEvalDir(const EvalArgs& a) {
   return name;
 }
 
-// {file name: sha256} of the model files in an agent model directory.
-nlohmann::json ModelDirHashes(const std::string& dir) {
-  nlohmann::json out = nlohmann::json::object();
-  std::error_code ec;
-  for (const auto& f : std::filesystem::directory_iterator(dir, ec)) {
-    const std::string name = f.path().filename().string();
-    if (f.is_regular_file() && name.size() > 5 && name.substr(name.size() - 5) == ".ckpt") {
-      out[name] = FileSha256(f.path().string());
-    }
-  }
-  return out;
-}
-
-// Everything that changes an eval run's results (and the thread count, which does not and is
-// ignored when a run is resumed), recorded in run_config.json and in metrics.json's "meta":
-// flags, and the sha256 of the episode, ground-truth and model files read.
-nlohmann::json EvalRunConfig(const EvalArgs& a, const LoadedEpisodes& eps) {
+// Everything that changes an eval run's results (and what does not and is ignored when a run
+// is resumed: kResumeIgnored), recorded in run_config.json and in metrics.json's "meta": every
+// flag's value after defaults ("flags"), the settings they give, the source commit, and the
+// sha256 of the episode, ground-truth and model files read.
+nlohmann::json EvalRunConfig(const EvalArgs& a, const LoadedEpisodes& eps, const CLI::App* c) {
   nlohmann::json m = {{"agent", a.agent},
+                      {"flags", FlagValues(c)},
+                      {"git_commit", GitCommit()},
                       {"episodes_file", eps.source},
                       {"episodes_sha256", FileSha256(eps.source)},
                       {"gt", eps.gt.has_value()},
@@ -381,18 +407,16 @@ nlohmann::json EvalRunConfig(const EvalArgs& a, const LoadedEpisodes& eps) {
     m["detour_actions"] = e.detour_actions;
   }
   m["planner"] = e.planner;
-  const std::string agent_dir = e.agent_model.empty() ? DefaultAgentModelDir() : e.agent_model;
-  m["agent_model"] = agent_dir;
-  m["agent_model_sha256"] = ModelDirHashes(agent_dir);
   m["waypoints"] = e.waypoints;
-  const std::string waypoint_model =
-      e.waypoint_model.empty() ? DefaultWaypointModelPath() : e.waypoint_model;
-  m["waypoint_model"] = waypoint_model;
-  if (FileExists(waypoint_model)) m["waypoint_model_sha256"] = FileSha256(waypoint_model);
+  m.update(EtpNavModelRecord(e));
   m["waypoint_logit_scale_override"] = e.waypoint_logit_scale;
   m.update(a.resolved.ToJson());  // what --planner / --waypoints auto chose, and why
   return m;
 }
+
+// Configuration keys a resumed run may change: they do not change results.
+const std::set<std::string> kResumeIgnored = {"threads", "--threads",     "--resume",  "--json",
+                                              "--out",   "--no-progress", "git_commit"};
 
 void AddEval(CLI::App& app) {
   auto a = std::make_shared<EvalArgs>();
@@ -414,17 +438,17 @@ void AddEval(CLI::App& app) {
               "recorded configuration differs. Results equal an uninterrupted run's except "
               "the wall-clock fields (metrics.json seconds and threads used, the agent stats "
               "decision_ms_median and sensor_ms_median)");
-  c->callback([a, out, json, resume] {
+  c->callback([a, out, json, resume, c] {
     const std::string base = out->empty() ? DefaultEvalDir(*a) : *out;
     CheckOutputWritable(base, OutputKind::kDirectory, "--out");
     const AgentFactory factory = AgentByName(*a);
     const LoadedEpisodes eps = LoadEvalEpisodes(*a);
     CheckSceneFiles(eps.file, eps.scenes, a->run.max_episodes);  // before anything is written
-    const nlohmann::json meta = EvalRunConfig(*a, eps);
+    const nlohmann::json meta = EvalRunConfig(*a, eps, c);
     const std::string dir =
         !out->empty() || *resume ? base : FreeOutputPath(base, OutputKind::kDirectory);
     CheckOutputWritable(dir, OutputKind::kDirectory, "--out");
-    const std::map<int, EpisodeResult> done = BeginRun(dir, meta, *resume, {"threads"});
+    const std::map<int, EpisodeResult> done = BeginRun(dir, meta, *resume, kResumeIgnored);
     if (*resume) {
       std::fprintf(stderr, "resuming %s: %zu episodes already finished\n", dir.c_str(),
                    done.size());
@@ -446,9 +470,11 @@ void AddEval(CLI::App& app) {
       std::printf("%s\n",
                   SafetyTable({{a->agent + " / " + name, run.mean, run.agent_means}}).c_str());
     }
-    std::printf("%zu episodes in %.1f s on %d threads (%.1f episodes/s); wrote %s/\n",
-                run.episodes.size(), run.seconds, run.num_threads,
-                run.episodes.size() / std::max(1e-9, run.seconds), dir.c_str());
+    std::printf(
+        "%zu episodes (%zu run now) in %.1f s on %d threads (%s episodes/s, peak memory "
+        "%.0f MiB); wrote %s/\n",
+        run.episodes.size(), run.episodes_run, run.seconds, run.num_threads,
+        TableCell(run.EpisodesPerSecond(), 1).c_str(), PeakMemoryMiB(), dir.c_str());
   });
 }
 

@@ -31,7 +31,7 @@ struct FloorPlanArgs {
   std::string outside = "auto";
   bool ceiling = false;
   std::string noise = "none";
-  uint64_t seed = 0;
+  uint64_t seed = 1;
   std::string out;
   std::string png;
 };

@@ -21,10 +21,13 @@
 #include "safevln/core/json_number.h"
 #include "safevln/core/number_text.h"
 #include "safevln/core/output_path.h"
+#include "safevln/core/peak_memory.h"
 #include "safevln/core/point_index.h"
 #include "safevln/core/progress.h"
+#include "safevln/core/sha256.h"
 #include "safevln/eval/compare.h"
 #include "safevln/eval/scan_figures.h"
+#include "safevln/eval/waypoint_eval.h"
 #include "safevln/sensors/carmen_log.h"
 
 namespace safevln::cli {
@@ -35,7 +38,7 @@ struct LidarWaypointOptions {
   std::string out;  // default: a free out/lidar_waypoints[-N]
   float delta = 1e-4f;
   float min_score = ScanWaypointConfig().min_score;
-  float mask_clearance_m = 0.0f;
+  std::string mask = "2d";  // MaskSpec grammar; only a 2-D mask applies to a real scan
   float margin_m = 0.5f;
   float robot_radius_m = 0.1f;
   int64_t max_scans = 0;
@@ -43,15 +46,38 @@ struct LidarWaypointOptions {
   bool json = false;
   bool progress = true;
   std::string command_line;
+  nlohmann::json flags;  // FlagValues of the command
 };
 
 void RequireNonNegative(float v, const char* flag) {
   if (!(v >= 0.0f) || !std::isfinite(v)) throw ConfigError(flag, "must be a finite number >= 0");
 }
 
+// `--mask`: a real scan is one 2-D LiDAR at the robot's own height, so only "2d" with an
+// optional ",c=<m>" clearance applies.
+MaskSpec ParseScanMask(const std::string& text) {
+  MaskSpec m;
+  try {
+    m = ParseMaskSpec(text);
+  } catch (const ConfigError& e) {
+    throw ConfigError("--mask", e.problem());
+  }
+  if (!m.use_2d || m.use_3d) {
+    throw ConfigError("--mask", "'" + text +
+                                    "': a real scan gives only the 2-D mask (expected 2d or "
+                                    "2d,c=<clearance m>)");
+  }
+  if (text.find('@') != std::string::npos) {
+    throw ConfigError("--mask", "'" + text +
+                                    "': the scan was taken at the robot's LiDAR height, which "
+                                    "is not chosen here (write 2d, optionally 2d,c=<m>)");
+  }
+  return m;
+}
+
 ScanWaypointConfig MakeConfig(const LidarWaypointOptions& o) {
   RequireNonNegative(o.delta, "--delta");
-  RequireNonNegative(o.mask_clearance_m, "--mask-clearance");
+  const MaskSpec mask = ParseScanMask(o.mask);
   RequireNonNegative(o.margin_m, "--margin");
   RequireNonNegative(o.robot_radius_m, "--robot-radius");
   if (!(o.min_score >= 0.0f && o.min_score < 1.0f)) {
@@ -60,7 +86,7 @@ ScanWaypointConfig MakeConfig(const LidarWaypointOptions& o) {
   ScanWaypointConfig c;
   c.delta = o.delta;
   c.min_score = o.min_score;
-  c.mask.clearance_m = o.mask_clearance_m;
+  c.mask.clearance_m = mask.clearance_m;
   c.geometric.margin_m = o.margin_m;
   c.Validate();
   return c;
@@ -82,15 +108,12 @@ float LogClearanceCellM(float robot_radius_m) { return std::max(0.5f, robot_radi
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string Num(double v) {
-  if (!std::isfinite(v)) return "";
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.6g", v);
-  return buf;
-}
+std::string Num(double v) { return FormatCell("%.6g", v); }
 
 // Epoch timestamps need all their digits: 6 significant ones merge hundreds of scans.
-std::string TimeOf(const CarmenLaser& l) { return l.scan.time ? ExactNumber(*l.scan.time) : ""; }
+std::string TimeOf(const CarmenLaser& l) {
+  return l.scan.time ? ExactNumber(*l.scan.time) : kUndefinedCell;
+}
 
 std::string WaypointsCsv(const std::vector<ScanRecord>& records) {
   std::ostringstream s;
@@ -134,7 +157,8 @@ std::string ScansCsv(const std::vector<ScanRecord>& records) {
 }
 
 nlohmann::json Summary(const LidarWaypointOptions& o, const std::vector<ScanRecord>& records,
-                       const nlohmann::json& laser_params) {
+                       const nlohmann::json& laser_params, double seconds) {
+  const float mask_clearance_m = ParseScanMask(o.mask).clearance_m;
   size_t with = 0, total = 0, in_mask = 0, close = 0, close_log = 0, dropped = 0;
   size_t inside_clearance = 0;  // outside the mask, yet closer than --mask-clearance to a hit
   double p_o = 0.0;
@@ -151,17 +175,20 @@ nlohmann::json Summary(const LidarWaypointOptions& o, const std::vector<ScanReco
     for (const ScanWaypoint& w : ws) {
       in_mask += w.in_mask ? 1 : 0;
       close += w.clearance_m < o.robot_radius_m ? 1 : 0;
-      inside_clearance += !w.in_mask && w.clearance_m < o.mask_clearance_m ? 1 : 0;
+      inside_clearance += !w.in_mask && w.clearance_m < mask_clearance_m ? 1 : 0;
       min_clearance = std::min(min_clearance, w.clearance_m);
     }
   }
-  const double n = std::max<size_t>(1, records.size());
+  const double n = static_cast<double>(records.size());  // >= 1: an empty log is refused
   return {{"command", o.command_line},
+          {"flags", o.flags},
           {"git_commit", GitCommit()},
-          {"log", o.log},
+          {"log", RecordedPath(o.log)},
+          {"log_sha256", FileSha256(o.log)},
           {"config",
            {{"delta", o.delta},
-            {"mask_clearance_m", o.mask_clearance_m},
+            {"mask", o.mask},
+            {"mask_clearance_m", mask_clearance_m},
             {"margin_m", o.margin_m},
             {"robot_radius_m", o.robot_radius_m},
             {"max_scans", o.max_scans},
@@ -179,8 +206,11 @@ nlohmann::json Summary(const LidarWaypointOptions& o, const std::vector<ScanReco
           {"waypoints_closer_than_robot_radius", close},
           {"waypoints_closer_than_robot_radius_to_any_scan", close_log},
           {"min_clearance_m", FiniteOrNull(min_clearance)},
-          {"propose_us_median", Percentile(us, 0.5)},
-          {"propose_us_p95", Percentile(us, 0.95)}};
+          {"propose_us_median", FiniteOrNull(Percentile(us, 0.5))},
+          {"propose_us_p95", FiniteOrNull(Percentile(us, 0.95))},
+          {"seconds", seconds},
+          {"scans_per_second", FiniteOrNull(records.size() / seconds)},
+          {"peak_memory_mib", PeakMemoryMiB()}};
 }
 
 // The sensor configuration the scans were read with, and where it came from.
@@ -249,19 +279,25 @@ void AddLogClearance(const std::vector<LoggedWaypoints>& world, float cell_m,
   }
 }
 
+double NumberOf(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : kNaN; }
+
 void PrintTable(const nlohmann::json& s, const std::string& out) {
   std::printf(
-      "| scans | with waypoints | waypoints / scan | mean p_o | in mask | "
+      "| scans | with waypoints | waypoints / scan | mean p_o (%%) | in mask | "
       "clearance < robot radius (this scan / any scan) | min clearance m | median us / scan |\n"
       "|---|---|---|---|---|---|---|---|\n");
-  auto num = [](const nlohmann::json& j) { return j.is_null() ? kNaN : j.get<double>(); };
-  std::printf("| %zu | %zu | %.2f | %.3f | %zu | %zu / %zu | %.3f | %.1f |\n",
-              s["scans"].get<size_t>(), s["scans_with_waypoints"].get<size_t>(),
-              s["waypoints_per_scan"].get<double>(), s["mean_p_o"].get<double>(),
+  std::printf("| %zu | %zu | %s | %s | %zu | %zu / %zu | %s | %s |\n", s["scans"].get<size_t>(),
+              s["scans_with_waypoints"].get<size_t>(),
+              TableCell(NumberOf(s["waypoints_per_scan"]), 2).c_str(),
+              PercentTableCell(NumberOf(s["mean_p_o"]), 1).c_str(),
               s["waypoints_in_mask"].get<size_t>(),
               s["waypoints_closer_than_robot_radius"].get<size_t>(),
               s["waypoints_closer_than_robot_radius_to_any_scan"].get<size_t>(),
-              num(s["min_clearance_m"]), num(s["propose_us_median"]));
+              TableCell(NumberOf(s["min_clearance_m"]), 3).c_str(),
+              TableCell(NumberOf(s["propose_us_median"]), 1).c_str());
+  std::printf("%zu scans in %.1f s (%s scans/s), peak memory %.0f MiB\n", s["scans"].get<size_t>(),
+              NumberOf(s["seconds"]), TableCell(NumberOf(s["scans_per_second"]), 0).c_str(),
+              NumberOf(s["peak_memory_mib"]));
   std::printf("wrote %s/{waypoints.csv, scans.csv, summary.json, map.png, scan_<i>.png}\n",
               out.c_str());
 }
@@ -279,6 +315,7 @@ void RequireFinitePoses(const std::string& path, const std::vector<CarmenLaser>&
 
 void RunLidarWaypoints(LidarWaypointOptions o) {
   const ScanWaypointConfig config = MakeConfig(o);
+  const Stopwatch watch;
   o.out = o.out.empty() ? FreeOutputPath("out/lidar_waypoints", OutputKind::kDirectory) : o.out;
   CheckOutputWritable(o.out, OutputKind::kDirectory, "--out");
   std::vector<CarmenLaser> lasers = ReadCarmenLog(o.log);
@@ -306,7 +343,7 @@ void RunLidarWaypoints(LidarWaypointOptions o) {
   WritePng(o.out + "/map.png", DrawLogMap(world));
   WriteFileAtomic(o.out + "/waypoints.csv", WaypointsCsv(records));
   WriteFileAtomic(o.out + "/scans.csv", ScansCsv(records));
-  const nlohmann::json summary = Summary(o, records, LaserParams(lasers));
+  const nlohmann::json summary = Summary(o, records, LaserParams(lasers), watch.Seconds());
   WriteJsonFile(o.out + "/summary.json", summary);  // last: its presence marks a complete run
   if (o.json) {
     std::printf("%s\n", summary.dump().c_str());
@@ -338,10 +375,10 @@ void AddLidarCommands(CLI::App& app) {
                 "Mask weight delta in H* = norm(H + delta M); 1 = a hard mask (no waypoint in an "
                 "occupied cell)")
       ->capture_default_str();
-  w->add_option("--mask-clearance", o->mask_clearance_m,
-                "Configuration-space mask: cells within this many metres of a hit are occupied "
-                "too (0 = the paper's mask)")
-      ->capture_default_str();
+  w->add_option("--mask", o->mask,
+                "Occupancy mask SPEC (as eval --mask): 2d, optionally 2d,c=<m> (cells within "
+                "this many metres of a hit are occupied too: a configuration-space mask). Only "
+                "the 2-D mask applies to a real scan, at the height it was taken");
   w->add_option("--margin", o->margin_m,
                 "Waypoints lie this far short of the free range of the most open directions (m)")
       ->capture_default_str();
@@ -358,6 +395,7 @@ void AddLidarCommands(CLI::App& app) {
   w->add_flag("!--no-progress", o->progress, "No progress bar");
   w->callback([o, w] {
     o->command_line = CommandLine(w, "safevln lidar waypoints");
+    o->flags = FlagValues(w);
     RunLidarWaypoints(*o);
   });
 }

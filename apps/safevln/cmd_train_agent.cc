@@ -9,6 +9,7 @@
 #include <set>
 
 #include "command_registry.h"
+#include "flag_checks.h"
 #include "run_manifest.h"
 #include "safevln/agent/planner_training.h"
 #include "safevln/core/error.h"
@@ -341,11 +342,15 @@ void AddTrainAgent(CLI::App& app) {
                 "Roll out with physical dynamic obstacles at this probability per selected "
                 "waypoint (teacher labels see them; validation stays without)")
       ->capture_default_str();
-  c->add_option("--batch-size", a->train.optim.batch_size, "")->capture_default_str();
-  c->add_option("--lr", a->train.optim.lr, "")->capture_default_str();
-  c->add_option("--d-model", a->train.model.d_model, "")->capture_default_str();
-  c->add_option("--graph-layers", a->train.model.graph_layers, "")->capture_default_str();
-  c->add_option("--text-layers", a->train.model.text_layers, "")->capture_default_str();
+  c->add_option("--batch-size", a->train.optim.batch_size, "Samples per optimiser step")
+      ->capture_default_str();
+  c->add_option("--lr", a->train.optim.lr, "Learning rate")->capture_default_str();
+  c->add_option("--d-model", a->train.model.d_model, "Planner transformer width")
+      ->capture_default_str();
+  c->add_option("--graph-layers", a->train.model.graph_layers, "Graph transformer layers")
+      ->capture_default_str();
+  c->add_option("--text-layers", a->train.model.text_layers, "Text transformer layers")
+      ->capture_default_str();
   c->add_option("--feature-offset", a->train.model.feature_offset,
                 "First node feature the planner reads (view feature = [depth emb, RGB emb, "
                 "object probs, room probs])")
@@ -386,7 +391,9 @@ void AddTrainAgent(CLI::App& app) {
   c->add_option("--rgb-views", a->rgb_data.views_per_viewpoint,
                 "RGB pretraining views kept per panorama")
       ->capture_default_str();
-  c->add_option("--seed", a->train.seed, "")->capture_default_str();
+  c->add_option("--seed", a->train.seed, "Seed (weights, rollouts, data order)")
+      ->capture_default_str()
+      ->check(IntRange(0));
   c->add_option("--threads", a->train.threads, "Rollout and validation workers")
       ->capture_default_str();
   c->add_option("--torch-threads", a->train.torch_threads,
@@ -395,7 +402,7 @@ void AddTrainAgent(CLI::App& app) {
   c->add_flag("--resume", a->train.resume, "Continue from <out>/state.json");
   c->add_option("--stop-after-rounds", a->train.stop_after_rounds,
                 "Stop after N rounds in this call");
-  c->add_flag("--no-progress", a->no_progress, "");
+  c->add_flag("--no-progress", a->no_progress, "No progress bar");
   c->callback([a, c] {
     const nlohmann::json kernels = PinTrainingKernels();  // before any tensor operation
     Stopwatch watch;

@@ -18,6 +18,7 @@
 #include "safevln/core/file_io.h"
 #include "safevln/core/output_path.h"
 #include "safevln/core/rng.h"
+#include "safevln/core/sha256.h"
 #include "safevln/eval/waypoint_eval.h"
 #include "safevln/eval/waypoint_figures.h"
 #include "safevln/nn/kernel_dispatch.h"
@@ -292,7 +293,7 @@ void AddTrainWaypoint(CLI::App& app) {
 struct CalibrateArgs {
   HouseArgs houses;
   std::string model;
-  std::string out;
+  std::string out;  // directory: <out>/waypoint.ckpt
   std::string method;
   std::string entropy_reference = "targets";
   std::string split = "train";
@@ -301,14 +302,11 @@ struct CalibrateArgs {
   bool progress = true;
 };
 
-std::string DirOf(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? "." : path.substr(0, slash + 1);
-}
-std::string BaseName(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
-}
+// The calibrated checkpoint's name inside --out (the shipped model's name, so that --out
+// models/waypoint replaces it together with its manifest).
+constexpr const char* kCalibratedFile = "waypoint.ckpt";
+
+std::string CalibratedPath(const CalibrateArgs& a) { return a.out + "/" + kCalibratedFile; }
 
 // Checks the flags before anything is rendered or written.
 void ValidateCalibrateArgs(const CalibrateArgs& a, bool torchscript) {
@@ -320,7 +318,10 @@ void ValidateCalibrateArgs(const CalibrateArgs& a, bool torchscript) {
                "a TorchScript module is not rewritten; omit --out and pass the printed scale "
                "as --waypoint-logit-scale (eval, eval waypoint)");
   }
-  if (!torchscript && a.out.empty()) ThrowInput("", "--out", "expected the output checkpoint");
+  if (!torchscript && a.out.empty()) {
+    ThrowInput("", "--out", "expected the output directory (for waypoint.ckpt)");
+  }
+  if (!a.out.empty()) CheckOutputWritable(a.out, OutputKind::kDirectory, "--out");
 }
 
 // The mean heatmap entropy the entropy method matches: of softmax(targets) (`targets`, the
@@ -332,12 +333,12 @@ double ReferenceEntropy(const CalibrateArgs& a, const WaypointDataset& data,
   return MeanSoftmaxEntropy(RawDatasetLogits(ref, data), ref.config().logit_scale);
 }
 
-// The manifest beside --out when it describes that checkpoint (its "model" is the file name).
-std::string ManifestFor(const std::string& out) {
-  const std::string path = DirOf(out) + "/manifest.json";
+// <out>/manifest.json when it describes <out>/waypoint.ckpt (its "model" is that file name).
+std::string ManifestFor(const std::string& out_dir) {
+  const std::string path = out_dir + "/manifest.json";
   if (!FileExists(path)) return "";
   const nlohmann::json m = ReadJsonFile(path);
-  return m.value("model", std::string()) == BaseName(out) ? path : "";
+  return m.value("model", std::string()) == kCalibratedFile ? path : "";
 }
 
 // Fits the logit scale on rendered samples and writes the model with it (and the fit into the
@@ -347,7 +348,7 @@ void RunCalibrateWaypoint(const CalibrateArgs& a, const CLI::App* c) {
   const std::string in = a.model.empty() ? DefaultWaypointModelPath() : a.model;
   WaypointPredictor model = WaypointPredictor::Load(in);
   ValidateCalibrateArgs(a, model.is_torchscript());
-  if (!a.out.empty()) MakeDirs(DirOf(a.out));
+  if (!a.out.empty()) MakeDirs(a.out);
   const std::string manifest = a.out.empty() ? "" : ManifestFor(a.out);
   WaypointSampleConfig dc = a.data;
   dc.resolution = model.input_resolution();
@@ -386,17 +387,18 @@ void RunCalibrateWaypoint(const CalibrateArgs& a, const CLI::App* c) {
         {"mean_entropy_nats", entropy_nats}}},
       {"data", data.source},
       {"command", CommandLine(c, "safevln calibrate waypoint")},
-      {"input_model", a.model.empty() ? "(default) " + BaseName(in) : a.model},
+      {"input_model", a.model.empty() ? "(default) " + RecordedPath(in) : RecordedPath(a.model)},
+      {"input_model_sha256", FileSha256(in)},
       {"git_commit", GitCommit()}};
   nlohmann::json meta = model.meta().is_object() ? model.meta() : nlohmann::json::object();
   meta["calibration"] = calibration;
   nlohmann::json m = manifest.empty() ? nlohmann::json() : ReadJsonFile(manifest);
-  model.Save(a.out, meta);
+  model.Save(CalibratedPath(a), meta);
   if (!manifest.empty()) {
     m["calibration"] = calibration;
     WriteJsonFile(manifest, m);
   }
-  std::printf("%s scale %.6g; wrote %s%s\n", a.method.c_str(), scale, a.out.c_str(),
+  std::printf("%s scale %.6g; wrote %s%s\n", a.method.c_str(), scale, CalibratedPath(a).c_str(),
               manifest.empty() ? "" : " and its manifest.json");
 }
 
@@ -411,7 +413,9 @@ void AddCalibrateWaypoint(CLI::App& app) {
   AddHouseFlags(c, a->houses);
   c->add_option("--waypoint-model", a->model, "Checkpoint to calibrate (default: the shipped one)");
   c->add_option("--out", a->out,
-                "Calibrated checkpoint to write (may equal the input; not for TorchScript)");
+                "Output directory: writes <out>/waypoint.ckpt and updates <out>/manifest.json "
+                "when it describes that file (may be the input's directory, e.g. "
+                "models/waypoint; not for TorchScript)");
   c->add_option("--method", a->method,
                 "lsq: least-squares fit to the CWP targets (the reference's MSE loss); "
                 "entropy: match the mean heatmap entropy of --entropy-reference (the two can "

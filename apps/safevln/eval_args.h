@@ -7,10 +7,12 @@
 #include <string>
 
 #include "agent_choice.h"
+#include "flag_checks.h"
 #include "safevln/agent/reselection.h"
 #include "safevln/data/episode.h"
 #include "safevln/data/ground_truth.h"
 #include "safevln/eval/episode_runner.h"
+#include "safevln/eval/waypoint_eval.h"
 
 namespace safevln::cli {
 
@@ -39,6 +41,12 @@ struct EtpNavArgs {
   float waypoint_logit_scale = 0;  // > 0 replaces the model's logit scale (TorchScript modules)
 };
 
+inline RunConfig WithSeed(uint64_t seed) {
+  RunConfig c;
+  c.seed = seed;
+  return c;
+}
+
 struct EvalArgs {
   std::string agent = "oracle";
   EtpNavArgs etpnav;
@@ -47,11 +55,17 @@ struct EvalArgs {
   std::string episodes;    // explicit episode file (real R2R-CE)
   std::string scenes_dir;  // with --episodes
   std::string gt;          // explicit gt file
-  RunConfig run;
+  RunConfig run = WithSeed(kDefaultSeed);
   ResolvedAgentChoice resolved;  // set by AgentByName (etpnav: what the `auto` flags chose)
 };
 
 void AddEvalFlags(CLI::App* c, EvalArgs& a);
+// An etpnav --mask SPEC (MaskSpec grammar), checked for what the agent's sensor can do (one
+// LiDAR height); throws InputError naming `flag`.
+MaskSpec ParseAgentMask(const std::string& text, const char* flag = "--mask");
+// The model files an etpnav run reads and their sha256: agent_model (directory),
+// agent_model_sha256 ({file: hash} of its .ckpt files), waypoint_model, waypoint_model_sha256.
+nlohmann::json EtpNavModelRecord(const EtpNavArgs& e);
 // Throws InputError naming `flag` unless the logit-scale override `scale` is finite and >= 0
 // (0 = the model's own); for every command that takes one, before anything is loaded.
 void CheckLogitScaleFlag(float scale, const char* flag);

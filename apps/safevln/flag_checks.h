@@ -15,6 +15,8 @@ constexpr uint64_t kNoMax = std::numeric_limits<uint64_t>::max();
 // fails at once instead of running out of memory or spawning a million threads.
 constexpr uint64_t kMaxThreads = 256;
 constexpr uint64_t kMaxViewPixels = 4096;  // side of one square camera view
+// Every command's --seed default.
+constexpr uint64_t kDefaultSeed = 1;
 
 // Decimal integers in [min, max]. Also refuses what CLI11 would convert silently wrong: a
 // negative value for an unsigned flag (wrapped to 2^64 - n) and a leading 0 (read as octal);

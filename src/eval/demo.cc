@@ -1,10 +1,14 @@
 #include "safevln/eval/demo.h"
 
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/json_number.h"
+#include "safevln/core/number_text.h"
+#include "safevln/core/peak_memory.h"
 #include "safevln/core/progress.h"
 #include "safevln/eval/metrics.h"
 #include "safevln/eval/topdown.h"
@@ -17,11 +21,13 @@
 namespace safevln {
 namespace {
 
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 nlohmann::json ToJson(const Vec3f& p) { return {p.x(), p.y(), p.z()}; }
 
 nlohmann::json MetricsJson(const EpisodeMetrics& m) {
   nlohmann::json j;
-  for (const std::string& name : MetricNames()) j[name] = MetricValue(m, name);
+  for (const std::string& name : MetricNames()) j[name] = FiniteOrNull(MetricValue(m, name));
   return j;
 }
 
@@ -32,7 +38,10 @@ std::string MetricsCsv(const nlohmann::json& episodes) {
   csv << "\n";
   for (const auto& e : episodes) {
     csv << e["episode_id"].get<int>();
-    for (const std::string& name : MetricNames()) csv << "," << e["metrics"][name].get<double>();
+    for (const std::string& name : MetricNames()) {
+      const nlohmann::json& v = e["metrics"][name];
+      csv << "," << (v.is_number() ? ExactNumber(v.get<double>()) : kUndefinedCell);
+    }
     csv << "\n";
   }
   return csv.str();
@@ -77,13 +86,15 @@ nlohmann::json RunDemo(const DemoConfig& config, bool progress) {
   std::vector<EpisodeMetrics> all;
   TopDownMap map = RenderTopDown(sim.ray_scene(), sim.navmesh(), house.Bounds());
   ProgressBar bar("oracle episodes", config.episodes, progress);
+  const Stopwatch episodes_watch;
   for (int i = 0; i < config.episodes; ++i) {
     Rng rng(DeriveSeed(config.seed, 1000 + i));
-    const auto ep = SamplePointEpisode(sim.navmesh(), rng, config.min_geodesic_m,
-                                       config.max_geodesic_m);
+    const auto ep =
+        SamplePointEpisode(sim.navmesh(), rng, config.min_geodesic_m, config.max_geodesic_m);
     if (!ep) ThrowInput("demo house", "episodes", "no start/goal pair within the geodesic range");
     sim.Reset(ep->start, QuatFromYaw(ep->start_yaw_rad));
-    if (i == 0) WritePanoramaPngs(config.out_dir + "/panorama", sim.Observe(), sim_config.panorama.render);
+    if (i == 0)
+      WritePanoramaPngs(config.out_dir + "/panorama", sim.Observe(), sim_config.panorama.render);
     EpisodeTrace trace;
     trace.positions.push_back(sim.state().position);
     GreedyGeodesicFollower follower(sim, ep->goal);
@@ -94,8 +105,8 @@ nlohmann::json RunDemo(const DemoConfig& config, bool progress) {
       trace.positions.push_back(r.state.position);
       trace.collided.push_back(r.collided);
     }
-    const EpisodeMetrics m = ComputeEpisodeMetrics(trace, sim.navmesh(), ep->goal,
-                                                   Densify(ep->shortest_path, 0.25f));
+    const EpisodeMetrics m =
+        ComputeEpisodeMetrics(trace, sim.navmesh(), ep->goal, Densify(ep->shortest_path, 0.25f));
     all.push_back(m);
     DrawEpisode(map, *ep, trace);
     episodes.push_back({{"episode_id", i},
@@ -107,6 +118,7 @@ nlohmann::json RunDemo(const DemoConfig& config, bool progress) {
     bar.Advance(1);
   }
   bar.Finish();
+  const double episodes_seconds = episodes_watch.Seconds();
   WritePng(config.out_dir + "/house_topdown.png", map.image);
 
   const SimTimings& t = sim.timings();
@@ -114,14 +126,22 @@ nlohmann::json RunDemo(const DemoConfig& config, bool progress) {
       {"agent", "oracle (greedy geodesic follower, goal radius 0.5 m)"},
       {"seed", config.seed},
       {"episodes", config.episodes},
-      {"house", {{"rooms", house.rooms.size()}, {"triangles", house.NumTriangles()},
-                 {"navigable_area_m2", sim.navmesh().NavigableArea()},
-                 {"islands", sim.navmesh().NumIslands()}, {"navmesh_build_s", navmesh_seconds}}},
+      {"house",
+       {{"rooms", house.rooms.size()},
+        {"triangles", house.NumTriangles()},
+        {"navigable_area_m2", sim.navmesh().NavigableArea()},
+        {"islands", sim.navmesh().NumIslands()},
+        {"navmesh_build_s", navmesh_seconds}}},
       {"aggregate", MetricsJson(MeanMetrics(all))},
-      {"timing", {{"us_per_step", t.steps ? 1e6 * t.step_seconds / t.steps : 0.0},
-                  {"ms_per_panorama", t.renders ? 1e3 * t.render_seconds / t.renders : 0.0}}},
+      {"timing",
+       {{"us_per_step", FiniteOrNull(t.steps ? 1e6 * t.step_seconds / t.steps : kNaN)},
+        {"ms_per_panorama", FiniteOrNull(t.renders ? 1e3 * t.render_seconds / t.renders : kNaN)},
+        {"episodes_seconds", episodes_seconds},
+        {"episodes_per_second", FiniteOrNull(config.episodes / episodes_seconds)}}},
+      {"peak_memory_mib", PeakMemoryMiB()},
       {"dtw", "exact"}};
-  const nlohmann::json cfg = {{"seed", config.seed}, {"episodes", config.episodes},
+  const nlohmann::json cfg = {{"seed", config.seed},
+                              {"episodes", config.episodes},
                               {"min_geodesic_m", config.min_geodesic_m},
                               {"max_geodesic_m", config.max_geodesic_m},
                               {"num_threads", config.num_threads}};
@@ -134,16 +154,27 @@ nlohmann::json RunDemo(const DemoConfig& config, bool progress) {
 
 std::string DemoTable(const nlohmann::json& report) {
   const auto& a = report["aggregate"];
-  char buf[512];
-  std::snprintf(buf, sizeof(buf),
-                "| agent | episodes | TL (m) | NE (m) | OSR | SR | SPL | nDTW | N-C | steps |\n"
-                "|---|---|---|---|---|---|---|---|---|---|\n"
-                "| oracle | %d | %.2f | %.2f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f |\n",
-                report["episodes"].get<int>(), a["path_length"].get<double>(),
-                a["distance_to_goal"].get<double>(), a["oracle_success"].get<double>(),
-                a["success"].get<double>(), a["spl"].get<double>(), a["ndtw"].get<double>(),
-                a["collision_rate"].get<double>(), a["steps_taken"].get<double>());
-  return buf;
+  auto value = [&a](const char* key) {
+    return a[key].is_number() ? a[key].get<double>() : std::numeric_limits<double>::quiet_NaN();
+  };
+  std::string t =
+      "| agent | episodes | TL (m) | NE (m) | OSR (%) | SR (%) | SPL (%) | nDTW (%) | N-C (%) | "
+      "steps |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  t += "| oracle | " + std::to_string(report["episodes"].get<int>()) + " | " +
+       TableCell(value("path_length"), 2) + " | " + TableCell(value("distance_to_goal"), 2) +
+       " | " + PercentTableCell(value("oracle_success"), 1) + " | " +
+       PercentTableCell(value("success"), 1) + " | " + PercentTableCell(value("spl"), 1) + " | " +
+       PercentTableCell(value("ndtw"), 1) + " | " + PercentTableCell(value("collision_rate"), 1) +
+       " | " + TableCell(value("steps_taken"), 1) + " |\n";
+  const auto& timing = report["timing"];
+  t += "\nOSR, SR, SPL, nDTW and N-C in %. " +
+       TableCell(timing["episodes_per_second"].is_number()
+                     ? timing["episodes_per_second"].get<double>()
+                     : std::numeric_limits<double>::quiet_NaN(),
+                 1) +
+       " episodes/s, peak memory " + TableCell(report["peak_memory_mib"].get<double>(), 0) +
+       " MiB.\n";
+  return t;
 }
 
 }  // namespace safevln

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstdio>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -13,6 +14,7 @@
 #include "safevln/core/file_io.h"
 #include "safevln/core/json_number.h"
 #include "safevln/core/number_text.h"
+#include "safevln/core/peak_memory.h"
 #include "safevln/core/progress.h"
 #include "safevln/core/rng.h"
 #include "safevln/scene/loader.h"
@@ -207,11 +209,17 @@ RunResult RunEpisodes(const EpisodeFile& file, const GroundTruth* gt, const Scen
   if (error) std::rethrow_exception(error);
   bar.Finish();
   run.seconds = watch.Seconds();
+  run.episodes_run = sorted.size() - reused;
   std::vector<EpisodeMetrics> all;
   for (const auto& e : run.episodes) all.push_back(e.metrics);
   run.mean = MeanMetrics(all);
   run.agent_means = MeanAgentStats(run.episodes);
   return run;
+}
+
+double RunResult::EpisodesPerSecond() const {
+  if (episodes_run == 0 || !(seconds > 0)) return std::numeric_limits<double>::quiet_NaN();
+  return static_cast<double>(episodes_run) / seconds;
 }
 
 std::map<std::string, double> MeanAgentStats(const std::vector<EpisodeResult>& episodes) {
@@ -373,6 +381,8 @@ void WriteRunOutputs(const std::string& dir, const std::string& name, const RunR
                             {"aggregate", aggregate},
                             {"seconds", run.seconds},
                             {"threads", run.num_threads},
+                            {"episodes_per_second", FiniteOrNull(run.EpisodesPerSecond())},
+                            {"peak_memory_mib", PeakMemoryMiB()},
                             {"dtw", "exact"},
                             {"meta", meta}};
   WriteJsonFile(dir + "/results.json", results);

@@ -60,22 +60,29 @@ printf 'version 1\n' > "$TMP/bad.scen"
 expect_error "bad.map" "$BIN" grid solve "$TMP/bad.map" "$TMP/bad.scen"
 # Bad option values name the option (no data needed: they fail before anything is loaded).
 expect_error "bad clearance" "$BIN" eval waypoint --data-dir "$TMP" --mask "2d@1.0,c=x" --out "$TMP/wp"
-expect_error "--mask-clearance" "$BIN" eval --agent etpnav --mask-clearance -1 --data-dir "$TMP"
+expect_error "--mask: bad clearance" "$BIN" eval --agent etpnav --mask "2d,c=-1" --data-dir "$TMP"
+expect_error "--mask: '2d@1.0+3d@1.5': the agent's 2-D and 3-D LiDAR share one height" "$BIN" eval --agent etpnav --mask "2d@1.0+3d@1.5" --data-dir "$TMP"
+expect_error "--mask: none, but --safe-vln mask|full" "$BIN" eval --agent etpnav --safe-vln full --mask none --data-dir "$TMP"
+expect_error "--mask: '3d@1.0': a real scan gives only the 2-D mask" "$BIN" lidar waypoints "$DATA/lidar/carmen/intel-corrected.log.gz" --mask 3d@1.0 --out "$TMP/lw"
+expect_error "--mask: 'none': a real scan gives only the 2-D mask" "$BIN" lidar waypoints "$DATA/lidar/carmen/intel-corrected.log.gz" --mask none --out "$TMP/lw"
+expect_error "--mask: '2d@1.5': the scan was taken at the robot's LiDAR height" "$BIN" lidar waypoints "$DATA/lidar/carmen/intel-corrected.log.gz" --mask 2d@1.5 --out "$TMP/lw"
+expect_error "--cspace-mask" "$BIN" demo --cspace-mask 2d,c=5 --data-dir "$TMP/nobench" --out "$TMP/demo"
+if [ -e "$TMP/lw" ] || [ -e "$TMP/nobench" ] || [ -e "$TMP/demo" ]; then echo "FAIL: a refused --mask left output"; fail=1; fi
 expect_error "--reselections-per-step" "$BIN" eval --agent etpnav --reselections-per-step -1 --data-dir "$TMP"
 expect_error "train/train.json.gz: --train-splits" "$BIN" train agent --data-dir "$TMP" --train-splits train,bogus --out "$TMP/ta"
 expect_error "--houses-train-aug" "$BIN" gen benchmark --houses-train-aug -1 --out "$TMP/gb"
-expect_error "<input>: --logit-scale" "$BIN" eval waypoint --data-dir "$TMP" --logit-scale -2 --out "$TMP/wp"
+expect_error "<input>: --waypoint-logit-scale" "$BIN" eval waypoint --data-dir "$TMP" --waypoint-logit-scale -2 --out "$TMP/wp"
 expect_error "<input>: --logit-scale" "$BIN" viz heatmap --data-dir "$TMP" --logit-scale -1 --out "$TMP/h.png"
 expect_error "--waypoint-logit-scale" "$BIN" eval --agent etpnav --waypoints geometric --waypoint-logit-scale -1 --data-dir "$TMP"
 # Calibration: a corrupt checkpoint is named; bad flags fail before anything is rendered or
 # written (the shipped model is found beside the executable).
 printf 'not a checkpoint' > "$TMP/bad.ckpt"
-expect_error "bad.ckpt" "$BIN" calibrate waypoint --method lsq --waypoint-model "$TMP/bad.ckpt" --data-dir "$TMP" --out "$TMP/cal/w.ckpt"
-expect_error "--method" "$BIN" calibrate waypoint --method bogus --data-dir "$TMP" --out "$TMP/cal/w.ckpt"
+expect_error "bad.ckpt" "$BIN" calibrate waypoint --method lsq --waypoint-model "$TMP/bad.ckpt" --data-dir "$TMP" --out "$TMP/cal"
+expect_error "--method" "$BIN" calibrate waypoint --method bogus --data-dir "$TMP" --out "$TMP/cal"
 expect_error "--out" "$BIN" calibrate waypoint --method lsq --data-dir "$TMP"
 printf 'x' > "$TMP/plainfile"
-expect_error "plainfile" "$BIN" calibrate waypoint --method lsq --data-dir "$TMP" --out "$TMP/plainfile/w.ckpt"
-if [ -e "$TMP/cal/w.ckpt" ]; then echo "FAIL: calibrate left $TMP/cal/w.ckpt"; fail=1; fi
+expect_error "plainfile" "$BIN" calibrate waypoint --method lsq --data-dir "$TMP" --out "$TMP/plainfile/cal"
+if [ -e "$TMP/cal" ]; then echo "FAIL: calibrate left $TMP/cal"; fail=1; fi
 # A drop comparison needs dynamic runs of both agents; a truncated results.json is named.
 printf '{"1": {"success": 1}}' > "$TMP/a.json"
 expect_error "--dynamic-b" "$BIN" compare "$TMP/a.json" "$TMP/a.json" --dynamic-a "$TMP/a.json"

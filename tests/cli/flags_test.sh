@@ -63,7 +63,7 @@ expect_error "--dynamic: expected a number in [0, 1], got '-0.5'" "$BIN" eval --
 expect_error "--dynamic" "$BIN" eval --agent etpnav --dynamic nan --data-dir "$TMP"
 expect_error "--seed" "$BIN" eval --seed -1 --data-dir "$TMP"
 expect_error "--threads" "$BIN" eval --threads 0 --data-dir "$TMP"
-expect_error "--lidar-height" "$BIN" eval --agent etpnav --lidar-height 0 --data-dir "$TMP"
+expect_error "--mask: bad LiDAR height" "$BIN" eval --agent etpnav --mask 2d@0 --data-dir "$TMP"
 expect_error "--delta" "$BIN" eval --agent etpnav --delta inf --data-dir "$TMP"
 expect_error "--detour-beyond" "$BIN" eval --agent etpnav --detour-beyond 0.2 --data-dir "$TMP"
 expect_error "--max-episodes" "$BIN" viz episode --episode-id 1 --max-episodes -2 --data-dir "$TMP"

@@ -20,7 +20,7 @@ bad() { echo "FAIL: $*"; fail=1; }
 # Two default runs of the same configuration: the second lands beside the first, which stays
 # untouched.
 "$BIN" eval --agent oracle --json >run1.json 2>/dev/null || bad "oracle eval 1"
-first=out/eval/val_unseen_oracle_seed0
+first=out/eval/val_unseen_oracle_seed1
 sum1=$(sha256sum "$first/results.json")
 "$BIN" eval --agent oracle --json >run2.json 2>/dev/null || bad "oracle eval 2"
 if [ -f "$first-2/metrics.json" ] && [ "$(sha256sum "$first/results.json")" = "$sum1" ]; then
@@ -38,8 +38,8 @@ for mode in off full; do
   "$BIN" eval --agent etpnav --planner teacher --safe-vln $mode --max-episodes 1 --threads 1 --json \
     >/dev/null 2>"etp_$mode.err" || { bad "etpnav $mode"; cat "etp_$mode.err"; }
 done
-off=out/eval/val_unseen_etpnav_off_teacher_seed0_max1
-full=out/eval/val_unseen_etpnav_full_teacher_seed0_max1
+off=out/eval/val_unseen_etpnav_off_teacher_seed1_max1
+full=out/eval/val_unseen_etpnav_full_teacher_seed1_max1
 [ -f $off/metrics.json ] && [ -f $full/metrics.json ] && ok "safe-vln off and full apart" ||
   bad "etpnav default dirs: $(ls out/eval)"
 

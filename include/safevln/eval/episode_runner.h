@@ -65,6 +65,9 @@ struct RunResult {
   std::map<std::string, double> agent_means;
   double seconds = 0;
   int num_threads = 0;
+  size_t episodes_run = 0;  // by this call (the rest came from RunConfig::done)
+  // Episodes run by this call per second of its wall clock; NaN when none ran.
+  double EpisodesPerSecond() const;
 };
 
 using AgentFactory = std::function<std::unique_ptr<NavigationAgent>()>;
@@ -111,8 +114,9 @@ std::string SafetyTable(const std::vector<SafetyRow>& rows);
 // Writes <dir>/results.json (per episode, keyed by id), <dir>/trajectories.jsonl (one
 // TrajectoryJson line per episode, by id), <dir>/metrics.json (aggregate + `meta`; the
 // aggregate also holds every agent mean, prefixed "agent_" when the name clashes with a
-// metric), <dir>/metrics.csv and <dir>/table.md (plus the safety table when the agent reported
-// stats), each atomically, metrics.json last.
+// metric; beside it seconds, threads, episodes_per_second and peak_memory_mib, the process's
+// peak resident memory), <dir>/metrics.csv and <dir>/table.md (plus the safety table when the
+// agent reported stats), each atomically, metrics.json last.
 void WriteRunOutputs(const std::string& dir, const std::string& name, const RunResult& run,
                      const nlohmann::json& meta);
 
