@@ -5,6 +5,9 @@
 
 #include "command_registry.h"
 #include "flag_checks.h"
+#include "safevln/core/json_number.h"
+#include "safevln/core/number_text.h"
+#include "safevln/core/peak_memory.h"
 #include "safevln/core/rng.h"
 #include "safevln/scene/house_generator.h"
 #include "safevln/sim/sim_bench.h"
@@ -40,26 +43,33 @@ void AddBenchSim(CLI::App& bench) {
     Rng rng(DeriveSeed(o->seed, 0));
     const Mesh house = GenerateHouse(HouseConfig(), rng);
     const SimBenchResult r = RunSimBench(house, o->threads, o->panoramas, o->queries, o->seed);
+    auto num = [](double v) { return FiniteOrNull(v); };
     const nlohmann::json j = {{"triangles", r.triangles},
                               {"threads", r.num_threads},
-                              {"navmesh_build_ms", r.navmesh_build_ms},
-                              {"rays_per_second", r.rays_per_second},
-                              {"ms_per_panorama", r.ms_per_depth_panorama},
-                              {"ms_per_rgb_panorama", r.ms_per_rgb_panorama},
-                              {"us_per_geodesic", r.us_per_geodesic},
-                              {"us_per_try_step", r.us_per_try_step}};
+                              {"navmesh_build_ms", num(r.navmesh_build_ms)},
+                              {"rays_per_second", num(r.rays_per_second)},
+                              {"ms_per_panorama", num(r.ms_per_depth_panorama)},
+                              {"ms_per_rgb_panorama", num(r.ms_per_rgb_panorama)},
+                              {"us_per_geodesic", num(r.us_per_geodesic)},
+                              {"us_per_try_step", num(r.us_per_try_step)},
+                              {"peak_memory_mib", PeakMemoryMiB()}};
     if (o->json) {
       std::printf("%s\n", j.dump().c_str());
       return;
     }
+    auto row = [](const char* name, const std::string& value) {
+      std::printf("| %s | %s |\n", name, value.c_str());
+    };
     std::printf("| metric | value |\n|---|---|\n");
-    std::printf("| scene triangles | %zu |\n| render threads | %d |\n", r.triangles, r.num_threads);
-    std::printf("| navmesh build (ms) | %.1f |\n", r.navmesh_build_ms);
-    std::printf("| depth panorama 12x256^2 (ms) | %.2f |\n", r.ms_per_depth_panorama);
-    std::printf("| RGB panorama 12x224^2 (ms) | %.2f |\n", r.ms_per_rgb_panorama);
-    std::printf("| primary rays/s (M) | %.1f |\n", r.rays_per_second / 1e6);
-    std::printf("| geodesic query (us) | %.2f |\n", r.us_per_geodesic);
-    std::printf("| try_step (us) | %.2f |\n", r.us_per_try_step);
+    row("scene triangles", std::to_string(r.triangles));
+    row("render threads", std::to_string(r.num_threads));
+    row("navmesh build (ms)", TableCell(r.navmesh_build_ms, 1));
+    row("depth panorama 12x256^2 (ms)", TableCell(r.ms_per_depth_panorama, 2));
+    row("RGB panorama 12x224^2 (ms)", TableCell(r.ms_per_rgb_panorama, 2));
+    row("primary rays/s (M)", TableCell(r.rays_per_second / 1e6, 1));
+    row("geodesic query (us)", TableCell(r.us_per_geodesic, 2));
+    row("try_step (us)", TableCell(r.us_per_try_step, 2));
+    row("peak memory (MiB)", TableCell(PeakMemoryMiB(), 0));
   });
 }
 

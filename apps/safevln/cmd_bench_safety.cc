@@ -10,6 +10,9 @@
 #include "run_manifest.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/json_number.h"
+#include "safevln/core/number_text.h"
+#include "safevln/core/peak_memory.h"
 #include "safevln/core/rng.h"
 #include "safevln/eval/safety_bench.h"
 #include "safevln/scene/house_generator.h"
@@ -18,54 +21,63 @@ namespace safevln::cli {
 namespace {
 
 nlohmann::json ToJson(const SafetyBenchResult& r) {
+  auto num = [](double v) { return FiniteOrNull(v); };
   nlohmann::json maps = nlohmann::json::array();
   for (const MovingAiBenchRow& m : r.maps) {
     maps.push_back({{"name", m.name},
                     {"queries", m.queries},
-                    {"astar_us", m.astar_us},
-                    {"jps_us", m.jps_us},
-                    {"speedup", m.speedup},
+                    {"astar_us", num(m.astar_us)},
+                    {"jps_us", num(m.jps_us)},
+                    {"speedup", num(m.speedup)},
                     {"mismatches", m.mismatches}});
   }
   return {{"poses", r.poses},
           {"triangles", r.triangles},
-          {"render_lidar_panorama_ms", r.render_lidar_ms},
-          {"lidar2d_ms", r.lidar2d_ms},
-          {"lidar3d_ms", r.lidar3d_ms},
-          {"mask_ms", r.mask_ms},
-          {"fusion_nms_ms", r.fusion_nms_ms},
-          {"render_grid_panorama_ms", r.render_grid_ms},
-          {"ego_grid_ms", r.ego_grid_ms},
-          {"ego_blocked_fraction", r.ego_blocked_fraction},
+          {"render_lidar_panorama_ms", num(r.render_lidar_ms)},
+          {"lidar2d_ms", num(r.lidar2d_ms)},
+          {"lidar3d_ms", num(r.lidar3d_ms)},
+          {"mask_ms", num(r.mask_ms)},
+          {"fusion_nms_ms", num(r.fusion_nms_ms)},
+          {"render_grid_panorama_ms", num(r.render_grid_ms)},
+          {"ego_grid_ms", num(r.ego_grid_ms)},
+          {"ego_blocked_fraction", num(r.ego_blocked_fraction)},
           {"ego_plans", r.ego_plans},
-          {"jps_us_per_plan", r.jps_us_per_plan},
-          {"astar_us_per_plan", r.astar_us_per_plan},
-          {"ego_speedup", r.ego_speedup},
+          {"jps_us_per_plan", num(r.jps_us_per_plan)},
+          {"astar_us_per_plan", num(r.astar_us_per_plan)},
+          {"ego_speedup", num(r.ego_speedup)},
           {"ego_length_mismatches", r.ego_length_mismatches},
           {"movingai", maps},
-          {"movingai_min_speedup", r.min_map_speedup}};
+          {"movingai_min_speedup", num(r.min_map_speedup)},
+          {"peak_memory_mib", PeakMemoryMiB()}};
 }
 
 void PrintTable(const SafetyBenchResult& r) {
+  auto row = [](const std::string& name, const std::string& value) {
+    std::printf("| %s | %s |\n", name.c_str(), value.c_str());
+  };
   std::printf("| metric | value |\n|---|---|\n");
-  std::printf("| poses (house triangles) | %d (%zu) |\n", r.poses, r.triangles);
-  std::printf("| render depth panorama at 1.0 m (ms) | %.2f |\n", r.render_lidar_ms);
-  std::printf("| 2-D LiDAR from depth (ms) | %.3f |\n", r.lidar2d_ms);
-  std::printf("| 3-D LiDAR from depth (ms) | %.3f |\n", r.lidar3d_ms);
-  std::printf("| occupancy masks 2-D + 3-D + fusion (ms) | %.4f |\n", r.mask_ms);
-  std::printf("| heatmap fusion + NMS (ms) | %.4f |\n", r.fusion_nms_ms);
-  std::printf("| render depth panorama at 1.25 m (ms) | %.2f |\n", r.render_grid_ms);
-  std::printf("| egocentric 50x50 grid from depth (ms) | %.3f |\n", r.ego_grid_ms);
-  std::printf("| egocentric blocked cells (%%) | %.1f |\n", 100.0 * r.ego_blocked_fraction);
-  std::printf("| JPS per plan on 50x50 (us, %zu plans) | %.2f |\n", r.ego_plans, r.jps_us_per_plan);
-  std::printf("| A* per plan on 50x50 (us) | %.2f |\n", r.astar_us_per_plan);
-  std::printf("| JPS speedup on 50x50 | %.2fx |\n", r.ego_speedup);
-  std::printf("| JPS vs A* length mismatches | %zu |\n", r.ego_length_mismatches);
+  row("poses (house triangles)",
+      std::to_string(r.poses) + " (" + std::to_string(r.triangles) + ")");
+  row("render depth panorama at 1.0 m (ms)", TableCell(r.render_lidar_ms, 2));
+  row("2-D LiDAR from depth (ms)", TableCell(r.lidar2d_ms, 3));
+  row("3-D LiDAR from depth (ms)", TableCell(r.lidar3d_ms, 3));
+  row("occupancy masks 2-D + 3-D + fusion (ms)", TableCell(r.mask_ms, 4));
+  row("heatmap fusion + NMS (ms)", TableCell(r.fusion_nms_ms, 4));
+  row("render depth panorama at 1.25 m (ms)", TableCell(r.render_grid_ms, 2));
+  row("egocentric 50x50 grid from depth (ms)", TableCell(r.ego_grid_ms, 3));
+  row("egocentric blocked cells (%)", PercentTableCell(r.ego_blocked_fraction, 1));
+  row("JPS per plan on 50x50 (us, " + std::to_string(r.ego_plans) + " plans)",
+      TableCell(r.jps_us_per_plan, 2));
+  row("A* per plan on 50x50 (us)", TableCell(r.astar_us_per_plan, 2));
+  row("JPS speedup on 50x50 (x)", TableCell(r.ego_speedup, 2));
+  row("JPS vs A* length mismatches", std::to_string(r.ego_length_mismatches));
   for (const MovingAiBenchRow& m : r.maps) {
-    std::printf("| MovingAI %s: A* / JPS us (%zu queries) | %.2f / %.2f = %.2fx |\n",
-                m.name.c_str(), m.queries, m.astar_us, m.jps_us, m.speedup);
+    row("MovingAI " + m.name + ": A* / JPS us (" + std::to_string(m.queries) + " queries)",
+        TableCell(m.astar_us, 2) + " / " + TableCell(m.jps_us, 2) + " = " +
+            TableCell(m.speedup, 2) + "x");
   }
-  if (!r.maps.empty()) std::printf("| MovingAI min speedup | %.2fx |\n", r.min_map_speedup);
+  if (!r.maps.empty()) row("MovingAI min speedup (x)", TableCell(r.min_map_speedup, 2));
+  row("peak memory (MiB)", TableCell(PeakMemoryMiB(), 0));
 }
 
 void AddBenchSafety(CLI::App& bench) {

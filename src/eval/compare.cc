@@ -11,7 +11,9 @@
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
 #include "safevln/core/json_number.h"
+#include "safevln/core/number_text.h"
 #include "safevln/core/rng.h"
+#include "safevln/eval/metrics.h"
 
 namespace safevln {
 namespace {
@@ -311,17 +313,17 @@ std::string DropTable(const DropComparison& d, const std::string& name_a,
                 d.dynamic_runs_a == 1 ? "" : "s", name_b.c_str(), d.dynamic_runs_b,
                 d.dynamic_runs_b == 1 ? "" : "s");
   s << buf;
-  std::snprintf(buf, sizeof(buf),
-                "| points | %zu | %.1f [%.1f, %.1f] | %.1f [%.1f, %.1f] | %+.1f | [%+.1f, %+.1f] | "
-                "%.4f | %.2f | [%.2f, %.2f] |\n",
-                m.n, 100 * m.mean_a, 100 * d.drop_a_ci_low, 100 * d.drop_a_ci_high, 100 * m.mean_b,
-                100 * d.drop_b_ci_low, 100 * d.drop_b_ci_high, 100 * m.diff, 100 * m.ci_low,
-                100 * m.ci_high, m.p_value, d.ratio, d.ratio_ci_low, d.ratio_ci_high);
-  s << buf
-    << "\nDrop = static - dynamic per episode (dynamic runs averaged), in points; paired "
-       "bootstrap CIs over episodes; p from a sign-flip permutation test on the per-episode "
-       "drop differences; a ratio bound of inf means A's drop was <= 0 in at least 2.5 % "
-       "of the resamples.\n";
+  auto pts = [](double v) { return TableCell(100 * v, 1); };
+  s << "| points | " << m.n << " | " << pts(m.mean_a) << " [" << pts(d.drop_a_ci_low) << ", "
+    << pts(d.drop_a_ci_high) << "] | " << pts(m.mean_b) << " [" << pts(d.drop_b_ci_low) << ", "
+    << pts(d.drop_b_ci_high) << "] | " << SignedCell(100 * m.diff, 1) << " | ["
+    << SignedCell(100 * m.ci_low, 1) << ", " << SignedCell(100 * m.ci_high, 1) << "] | "
+    << TableCell(m.p_value, 4) << " | " << TableCell(d.ratio, 2) << " | ["
+    << TableCell(d.ratio_ci_low, 2) << ", " << TableCell(d.ratio_ci_high, 2) << "] |\n"
+    << "\nDrop = static - dynamic per episode (dynamic runs averaged), in percentage points; "
+       "paired bootstrap CIs over episodes; p from a sign-flip permutation test on the "
+       "per-episode drop differences; a ratio or ratio bound of \"-\" is unbounded (A's drop "
+       "was <= 0, or was in at least 2.5 % of the resamples).\n";
   if (d.sources_a.recorded > 0 || d.sources_b.recorded > 0)
     s << "\n" << SourcesTable(d, name_a, name_b);
   return s.str();
@@ -333,13 +335,13 @@ nlohmann::json DropJson(const DropComparison& d) {
           {"n", m.n},
           {"dynamic_runs_a", d.dynamic_runs_a},
           {"dynamic_runs_b", d.dynamic_runs_b},
-          {"drop_a", m.mean_a},
-          {"drop_a_ci95", {d.drop_a_ci_low, d.drop_a_ci_high}},
-          {"drop_b", m.mean_b},
-          {"drop_b_ci95", {d.drop_b_ci_low, d.drop_b_ci_high}},
-          {"diff", m.diff},
-          {"diff_ci95", {m.ci_low, m.ci_high}},
-          {"p_value", m.p_value},
+          {"drop_a", FiniteOrNull(m.mean_a)},
+          {"drop_a_ci95", {FiniteOrNull(d.drop_a_ci_low), FiniteOrNull(d.drop_a_ci_high)}},
+          {"drop_b", FiniteOrNull(m.mean_b)},
+          {"drop_b_ci95", {FiniteOrNull(d.drop_b_ci_low), FiniteOrNull(d.drop_b_ci_high)}},
+          {"diff", FiniteOrNull(m.diff)},
+          {"diff_ci95", {FiniteOrNull(m.ci_low), FiniteOrNull(m.ci_high)}},
+          {"p_value", FiniteOrNull(m.p_value)},
           {"ratio", FiniteOrNull(d.ratio)},
           {"ratio_ci95", {FiniteOrNull(d.ratio_ci_low), FiniteOrNull(d.ratio_ci_high)}},
           {"ratio_ci95_unbounded", std::isinf(d.ratio_ci_high)},
@@ -353,16 +355,20 @@ std::string ComparisonTable(const std::vector<MetricComparison>& rows, const std
   std::ostringstream s;
   s << "| metric | n | " << name_a << " | " << name_b << " | diff (B-A) | 95% CI | p |\n"
     << "|---|---|---|---|---|---|---|\n";
-  char buf[256];
   for (const MetricComparison& c : rows) {
-    std::snprintf(buf, sizeof(buf),
-                  "| %s | %zu | %.4f | %.4f | %+.4f | [%+.4f, %+.4f] | %.4f%s |\n",
-                  c.metric.c_str(), c.n, c.mean_a, c.mean_b, c.diff, c.ci_low, c.ci_high, c.p_value,
-                  c.p_value < 0.05 ? " *" : "");
-    s << buf;
+    // Rates in percent (their differences in points), other metrics in their own unit.
+    const bool rate = IsRateMetric(c.metric);
+    const double k = rate ? 100.0 : 1.0;
+    const int digits = rate ? 2 : 4;
+    s << "| " << c.metric << (rate ? " (%)" : "") << " | " << c.n << " | "
+      << TableCell(k * c.mean_a, digits) << " | " << TableCell(k * c.mean_b, digits) << " | "
+      << SignedCell(k * c.diff, digits) << " | [" << SignedCell(k * c.ci_low, digits) << ", "
+      << SignedCell(k * c.ci_high, digits) << "] | " << TableCell(c.p_value, 4)
+      << (c.p_value < 0.05 ? " *" : "") << " |\n";
   }
-  s << "\nPaired bootstrap (percentile) CI; p from a two-sided sign-flip permutation test; "
-       "* = p < 0.05.\n";
+  s << "\nRates (%) in percent, their differences in percentage points; paired bootstrap "
+       "(percentile) CI; p from a two-sided sign-flip permutation test; * = p < 0.05; "
+       "\"-\" = undefined.\n";
   return s.str();
 }
 
@@ -370,11 +376,11 @@ nlohmann::json ComparisonJson(const std::vector<MetricComparison>& rows) {
   nlohmann::json j = nlohmann::json::object();
   for (const MetricComparison& c : rows) {
     j[c.metric] = {{"n", c.n},
-                   {"mean_a", c.mean_a},
-                   {"mean_b", c.mean_b},
-                   {"diff", c.diff},
-                   {"ci95", {c.ci_low, c.ci_high}},
-                   {"p_value", c.p_value}};
+                   {"mean_a", FiniteOrNull(c.mean_a)},
+                   {"mean_b", FiniteOrNull(c.mean_b)},
+                   {"diff", FiniteOrNull(c.diff)},
+                   {"ci95", {FiniteOrNull(c.ci_low), FiniteOrNull(c.ci_high)}},
+                   {"p_value", FiniteOrNull(c.p_value)}};
   }
   return j;
 }

@@ -89,6 +89,21 @@ const std::vector<std::string>& MetricNames() {
   return kNames;
 }
 
+bool IsRateMetric(const std::string& name) {
+  static const char* const kRates[] = {"oracle_success",
+                                       "success",
+                                       "spl",
+                                       "ndtw",
+                                       "sdtw",
+                                       "collision_rate",
+                                       "waypoint_collision",
+                                       "occupied_proportion"};
+  for (const char* r : kRates) {
+    if (name == r) return true;
+  }
+  return false;
+}
+
 double& MetricRef(EpisodeMetrics& m, const std::string& name) {
   if (name == "path_length") return m.path_length;
   if (name == "distance_to_goal") return m.distance_to_goal;

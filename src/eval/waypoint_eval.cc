@@ -10,6 +10,8 @@
 #include "safevln/agent/occupancy_sensor.h"
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
+#include "safevln/core/json_number.h"
+#include "safevln/core/number_text.h"
 #include "safevln/core/progress.h"
 #include "safevln/core/rng.h"
 #include "safevln/eval/waypoint_collision.h"
@@ -80,13 +82,13 @@ MaskSpec ParseMaskSpec(const std::string& text) {
 
 nlohmann::json WaypointMetrics::ToJson() const {
   return {{"viewpoints", viewpoints},
-          {"candidates", candidates},
-          {"waypoint_collision", waypoint_collision},
-          {"open_space", open_space},
-          {"target_to_prediction_m", target_to_prediction_m},
-          {"chamfer_m", chamfer_m},
-          {"hausdorff_m", hausdorff_m},
-          {"p_o", p_o}};
+          {"candidates", FiniteOrNull(candidates)},
+          {"waypoint_collision", FiniteOrNull(waypoint_collision)},
+          {"open_space", FiniteOrNull(open_space)},
+          {"target_to_prediction_m", FiniteOrNull(target_to_prediction_m)},
+          {"chamfer_m", FiniteOrNull(chamfer_m)},
+          {"hausdorff_m", FiniteOrNull(hausdorff_m)},
+          {"p_o", FiniteOrNull(p_o)}};
 }
 
 WaypointStepScore ScoreWaypoints(const NavMesh& navmesh, const Vec3f& floor, float yaw_rad,
@@ -329,17 +331,20 @@ std::string WaypointEvalTable(const std::vector<WaypointEvalRow>& rows) {
   char line[256];
   std::snprintf(line, sizeof(line), "%-10s %-14s %-7s %8s %7s %7s %9s %8s %9s %6s %6s %5s\n",
                 "predictor", "mask", "noise", "delta", "W-C%", "open%", "tgt->pred", "chamfer",
-                "hausdorff", "cands", "p_o", "n");
+                "hausdorff", "cands", "p_o%", "n");
   out += line;
   for (const auto& r : rows) {
     const WaypointMetrics& m = r.metrics;
-    std::snprintf(line, sizeof(line),
-                  "%-10s %-14s %-7s %8.0e %7.2f %7.2f %9.3f %8.3f %9.3f %6.2f %6.3f %5d\n",
-                  r.predictor.c_str(), r.mask.c_str(), r.noise.c_str(), r.delta,
-                  100 * m.waypoint_collision, 100 * m.open_space, m.target_to_prediction_m,
-                  m.chamfer_m, m.hausdorff_m, m.candidates, m.p_o, m.viewpoints);
+    std::snprintf(
+        line, sizeof(line), "%-10s %-14s %-7s %8s %7s %7s %9s %8s %9s %6s %6s %5d\n",
+        r.predictor.c_str(), r.mask.c_str(), r.noise.c_str(), FormatCell("%.0e", r.delta).c_str(),
+        PercentTableCell(m.waypoint_collision, 2).c_str(),
+        PercentTableCell(m.open_space, 2).c_str(), TableCell(m.target_to_prediction_m, 3).c_str(),
+        TableCell(m.chamfer_m, 3).c_str(), TableCell(m.hausdorff_m, 3).c_str(),
+        TableCell(m.candidates, 2).c_str(), PercentTableCell(m.p_o, 1).c_str(), m.viewpoints);
     out += line;
   }
+  out += "W-C, open space and p_o in %; distances in m; \"-\" = undefined.\n";
   return out;
 }
 
@@ -350,7 +355,7 @@ nlohmann::json WaypointEvalJson(const std::vector<WaypointEvalRow>& rows) {
     e["predictor"] = r.predictor;
     e["mask"] = r.mask;
     e["noise"] = r.noise;
-    e["delta"] = r.delta;
+    e["delta"] = FiniteOrNull(r.delta);
     j.push_back(e);
   }
   return {{"rows", j}};
@@ -360,14 +365,13 @@ std::string WaypointEvalCsv(const std::vector<WaypointEvalRow>& rows) {
   std::string out =
       "predictor,mask,noise,delta,waypoint_collision,open_space,target_to_prediction_m,"
       "chamfer_m,hausdorff_m,candidates,p_o,viewpoints\n";
-  char line[256];
   for (const auto& r : rows) {
     const WaypointMetrics& m = r.metrics;
-    std::snprintf(line, sizeof(line), "%s,%s,%s,%g,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,%.6f,%d\n",
-                  r.predictor.c_str(), r.mask.c_str(), r.noise.c_str(), r.delta,
-                  m.waypoint_collision, m.open_space, m.target_to_prediction_m, m.chamfer_m,
-                  m.hausdorff_m, m.candidates, m.p_o, m.viewpoints);
-    out += line;
+    out += r.predictor + "," + r.mask + "," + r.noise + "," + FormatCell("%g", r.delta) + "," +
+           FormatCell("%.6f", m.waypoint_collision) + "," + FormatCell("%.6f", m.open_space) + "," +
+           FormatCell("%.6f", m.target_to_prediction_m) + "," + FormatCell("%.6f", m.chamfer_m) +
+           "," + FormatCell("%.6f", m.hausdorff_m) + "," + FormatCell("%.4f", m.candidates) + "," +
+           FormatCell("%.6f", m.p_o) + "," + std::to_string(m.viewpoints) + "\n";
   }
   return out;
 }

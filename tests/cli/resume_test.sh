@@ -35,7 +35,8 @@ kill_when() {
 # Same JSON after deleting the wall-clock fields.
 same_json() {
   local filter='walk(if type == "object" then del(.seconds, .threads, .decision_ms_median,
-    .sensor_ms_median, .rollout_seconds, .decision_ms) else . end)'
+    .sensor_ms_median, .rollout_seconds, .decision_ms, .episodes_per_second, .peak_memory_mib,
+    .git_commit, .["--threads"], .["--resume"], .["--out"]) else . end)'
   diff <(jq -S "$filter" "$1") <(jq -S "$filter" "$2") >/dev/null
 }
 lines() { [ -f "$1" ] && wc -l <"$1" || echo 0; }
@@ -58,6 +59,8 @@ $EV --threads 2 --out part --resume >/dev/null 2>resume.err || { bad "eval resum
 grep -q "already finished" resume.err || bad "eval resume did not resume"
 cmp -s ref/metrics.csv part/metrics.csv && ok "eval metrics.csv identical" ||
   bad "eval metrics.csv differs"
+[ -s ref/trajectories.jsonl ] && cmp -s ref/trajectories.jsonl part/trajectories.jsonl &&
+  ok "eval trajectories.jsonl byte-identical" || bad "eval trajectories.jsonl differs"
 same_json ref/results.json part/results.json && same_json ref/metrics.json part/metrics.json &&
   ok "eval results.json and metrics.json identical" || bad "eval JSON differs"
 

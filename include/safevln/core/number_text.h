@@ -39,6 +39,14 @@ inline std::string PercentTableCell(double fraction, int decimals) {
   return TableCell(100.0 * fraction, decimals);
 }
 
+// A table cell of a difference: always signed ("+1.5", "-0.2"); "-" when undefined.
+inline std::string SignedCell(double v, int decimals) {
+  if (!std::isfinite(v)) return kUndefinedCell;
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%+.*f", decimals, v);
+  return buf;
+}
+
 // A table cell with a printf format of one double (e.g. "%.0e"); "-" when undefined.
 inline std::string FormatCell(const char* format, double v) {
   if (!std::isfinite(v)) return kUndefinedCell;

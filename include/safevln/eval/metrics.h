@@ -57,6 +57,9 @@ std::vector<Vec3f> Densify(const std::vector<Vec3f>& polyline, float spacing_m);
 EpisodeMetrics MeanMetrics(const std::vector<EpisodeMetrics>& episodes);
 
 // Field names in ETPNav-style result files, in print order, and value access by name.
+// True for the metrics and agent stats that are fractions in [0, 1] (SR, OSR, SPL, nDTW, sDTW,
+// N-C, W-C, p_o): machine outputs keep them as fractions, tables print them in percent.
+bool IsRateMetric(const std::string& name);
 const std::vector<std::string>& MetricNames();
 double MetricValue(const EpisodeMetrics& m, const std::string& name);
 // The field itself (e.g. to read results back); throws ConfigError for an unknown name.
