@@ -28,8 +28,8 @@ void AddGenEpisodes(CLI::App& app) {
   c->add_option("--scenes-dir", o->scenes_dir,
                 "Directory the stored scene_id is relative to (default: the scene's directory)");
   c->add_option("--out", o->out,
-                "Episode file (.json.gz); <stem>_gt.json.gz is written beside (default "
-                "out/episodes/<scene stem>/episodes.json.gz, or <scene stem>-2, ... when taken)");
+                "Output directory: <out>/episodes.json.gz and <out>/episodes_gt.json.gz "
+                "(default out/episodes/<scene stem>, or <scene stem>-2, ... when taken)");
   c->add_option("--count", o->cfg.count, "Episodes")
       ->capture_default_str()
       ->check(IntRange(1, 1000000));
@@ -41,13 +41,14 @@ void AddGenEpisodes(CLI::App& app) {
       ->capture_default_str()
       ->check(RealRange(0.0, INFINITY, Ends::kOpenMin));
   c->callback([o] {
-    const std::string out =
+    const std::string out_dir =
         !o->out.empty()
             ? o->out
             : FreeOutputPath("out/episodes/" + std::filesystem::path(o->scene).stem().string(),
-                             OutputKind::kDirectory) +
-                  "/episodes.json.gz";
-    const std::string stem = out.substr(0, out.find(".json"));
+                             OutputKind::kDirectory);
+    CheckOutputWritable(out_dir, OutputKind::kDirectory, "--out");
+    const std::string out = out_dir + "/episodes.json.gz";
+    const std::string stem = out_dir + "/episodes";
     CheckOutputWritable(out, OutputKind::kFile, "--out");
     CheckOutputWritable(stem + "_gt.json.gz", OutputKind::kFile, "--out");
     std::string dir = o->scenes_dir;
@@ -58,8 +59,7 @@ void AddGenEpisodes(CLI::App& app) {
     std::string scene_id = o->scene;
     if (scene_id.rfind(dir + "/", 0) == 0) scene_id = scene_id.substr(dir.size() + 1);
     const PointGoalSet set = GeneratePointGoalEpisodes(o->scene, scene_id, o->cfg);
-    const size_t slash = out.find_last_of('/');
-    if (slash != std::string::npos && slash > 0) MakeDirs(out.substr(0, slash));
+    MakeDirs(out_dir);
     WriteEpisodes(out, set.episodes);
     WriteGroundTruth(stem + "_gt.json.gz", set.gt);
     std::printf("wrote %zu episodes to %s (+ %s_gt.json.gz); scene_id '%s' relative to %s\n",

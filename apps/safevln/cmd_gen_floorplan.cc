@@ -10,6 +10,7 @@
 #include "command_registry.h"
 #include "flag_checks.h"
 #include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
 #include "safevln/core/output_path.h"
 #include "safevln/core/progress.h"
 #include "safevln/core/rng.h"
@@ -32,9 +33,13 @@ struct FloorPlanArgs {
   bool ceiling = false;
   std::string noise = "none";
   uint64_t seed = 1;
-  std::string out;
-  std::string png;
+  std::string out;  // directory: scene.ply and topdown.png
+  bool png = true;
 };
+
+// The files gen floorplan writes inside --out.
+constexpr const char* kSceneFile = "/scene.ply";
+constexpr const char* kTopDownFile = "/topdown.png";
 
 void Run(const FloorPlanArgs& a) {
   FloorPlanConfig config;
@@ -44,8 +49,11 @@ void Run(const FloorPlanArgs& a) {
   config.ceiling = a.ceiling;
   config.outside = ParseOutsideAs(a.outside);
   config.Validate();  // bad flags fail before the image is read
-  if (!a.out.empty()) CheckOutputWritable(a.out, OutputKind::kFile, "--out");
-  if (!a.png.empty()) CheckOutputWritable(a.png, OutputKind::kFile, "--png");
+  if (!a.out.empty()) {
+    CheckOutputWritable(a.out, OutputKind::kDirectory, "--out");
+    CheckOutputWritable(a.out + kSceneFile, OutputKind::kFile, "--out");
+    if (a.png) CheckOutputWritable(a.out + kTopDownFile, OutputKind::kFile, "--out");
+  }
   const ReconNoiseConfig noise = ReconNoiseConfig::ForLevel(ParseReconNoiseLevel(a.noise));
 
   const ImageU8 image = LoadOccupancyImage(a.image);
@@ -94,16 +102,17 @@ void Run(const FloorPlanArgs& a) {
               nav_s * 1e3);
   std::printf("%-18s %d (largest %.2f m2)\n", "islands", nav.NumIslands(),
               nav.NumIslands() > 0 ? nav.IslandArea(0) : 0.0);
-  if (!a.out.empty()) {
-    SavePly(mesh, a.out);
-    std::printf("%-18s %s\n", "wrote", a.out.c_str());
-  }
-  if (!a.png.empty()) {
+  if (a.out.empty()) return;
+  MakeDirs(a.out);
+  SavePly(mesh, a.out + kSceneFile);
+  std::printf("%-18s %s%s\n", "wrote", a.out.c_str(), kSceneFile);
+  if (a.png) {
     const RayScene scene(mesh);
     const float mpp = std::max(0.02f, a.resolution);
     const TopDownMap map = RenderTopDown(scene, nav, b, mpp, 0.9f * a.wall_height);
-    WritePng(a.png, map.image);
-    std::printf("%-18s %s (%d x %d)\n", "wrote", a.png.c_str(), map.image.width, map.image.height);
+    WritePng(a.out + kTopDownFile, map.image);
+    std::printf("%-18s %s%s (%d x %d)\n", "wrote", a.out.c_str(), kTopDownFile, map.image.width,
+                map.image.height);
   }
 }
 
@@ -132,8 +141,10 @@ const CommandRegistrar kRegistrar(56, [](CLI::App& app) {
       ->check(CLI::IsMember({"none", "low", "medium", "high"}))
       ->capture_default_str();
   c->add_option("--seed", a->seed, "seed of the noise")->capture_default_str()->check(IntRange(0));
-  c->add_option("--out", a->out, "write the scene as binary PLY");
-  c->add_option("--png", a->png, "write a top-down picture (navigable floor tinted green)");
+  c->add_option("--out", a->out,
+                "Output directory: <out>/scene.ply (binary PLY) and <out>/topdown.png (navigable "
+                "floor tinted green); default: nothing written");
+  c->add_flag("!--no-png", a->png, "With --out: skip topdown.png");
   c->callback([a] { Run(*a); });
 });
 

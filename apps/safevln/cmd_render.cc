@@ -59,19 +59,17 @@ std::vector<std::string> PanoramaFiles(const std::string& prefix, unsigned modal
   return files;
 }
 
-// The output prefix: --out as given (it may replace earlier files), or a fresh directory
-// out/render/<scene stem>[-N]/ that no earlier run wrote. Every file is checked writable.
+// The output directory's file prefix <dir>/panorama: --out as given (it may replace earlier
+// files), or a fresh directory out/render/<scene stem>[-N]/ that no earlier run wrote. The
+// directory and every file are checked writable.
 std::string OutputPrefix(const RenderArgs& a) {
-  std::string prefix = a.out;
-  if (!prefix.empty() && (prefix.back() == '/' || std::filesystem::is_directory(prefix))) {
-    ThrowInput(prefix, "--out",
-               "is a directory (expected a file prefix: --out DIR/NAME writes DIR/NAME_depth.png, "
-               "...)");
-  }
-  if (prefix.empty()) {
+  std::string dir = a.out;
+  if (dir.empty()) {
     const std::string stem = std::filesystem::path(a.scene).stem().string();
-    prefix = FreeOutputPath("out/render/" + stem, OutputKind::kDirectory) + "/panorama";
+    dir = FreeOutputPath("out/render/" + stem, OutputKind::kDirectory);
   }
+  CheckOutputWritable(dir, OutputKind::kDirectory, "--out");
+  const std::string prefix = dir + "/panorama";
   for (const std::string& f : PanoramaFiles(prefix, a.pano.modalities)) {
     CheckOutputWritable(f, OutputKind::kFile, "--out");
   }
@@ -154,8 +152,8 @@ void AddRenderCommands(CLI::App& app) {
       "panorama", "Render the panoramic rig (view 0 = heading, then clockwise) to PNG strips");
   pano->add_option("scene", args->scene, "Scene file (.glb/.gltf/.obj/.ply/.ifc)")->required();
   pano->add_option("--out", args->out,
-                   "Output prefix: <out>_depth.png, _rgb.png, _semantic.png (default: "
-                   "out/render/<scene stem>/panorama, or <scene stem>-2, ... when taken)");
+                   "Output directory: <out>/panorama_depth.png, _rgb.png, _semantic.png "
+                   "(default: out/render/<scene stem>, or <scene stem>-2, ... when taken)");
   pano->add_option("--position", args->position,
                    "Agent feet position x y z (Habitat frame), inside the scene's bounds and "
                    "above a floor")
