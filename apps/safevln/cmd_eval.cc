@@ -436,8 +436,9 @@ void AddEval(CLI::App& app) {
               "Continue the interrupted run in --out (default: the default directory itself): "
               "finished episodes (episodes.jsonl) are kept, the rest run; refused when the "
               "recorded configuration differs. Results equal an uninterrupted run's except "
-              "the wall-clock fields (metrics.json seconds and threads used, the agent stats "
-              "decision_ms_median and sensor_ms_median)");
+              "the wall-clock fields (metrics.json seconds, threads used, episodes_per_second, "
+              "peak_memory_mib and git_commit, the agent stats decision_ms_median and "
+              "sensor_ms_median); trajectories.jsonl is byte-identical");
   c->callback([a, out, json, resume, c] {
     const std::string base = out->empty() ? DefaultEvalDir(*a) : *out;
     CheckOutputWritable(base, OutputKind::kDirectory, "--out");

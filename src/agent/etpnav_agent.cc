@@ -511,8 +511,11 @@ nlohmann::json EtpNavAgent::EpisodeStats() const {
     AddDynamicRouteStats(dynamic_.events(), &j);
   }
   j["planning_steps"] = planning_steps_;
-  j["decision_ms_median"] = Median(decision_ms_);
-  j["sensor_ms_median"] = Median(sensor_ms_);
+  // Undefined (null) in an episode without a decision (max_planning_steps 0).
+  j["decision_ms_median"] =
+      decision_ms_.empty() ? nlohmann::json() : nlohmann::json(Median(decision_ms_));
+  j["sensor_ms_median"] =
+      sensor_ms_.empty() ? nlohmann::json() : nlohmann::json(Median(sensor_ms_));
   j["tryouts"] = controller_.tryouts();
   j["stalls"] = stalls_;
   if (DetourOn()) {
