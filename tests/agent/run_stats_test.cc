@@ -58,7 +58,7 @@ TEST(RunStats, AggregateHoldsTheMeanOfEveryNumericAgentStat) {
   const nlohmann::json results = ReadJsonFile(dir + "/out/results.json");
   EXPECT_EQ(results["2"]["only_even"].get<int>(), 20);
   const std::string table = ReadFileBytes(dir + "/out/table.md");
-  EXPECT_NE(table.find("| run | SR | W-C | N-C | D-C SR"), std::string::npos);
+  EXPECT_NE(table.find("| run | SR (%) | W-C (%) | N-C (%) | D-C SR (%)"), std::string::npos);
 }
 
 TEST(SafetyTable, DynamicRunsReportTheirSrAsDcSr) {
