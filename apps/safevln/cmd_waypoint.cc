@@ -16,7 +16,11 @@
 #include "safevln/agent/waypoint_source.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/json_number.h"
+#include "safevln/core/number_text.h"
 #include "safevln/core/output_path.h"
+#include "safevln/core/peak_memory.h"
+#include "safevln/core/progress.h"
 #include "safevln/core/rng.h"
 #include "safevln/core/sha256.h"
 #include "safevln/eval/waypoint_eval.h"
@@ -483,8 +487,9 @@ void AddEvalWaypoint(CLI::App& app) {
                 "Multiply the learned predictor's raw logits by this (0 = the model's own "
                 "scale, see `safevln calibrate waypoint`)")
       ->capture_default_str();
-  c->callback([a] {
+  c->callback([a, c] {
     CheckLogitScaleFlag(a->waypoint_logit_scale, "--waypoint-logit-scale");
+    const Stopwatch watch;
     WaypointEvalConfig cfg;
     cfg.masks.clear();
     for (const auto& m : a->masks) cfg.masks.push_back(ParseMaskSpec(m));
@@ -526,6 +531,20 @@ void AddEvalWaypoint(CLI::App& app) {
     j["houses"] = houses.size();
     j["model"] = model ? (a->model.empty() ? DefaultWaypointModelPath() : a->model) : "";
     if (model) j["logit_scale"] = model->config().logit_scale;
+    if (model) j["model_sha256"] = FileSha256(j["model"].get<std::string>());
+    j["flags"] = FlagValues(c);
+    j["git_commit"] = GitCommit();
+    size_t viewpoints = 0;
+    for (const auto& h : houses) {
+      viewpoints += a->max_viewpoints > 0
+                        ? std::min<size_t>(h.floor.size(), static_cast<size_t>(a->max_viewpoints))
+                        : h.floor.size();
+    }
+    const double seconds = watch.Seconds();
+    j["viewpoints"] = viewpoints * a->noise.size();
+    j["seconds"] = seconds;
+    j["viewpoints_per_second"] = FiniteOrNull(j["viewpoints"].get<double>() / seconds);
+    j["peak_memory_mib"] = PeakMemoryMiB();
     WriteJsonFile(a->out + "/waypoint_eval.json", j);
     if (a->sweep) {
       // The paper's delta figure: W-C and target distance against delta, one line per
@@ -565,7 +584,14 @@ void AddEvalWaypoint(CLI::App& app) {
       std::printf("%s\n", j.dump().c_str());
     } else {
       std::printf("%s", WaypointEvalTable(rows).c_str());
-      std::printf("%zu houses of %s; wrote %s/\n", houses.size(), a->split.c_str(), a->out.c_str());
+      std::printf("%zu houses of %s, %s viewpoints/s, peak memory %.0f MiB; wrote %s/\n",
+                  houses.size(), a->split.c_str(),
+                  TableCell(j["viewpoints_per_second"].is_number()
+                                ? j["viewpoints_per_second"].get<double>()
+                                : std::nan(""),
+                            1)
+                      .c_str(),
+                  PeakMemoryMiB(), a->out.c_str());
     }
     throw CLI::Success();  // `eval`'s own callback (episodes) must not run after us
   });
