@@ -22,8 +22,7 @@ TopDownMap RenderTopDown(const RayScene& scene, const NavMesh& navmesh, const Aa
   const float depth_span = std::max(0.5f, cut_height_m + 1.0f);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
-      const Vec3f o(map.x0 + (x + 0.5f) * metres_per_pixel, top,
-                    map.z0 + (y + 0.5f) * metres_per_pixel);
+      const Vec3f o(map.x0 + (x + 0.5f) * metres_per_pixel, top, map.z0 + (y + 0.5f) * metres_per_pixel);
       const auto hit = scene.Cast(o, Vec3f(0, -1, 0), depth_span + 2.0f);
       uint8_t* px = &map.image.at(x, y);
       if (!hit) continue;
@@ -58,8 +57,7 @@ void DrawPolyline(TopDownMap& map, const std::vector<Vec3f>& points, const uint8
     const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm())));
     for (int s = 0; s <= n; ++s) {
       const Vec2f p = a + (b - a) * (static_cast<float>(s) / n);
-      const Vec3f world(map.x0 + p.x() * map.metres_per_pixel, 0,
-                        map.z0 + p.y() * map.metres_per_pixel);
+      const Vec3f world(map.x0 + p.x() * map.metres_per_pixel, 0, map.z0 + p.y() * map.metres_per_pixel);
       DrawDisc(map, world, 0.5f * thickness, rgb);
     }
   }

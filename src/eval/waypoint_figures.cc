@@ -133,8 +133,8 @@ ImageU8 DrawLinePlot(const LinePlotConfig& config, const std::vector<PlotSeries>
     DrawText(img, left + pw + 42, ly - 4, s.label, kBlack);
   }
   DrawText(img, left + pw / 2 - TextWidth(config.title, 2) / 2, 8, config.title, kBlack, 2);
-  DrawText(img, left + pw / 2 - TextWidth(config.x_label) / 2, config.height - 24, config.x_label,
-           kBlack);
+  DrawText(img, left + pw / 2 - TextWidth(config.x_label) / 2, config.height - 24,
+           config.x_label, kBlack);
   DrawText(img, 6, top - 22, config.y_label, kBlack);
   return img;
 }
