@@ -126,7 +126,7 @@ void RunQuick(const DemoArgs& d, const CLI::App* c) {
   WriteJsonFile(config_path, config);
   std::printf("%s\n", DemoTable(report).c_str());
   std::printf(
-      "wrote %s/{metrics.json,metrics.csv,episodes.json,config.json,"
+      "wrote %s/{metrics.json,metrics.csv,episodes.json,trajectories.jsonl,config.json,"
       "house_topdown.png,panorama_*.png}\n",
       d.quick_cfg.out_dir.c_str());
 }

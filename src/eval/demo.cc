@@ -10,6 +10,7 @@
 #include "safevln/core/number_text.h"
 #include "safevln/core/peak_memory.h"
 #include "safevln/core/progress.h"
+#include "safevln/eval/episode_runner.h"
 #include "safevln/eval/metrics.h"
 #include "safevln/eval/topdown.h"
 #include "safevln/render/panorama_io.h"
@@ -85,6 +86,7 @@ nlohmann::json RunDemo(const DemoConfig& config, bool progress) {
   nlohmann::json episodes = nlohmann::json::array();
   std::vector<EpisodeMetrics> all;
   TopDownMap map = RenderTopDown(sim.ray_scene(), sim.navmesh(), house.Bounds());
+  std::string trajectories;  // trajectories.jsonl
   ProgressBar bar("oracle episodes", config.episodes, progress);
   const Stopwatch episodes_watch;
   for (int i = 0; i < config.episodes; ++i) {
@@ -95,8 +97,12 @@ nlohmann::json RunDemo(const DemoConfig& config, bool progress) {
     sim.Reset(ep->start, QuatFromYaw(ep->start_yaw_rad));
     if (i == 0)
       WritePanoramaPngs(config.out_dir + "/panorama", sim.Observe(), sim_config.panorama.render);
-    EpisodeTrace trace;
+    EpisodeResult walked;  // the trajectory file's record of this episode
+    walked.episode_id = i;
+    walked.scene_id = "demo house";
+    EpisodeTrace& trace = walked.trace;
     trace.positions.push_back(sim.state().position);
+    walked.steps.headings_rad.push_back(sim.state().Yaw());
     GreedyGeodesicFollower follower(sim, ep->goal);
     while (!sim.episode_over()) {
       const Action a = follower.NextAction(sim.state());
@@ -104,7 +110,11 @@ nlohmann::json RunDemo(const DemoConfig& config, bool progress) {
       trace.called_stop = a == Action::kStop;
       trace.positions.push_back(r.state.position);
       trace.collided.push_back(r.collided);
+      walked.steps.headings_rad.push_back(r.state.Yaw());
+      walked.steps.actions.push_back(a);
+      walked.steps.events.push_back("");
     }
+    trajectories += TrajectoryJson(walked).dump() + "\n";
     const EpisodeMetrics m =
         ComputeEpisodeMetrics(trace, sim.navmesh(), ep->goal, Densify(ep->shortest_path, 0.25f));
     all.push_back(m);
@@ -148,6 +158,7 @@ nlohmann::json RunDemo(const DemoConfig& config, bool progress) {
   WriteJsonFile(config.out_dir + "/config.json", cfg);
   WriteJsonFile(config.out_dir + "/episodes.json", episodes);
   WriteFileAtomic(config.out_dir + "/metrics.csv", MetricsCsv(episodes));
+  WriteFileAtomic(config.out_dir + "/trajectories.jsonl", trajectories);
   WriteJsonFile(config.out_dir + "/metrics.json", report);
   return report;
 }

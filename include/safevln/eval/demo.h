@@ -19,7 +19,8 @@ struct DemoConfig {
 };
 
 // Runs the demo, writes <out_dir>/{house_topdown.png, panorama_*.png, episodes.json,
-// metrics.json, metrics.csv, config.json} and returns metrics.json's content.
+// trajectories.jsonl (TrajectoryJson of episode_runner.h, scene_id "demo house"), metrics.json,
+// metrics.csv, config.json} and returns metrics.json's content.
 nlohmann::json RunDemo(const DemoConfig& config, bool progress = true);
 
 // A markdown table of the aggregate metrics in the JSON returned by RunDemo().
