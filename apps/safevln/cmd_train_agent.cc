@@ -15,6 +15,7 @@
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/output_path.h"
+#include "safevln/core/peak_memory.h"
 #include "safevln/core/progress.h"
 #include "safevln/data/benchmark.h"
 #include "safevln/data/episode.h"
@@ -223,6 +224,7 @@ void Export(const TrainAgentArgs& a, const PlannerTrainResult& r, const std::str
                  {"train_splits", a.train_splits},
                  {"waypoints", a.waypoints},
                  {"train_seconds", seconds},
+                 {"peak_memory_mib", PeakMemoryMiB()},
                  {"log", r.log}});
   std::printf("exported %s/{%s,%s,%s,manifest.json}\n", d.c_str(), kPlannerFile, kRgbEncoderFile,
               kDepthEncoderFile);
@@ -441,8 +443,8 @@ void AddTrainAgent(CLI::App& app) {
         a->val_episodes > 0 ? MakeValidator(*a, agent, a->train.waypoints) : nullptr;
     const PlannerTrainResult r =
         TrainLearnedPlanner(train_eps, a->data_dir, enc, agent, SimConfig(), a->train, validate);
-    std::printf("planner training: %zu rounds logged, %.0f s; best %s\n", r.log.size(), r.seconds,
-                r.best_path.c_str());
+    std::printf("planner training: %zu rounds logged, %.0f s, peak memory %.0f MiB; best %s\n",
+                r.log.size(), r.seconds, PeakMemoryMiB(), r.best_path.c_str());
     if (!a->export_dir.empty() && FileExists(r.best_path)) {
       Export(*a, r, rgb_path, depth_path, CommandLine(c, "safevln train agent"), watch.Seconds(),
              kernels);

@@ -266,8 +266,9 @@ void AddTrainWaypoint(CLI::App& app) {
       return ValidateOnDataset(m, val_data, val_houses).ToJson();
     };
     const WaypointTrainResult r = TrainWaypointPredictor(train_data, val_data, cfg, validate);
-    std::printf("trained in %.0f s; best %s, last %s, log %s/train_log.json\n", r.seconds,
-                r.best_path.c_str(), r.last_path.c_str(), cfg.out_dir.c_str());
+    std::printf(
+        "trained in %.0f s, peak memory %.0f MiB; best %s, last %s, log %s/train_log.json\n",
+        r.seconds, PeakMemoryMiB(), r.best_path.c_str(), r.last_path.c_str(), cfg.out_dir.c_str());
     if (!a->export_dir.empty()) {
       MakeDirs(a->export_dir);
       const WaypointPredictor best = WaypointPredictor::Load(r.best_path);
@@ -287,7 +288,9 @@ void AddTrainWaypoint(CLI::App& app) {
           {"git_commit", GitCommit()},
           {"best", best.meta()},
           {"train_seconds", r.seconds},
-          {"epoch_seconds_total", r.epoch_seconds}};
+          {"epoch_seconds_total", r.epoch_seconds},
+          {"peak_memory_mib", PeakMemoryMiB()},
+          {"flags", FlagValues(c)}};
       WriteJsonFile(a->export_dir + "/manifest.json", manifest);
       std::printf("exported %s/waypoint.ckpt and manifest.json\n", a->export_dir.c_str());
     }
