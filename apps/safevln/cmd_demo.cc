@@ -11,9 +11,11 @@
 #include "command_registry.h"
 #include "eval_args.h"
 #include "flag_checks.h"
+#include "run_manifest.h"
 #include "safevln/agent/learned_planner.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/output_path.h"
+#include "safevln/core/sha256.h"
 #include "safevln/data/benchmark.h"
 #include "safevln/eval/demo.h"
 #include "safevln/eval/safe_vln_demo.h"
@@ -27,8 +29,8 @@ struct DemoArgs {
   SafeVlnDemoConfig demo;
   double dynamic = 0.1;
   int dynamic_seeds = 2;  // seeds seed .. seed + n - 1 of the dynamic runs
-  // The extra "full-cspace" run: Safe-VLN with the configuration-space mask (0 = skip it).
-  float cspace_clearance = 0.25f;
+  // The extra "full-cspace" run: Safe-VLN with the configuration-space mask ("none" = skip it).
+  std::string cspace_mask = "2d@1.0,c=0.25";
   float cspace_delta = 0.01f;
   bool quick = false;
   DemoConfig quick_cfg;
@@ -48,22 +50,23 @@ std::string DynamicRunName(const std::string& safe_vln, int seed_index, uint64_t
   return safe_vln + "+dynamic" + (seed_index == 0 ? "" : "-seed" + std::to_string(seed));
 }
 
+// `cspace_mask` non-empty: the full-cspace run (that mask, --cspace-delta).
 DemoRun MakeRun(const DemoArgs& d, const std::string& safe_vln, double dynamic,
-                float clearance = 0.0f, int seed_index = 0) {
+                const std::string& cspace_mask = "", int seed_index = 0) {
   EvalArgs a = d.eval;
   a.run.seed += static_cast<uint64_t>(seed_index);
   a.agent = "etpnav";
   a.etpnav.safe_vln = safe_vln;
   a.etpnav.dynamic = dynamic;
-  if (clearance > 0.0f) {
-    a.etpnav.mask_clearance = clearance;
+  if (!cspace_mask.empty()) {
+    a.etpnav.mask = cspace_mask;
     a.etpnav.delta = d.cspace_delta;
   }
   a.run.build_navmesh = dynamic > 0;  // physical obstacles are carved into a built navmesh
   a.run.progress = true;
   DemoRun r;
   r.name = dynamic > 0 ? DynamicRunName(safe_vln, seed_index, a.run.seed)
-                       : safe_vln + (clearance > 0.0f ? "-cspace" : "");
+                       : safe_vln + (cspace_mask.empty() ? "" : "-cspace");
   r.factory = AgentByName(a);
   r.run = a.run;
   r.label = "etpnav, safe-vln " + safe_vln + " (run " + r.name + ")";
@@ -75,39 +78,56 @@ DemoRun MakeRun(const DemoArgs& d, const std::string& safe_vln, double dynamic,
             {"seed", a.run.seed},
             {"threads", a.run.num_threads},
             {"delta", a.etpnav.delta},
-            {"mask_clearance", a.etpnav.mask_clearance},
-            {"waypoint_model", a.etpnav.waypoint_model.empty() ? DefaultWaypointModelPath()
-                                                               : a.etpnav.waypoint_model},
-            {"agent_model",
-             a.etpnav.agent_model.empty() ? DefaultAgentModelDir() : a.etpnav.agent_model}};
+            {"mask", a.etpnav.mask}};
+  r.meta.update(EtpNavModelRecord(a.etpnav));
   return r;
 }
 
-void RunMain(const DemoArgs& d) {
-  EnsureBenchmark(d.eval.data_dir);
-  const LoadedEpisodes eps = LoadEvalEpisodes(d.eval);
+// What every run of one demo shares in its recorded configuration: the demo's flags, the
+// source commit and the episode and ground-truth files read.
+nlohmann::json SharedRecord(const LoadedEpisodes& eps, const CLI::App* c) {
+  nlohmann::json m = {{"flags", FlagValues(c)},
+                      {"git_commit", GitCommit()},
+                      {"episodes_file", RecordedPath(eps.source)},
+                      {"episodes_sha256", FileSha256(eps.source)}};
+  if (eps.gt) m["gt_sha256"] = FileSha256(eps.gt_source);
+  return m;
+}
+
+void RunMain(const DemoArgs& d, const CLI::App* c) {
+  // The runs first: a bad flag fails before the benchmark is generated.
+  if (d.cspace_mask != "none") ParseAgentMask(d.cspace_mask, "--cspace-mask");
   std::vector<DemoRun> runs = {MakeRun(d, "off", 0), MakeRun(d, "full", 0)};
   SafeVlnDemoConfig demo = d.demo;
   demo.baseline_dynamic.clear();
   demo.safe_dynamic.clear();
   for (int k = 0; d.dynamic > 0 && k < d.dynamic_seeds; ++k) {
-    runs.push_back(MakeRun(d, "off", d.dynamic, 0.0f, k));
+    runs.push_back(MakeRun(d, "off", d.dynamic, "", k));
     demo.baseline_dynamic.push_back(runs.back().name);
-    runs.push_back(MakeRun(d, "full", d.dynamic, 0.0f, k));
+    runs.push_back(MakeRun(d, "full", d.dynamic, "", k));
     demo.safe_dynamic.push_back(runs.back().name);
   }
-  if (d.cspace_clearance > 0.0f) runs.push_back(MakeRun(d, "full", 0, d.cspace_clearance));
+  if (d.cspace_mask != "none") runs.push_back(MakeRun(d, "full", 0, d.cspace_mask));
+  EnsureBenchmark(d.eval.data_dir);
+  const LoadedEpisodes eps = LoadEvalEpisodes(d.eval);
+  const nlohmann::json shared = SharedRecord(eps, c);
+  for (DemoRun& r : runs) r.meta.update(shared);
   std::string report;
   RunSafeVlnDemo(eps.file, eps.gt ? &*eps.gt : nullptr, eps.scenes, runs, demo, &report);
   std::printf("%s\nwrote %s/{table.md,summary.json,<run>/,episode_*.png}\n", report.c_str(),
               d.demo.out_dir.c_str());
 }
 
-void RunQuick(const DemoArgs& d) {
+void RunQuick(const DemoArgs& d, const CLI::App* c) {
   const nlohmann::json report = RunDemo(d.quick_cfg, true);
+  const std::string config_path = d.quick_cfg.out_dir + "/config.json";
+  nlohmann::json config = ReadJsonFile(config_path);
+  config["flags"] = FlagValues(c);
+  config["git_commit"] = GitCommit();
+  WriteJsonFile(config_path, config);
   std::printf("%s\n", DemoTable(report).c_str());
   std::printf(
-      "wrote %s/{metrics.json,metrics.csv,episodes.json,config.json,"
+      "wrote %s/{metrics.json,metrics.csv,episodes.json,trajectories.jsonl,config.json,"
       "house_topdown.png,panorama_*.png}\n",
       d.quick_cfg.out_dir.c_str());
 }
@@ -126,7 +146,6 @@ void AddDemo(CLI::App& app) {
   c->add_option("--data-dir", d->eval.data_dir, "Benchmark root (generated when missing)")
       ->capture_default_str();
   c->add_option("--max-episodes", d->eval.run.max_episodes, "First N episodes (by id); -1 = all")
-      ->capture_default_str()
       ->check(IntAtLeastOrAll(1, -1));
   c->add_option("--threads", d->eval.run.num_threads, "Worker threads")
       ->capture_default_str()
@@ -143,11 +162,9 @@ void AddDemo(CLI::App& app) {
                 "first are named <mode>+dynamic-seed<S>): the SR drop is averaged over them")
       ->capture_default_str()
       ->check(IntRange(1, 100));
-  c->add_option("--cspace-clearance", d->cspace_clearance,
-                "Clearance (m) of the extra full-cspace run (configuration-space mask; 0 = "
-                "skip the run)")
-      ->capture_default_str()
-      ->check(RealRange(0.0, 3.0, Ends::kOpenMax));
+  c->add_option("--cspace-mask", d->cspace_mask,
+                "Mask SPEC of the extra full-cspace run (as eval --mask; a ,c=<m> clearance "
+                "makes it a configuration-space mask; none = skip the run)");
   c->add_option("--cspace-delta", d->cspace_delta, "Mask weight delta of the full-cspace run")
       ->capture_default_str()
       ->check(RealRange(0.0, INFINITY));
@@ -170,9 +187,9 @@ void AddDemo(CLI::App& app) {
     CheckOutputWritable(d->demo.out_dir, OutputKind::kDirectory, "--out");
     d->quick_cfg.out_dir = d->demo.out_dir;
     if (d->quick) {
-      RunQuick(*d);
+      RunQuick(*d, c);
     } else {
-      RunMain(*d);
+      RunMain(*d, c);
     }
   });
 }

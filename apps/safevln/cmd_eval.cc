@@ -4,16 +4,20 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <system_error>
 
 #include "command_registry.h"
 #include "eval_args.h"
 #include "flag_checks.h"
+#include "run_manifest.h"
 #include "safevln/agent/etpnav_agent.h"
 #include "safevln/agent/learned_planner.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/number_text.h"
 #include "safevln/core/output_path.h"
+#include "safevln/core/peak_memory.h"
 #include "safevln/core/sha256.h"
 #include "safevln/eval/episode_validation.h"
 #include "safevln/eval/episode_video.h"
@@ -32,6 +36,7 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
   c->add_option("--dynamic", a.etpnav.dynamic,
                 "etpnav: probability that a selected waypoint becomes blocked (D-C SR runs; "
                 "the paper uses 0.1); off when not given")
+      ->default_str("off")
       ->check(RealRange(0.0, 1.0));
   c->add_option("--dynamic-mode", a.etpnav.dynamic_mode,
                 "etpnav: physical (an obstacle appears) | logical (only marked unreachable) | "
@@ -42,13 +47,14 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
                 "etpnav, physical obstacles: take away a person that would lengthen the agent's "
                 "route to the goal by more than M m (a protocol variant; default: no limit, "
                 "only a person that cuts the route off is taken away)")
+      ->default_str("no limit")
       ->check(RealRange(0.0, INFINITY));
-  c->add_option("--lidar-height", a.etpnav.lidar_height, "etpnav: LiDAR height in m (1.0 / 1.5)")
-      ->capture_default_str()
-      ->check(RealRange(0.0, 3.0, Ends::kOpen));
-  c->add_option("--lidar", a.etpnav.lidar,
-                "etpnav: LiDAR of the occupancy mask: 2d | 3d | 2d+3d (M = norm(M2D + M3D))")
-      ->capture_default_str();
+  c->add_option("--mask", a.etpnav.mask,
+                "etpnav: occupancy mask SPEC: 2d@H | 3d@H | 2d+3d | 2d@H+3d@H (H = LiDAR height "
+                "in m, one height for both; M = norm(M2D + M3D) when fused), optionally with "
+                ",c=<m> (also mask cells within this many m of a LiDAR hit: a configuration-space "
+                "mask), or none (no LiDAR, no p_o; not with --safe-vln mask|full). --safe-vln "
+                "mask|full fuses it into the heatmap; otherwise it is only measured (p_o)");
   c->add_option("--controller", a.etpnav.controller,
                 "etpnav: low-level controller: straight (rotate-then-forward) | jps (JPS on the "
                 "50 x 50 egocentric depth grid, the \"ETPNav w/ JPS\" baseline)")
@@ -56,10 +62,6 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
   c->add_option("--delta", a.etpnav.delta, "etpnav: mask weight in H* = norm(H + delta M)")
       ->capture_default_str()
       ->check(RealRange(0.0, INFINITY));
-  c->add_option("--mask-clearance", a.etpnav.mask_clearance,
-                "etpnav: also mask cells within this many m of a LiDAR hit (0 = the paper's mask)")
-      ->capture_default_str()
-      ->check(RealRange(0.0, 3.0, Ends::kOpenMax));
   c->add_option("--reselections-per-step", a.etpnav.reselections_per_step,
                 "etpnav, --safe-vln reselect|full: re-selections from the same scores within one "
                 "planning step after a stall or a logical dynamic failure; then (or at once "
@@ -108,6 +110,7 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
       ->check(IntRange(0));
   c->add_option("--max-episodes", a.run.max_episodes,
                 "Only the first N episodes (by id); default: all")
+      ->default_str("all")
       ->check(IntRange(1));
   c->add_flag(
       "--no-sliding", [&a](int64_t) { a.run.sim.allow_sliding = false; },
@@ -146,6 +149,35 @@ LoadedEpisodes LoadEvalEpisodes(const EvalArgs& a) {
   return out;
 }
 
+namespace {
+
+// {file name: sha256} of the model files in an agent model directory.
+nlohmann::json ModelDirHashes(const std::string& dir) {
+  nlohmann::json out = nlohmann::json::object();
+  std::error_code ec;
+  for (const auto& f : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = f.path().filename().string();
+    if (f.is_regular_file() && name.size() > 5 && name.substr(name.size() - 5) == ".ckpt") {
+      out[name] = FileSha256(f.path().string());
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json EtpNavModelRecord(const EtpNavArgs& e) {
+  nlohmann::json m;
+  const std::string agent_dir = e.agent_model.empty() ? DefaultAgentModelDir() : e.agent_model;
+  m["agent_model"] = agent_dir;
+  m["agent_model_sha256"] = ModelDirHashes(agent_dir);
+  const std::string waypoint_model =
+      e.waypoint_model.empty() ? DefaultWaypointModelPath() : e.waypoint_model;
+  m["waypoint_model"] = waypoint_model;
+  if (FileExists(waypoint_model)) m["waypoint_model_sha256"] = FileSha256(waypoint_model);
+  return m;
+}
+
 AgentFactory AgentByName(const std::string& name) {
   if (!MakeBaselineAgent(name)) {
     ThrowInput("", "--agent", "unknown agent '" + name + "' (expected oracle, random or forward)");
@@ -153,7 +185,49 @@ AgentFactory AgentByName(const std::string& name) {
   return [name] { return MakeBaselineAgent(name); };
 }
 
+namespace {}  // namespace
+
+MaskSpec ParseAgentMask(const std::string& text, const char* flag) {
+  MaskSpec m;
+  try {
+    m = ParseMaskSpec(text);
+  } catch (const ConfigError& e) {
+    ThrowInput("", flag, e.problem());
+  }
+  if (m.use_2d && m.use_3d && m.height_2d_m != m.height_3d_m) {
+    ThrowInput("", flag,
+               "'" + text +
+                   "': the agent's 2-D and 3-D LiDAR share one height (write 2d@H+3d@H "
+                   "with the same H)");
+  }
+  return m;
+}
+
 namespace {
+
+void ApplyAgentMask(const std::string& text, SafeVlnMode mode, EtpNavConfig* c) {
+  const MaskSpec m = ParseAgentMask(text);
+  if (m.none()) {
+    if (MaskOn(mode)) {
+      ThrowInput("", "--mask", "none, but --safe-vln mask|full fuses the mask (drop one)");
+    }
+    c->track_occupancy = false;
+    return;
+  }
+  c->occupancy.use_2d = m.use_2d;
+  c->occupancy.use_3d = m.use_3d;
+  c->occupancy.lidar_height_m = m.use_2d ? m.height_2d_m : m.height_3d_m;
+  c->occupancy.mask.clearance_m = m.clearance_m;
+}
+
+// A name for the mask in a default directory: "" for the default mask.
+std::string MaskDirSuffix(const std::string& text) {
+  const MaskSpec m = ParseAgentMask(text);
+  const MaskSpec d = ParseMaskSpec(kDefaultAgentMask);
+  const bool is_default = m.use_2d == d.use_2d && m.use_3d == d.use_3d &&
+                          m.height_2d_m == d.height_2d_m && m.clearance_m == d.clearance_m;
+  return is_default ? "" : "_" + text;
+}
 
 EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
   EtpNavConfig c;
@@ -177,12 +251,7 @@ EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
   if (e.dynamic_max_route_increase >= 0.0f) {
     c.dynamic.max_route_increase_m = e.dynamic_max_route_increase;
   }
-  c.occupancy.lidar_height_m = e.lidar_height;
-  if (e.lidar != "2d" && e.lidar != "3d" && e.lidar != "2d+3d") {
-    ThrowInput("", "--lidar", "unknown value '" + e.lidar + "' (expected 2d, 3d or 2d+3d)");
-  }
-  c.occupancy.use_2d = e.lidar != "3d";
-  c.occupancy.use_3d = e.lidar != "2d";
+  ApplyAgentMask(e.mask, c.safe_vln, &c);
   const auto controller = ParseLowLevelController(e.controller);
   if (!controller) {
     ThrowInput("", "--controller",
@@ -190,7 +259,6 @@ EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
   }
   c.low_level = *controller;
   c.waypoints.delta = e.delta;
-  c.occupancy.mask.clearance_m = e.mask_clearance;
   c.reselection.max_per_planning_step = e.reselections_per_step;
   if (e.detour_beyond_m > 0.0f && e.detour_beyond_m < c.reselection.detour_radius_m) {
     ThrowInput("", "--detour-beyond", "must be 0 (off) or >= the arrival radius 0.5 m");
@@ -291,7 +359,7 @@ std::string DefaultEvalDir(const EvalArgs& a) {
     if (e.dynamic >= 0) {
       name += "_dyn" + NameNumber(e.dynamic) + (e.dynamic_mode == "physical" ? "" : e.dynamic_mode);
     }
-    if (e.lidar != "2d") name += "_" + e.lidar;
+    name += MaskDirSuffix(e.mask);
     if (e.controller != "straight") name += "_" + e.controller;
     if (e.planner != "auto") name += "_" + e.planner;
     if (e.waypoints != "auto") name += "_" + e.waypoints;
@@ -301,24 +369,14 @@ std::string DefaultEvalDir(const EvalArgs& a) {
   return name;
 }
 
-// {file name: sha256} of the model files in an agent model directory.
-nlohmann::json ModelDirHashes(const std::string& dir) {
-  nlohmann::json out = nlohmann::json::object();
-  std::error_code ec;
-  for (const auto& f : std::filesystem::directory_iterator(dir, ec)) {
-    const std::string name = f.path().filename().string();
-    if (f.is_regular_file() && name.size() > 5 && name.substr(name.size() - 5) == ".ckpt") {
-      out[name] = FileSha256(f.path().string());
-    }
-  }
-  return out;
-}
-
-// Everything that changes an eval run's results (and the thread count, which does not and is
-// ignored when a run is resumed), recorded in run_config.json and in metrics.json's "meta":
-// flags, and the sha256 of the episode, ground-truth and model files read.
-nlohmann::json EvalRunConfig(const EvalArgs& a, const LoadedEpisodes& eps) {
+// Everything that changes an eval run's results (and what does not and is ignored when a run
+// is resumed: kResumeIgnored), recorded in run_config.json and in metrics.json's "meta": every
+// flag's value after defaults ("flags"), the settings they give, the source commit, and the
+// sha256 of the episode, ground-truth and model files read.
+nlohmann::json EvalRunConfig(const EvalArgs& a, const LoadedEpisodes& eps, const CLI::App* c) {
   nlohmann::json m = {{"agent", a.agent},
+                      {"flags", FlagValues(c)},
+                      {"git_commit", GitCommit()},
                       {"episodes_file", eps.source},
                       {"episodes_sha256", FileSha256(eps.source)},
                       {"gt", eps.gt.has_value()},
@@ -336,25 +394,24 @@ nlohmann::json EvalRunConfig(const EvalArgs& a, const LoadedEpisodes& eps) {
   if (e.dynamic_max_route_increase >= 0.0f) {
     m["dynamic_max_route_increase"] = e.dynamic_max_route_increase;
   }
-  m["lidar_height"] = e.lidar_height;
-  m["lidar"] = e.lidar;
+  const MaskSpec mask = ParseAgentMask(e.mask);
+  m["mask"] = e.mask;
+  m["lidar_height"] = mask.use_2d ? mask.height_2d_m : mask.height_3d_m;
+  m["lidar"] = mask.none()                  ? "none"
+               : mask.use_2d && mask.use_3d ? "2d+3d"
+               : mask.use_2d                ? "2d"
+                                            : "3d";
   m["controller"] = e.controller;
   m["delta"] = e.delta;
-  m["mask_clearance"] = e.mask_clearance;
+  m["mask_clearance"] = mask.clearance_m;
   m["reselections_per_step"] = e.reselections_per_step;
   if (e.detour_beyond_m > 0.0f) {  // rule 5 on; default runs keep their metadata
     m["detour_beyond_m"] = e.detour_beyond_m;
     m["detour_actions"] = e.detour_actions;
   }
   m["planner"] = e.planner;
-  const std::string agent_dir = e.agent_model.empty() ? DefaultAgentModelDir() : e.agent_model;
-  m["agent_model"] = agent_dir;
-  m["agent_model_sha256"] = ModelDirHashes(agent_dir);
   m["waypoints"] = e.waypoints;
-  const std::string waypoint_model =
-      e.waypoint_model.empty() ? DefaultWaypointModelPath() : e.waypoint_model;
-  m["waypoint_model"] = waypoint_model;
-  if (FileExists(waypoint_model)) m["waypoint_model_sha256"] = FileSha256(waypoint_model);
+  m.update(EtpNavModelRecord(e));
   m["waypoint_logit_scale_override"] = e.waypoint_logit_scale;
   m.update(a.resolved.ToJson());  // what --planner / --waypoints auto chose, and why
   if (!eps.vocab_check.empty()) m["planner_vocab_check"] = eps.vocab_check;
@@ -395,6 +452,10 @@ void WriteRunVideos(const EvalArgs& a, const AgentFactory& factory, const Loaded
   }
 }
 
+// Configuration keys a resumed run may change: they do not change results.
+const std::set<std::string> kResumeIgnored = {"threads", "--threads",     "--resume",  "--json",
+                                              "--out",   "--no-progress", "git_commit"};
+
 void AddEval(CLI::App& app) {
   auto a = std::make_shared<EvalArgs>();
   auto out = std::make_shared<std::string>();
@@ -414,24 +475,25 @@ void AddEval(CLI::App& app) {
               "Continue the interrupted run in --out (default: the default directory itself): "
               "finished episodes (episodes.jsonl) are kept, the rest run; refused when the "
               "recorded configuration differs. Results equal an uninterrupted run's except "
-              "the wall-clock fields (metrics.json seconds and threads used, the agent stats "
-              "decision_ms_median and sensor_ms_median)");
-  c->add_option("--video", *videos,
+              "the wall-clock fields (metrics.json seconds, threads used, episodes_per_second, "
+              "peak_memory_mib and git_commit, the agent stats decision_ms_median and "
+              "sensor_ms_median); trajectories.jsonl is byte-identical");
+    c->add_option("--video", *videos,
                 "After the run, write episode videos (animated PNG, `viz video`) of the N "
                 "episodes with the most collisions to <out>/videos/episode_<id>.png")
       ->capture_default_str()
       ->check(IntRange(0, 1000));
-  c->callback([a, out, json, resume, videos] {
+  c->callback([a, out, json, resume, videos, c] {
     const std::string base = out->empty() ? DefaultEvalDir(*a) : *out;
     CheckOutputWritable(base, OutputKind::kDirectory, "--out");
     const AgentFactory factory = AgentByName(*a);
     const LoadedEpisodes eps = LoadEvalEpisodes(*a);
     CheckSceneFiles(eps.file, eps.scenes, a->run.max_episodes);  // before anything is written
-    const nlohmann::json meta = EvalRunConfig(*a, eps);
+    const nlohmann::json meta = EvalRunConfig(*a, eps, c);
     const std::string dir =
         !out->empty() || *resume ? base : FreeOutputPath(base, OutputKind::kDirectory);
     CheckOutputWritable(dir, OutputKind::kDirectory, "--out");
-    const std::map<int, EpisodeResult> done = BeginRun(dir, meta, *resume, {"threads"});
+    const std::map<int, EpisodeResult> done = BeginRun(dir, meta, *resume, kResumeIgnored);
     if (*resume) {
       std::fprintf(stderr, "resuming %s: %zu episodes already finished\n", dir.c_str(),
                    done.size());
@@ -454,9 +516,11 @@ void AddEval(CLI::App& app) {
       std::printf("%s\n",
                   SafetyTable({{a->agent + " / " + name, run.mean, run.agent_means}}).c_str());
     }
-    std::printf("%zu episodes in %.1f s on %d threads (%.1f episodes/s); wrote %s/\n",
-                run.episodes.size(), run.seconds, run.num_threads,
-                run.episodes.size() / std::max(1e-9, run.seconds), dir.c_str());
+    std::printf(
+        "%zu episodes (%zu run now) in %.1f s on %d threads (%s episodes/s, peak memory "
+        "%.0f MiB); wrote %s/\n",
+        run.episodes.size(), run.episodes_run, run.seconds, run.num_threads,
+        TableCell(run.EpisodesPerSecond(), 1).c_str(), PeakMemoryMiB(), dir.c_str());
   });
 }
 

@@ -11,6 +11,7 @@
 #include "command_registry.h"
 #include "flag_checks.h"
 #include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
 #include "safevln/core/output_path.h"
 #include "safevln/core/progress.h"
 #include "safevln/core/rng.h"
@@ -32,10 +33,14 @@ struct FloorPlanArgs {
   std::string outside = "auto";
   bool ceiling = false;
   std::string noise = "none";
-  uint64_t seed = 0;
-  std::string out;
-  std::string png;
+  uint64_t seed = 1;
+  std::string out;  // directory: scene.ply and topdown.png
+  bool png = true;
 };
+
+// The files gen floorplan writes inside --out.
+constexpr const char* kSceneFile = "/scene.ply";
+constexpr const char* kTopDownFile = "/topdown.png";
 
 void Run(const FloorPlanArgs& a) {
   FloorPlanConfig config;
@@ -45,8 +50,11 @@ void Run(const FloorPlanArgs& a) {
   config.ceiling = a.ceiling;
   config.outside = ParseOutsideAs(a.outside);
   config.Validate();  // bad flags fail before the image is read
-  if (!a.out.empty()) CheckOutputWritable(a.out, OutputKind::kFile, "--out");
-  if (!a.png.empty()) CheckOutputWritable(a.png, OutputKind::kFile, "--png");
+  if (!a.out.empty()) {
+    CheckOutputWritable(a.out, OutputKind::kDirectory, "--out");
+    CheckOutputWritable(a.out + kSceneFile, OutputKind::kFile, "--out");
+    if (a.png) CheckOutputWritable(a.out + kTopDownFile, OutputKind::kFile, "--out");
+  }
   const ReconNoiseConfig noise = ReconNoiseConfig::ForLevel(ParseReconNoiseLevel(a.noise));
 
   const ImageU8 image = LoadOccupancyImage(a.image);
@@ -95,11 +103,11 @@ void Run(const FloorPlanArgs& a) {
               nav_s * 1e3);
   std::printf("%-18s %d (largest %.2f m2)\n", "islands", nav.NumIslands(),
               nav.NumIslands() > 0 ? nav.IslandArea(0) : 0.0);
-  if (!a.out.empty()) {
-    SavePly(mesh, a.out);
-    std::printf("%-18s %s\n", "wrote", a.out.c_str());
-  }
-  if (!a.png.empty()) {
+  if (a.out.empty()) return;
+  MakeDirs(a.out);
+  SavePly(mesh, a.out + kSceneFile);
+  std::printf("%-18s %s%s\n", "wrote", a.out.c_str(), kSceneFile);
+  if (a.png) {
     const RayScene scene(mesh);
     const float mpp = std::max(0.02f, a.resolution);
     const TopDownMap map = RenderTopDown(scene, nav, b, mpp, 0.9f * a.wall_height);
@@ -107,8 +115,9 @@ void Run(const FloorPlanArgs& a) {
         MapFigure(map, "Floor plan " + std::filesystem::path(a.image).filename().string(),
                   {"x (m)", 1.0f}, {"z (m)", 1.0f},
                   {"navigable floor tinted green; walls and objects brighter the higher they are"});
-    WriteFigure(a.png, figure, FigureFormat::kPng);
-    std::printf("%-18s %s (%d x %d; map %d x %d px at %.3f m/px)\n", "wrote", a.png.c_str(),
+    const std::string png = a.out + kTopDownFile;
+    WriteFigure(png, figure, FigureFormat::kPng);
+    std::printf("%-18s %s (%d x %d; map %d x %d px at %.3f m/px)\n", "wrote", png.c_str(),
                 figure.width(), figure.height(), map.image.width, map.image.height, mpp);
   }
 }
@@ -138,8 +147,10 @@ const CommandRegistrar kRegistrar(56, [](CLI::App& app) {
       ->check(CLI::IsMember({"none", "low", "medium", "high"}))
       ->capture_default_str();
   c->add_option("--seed", a->seed, "seed of the noise")->capture_default_str()->check(IntRange(0));
-  c->add_option("--out", a->out, "write the scene as binary PLY");
-  c->add_option("--png", a->png, "write a top-down picture (navigable floor tinted green)");
+  c->add_option("--out", a->out,
+                "Output directory: <out>/scene.ply (binary PLY) and <out>/topdown.png (navigable "
+                "floor tinted green); default: nothing written");
+  c->add_flag("!--no-png", a->png, "With --out: skip topdown.png");
   c->callback([a] { Run(*a); });
 });
 

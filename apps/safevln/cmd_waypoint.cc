@@ -16,8 +16,13 @@
 #include "safevln/agent/waypoint_source.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/json_number.h"
+#include "safevln/core/number_text.h"
 #include "safevln/core/output_path.h"
+#include "safevln/core/peak_memory.h"
+#include "safevln/core/progress.h"
 #include "safevln/core/rng.h"
+#include "safevln/core/sha256.h"
 #include "safevln/eval/waypoint_eval.h"
 #include "safevln/eval/waypoint_figures.h"
 #include "safevln/nn/kernel_dispatch.h"
@@ -261,8 +266,9 @@ void AddTrainWaypoint(CLI::App& app) {
       return ValidateOnDataset(m, val_data, val_houses).ToJson();
     };
     const WaypointTrainResult r = TrainWaypointPredictor(train_data, val_data, cfg, validate);
-    std::printf("trained in %.0f s; best %s, last %s, log %s/train_log.json\n", r.seconds,
-                r.best_path.c_str(), r.last_path.c_str(), cfg.out_dir.c_str());
+    std::printf(
+        "trained in %.0f s, peak memory %.0f MiB; best %s, last %s, log %s/train_log.json\n",
+        r.seconds, PeakMemoryMiB(), r.best_path.c_str(), r.last_path.c_str(), cfg.out_dir.c_str());
     if (!a->export_dir.empty()) {
       MakeDirs(a->export_dir);
       const WaypointPredictor best = WaypointPredictor::Load(r.best_path);
@@ -282,7 +288,9 @@ void AddTrainWaypoint(CLI::App& app) {
           {"git_commit", GitCommit()},
           {"best", best.meta()},
           {"train_seconds", r.seconds},
-          {"epoch_seconds_total", r.epoch_seconds}};
+          {"epoch_seconds_total", r.epoch_seconds},
+          {"peak_memory_mib", PeakMemoryMiB()},
+          {"flags", FlagValues(c)}};
       WriteJsonFile(a->export_dir + "/manifest.json", manifest);
       std::printf("exported %s/waypoint.ckpt and manifest.json\n", a->export_dir.c_str());
     }
@@ -292,7 +300,7 @@ void AddTrainWaypoint(CLI::App& app) {
 struct CalibrateArgs {
   HouseArgs houses;
   std::string model;
-  std::string out;
+  std::string out;  // directory: <out>/waypoint.ckpt
   std::string method;
   std::string entropy_reference = "targets";
   std::string split = "train";
@@ -301,14 +309,11 @@ struct CalibrateArgs {
   bool progress = true;
 };
 
-std::string DirOf(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? "." : path.substr(0, slash + 1);
-}
-std::string BaseName(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
-}
+// The calibrated checkpoint's name inside --out (the shipped model's name, so that --out
+// models/waypoint replaces it together with its manifest).
+constexpr const char* kCalibratedFile = "waypoint.ckpt";
+
+std::string CalibratedPath(const CalibrateArgs& a) { return a.out + "/" + kCalibratedFile; }
 
 // Checks the flags before anything is rendered or written.
 void ValidateCalibrateArgs(const CalibrateArgs& a, bool torchscript) {
@@ -318,9 +323,12 @@ void ValidateCalibrateArgs(const CalibrateArgs& a, bool torchscript) {
   if (torchscript && !a.out.empty()) {
     ThrowInput(a.out, "--out",
                "a TorchScript module is not rewritten; omit --out and pass the printed scale "
-               "as --waypoint-logit-scale (eval) or --logit-scale (eval waypoint)");
+               "as --waypoint-logit-scale (eval, eval waypoint)");
   }
-  if (!torchscript && a.out.empty()) ThrowInput("", "--out", "expected the output checkpoint");
+  if (!torchscript && a.out.empty()) {
+    ThrowInput("", "--out", "expected the output directory (for waypoint.ckpt)");
+  }
+  if (!a.out.empty()) CheckOutputWritable(a.out, OutputKind::kDirectory, "--out");
 }
 
 // The mean heatmap entropy the entropy method matches: of softmax(targets) (`targets`, the
@@ -332,22 +340,22 @@ double ReferenceEntropy(const CalibrateArgs& a, const WaypointDataset& data,
   return MeanSoftmaxEntropy(RawDatasetLogits(ref, data), ref.config().logit_scale);
 }
 
-// The manifest beside --out when it describes that checkpoint (its "model" is the file name).
-std::string ManifestFor(const std::string& out) {
-  const std::string path = DirOf(out) + "/manifest.json";
+// <out>/manifest.json when it describes <out>/waypoint.ckpt (its "model" is that file name).
+std::string ManifestFor(const std::string& out_dir) {
+  const std::string path = out_dir + "/manifest.json";
   if (!FileExists(path)) return "";
   const nlohmann::json m = ReadJsonFile(path);
-  return m.value("model", std::string()) == BaseName(out) ? path : "";
+  return m.value("model", std::string()) == kCalibratedFile ? path : "";
 }
 
 // Fits the logit scale on rendered samples and writes the model with it (and the fit into the
 // checkpoint's metadata and its manifest). A TorchScript module is not rewritten: its scale is
-// printed for --waypoint-logit-scale / --logit-scale instead.
+// printed for --waypoint-logit-scale instead.
 void RunCalibrateWaypoint(const CalibrateArgs& a, const CLI::App* c) {
   const std::string in = a.model.empty() ? DefaultWaypointModelPath() : a.model;
   WaypointPredictor model = WaypointPredictor::Load(in);
   ValidateCalibrateArgs(a, model.is_torchscript());
-  if (!a.out.empty()) MakeDirs(DirOf(a.out));
+  if (!a.out.empty()) MakeDirs(a.out);
   const std::string manifest = a.out.empty() ? "" : ManifestFor(a.out);
   WaypointSampleConfig dc = a.data;
   dc.resolution = model.input_resolution();
@@ -371,10 +379,8 @@ void RunCalibrateWaypoint(const CalibrateArgs& a, const CLI::App* c) {
       in.c_str(), static_cast<long long>(fit.samples), a.split.c_str(), fit.scale, fit.bias, fit.r2,
       fit.mse_raw, fit.mse_fit, entropy_scale, entropy_nats, a.entropy_reference.c_str());
   if (model.is_torchscript()) {
-    std::printf(
-        "%s scale %.6g: pass --waypoint-logit-scale %.6g to eval, --logit-scale %.6g to "
-        "eval waypoint\n",
-        a.method.c_str(), scale, scale, scale);
+    std::printf("%s scale %.6g: pass --waypoint-logit-scale %.6g to eval or eval waypoint\n",
+                a.method.c_str(), scale, scale);
     return;
   }
   model.set_logit_scale(static_cast<float>(scale));
@@ -388,17 +394,18 @@ void RunCalibrateWaypoint(const CalibrateArgs& a, const CLI::App* c) {
         {"mean_entropy_nats", entropy_nats}}},
       {"data", data.source},
       {"command", CommandLine(c, "safevln calibrate waypoint")},
-      {"input_model", a.model.empty() ? "(default) " + BaseName(in) : a.model},
+      {"input_model", a.model.empty() ? "(default) " + RecordedPath(in) : RecordedPath(a.model)},
+      {"input_model_sha256", FileSha256(in)},
       {"git_commit", GitCommit()}};
   nlohmann::json meta = model.meta().is_object() ? model.meta() : nlohmann::json::object();
   meta["calibration"] = calibration;
   nlohmann::json m = manifest.empty() ? nlohmann::json() : ReadJsonFile(manifest);
-  model.Save(a.out, meta);
+  model.Save(CalibratedPath(a), meta);
   if (!manifest.empty()) {
     m["calibration"] = calibration;
     WriteJsonFile(manifest, m);
   }
-  std::printf("%s scale %.6g; wrote %s%s\n", a.method.c_str(), scale, a.out.c_str(),
+  std::printf("%s scale %.6g; wrote %s%s\n", a.method.c_str(), scale, CalibratedPath(a).c_str(),
               manifest.empty() ? "" : " and its manifest.json");
 }
 
@@ -413,7 +420,9 @@ void AddCalibrateWaypoint(CLI::App& app) {
   AddHouseFlags(c, a->houses);
   c->add_option("--waypoint-model", a->model, "Checkpoint to calibrate (default: the shipped one)");
   c->add_option("--out", a->out,
-                "Calibrated checkpoint to write (may equal the input; not for TorchScript)");
+                "Output directory: writes <out>/waypoint.ckpt and updates <out>/manifest.json "
+                "when it describes that file (may be the input's directory, e.g. "
+                "models/waypoint; not for TorchScript)");
   c->add_option("--method", a->method,
                 "lsq: least-squares fit to the CWP targets (the reference's MSE loss); "
                 "entropy: match the mean heatmap entropy of --entropy-reference (the two can "
@@ -445,7 +454,7 @@ struct EvalWaypointArgs {
   bool json = false;
   int max_viewpoints = 0;
   uint64_t seed = 1;
-  float logit_scale = 0;
+  float waypoint_logit_scale = 0;
 };
 
 void AddEvalWaypoint(CLI::App& app) {
@@ -477,12 +486,13 @@ void AddEvalWaypoint(CLI::App& app) {
   c->add_flag("--json", a->json, "Print the result as one JSON object");
   c->add_option("--max-viewpoints", a->max_viewpoints, "Viewpoints per house (0 = all)");
   c->add_option("--seed", a->seed, "Seed of the agent yaws")->capture_default_str();
-  c->add_option("--logit-scale", a->logit_scale,
+  c->add_option("--waypoint-logit-scale", a->waypoint_logit_scale,
                 "Multiply the learned predictor's raw logits by this (0 = the model's own "
                 "scale, see `safevln calibrate waypoint`)")
       ->capture_default_str();
-  c->callback([a] {
-    CheckLogitScaleFlag(a->logit_scale, "--logit-scale");
+  c->callback([a, c] {
+    CheckLogitScaleFlag(a->waypoint_logit_scale, "--waypoint-logit-scale");
+    const Stopwatch watch;
     WaypointEvalConfig cfg;
     cfg.masks.clear();
     for (const auto& m : a->masks) cfg.masks.push_back(ParseMaskSpec(m));
@@ -500,7 +510,7 @@ void AddEvalWaypoint(CLI::App& app) {
     std::unique_ptr<HeatmapPredictor> learned, geometric;
     std::vector<NamedPredictor> preds;
     if (a->predictors == "learned" || a->predictors == "both") {
-      model = LoadWaypointModel(a->model, a->logit_scale);
+      model = LoadWaypointModel(a->model, a->waypoint_logit_scale);
       cfg.depth_resolution = model->input_resolution();
       learned = std::make_unique<LearnedHeatmapPredictor>(model, false);
       preds.push_back({"learned", learned.get()});
@@ -524,6 +534,20 @@ void AddEvalWaypoint(CLI::App& app) {
     j["houses"] = houses.size();
     j["model"] = model ? (a->model.empty() ? DefaultWaypointModelPath() : a->model) : "";
     if (model) j["logit_scale"] = model->config().logit_scale;
+    if (model) j["model_sha256"] = FileSha256(j["model"].get<std::string>());
+    j["flags"] = FlagValues(c);
+    j["git_commit"] = GitCommit();
+    size_t viewpoints = 0;
+    for (const auto& h : houses) {
+      viewpoints += a->max_viewpoints > 0
+                        ? std::min<size_t>(h.floor.size(), static_cast<size_t>(a->max_viewpoints))
+                        : h.floor.size();
+    }
+    const double seconds = watch.Seconds();
+    j["viewpoints"] = viewpoints * a->noise.size();
+    j["seconds"] = seconds;
+    j["viewpoints_per_second"] = FiniteOrNull(j["viewpoints"].get<double>() / seconds);
+    j["peak_memory_mib"] = PeakMemoryMiB();
     WriteJsonFile(a->out + "/waypoint_eval.json", j);
     if (a->sweep) {
       // The paper's delta figure: W-C and target distance against delta, one line per
@@ -565,7 +589,14 @@ void AddEvalWaypoint(CLI::App& app) {
       std::printf("%s\n", j.dump().c_str());
     } else {
       std::printf("%s", WaypointEvalTable(rows).c_str());
-      std::printf("%zu houses of %s; wrote %s/\n", houses.size(), a->split.c_str(), a->out.c_str());
+      std::printf("%zu houses of %s, %s viewpoints/s, peak memory %.0f MiB; wrote %s/\n",
+                  houses.size(), a->split.c_str(),
+                  TableCell(j["viewpoints_per_second"].is_number()
+                                ? j["viewpoints_per_second"].get<double>()
+                                : std::nan(""),
+                            1)
+                      .c_str(),
+                  PeakMemoryMiB(), a->out.c_str());
     }
     throw CLI::Success();  // `eval`'s own callback (episodes) must not run after us
   });
@@ -601,11 +632,11 @@ void AddVizHeatmap(CLI::App& app) {
   c->add_option("--yaw-deg", a->yaw_deg, "Agent yaw (deg, CCW)")->capture_default_str();
   c->add_option("--out", a->out, "PNG or SVG path")->capture_default_str();
   c->add_option("--format", a->format, "png | svg (default: by the extension of --out)");
-  c->add_option("--logit-scale", a->logit_scale,
+  c->add_option("--waypoint-logit-scale", a->logit_scale,
                 "Multiply the predictor's raw logits by this (0 = the model's own)")
       ->capture_default_str();
   c->callback([a] {
-    CheckLogitScaleFlag(a->logit_scale, "--logit-scale");
+    CheckLogitScaleFlag(a->logit_scale, "--waypoint-logit-scale");
     const FigureFormat format = ResolveFigureFormat(a->out, a->format, "--format");
     const MaskSpec spec = ParseMaskSpec(a->mask);
     const auto model = LoadWaypointModel(a->model, a->logit_scale);

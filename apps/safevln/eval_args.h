@@ -7,12 +7,17 @@
 #include <string>
 
 #include "agent_choice.h"
+#include "flag_checks.h"
 #include "safevln/agent/reselection.h"
 #include "safevln/data/episode.h"
 #include "safevln/data/ground_truth.h"
 #include "safevln/eval/episode_runner.h"
+#include "safevln/eval/waypoint_eval.h"
 
 namespace safevln::cli {
+
+// The agent's default mask: the paper's 2-D LiDAR at 1.0 m, no clearance.
+inline constexpr const char* kDefaultAgentMask = "2d@1.0";
 
 // Flags of `--agent etpnav`, parsed into EtpNavConfig by AgentByName.
 struct EtpNavArgs {
@@ -20,11 +25,10 @@ struct EtpNavArgs {
   double dynamic = -1.0;                     // --dynamic P; < 0 = no dynamic obstacles
   std::string dynamic_mode = "physical";     // physical | logical | invisible
   float dynamic_max_route_increase = -1.0f;  // m; < 0 = no limit
-  float lidar_height = 1.0f;
-  std::string lidar = "2d";             // 2d | 3d | 2d+3d (the LiDAR scans fused into the mask)
+  // The occupancy mask (MaskSpec grammar of waypoint_eval.h): LiDAR kinds, height, clearance.
+  std::string mask = std::string(kDefaultAgentMask);
   std::string controller = "straight";  // straight | jps (the "ETPNav w/ JPS" row)
   float delta = 1e-4f;
-  float mask_clearance = 0.0f;  // m; > 0 = configuration-space mask
   // Re-selections after stalls within one planning step (0 = plan again where it stalled).
   int reselections_per_step = ReselectionConfig().max_per_planning_step;
   float detour_beyond_m = ReselectionConfig().detour_beyond_m;  // > 0 = rule 5 on
@@ -37,6 +41,12 @@ struct EtpNavArgs {
   float waypoint_logit_scale = 0;  // > 0 replaces the model's logit scale (TorchScript modules)
 };
 
+inline RunConfig WithSeed(uint64_t seed) {
+  RunConfig c;
+  c.seed = seed;
+  return c;
+}
+
 struct EvalArgs {
   std::string agent = "oracle";
   EtpNavArgs etpnav;
@@ -45,11 +55,17 @@ struct EvalArgs {
   std::string episodes;    // explicit episode file (real R2R-CE)
   std::string scenes_dir;  // with --episodes
   std::string gt;          // explicit gt file
-  RunConfig run;
+  RunConfig run = WithSeed(kDefaultSeed);
   ResolvedAgentChoice resolved;  // set by AgentByName (etpnav: what the `auto` flags chose)
 };
 
 void AddEvalFlags(CLI::App* c, EvalArgs& a);
+// An etpnav --mask SPEC (MaskSpec grammar), checked for what the agent's sensor can do (one
+// LiDAR height); throws InputError naming `flag`.
+MaskSpec ParseAgentMask(const std::string& text, const char* flag = "--mask");
+// The model files an etpnav run reads and their sha256: agent_model (directory),
+// agent_model_sha256 ({file: hash} of its .ckpt files), waypoint_model, waypoint_model_sha256.
+nlohmann::json EtpNavModelRecord(const EtpNavArgs& e);
 // Throws InputError naming `flag` unless the logit-scale override `scale` is finite and >= 0
 // (0 = the model's own); for every command that takes one, before anything is loaded.
 void CheckLogitScaleFlag(float scale, const char* flag);

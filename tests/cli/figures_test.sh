@@ -47,7 +47,7 @@ EOF
 }
 
 "$BIN" gen benchmark --out data/benchmark --seed 3 --houses-train 1 --houses-val-unseen 1 \
-  --houses-test 1 --paths-train 2 --paths-val-seen 1 --paths-unseen 2 --no-tiny --quiet \
+  --houses-test 1 --paths-train 2 --paths-val-seen 1 --paths-unseen 2 --no-tiny --no-progress \
   >/dev/null 2>gen.err || { cat gen.err; exit 1; }
 ID=$("$PY" -c "
 import gzip, json
@@ -111,15 +111,15 @@ expect_png sweep/delta_sweep.png "1440 440"
 scene=$(ls data/benchmark/scenes/*/*.ply | head -1)
 runs "$BIN" render panorama "$scene" --modalities depth,rgb,semantic --depth-res 64 --rgb-res 48 \
   --out pano
-h_depth=$(png_size pano_depth.png | cut -d' ' -f2)
-[ -n "$h_depth" ] && [ "$(png_size pano_rgb.png | cut -d' ' -f2)" = "$h_depth" ] &&
-  [ "$(png_size pano_semantic.png | cut -d' ' -f2)" = "$h_depth" ] &&
+h_depth=$(png_size pano/panorama_depth.png | cut -d' ' -f2)
+[ -n "$h_depth" ] && [ "$(png_size pano/panorama_rgb.png | cut -d' ' -f2)" = "$h_depth" ] &&
+  [ "$(png_size pano/panorama_semantic.png | cut -d' ' -f2)" = "$h_depth" ] &&
   ok "panorama strips equally high ($h_depth px)" || bad "panorama heights"
-expect_png pano_depth.png "$((12 * 96)) $((34 + 96 + 46))"
+expect_png pano/panorama_depth.png "$((12 * 96)) $((34 + 96 + 46))"
 runs "$BIN" gen houses --count 1 --seed 1 --out houses --quiet
 expect_png "$(ls houses/*/*_topdown.png | head -1)" ""
-runs "$BIN" gen floorplan "$DATA/floorplans/simple_rooms.png" --resolution 0.05 --png fp.png
-expect_png fp.png ""
+runs "$BIN" gen floorplan "$DATA/floorplans/simple_rooms.png" --resolution 0.05 --out fp
+expect_png fp/topdown.png ""
 runs "$BIN" lidar waypoints "$DATA/lidar/carmen/intel-corrected.log.gz" --max-scans 30 \
   --pictures 3 --no-progress --out lidar
 expect_png lidar/map.png ""

@@ -5,3 +5,4 @@ safevln_test(waypoint_collision_test SOURCES waypoint_collision_test.cc DEPS saf
 safevln_test(eval_viz_test SOURCES episode_viz_test.cc DEPS safevln_eval)
 safevln_test(eval_scan_figures_test SOURCES scan_figures_test.cc DEPS safevln_eval)
 safevln_test(eval_waypoint_figures_test SOURCES waypoint_figures_test.cc DEPS safevln_eval)
+safevln_test(eval_output_numbers_test SOURCES output_numbers_test.cc DEPS safevln_eval)
