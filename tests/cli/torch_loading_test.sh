@@ -33,7 +33,7 @@ expect_torch_ok() {  # the command succeeds and loaded libtorch
 }
 
 cd "$TMP" || exit 1
-"$BIN" gen benchmark --tiny-only --out bench --quiet >/dev/null || exit 1
+"$BIN" gen benchmark --tiny-only --out bench --no-progress >/dev/null || exit 1
 HEATMAP=(viz heatmap --split tiny --data-dir bench --house 0 --viewpoint 0 --waypoint-model "$MODEL")
 
 # 1. The build tree.
