@@ -9,6 +9,7 @@
 
 #include "command_registry.h"
 #include "eval_args.h"
+#include "figure_path.h"
 #include "flag_checks.h"
 #include "run_manifest.h"
 #include "safevln/agent/etpnav_agent.h"
@@ -478,7 +479,7 @@ void AddEval(CLI::App& app) {
               "the wall-clock fields (metrics.json seconds, threads used, episodes_per_second, "
               "peak_memory_mib and git_commit, the agent stats decision_ms_median and "
               "sensor_ms_median); trajectories.jsonl is byte-identical");
-    c->add_option("--video", *videos,
+  c->add_option("--video", *videos,
                 "After the run, write episode videos (animated PNG, `viz video`) of the N "
                 "episodes with the most collisions to <out>/videos/episode_<id>.png")
       ->capture_default_str()
@@ -524,13 +525,11 @@ void AddEval(CLI::App& app) {
   });
 }
 
-// out/viz/episode/<split or episode-file stem>_<id>_<agent>.<ext>, or -2, -3, ... when taken.
-std::string DefaultEpisodeFigure(const EvalArgs& a, int id, const std::string& ext) {
+// <split or episode-file stem>_<id>_<agent>: the file name of an episode's figure or video.
+std::string EpisodeFigureStem(const EvalArgs& a, int id) {
   const std::string source =
       a.episodes.empty() ? a.split : std::filesystem::path(a.episodes).stem().stem().string();
-  return FreeOutputPath(
-      "out/viz/episode/" + source + "_" + std::to_string(id) + "_" + a.agent + "." + ext,
-      OutputKind::kFile);
+  return source + "_" + std::to_string(id) + "_" + a.agent;
 }
 
 // The run as a figure title names it: the agent, and for etpnav its Safe-VLN mode and dynamic
@@ -551,7 +550,7 @@ std::string RunLabel(const EvalArgs& a) {
 
 struct FigureFlags {
   std::string out;
-  std::string format;  // "" = by the extension of --out
+  std::string format = "png";
   EpisodeFigureOptions options;
 };
 
@@ -561,7 +560,7 @@ void AddFigureFlags(CLI::App* c, FigureFlags& f) {
   c->add_option("--dpi", f.options.dpi,
                 "resolution recorded in the file (PNG pHYs, SVG size in inches)")
       ->capture_default_str();
-  c->add_option("--format", f.format, "png | svg (default: by the extension of --out, else png)");
+  c->add_option("--format", f.format, "png | svg")->capture_default_str();
 }
 
 void AddVizEpisode(CLI::App& app) {
@@ -576,19 +575,17 @@ void AddVizEpisode(CLI::App& app) {
   AddEvalFlags(c, *a);
   c->add_option("--episode-id", *id, "Episode id")->required()->check(IntRange(0));
   c->add_option("--out", fig->out,
-                "PNG or SVG path (default out/viz/episode/<split>_<id>_<agent>.png, or -2, ... "
-                "when taken)");
+                "Output directory; the figure is <split>_<id>_<agent>.png (.svg) in it (default "
+                "out/viz/episode/, where a taken name becomes ...-2.png, -3, ...)");
   AddFigureFlags(c, *fig);
   c->callback([a, id, fig] {
     fig->options.Validate();
-    const FigureFormat format = ResolveFigureFormat(fig->out, fig->format, "--format");
+    const FigureFormat format = ResolveFigureFormat("", fig->format, "--format");
     fig->options.format = format;
     fig->options.run_label = RunLabel(*a);
     fig->options.success_radius_m = a->run.metrics.success_distance_m;
-    const std::string out =
-        fig->out.empty()
-            ? DefaultEpisodeFigure(*a, *id, format == FigureFormat::kSvg ? "svg" : "png")
-            : fig->out;
+    const std::string out = FigurePath(fig->out, "out/viz/episode", EpisodeFigureStem(*a, *id),
+                                       format == FigureFormat::kSvg ? "svg" : "png");
     CheckOutputWritable(out, OutputKind::kFile, "--out");
     const AgentFactory factory = AgentByName(*a);
     const LoadedEpisodes eps = LoadEvalEpisodes(*a);
@@ -616,8 +613,8 @@ void AddVizVideo(CLI::App& app) {
   AddEvalFlags(c, *a);
   c->add_option("--episode-id", *id, "Episode id")->required()->check(IntRange(0));
   c->add_option("--out", *out,
-                "APNG path (default out/viz/video/<split>_<id>_<agent>.png, or -2, ... when "
-                "taken)");
+                "Output directory; the animated PNG is <split>_<id>_<agent>.png in it (default "
+                "out/viz/video/, where a taken name becomes ...-2.png, -3, ...)");
   c->add_option("--view-width", video->view_px, "first-person view width in px (height 3/4)")
       ->capture_default_str();
   c->add_option("--frame-ms", video->frame_delay_ms, "display time of one frame in ms")
@@ -627,13 +624,7 @@ void AddVizVideo(CLI::App& app) {
       ->capture_default_str();
   c->callback([a, id, out, video] {
     video->Validate();
-    const std::string source =
-        a->episodes.empty() ? a->split : std::filesystem::path(a->episodes).stem().stem().string();
-    const std::string path = !out->empty()
-                                 ? *out
-                                 : FreeOutputPath("out/viz/video/" + source + "_" +
-                                                      std::to_string(*id) + "_" + a->agent + ".png",
-                                                  OutputKind::kFile);
+    const std::string path = FigurePath(*out, "out/viz/video", EpisodeFigureStem(*a, *id), "png");
     CheckOutputWritable(path, OutputKind::kFile, "--out");
     const AgentFactory factory = AgentByName(*a);
     const LoadedEpisodes eps = LoadEvalEpisodes(*a);

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
@@ -11,6 +12,7 @@
 
 #include "command_registry.h"
 #include "eval_args.h"
+#include "figure_path.h"
 #include "run_manifest.h"
 #include "safevln/agent/occupancy_sensor.h"
 #include "safevln/agent/waypoint_source.h"
@@ -610,8 +612,8 @@ struct VizHeatmapArgs {
   float delta = 1e-4f;
   int house = 0, viewpoint = 0;
   float yaw_deg = 0;
-  std::string out = "heatmap.png";
-  std::string format;  // "" = by the extension of --out
+  std::string out;  // directory; "" = out/viz/heatmap
+  std::string format = "png";
   float logit_scale = 0;
 };
 
@@ -630,14 +632,21 @@ void AddVizHeatmap(CLI::App& app) {
   c->add_option("--house", a->house, "House index in the split")->capture_default_str();
   c->add_option("--viewpoint", a->viewpoint, "Viewpoint index")->capture_default_str();
   c->add_option("--yaw-deg", a->yaw_deg, "Agent yaw (deg, CCW)")->capture_default_str();
-  c->add_option("--out", a->out, "PNG or SVG path")->capture_default_str();
-  c->add_option("--format", a->format, "png | svg (default: by the extension of --out)");
+  c->add_option("--out", a->out,
+                "Output directory; the figure is <split>_house<H>_viewpoint<V>.png (.svg) in it "
+                "(default out/viz/heatmap/, where a taken name becomes ...-2.png, -3, ...)");
+  c->add_option("--format", a->format, "png | svg")->capture_default_str();
   c->add_option("--waypoint-logit-scale", a->logit_scale,
                 "Multiply the predictor's raw logits by this (0 = the model's own)")
       ->capture_default_str();
   c->callback([a] {
     CheckLogitScaleFlag(a->logit_scale, "--waypoint-logit-scale");
-    const FigureFormat format = ResolveFigureFormat(a->out, a->format, "--format");
+    const FigureFormat format = ResolveFigureFormat("", a->format, "--format");
+    const std::string path = FigurePath(a->out, "out/viz/heatmap",
+                                        a->split + "_house" + std::to_string(a->house) +
+                                            "_viewpoint" + std::to_string(a->viewpoint),
+                                        format == FigureFormat::kSvg ? "svg" : "png");
+    CheckOutputWritable(path, OutputKind::kFile, "--out");
     const MaskSpec spec = ParseMaskSpec(a->mask);
     const auto model = LoadWaypointModel(a->model, a->logit_scale);
     HouseArgs ha = a->houses;
@@ -674,13 +683,14 @@ void AddVizHeatmap(CLI::App& app) {
     const Heatmap fused = spec.none() ? heat : FuseHeatmap(heat, mask, a->delta);
     const auto cands = ExtractCandidates(fused, floor, yaw);
     const auto targets = NeighbourTargets(h, a->viewpoint, floor, yaw, WaypointSampleConfig{});
-    WriteFigure(a->out,
+    MakeDirs(std::filesystem::path(path).parent_path().string());
+    WriteFigure(path,
                 DrawHeatmapFigure(heat, mask, fused, cands, targets,
                                   {spec.none() ? 0.0 : a->delta, spec.none() ? "" : a->mask}),
                 format);
     std::printf("%s viewpoint %d: %zu candidates, %zu targets, p_o %.3f; wrote %s\n",
                 h.name.c_str(), a->viewpoint, cands.size(), targets.size(),
-                OccupiedProportion(mask), a->out.c_str());
+                OccupiedProportion(mask), path.c_str());
   });
 }
 

@@ -72,7 +72,7 @@ expect_error "--reselections-per-step" "$BIN" eval --agent etpnav --reselections
 expect_error "train/train.json.gz: --train-splits" "$BIN" train agent --data-dir "$TMP" --train-splits train,bogus --out "$TMP/ta"
 expect_error "--houses-train-aug" "$BIN" gen benchmark --houses-train-aug -1 --out "$TMP/gb"
 expect_error "<input>: --waypoint-logit-scale" "$BIN" eval waypoint --data-dir "$TMP" --waypoint-logit-scale -2 --out "$TMP/wp"
-expect_error "<input>: --waypoint-logit-scale" "$BIN" viz heatmap --data-dir "$TMP" --waypoint-logit-scale -1 --out "$TMP/h.png"
+expect_error "<input>: --waypoint-logit-scale" "$BIN" viz heatmap --data-dir "$TMP" --waypoint-logit-scale -1 --out "$TMP/h"
 expect_error "--waypoint-logit-scale" "$BIN" eval --agent etpnav --waypoints geometric --waypoint-logit-scale -1 --data-dir "$TMP"
 # Calibration: a corrupt checkpoint is named; bad flags fail before anything is rendered or
 # written (the shipped model is found beside the executable).

@@ -55,10 +55,13 @@ e = json.load(gzip.open('data/benchmark/val_unseen/val_unseen.json.gz'))['episod
 print(min(x['episode_id'] for x in e))")
 
 # Episode figure: PNG at the requested width, SVG with its legend, a contradicting format.
-runs "$BIN" viz episode --agent oracle --episode-id "$ID" --width 640 --out ep.png
+# --out is a directory; the file inside is named after the episode.
+runs "$BIN" viz episode --agent oracle --episode-id "$ID" --width 640 --out fig
+cp "fig/val_unseen_${ID}_oracle.png" ep.png || bad "viz episode: no fig/val_unseen_${ID}_oracle.png"
 w=$(png_size ep.png | cut -d' ' -f1)
 [ "$w" = 640 ] && ok "viz episode --width 640 gives a 640 px wide PNG" || bad "ep.png width $w"
-runs "$BIN" viz episode --agent oracle --episode-id "$ID" --out ep.svg
+runs "$BIN" viz episode --agent oracle --episode-id "$ID" --format svg --out fig
+cp "fig/val_unseen_${ID}_oracle.svg" ep.svg || bad "viz episode: no fig/val_unseen_${ID}_oracle.svg"
 if "$PY" -c "
 import sys, xml.etree.ElementTree as E
 r = E.parse('ep.svg').getroot()
@@ -68,20 +71,21 @@ for s in ['Episode $ID - oracle', 'start', 'goal', 'success radius (3 m)', 'refe
           'trajectory', 'colliding step', 're-selection', 'dynamic obstacle', 'end point']:
     assert s in text, s
 "; then ok "viz episode SVG: well-formed, title and legend"; else bad "ep.svg"; fi
-"$BIN" viz episode --agent oracle --episode-id "$ID" --format svg --out bad.png >/dev/null 2>bad.err
-[ $? -eq 2 ] && [ ! -e bad.png ] && grep -q -- "--format" bad.err && ok "--format svg with .png refused" ||
-  bad "format mismatch: $(cat bad.err)"
+: >a_file
+"$BIN" viz episode --agent oracle --episode-id "$ID" --out a_file >/dev/null 2>bad.err
+[ $? -eq 2 ] && grep -q -- "--out: exists and is not a directory" bad.err &&
+  ok "viz episode --out FILE refused (a directory is expected)" || bad "--out file: $(cat bad.err)"
 
 # Bad figure flags: exit 2, one line naming the flag, nothing written.
-for args in "viz episode --width 10 --out w.png" "viz episode --dpi 0 --out w.png" \
-  "viz episode --format jpg --out w.png" "viz video --view-width 5 --out w.png" \
-  "viz video --frame-ms 1 --out w.png" "viz heatmap --format gif --house 0 --out w.png"; do
+for args in "viz episode --width 10 --out w" "viz episode --dpi 0 --out w" \
+  "viz episode --format jpg --out w" "viz video --view-width 5 --out w" \
+  "viz video --frame-ms 1 --out w" "viz heatmap --format gif --house 0 --out w"; do
   flag=$(echo "$args" | grep -o -- '--[a-z-]*' | head -1)
   # shellcheck disable=SC2086
   case $args in viz\ heatmap*) extra=() ;; *) extra=(--episode-id "$ID") ;; esac
   "$BIN" $args "${extra[@]}" >/dev/null 2>flag.err
   rc=$?
-  if [ $rc -eq 2 ] && [ "$(wc -l <flag.err)" -eq 1 ] && grep -q -- "$flag" flag.err && [ ! -e w.png ]; then
+  if [ $rc -eq 2 ] && [ "$(wc -l <flag.err)" -eq 1 ] && grep -q -- "$flag" flag.err && [ ! -e w ]; then
     ok "$args: refused"
   else
     bad "$args: exit $rc, $(cat flag.err)"
@@ -89,7 +93,8 @@ for args in "viz episode --width 10 --out w.png" "viz episode --dpi 0 --out w.pn
 done
 
 # Episode video, and eval --video.
-runs "$BIN" viz video --agent oracle --episode-id "$ID" --view-width 128 --out video.png
+runs "$BIN" viz video --agent oracle --episode-id "$ID" --view-width 128 --out vid
+cp "vid/val_unseen_${ID}_oracle.png" video.png || bad "viz video: no vid/val_unseen_${ID}_oracle.png"
 n=$(apng_frames video.png)
 [ "${n:-0}" -ge 2 ] && ok "viz video: APNG with $n frames" || bad "video.png frames: $n"
 read -r vw vh <<<"$(png_size video.png)"
@@ -100,7 +105,8 @@ v=$(ls run/videos/episode_*.png 2>/dev/null | head -1)
 [ -n "$v" ] && [ "$(apng_frames "$v")" -ge 2 ] && ok "eval --video 1 wrote $v" || bad "eval --video"
 
 # Heatmap (shipped waypoint model), delta sweep on one house, panorama, house, floor plan, LiDAR.
-runs "$BIN" viz heatmap --waypoint-model "$REPO/models/waypoint/waypoint.ckpt" --out heat.png
+runs "$BIN" viz heatmap --waypoint-model "$REPO/models/waypoint/waypoint.ckpt" --out heat
+cp heat/val_unseen_house0_viewpoint0.png heat.png || bad "viz heatmap: no heat/val_unseen_house0_viewpoint0.png"
 expect_png heat.png "1290 444"
 runs "$BIN" eval waypoint --predictor learned --waypoint-model "$REPO/models/waypoint/waypoint.ckpt" \
   --mask none --mask 2d@1.0 --sweep --max-houses 1 --max-viewpoints 2 --out sweep
