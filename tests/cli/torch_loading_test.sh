@@ -41,26 +41,29 @@ expect_no_torch "$BIN" --version
 expect_no_torch "$BIN" scene info "$ROOM"
 expect_no_torch "$BIN" eval --agent etpnav --planner teacher --waypoints geometric --split tiny \
   --data-dir bench --max-episodes 1 --threads 1 --out geo
-expect_torch_ok "$BIN" "${HEATMAP[@]}" --out build.png
+expect_torch_ok "$BIN" "${HEATMAP[@]}" --out build_fig
 
 # 2. An installed copy finds libsafevln_nn_torch.so beside libsafevln_nn.so.
 cmake --install "$BUILD" --prefix "$TMP/inst" >/dev/null || { echo "FAIL: cmake --install"; exit 1; }
 INST="$TMP/inst/bin/safevln"
 expect_no_torch "$INST" --version
-expect_torch_ok "$INST" "${HEATMAP[@]}" --out inst.png
-if ! cmp -s build.png inst.png; then echo "FAIL: installed copy drew another heatmap"; fail=1; fi
+expect_torch_ok "$INST" "${HEATMAP[@]}" --out inst_fig
+FIG=tiny_house0_viewpoint0.png  # viz heatmap's file name in its --out directory
+if ! cmp -s "build_fig/$FIG" "inst_fig/$FIG"; then
+  echo "FAIL: installed copy drew another heatmap"; fail=1
+fi
 
 # 3. Without the torch half: one line naming it, exit 2, nothing written; the rest still works.
 LIB="$(cd "$TMP/inst/lib" && pwd -P)/libsafevln_nn_torch.so"
 rm -f "$LIB"
-"$INST" "${HEATMAP[@]}" --out missing.png >"$TMP/out" 2>"$TMP/err"
+"$INST" "${HEATMAP[@]}" --out missing_fig >"$TMP/out" 2>"$TMP/err"
 rc=$?
 if [ $rc -ne 2 ] || [ "$(grep -c . "$TMP/err")" -ne 1 ] || ! grep -qF "error: $LIB: " "$TMP/err"; then
   echo "FAIL (rc=$rc, want 2 and one line naming $LIB):"; cat "$TMP/err"; fail=1
 else
   echo "ok (2): $(cat "$TMP/err")"
 fi
-if [ -e missing.png ]; then echo "FAIL: missing.png was written"; fail=1; fi
+if [ -e missing_fig ]; then echo "FAIL: missing_fig/ was written"; fail=1; fi
 if ! "$INST" scene info "$ROOM" >/dev/null 2>&1; then echo "FAIL: scene info without torch"; fail=1; fi
 
 exit $fail
