@@ -95,8 +95,7 @@ nlohmann::json RunDemo(const DemoConfig& config, bool progress) {
         SamplePointEpisode(sim.navmesh(), rng, config.min_geodesic_m, config.max_geodesic_m);
     if (!ep) ThrowInput("demo house", "episodes", "no start/goal pair within the geodesic range");
     sim.Reset(ep->start, QuatFromYaw(ep->start_yaw_rad));
-    if (i == 0)
-      WritePanoramaPngs(config.out_dir + "/panorama", sim.Observe(), sim_config.panorama);
+    if (i == 0) WritePanoramaPngs(config.out_dir + "/panorama", sim.Observe(), sim_config.panorama);
     EpisodeResult walked;  // the trajectory file's record of this episode
     walked.episode_id = i;
     walked.scene_id = "demo house";

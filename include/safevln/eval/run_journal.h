@@ -6,7 +6,8 @@
 // first episode), <dir>/episodes.jsonl (one JSON line per finished episode, appended and
 // flushed to disk as each finishes; a torn last line from a kill is dropped on resume) and,
 // only when every episode is done, the final files (results.json, trajectories.jsonl,
-// metrics.csv, table.md and last metrics.json, each atomic). A directory without metrics.json never looks complete.
+// metrics.csv, table.md and last metrics.json, each atomic). A directory without metrics.json
+// never looks complete.
 #pragma once
 
 #include <cstdio>
