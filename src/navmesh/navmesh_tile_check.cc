@@ -22,6 +22,14 @@ struct TileArrays {
 // Detour allocates one dtMeshTile per slot up front; Habitat scenes use a single tile.
 constexpr int kMaxTiles = 1 << 16;
 
+// Detour's closest-point search squares distances in float and keeps the edge with the
+// smallest finite one; beyond about 1e19 m every square is infinite, no edge is kept and it
+// reads through a null pointer. Real tiles are buildings: a kilometre-scale bound keeps every
+// square finite with a wide margin.
+constexpr float kMaxCoordinateM = 1e6f;
+// Recast places vertices inside the tile bounds up to a cell; this margin is generous.
+constexpr float kBoundsMarginM = 1.0f;
+
 size_t Align4(size_t n) { return (n + 3) & ~size_t{3}; }
 
 // Bits of dtNavMesh's tile/polygon reference fields: log2 of the next power of two.
@@ -36,6 +44,19 @@ bool AllFinite(const float* v, size_t n) {
     if (!std::isfinite(v[i])) return false;
   }
   return true;
+}
+
+// Index of the first of `n` xyz vertices outside the header bounds (plus the margin), or -1.
+int64_t FirstVertexOutside(const dtMeshHeader& h, const float* v, size_t n) {
+  for (size_t i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const float x = v[3 * i + k];
+      if (!(x >= h.bmin[k] - kBoundsMarginM && x <= h.bmax[k] + kBoundsMarginM)) {
+        return static_cast<int64_t>(i);
+      }
+    }
+  }
+  return -1;
 }
 
 // Locates the arrays; "" when the counts are non-negative and the arrays fit in `size`.
@@ -78,6 +99,9 @@ std::string HeaderProblem(const dtMeshHeader& h) {
   if (!AllFinite(floats, sizeof(floats) / sizeof(floats[0]))) return "non-finite header value";
   for (int k = 0; k < 3; ++k) {
     if (!(h.bmin[k] <= h.bmax[k])) return "bounds: bmin > bmax";
+    if (std::fabs(h.bmin[k]) > kMaxCoordinateM || std::fabs(h.bmax[k]) > kMaxCoordinateM) {
+      return "bounds beyond 1e6 m";
+    }
     // Detour quantises query boxes to unsigned short with this factor.
     if (h.bvNodeCount > 0 &&
         !(h.bvQuantFactor >= 0 && double{h.bvQuantFactor} * (h.bmax[k] - h.bmin[k]) <= 65535)) {
@@ -95,6 +119,8 @@ std::string DetailProblem(const dtMeshHeader& h, const TileArrays& a, const dtPo
   const dtPolyDetail& pd = a.detail_meshes[poly_index];
   if (int64_t{pd.vertBase} + pd.vertCount > h.detailVertCount) return "detail vertices outside";
   if (int64_t{pd.triBase} + pd.triCount > h.detailTriCount) return "detail triangles outside";
+  // Detour's closest point on a polygon walks its detail triangles and needs at least one.
+  if (pd.triCount == 0) return "no detail triangles";
   for (int j = 0; j < pd.triCount; ++j) {
     const unsigned char* t = &a.detail_tris[(size_t{pd.triBase} + j) * 4];
     for (int k = 0; k < 3; ++k) {
@@ -173,6 +199,13 @@ std::string TileDataProblem(const unsigned char* data, size_t size) {
   if (!AllFinite(a.verts, 3 * size_t(h.vertCount)) ||
       !AllFinite(a.detail_verts, 3 * size_t(h.detailVertCount))) {
     return "non-finite vertex";
+  }
+  const int64_t outside_vert = FirstVertexOutside(h, a.verts, size_t(h.vertCount));
+  if (outside_vert >= 0)
+    return "vertex " + std::to_string(outside_vert) + " outside the tile bounds";
+  const int64_t outside_detail = FirstVertexOutside(h, a.detail_verts, size_t(h.detailVertCount));
+  if (outside_detail >= 0) {
+    return "detail vertex " + std::to_string(outside_detail) + " outside the tile bounds";
   }
   for (int i = 0; i < h.polyCount; ++i) {
     problem = PolyProblem(h, a, i);

@@ -162,6 +162,23 @@ TEST(NavMeshIoTest, DamagedTileDataIsInputError) {
   // The first polygon's first vertex index past the vertex array.
   expect_problem(damaged(first_poly_verts, "\xff\xff", "vertindex.navmesh"),
                  "polygon 0: vertex index outside");
+  // The first vertex's x at 1e30 m: Detour's distance squares overflow (a null read in
+  // closestPointOnPoly).
+  const float far_m = 1e30f;
+  expect_problem(damaged(kTile + 100, std::string(reinterpret_cast<const char*>(&far_m), 4),
+                         "farvertex.navmesh"),
+                 "vertex 0 outside the tile bounds");
+  // The first detail mesh (after the polygons, 32 bytes each, and the links, 12 bytes each)
+  // with no triangles: Detour's closest-point search needs one.
+  int poly_count = 0;
+  int max_links = 0;
+  std::memcpy(&poly_count, bytes.data() + kTile + 24, sizeof(int));
+  std::memcpy(&max_links, bytes.data() + kTile + 32, sizeof(int));
+  const size_t first_detail = kTile + 100 + 12 * static_cast<size_t>(vert_count) +
+                              32 * static_cast<size_t>(poly_count) +
+                              12 * static_cast<size_t>(max_links);
+  expect_problem(damaged(first_detail + 9, std::string(1, '\0'), "notris.navmesh"),
+                 "polygon 0: no detail triangles");
   // maxTiles (set header + 32) that Detour would allocate 2^30 tile slots for.
   ExpectInputError(damaged(32, std::string("\x00\x00\x00\x40", 4), "maxtiles.navmesh"), "params");
   // The undamaged file still loads.
@@ -173,6 +190,21 @@ TEST(NavMeshIoTest, DamagedTileDataIsInputError) {
 
 namespace safevln {
 namespace {
+
+// A fuzzer-found tile (161 polygons, no detail vertices) with a few vertex floats mutated to
+// 1e29..1e37: it passed the structural checks and loaded, then snapping a point segfaulted in
+// Detour. Vertices outside the tile bounds are refused at load.
+TEST(NavMeshIoTest, VertexFarOutsideTileBoundsIsRefused) {
+  const std::string path =
+      std::string(SAFEVLN_SOURCE_DIR) + "/tests/navmesh/regress/navmesh_snap_segv.navmesh";
+  ASSERT_TRUE(FileExists(path));
+  try {
+    NavMesh::Load(path);
+    FAIL() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.problem().find("outside the tile bounds"), std::string::npos) << e.what();
+  }
+}
 
 // A fuzzer-found file whose settings block stores verts_per_poly as -3.5e25: casting it to int
 // was undefined behaviour; it must be one InputError/ConfigError, never a crash.
