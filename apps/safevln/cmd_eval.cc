@@ -103,6 +103,11 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
   c->add_option("--scenes-dir", a.scenes_dir,
                 "Root that scene_id paths are relative to (e.g. the folder holding mp3d/)");
   c->add_option("--gt", a.gt, "Ground-truth file for nDTW (default: <split>_gt.json.gz beside)");
+  c->add_option("--instructions", a.instructions,
+                "Language diagnostic: original | shuffled (each episode gets the instruction of "
+                "another path in its scene) | blank (no instruction)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"original", "shuffled", "blank"}));
   c->add_option("--threads", a.run.num_threads, "Worker threads")
       ->capture_default_str()
       ->check(IntRange(1, kMaxThreads));
@@ -140,6 +145,13 @@ LoadedEpisodes LoadEvalEpisodes(const EvalArgs& a) {
     if (gt_path.empty() && FileExists(auto_gt)) gt_path = auto_gt;
   }
   out.file = ReadEpisodes(out.source);
+  out.instruction_swap = ApplyInstructionSource(*ParseInstructionSource(a.instructions), &out.file);
+  if (a.instructions == "shuffled") {
+    std::fprintf(stderr,
+                 "--instructions shuffled: %d episodes got another path's instruction; %d kept "
+                 "their own (a scene with a single path)\n",
+                 out.instruction_swap.changed, out.instruction_swap.unchanged);
+  }
   out.vocab_check = CheckVocabFitsPlanner(a.resolved, out.file.vocab, out.source);
   if (!gt_path.empty()) {
     out.gt = ReadGroundTruth(gt_path);
@@ -365,6 +377,7 @@ std::string DefaultEvalDir(const EvalArgs& a) {
     if (e.planner != "auto") name += "_" + e.planner;
     if (e.waypoints != "auto") name += "_" + e.waypoints;
   }
+  if (a.instructions != "original") name += "_instr-" + a.instructions;
   name += "_seed" + std::to_string(a.run.seed);
   if (a.run.max_episodes >= 0) name += "_max" + std::to_string(a.run.max_episodes);
   return name;
@@ -387,6 +400,11 @@ nlohmann::json EvalRunConfig(const EvalArgs& a, const LoadedEpisodes& eps, const
                       {"build_navmesh", a.run.build_navmesh},
                       {"max_episodes", a.run.max_episodes}};
   if (eps.gt) m["gt_sha256"] = FileSha256(eps.gt_source);
+  if (a.instructions != "original") {  // default runs keep their metadata
+    m["instructions"] = a.instructions;
+    m["instructions_changed"] = eps.instruction_swap.changed;
+    m["instructions_unchanged"] = eps.instruction_swap.unchanged;
+  }
   if (a.agent != "etpnav") return m;
   const EtpNavArgs& e = a.etpnav;
   m["safe_vln"] = e.safe_vln;

@@ -11,6 +11,7 @@
 #include "safevln/agent/reselection.h"
 #include "safevln/data/episode.h"
 #include "safevln/data/ground_truth.h"
+#include "safevln/data/instruction_swap.h"
 #include "safevln/eval/episode_runner.h"
 #include "safevln/eval/waypoint_eval.h"
 
@@ -52,9 +53,10 @@ struct EvalArgs {
   EtpNavArgs etpnav;
   std::string split = "val_unseen";
   std::string data_dir = "data/benchmark";
-  std::string episodes;    // explicit episode file (real R2R-CE)
-  std::string scenes_dir;  // with --episodes
-  std::string gt;          // explicit gt file
+  std::string episodes;                   // explicit episode file (real R2R-CE)
+  std::string scenes_dir;                 // with --episodes
+  std::string gt;                         // explicit gt file
+  std::string instructions = "original";  // original | shuffled | blank (language diagnostics)
   RunConfig run = WithSeed(kDefaultSeed);
   ResolvedAgentChoice resolved;  // set by AgentByName (etpnav: what the `auto` flags chose)
 };
@@ -78,6 +80,8 @@ struct LoadedEpisodes {
   std::string gt_source;  // "" when no ground-truth file is used
   // How the episodes' vocab was checked against the learned planner's ("" without one).
   std::string vocab_check;
+  // --instructions other than original: how many episodes got another instruction.
+  InstructionSwapStats instruction_swap;
 };
 // Resolves --split/--data-dir or --episodes/--scenes-dir; throws InputError for missing files.
 LoadedEpisodes LoadEvalEpisodes(const EvalArgs& a);
