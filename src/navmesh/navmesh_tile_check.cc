@@ -119,15 +119,18 @@ std::string DetailProblem(const dtMeshHeader& h, const TileArrays& a, const dtPo
   const dtPolyDetail& pd = a.detail_meshes[poly_index];
   if (int64_t{pd.vertBase} + pd.vertCount > h.detailVertCount) return "detail vertices outside";
   if (int64_t{pd.triBase} + pd.triCount > h.detailTriCount) return "detail triangles outside";
-  // Detour's closest point on a polygon walks its detail triangles and needs at least one.
+  // Detour's closest point on a polygon walks the boundary edges of its detail triangles and
+  // reads through a null pointer when there is none.
   if (pd.triCount == 0) return "no detail triangles";
+  bool boundary = false;
   for (int j = 0; j < pd.triCount; ++j) {
     const unsigned char* t = &a.detail_tris[(size_t{pd.triBase} + j) * 4];
     for (int k = 0; k < 3; ++k) {
       if (t[k] >= poly.vertCount + pd.vertCount) return "detail triangle vertex index outside";
+      boundary |= (dtGetDetailTriEdgeFlags(t[3], k) & DT_DETAIL_EDGE_BOUNDARY) != 0;
     }
   }
-  return "";
+  return boundary ? "" : "no detail triangle edge on the polygon's boundary";
 }
 
 std::string PolyProblem(const dtMeshHeader& h, const TileArrays& a, int i) {

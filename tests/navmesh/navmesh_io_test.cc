@@ -179,6 +179,22 @@ TEST(NavMeshIoTest, DamagedTileDataIsInputError) {
                               12 * static_cast<size_t>(max_links);
   expect_problem(damaged(first_detail + 9, std::string(1, '\0'), "notris.navmesh"),
                  "polygon 0: no detail triangles");
+  // Polygon 0's detail triangles with their edge flags cleared: no boundary edge.
+  int detail_meshes = 0, detail_verts = 0;
+  uint32_t tri_base = 0;
+  unsigned char tri_count = 0;
+  std::memcpy(&detail_meshes, bytes.data() + kTile + 36, sizeof(int));
+  std::memcpy(&detail_verts, bytes.data() + kTile + 40, sizeof(int));
+  std::memcpy(&tri_base, bytes.data() + first_detail + 4, sizeof(tri_base));
+  std::memcpy(&tri_count, bytes.data() + first_detail + 9, 1);
+  ASSERT_GT(tri_count, 0);
+  const size_t tris = first_detail + 12 * static_cast<size_t>(detail_meshes) +
+                      12 * static_cast<size_t>(detail_verts);
+  std::string no_boundary = bytes;
+  for (uint32_t i = 0; i < tri_count; ++i) no_boundary[tris + 4 * (tri_base + i) + 3] = 0;
+  const std::string no_boundary_path = TempPath("noboundary.navmesh");
+  WriteFileAtomic(no_boundary_path, no_boundary);
+  expect_problem(no_boundary_path, "polygon 0: no detail triangle edge on the polygon's boundary");
   // maxTiles (set header + 32) that Detour would allocate 2^30 tile slots for.
   ExpectInputError(damaged(32, std::string("\x00\x00\x00\x40", 4), "maxtiles.navmesh"), "params");
   // The undamaged file still loads.
@@ -203,6 +219,21 @@ TEST(NavMeshIoTest, VertexFarOutsideTileBoundsIsRefused) {
     FAIL() << "loaded";
   } catch (const InputError& e) {
     EXPECT_NE(e.problem().find("outside the tile bounds"), std::string::npos) << e.what();
+  }
+}
+
+// The same tile mutated elsewhere: polygon 109's detail triangles have no boundary edge flag,
+// and Detour's closest-point search found no edge and read through a null pointer.
+TEST(NavMeshIoTest, PolygonWithoutBoundaryEdgeIsRefused) {
+  const std::string path =
+      std::string(SAFEVLN_SOURCE_DIR) + "/tests/navmesh/regress/navmesh_no_boundary_edge.navmesh";
+  ASSERT_TRUE(FileExists(path));
+  try {
+    NavMesh::Load(path);
+    FAIL() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.problem().find("polygon 109: no detail triangle edge"), std::string::npos)
+        << e.what();
   }
 }
 
