@@ -110,6 +110,20 @@ CommandRegistrar reg(55, [](CLI::App& app) {
       "benchmark", "R2R-CE-style benchmark: houses, nav-graphs, paths, instructions, gt");
   bench->add_option("--out", c.out_dir, "output directory")->capture_default_str();
   bench->add_option("--seed", c.seed, "base seed")->capture_default_str()->check(IntRange(0));
+  bench
+      ->add_option_function<std::string>(
+          "--language",
+          [&c](const std::string& v) {
+            c.instructions.language = *ParseInstructionLanguage(v);
+            c.house.landmarks = c.instructions.language == InstructionLanguage::kR2r
+                                    ? HouseConfig::Landmarks::kRich
+                                    : HouseConfig::Landmarks::kFurniture;
+          },
+          "instruction language: r2r (R2R-like sentence plans, houses with paintings, mirrors, "
+          "stairs, ...) | templated (the earlier fixed clauses and furniture-only houses, to "
+          "reproduce earlier results)")
+      ->default_str("templated")
+      ->check(CLI::IsMember({"r2r", "templated"}));
   bench->add_option("--houses-train", c.houses_train, "train houses")
       ->capture_default_str()
       ->check(IntRange(0, 100000));

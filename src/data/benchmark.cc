@@ -178,6 +178,13 @@ void BenchmarkConfig::Validate() const {
   }
   if (threads < 1) throw ConfigError("benchmark.threads", "must be >= 1");
   house.Validate();
+  // The templated benchmark's houses carry only furniture; r2r's language needs the rest.
+  if ((instructions.language == InstructionLanguage::kR2r) !=
+      (house.landmarks == HouseConfig::Landmarks::kRich)) {
+    throw ConfigError(
+        "benchmark.house.landmarks",
+        "r2r instructions go with rich landmarks, templated ones with furniture only");
+  }
   navmesh.Validate();
   graph.Validate();
   instructions.Validate();
@@ -187,6 +194,7 @@ void BenchmarkConfig::Validate() const {
 ordered_json BenchmarkConfigToJson(const BenchmarkConfig& c) {
   ordered_json j;
   j["seed"] = c.seed;
+  j["language"] = InstructionLanguageName(c.instructions.language);
   j["houses_train"] = c.houses_train;
   j["houses_val_unseen"] = c.houses_val_unseen;
   j["houses_test"] = c.houses_test;

@@ -47,6 +47,23 @@ nlohmann::ordered_json EpisodeMeta(const Trajectory& t, const GeneratedInstructi
   m["rooms_named"] = rooms(ins.rooms_named);
   m["objects_named"] = objects(ins.objects_named);
   m["oracle_success"] = t.oracle_success;
+  if (t.language == InstructionLanguage::kR2r) {
+    // What the grounding checker verifies (r2r instructions only).
+    m["turns_named"] = ordered_json::array();
+    for (const NamedTurn& n : ins.turns_named) {
+      m["turns_named"].push_back({{"vertex", n.vertex}, {"direction", n.direction}});
+    }
+    m["sides_named"] = ordered_json::array();
+    for (const NamedSide& n : ins.sides_named) {
+      m["sides_named"].push_back(
+          {{"instance_id", sem.objects[static_cast<size_t>(n.object)].instance_id},
+           {"side", n.side}});
+    }
+    m["stop_object"] =
+        ins.stop_object >= 0
+            ? ordered_json(sem.objects[static_cast<size_t>(ins.stop_object)].instance_id)
+            : ordered_json(nullptr);
+  }
   return m;
 }
 
@@ -66,7 +83,7 @@ SceneBundle BuildScene(const std::string& scenes_dir, const std::string& name, u
   b.mesh = GenerateHouse(cfg.house, rng);
   NavMesh::Build(b.mesh, cfg.navmesh).Save(b.files.navmesh);
   SavePly(b.mesh, b.files.ply);
-  b.semantics = ExtractSemantics(b.mesh);
+  b.semantics = ExtractSemantics(b.mesh, cfg.instructions.language == InstructionLanguage::kR2r);
   WriteSceneSemantics(b.files.semantic, b.semantics);
   b.sim = std::make_unique<Simulator>(b.mesh, NavMesh::Load(b.files.navmesh), cfg.sim);
   Rng graph_rng(DeriveSeed(seed, kGraphStream));
@@ -148,6 +165,7 @@ Trajectory MakeTrajectory(SceneBundle& scene, const GraphPath& path, const Bench
                           Rng& rng) {
   Trajectory t;
   t.scene = scene.name;
+  t.language = cfg.instructions.language;
   t.path = path;
   for (int v : path.viewpoints) t.reference.push_back(scene.graph.floor[static_cast<size_t>(v)]);
   t.description = DescribePath(scene.semantics, t.reference, path.start_yaw, cfg.instructions);

@@ -48,6 +48,7 @@ GtEntry OracleGroundTruth(Simulator& sim, const Vec3f& start, const Quatf& rotat
 
 struct Trajectory {
   std::string scene;
+  InstructionLanguage language = InstructionLanguage::kTemplated;
   GraphPath path;
   std::vector<Vec3f> reference;  // floor points of the path's viewpoints
   PathDescription description;

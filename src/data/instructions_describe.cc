@@ -25,6 +25,18 @@ float SegmentParam(const Vec3f& a, const Vec3f& b, float x, float z) {
   return std::clamp(((x - a.x()) * ux + (z - a.z()) * uz) / len2, 0.0f, 1.0f);
 }
 
+// +1 when c is left of the walking direction a -> b (yaw counter-clockwise), -1 right, 0 when
+// it lies within 0.3 m of the walking line ahead.
+int SideOf(const Vec3f& a, const Vec3f& b, const Vec3f& c) {
+  const Vec3f u = b - a, v = c - a;
+  const float len = std::hypot(u.x(), u.z());
+  if (len <= 0) return 0;
+  // Habitat: yaw 0 looks along -z and left is -x, where u.z * v.x - u.x * v.z is positive.
+  const float cross = (u.z() * v.x() - u.x() * v.z()) / len;
+  if (std::abs(cross) < 0.3f) return 0;
+  return cross > 0 ? 1 : -1;
+}
+
 void AddRoomEvents(const SceneSemantics& sem, const std::vector<Vec3f>& pts,
                    const InstructionConfig& cfg, PathDescription& out, std::vector<Placed>& ev) {
   int current = -1;
@@ -87,6 +99,7 @@ void AddObjectEvents(const SceneSemantics& sem, const std::vector<Vec3f>& pts,
     if (sem.RoomAt(pts[seg] + t * (pts[seg + 1] - pts[seg])) != o.room_id) continue;
     PathEvent e{PathEvent::Kind::kPassObject, static_cast<int>(seg)};
     e.object = static_cast<int>(i);
+    e.side = SideOf(pts[seg], pts[seg + 1], c);
     const double pos = seg + t;
     auto it = chosen.find(o.class_name);
     if (it == chosen.end() || pos < it->second.position) chosen[o.class_name] = {pos, e};
@@ -96,11 +109,24 @@ void AddObjectEvents(const SceneSemantics& sem, const std::vector<Vec3f>& pts,
 
 }  // namespace
 
+std::optional<InstructionLanguage> ParseInstructionLanguage(const std::string& text) {
+  if (text == "r2r") return InstructionLanguage::kR2r;
+  if (text == "templated") return InstructionLanguage::kTemplated;
+  return std::nullopt;
+}
+
+const char* InstructionLanguageName(InstructionLanguage l) {
+  return l == InstructionLanguage::kR2r ? "r2r" : "templated";
+}
+
 void InstructionConfig::Validate() const {
   if (!(landmark_radius_m > 0)) throw ConfigError("instructions.landmark_radius_m", "must be > 0");
   if (!(stop_radius_m > 0)) throw ConfigError("instructions.stop_radius_m", "must be > 0");
   if (!(sample_step_m > 0)) throw ConfigError("instructions.sample_step_m", "must be > 0");
   if (!(room_margin_m >= 0)) throw ConfigError("instructions.room_margin_m", "must be >= 0");
+  if (!(r2r_mean_words > 0 && r2r_sd_words >= 0) || r2r_max_words < min_words) {
+    throw ConfigError("instructions.r2r_words", "need mean > 0, sd >= 0, max >= min_words");
+  }
   if (min_words < 1 || max_words < min_words + 8) {
     throw ConfigError("instructions.max_words", "need 1 <= min_words and max_words >= min + 8");
   }
@@ -163,10 +189,12 @@ std::vector<LexiconEntry> InstructionLexicon(const std::vector<std::string>& roo
   std::vector<LexiconEntry> out;
   auto add = [&](const std::string& name, bool room) {
     const auto it = kSynonyms.find(name);
-    for (const std::string& p :
-         it == kSynonyms.end() ? std::vector<std::string>{name} : it->second) {
-      out.push_back({p, name, room});
+    std::vector<std::string> phrases =
+        it == kSynonyms.end() ? std::vector<std::string>{name} : it->second;
+    for (const std::string& p : R2rNames(name)) {
+      if (std::find(phrases.begin(), phrases.end(), p) == phrases.end()) phrases.push_back(p);
     }
+    for (const std::string& p : phrases) out.push_back({p, name, room});
   };
   for (const std::string& r : room_types) add(r, true);
   for (const std::string& c : object_classes) {

@@ -274,6 +274,9 @@ std::vector<GeneratedInstruction> GenerateInstructions(const SceneSemantics& sem
                                                        const PathDescription& path, int count,
                                                        Rng& rng, const InstructionConfig& cfg) {
   cfg.Validate();
+  if (cfg.language == InstructionLanguage::kR2r) {
+    return GenerateR2rInstructions(sem, path, count, rng, cfg);
+  }
   std::vector<GeneratedInstruction> out;
   std::set<std::string> seen;
   for (int attempt = 0; static_cast<int>(out.size()) < count && attempt < 30 * count; ++attempt) {

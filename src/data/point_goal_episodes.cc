@@ -37,9 +37,9 @@ PointGoalSet GeneratePointGoalEpisodes(const std::string& mesh_path, const std::
     Rng rng(DeriveSeed(cfg.seed, static_cast<uint64_t>(i)));
     const auto p = SamplePointEpisode(sim.navmesh(), rng, cfg.min_geodesic_m, cfg.max_geodesic_m);
     if (!p) {
-      ThrowInput(mesh_path, "navmesh", "no start/goal pair with a geodesic in [" +
-                 std::to_string(cfg.min_geodesic_m) + ", " + std::to_string(cfg.max_geodesic_m) +
-                 "] m on the largest island");
+      ThrowInput(mesh_path, "navmesh",
+                 "no start/goal pair with a geodesic in [" + std::to_string(cfg.min_geodesic_m) +
+                     ", " + std::to_string(cfg.max_geodesic_m) + "] m on the largest island");
     }
     Episode e;
     e.episode_id = i;
@@ -52,7 +52,8 @@ PointGoalSet GeneratePointGoalEpisodes(const std::string& mesh_path, const std::
     e.reference_path = p->shortest_path;
     e.geodesic_distance = p->geodesic_m;
     out.gt[i] = benchmark_internal::OracleGroundTruth(sim, e.start_position, e.start_rotation,
-                                  {e.start_position, e.goals[0].position}, FollowerConfig());
+                                                      {e.start_position, e.goals[0].position},
+                                                      FollowerConfig());
     out.episodes.episodes.push_back(std::move(e));
   }
   return out;

@@ -123,7 +123,7 @@ bool SceneSemantics::operator==(const SceneSemantics& o) const {
   for (size_t i = 0; i < objects.size(); ++i) {
     const SceneObject &a = objects[i], &b = o.objects[i];
     if (a.instance_id != b.instance_id || a.class_name != b.class_name || a.room_id != b.room_id ||
-        a.bounds.min != b.bounds.min || a.bounds.max != b.bounds.max) {
+        a.colour != b.colour || a.bounds.min != b.bounds.min || a.bounds.max != b.bounds.max) {
       return false;
     }
   }
@@ -134,7 +134,31 @@ bool IsStructuralClass(const std::string& c) {
   return c == "wall" || c == "floor" || c == "ceiling" || c == "pit" || c.empty();
 }
 
-SceneSemantics ExtractSemantics(const Mesh& mesh) {
+std::string ColourName(const Vec3f& c) {
+  struct Named {
+    const char* name;
+    Vec3f rgb;
+  };
+  // Palette of the house generator's materials (furniture.cc), named as people name them.
+  static const Named kNames[] = {
+      {"white", {0.92f, 0.92f, 0.9f}},        {"black", {0.08f, 0.08f, 0.09f}},
+      {"gray", {0.5f, 0.52f, 0.55f}},         {"dark gray", {0.3f, 0.3f, 0.33f}},
+      {"silver", {0.78f, 0.83f, 0.9f}},       {"wooden", {0.55f, 0.38f, 0.22f}},
+      {"light wooden", {0.75f, 0.6f, 0.42f}}, {"dark wooden", {0.3f, 0.2f, 0.12f}},
+      {"red", {0.75f, 0.2f, 0.15f}},          {"maroon", {0.55f, 0.3f, 0.25f}},
+      {"blue", {0.2f, 0.32f, 0.7f}},          {"light blue", {0.55f, 0.65f, 0.8f}},
+      {"green", {0.25f, 0.55f, 0.25f}},       {"dark green", {0.3f, 0.45f, 0.35f}},
+      {"yellow", {0.85f, 0.7f, 0.2f}},        {"beige", {0.85f, 0.72f, 0.6f}},
+      {"brick", {0.6f, 0.3f, 0.22f}},         {"teal", {0.35f, 0.6f, 0.75f}},
+  };
+  const Named* best = &kNames[0];
+  for (const Named& n : kNames) {
+    if ((n.rgb - c).squaredNorm() < (best->rgb - c).squaredNorm()) best = &n;
+  }
+  return best->name;
+}
+
+SceneSemantics ExtractSemantics(const Mesh& mesh, bool colours) {
   SceneSemantics s;
   s.class_names = mesh.class_names;
   s.rooms = mesh.rooms;
@@ -152,7 +176,27 @@ SceneSemantics ExtractSemantics(const Mesh& mesh) {
     }
     for (uint32_t v : mesh.triangles[t]) o.bounds.Extend(mesh.vertices[v]);
   }
-  for (auto& [id, o] : by_instance) s.objects.push_back(std::move(o));
+  std::map<int, std::map<uint32_t, double>> material_area;  // instance -> material -> m2
+  if (colours) {
+    for (size_t t = 0; t < mesh.NumTriangles(); ++t) {
+      const int id = mesh.triangle_labels[t].instance_id;
+      if (id < 0) continue;
+      const auto& tri = mesh.triangles[t];
+      const Vec3f& a = mesh.vertices[tri[0]];
+      material_area[id][mesh.triangle_material[t]] +=
+          0.5 * (mesh.vertices[tri[1]] - a).cross(mesh.vertices[tri[2]] - a).norm();
+    }
+  }
+  for (auto& [id, o] : by_instance) {
+    if (colours && !IsStructuralClass(o.class_name)) {
+      const auto& areas = material_area[id];
+      const auto largest =
+          std::max_element(areas.begin(), areas.end(),
+                           [](const auto& x, const auto& y) { return x.second < y.second; });
+      if (largest != areas.end()) o.colour = ColourName(mesh.materials[largest->first].albedo);
+    }
+    s.objects.push_back(std::move(o));
+  }
   return s;
 }
 
@@ -188,6 +232,7 @@ ordered_json SemanticsToJson(const SceneSemantics& s) {
                             {"room_id", o.room_id},
                             {"min", VecJson(o.bounds.min)},
                             {"max", VecJson(o.bounds.max)}});
+    if (!o.colour.empty()) j["objects"].back()["colour"] = o.colour;
   }
   return j;
 }
@@ -222,6 +267,7 @@ SceneSemantics SemanticsFromJson(const json& j, const std::string& file) {
     }
     o.bounds.min = p.Vec(objects[i], "min", where);
     o.bounds.max = p.Vec(objects[i], "max", where);
+    if (objects[i].contains("colour")) o.colour = p.String(objects[i], "colour", where);
     s.objects.push_back(o);
   }
   return s;

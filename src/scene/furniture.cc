@@ -52,6 +52,92 @@ Item Chair(const std::string& name, float seat, float back_h, bool pole) {
   return it;
 }
 
+// The landmark classes R2R's instructions lean on beyond furniture (paintings, mirrors,
+// fireplaces, stairs, ...): HouseConfig::Landmarks::kRich adds them.
+bool BuildDecor(const std::string& c, Rng& rng, Item* out) {
+  const Placement kWall = Placement::kAgainstWall, kFree = Placement::kFree,
+                  kMounted = Placement::kWallMounted;
+  auto flat_on_wall = [&](float w, float y0, float y1, float depth) {
+    *out = Item{c, kMounted, w, depth, {Block(w, depth, y0, y1)}, {}};
+    return true;
+  };
+  if (c == "painting") {
+    const float w = U(rng, 0.6f, 1.3f), y0 = U(rng, 1.1f, 1.4f);
+    return flat_on_wall(w, y0, y0 + U(rng, 0.5f, 0.9f), 0.04f);
+  }
+  if (c == "mirror") {
+    const float w = U(rng, 0.5f, 0.9f);
+    return flat_on_wall(w, 1.0f, U(rng, 1.7f, 2.0f), 0.03f);
+  }
+  if (c == "television") {
+    const float w = U(rng, 0.9f, 1.4f), y0 = U(rng, 1.0f, 1.2f);
+    return flat_on_wall(w, y0, y0 + w * 0.56f, 0.06f);
+  }
+  if (c == "towel rack") return flat_on_wall(0.6f, 0.9f, 1.4f, 0.08f);
+  if (c == "fireplace") {
+    const float w = U(rng, 1.2f, 1.7f);
+    *out = Item{c, kWall, w, 0.5f, {}, {}};
+    out->parts.push_back(Block(w, 0.45f, 0.0f, 1.05f));
+    out->parts.push_back(Block(w + 0.15f, 0.5f, 1.05f, 1.15f, 1));  // mantel
+    return true;
+  }
+  if (c == "staircase") {
+    // Steps rising along the wall to an upper floor that is not modelled; not walkable.
+    const float w = U(rng, 2.4f, 3.0f), d = U(rng, 0.9f, 1.1f), top = 2.4f;
+    constexpr int kSteps = 12;
+    *out = Item{c, kWall, w, d, {}, {}};
+    for (int i = 0; i < kSteps; ++i) {
+      const float x0 = -w / 2 + w * i / kSteps, x1 = -w / 2 + w * (i + 1) / kSteps;
+      out->parts.push_back(BoxPart(x0, 0, -d / 2, x1, top * (i + 1) / kSteps, d / 2, i % 2));
+    }
+    return true;
+  }
+  if (c == "vase") {
+    const float r = U(rng, 0.12f, 0.18f);
+    *out = Item{c, kWall, 2 * r, 2 * r, {CylPart(0, 0, r, 0, U(rng, 0.45f, 0.75f))}, {}};
+    return true;
+  }
+  if (c == "trash can") {
+    *out = Item{c, kWall, 0.32f, 0.32f, {CylPart(0, 0, 0.16f, 0, 0.5f)}, {}};
+    return true;
+  }
+  if (c == "umbrella stand") {
+    *out = Item{c, kWall, 0.26f, 0.26f, {CylPart(0, 0, 0.13f, 0, 0.6f)}, {}};
+    return true;
+  }
+  if (c == "clock") {  // a standing clock
+    *out = Item{c, kWall, 0.5f, 0.35f, {Block(0.5f, 0.35f, 0, U(rng, 1.8f, 2.05f))}, {}};
+    return true;
+  }
+  if (c == "statue") {
+    *out = Item{c, kFree, 0.45f, 0.45f, {}, {}};
+    out->parts.push_back(Block(0.45f, 0.45f, 0, 0.3f, 1));
+    out->parts.push_back(CylPart(0, 0, 0.15f, 0.3f, U(rng, 1.4f, 1.8f)));
+    return true;
+  }
+  if (c == "bench") {
+    const float w = U(rng, 1.0f, 1.5f);
+    *out = Item{c, kWall, w, 0.4f, {Block(w, 0.4f, 0.4f, 0.46f)}, {}};
+    AddLegs(out->parts, w, 0.4f, 0.4f, 0.05f);
+    return true;
+  }
+  if (c == "radiator") {
+    const float w = U(rng, 0.6f, 1.0f);
+    *out = Item{c, kWall, w, 0.1f, {Block(w, 0.1f, 0.1f, 0.7f)}, {}};
+    return true;
+  }
+  if (c == "aquarium") {
+    *out = Item{
+        c, kWall, 1.0f, 0.4f, {Block(1.0f, 0.4f, 0, 0.75f, 1), Block(1.0f, 0.4f, 0.75f, 1.3f)}, {}};
+    return true;
+  }
+  if (c == "chest") {
+    *out = Item{c, kWall, 0.9f, 0.5f, {Block(0.9f, 0.5f, 0, 0.5f)}, {}};
+    return true;
+  }
+  return false;
+}
+
 Item Build(const std::string& c, Rng& rng) {
   const Placement kWall = Placement::kAgainstWall, kFree = Placement::kFree,
                   kMounted = Placement::kWallMounted;
@@ -142,8 +228,10 @@ Item Build(const std::string& c, Rng& rng) {
     Item it{c, kFree, 0.4f, 0.4f, {}, {}};
     it.parts.push_back(CylPart(0, 0, 0.15f, 0, 0.03f, 1));
     it.parts.push_back(CylPart(0, 0, 0.015f, 0.03f, h, 1));
-    if (c == "floor lamp") it.parts.push_back(CylPart(0, 0, 0.2f, h - 0.25f, h));
-    else it.parts.push_back(CylPart(0, 0, 0.2f, h - 0.05f, h));
+    if (c == "floor lamp")
+      it.parts.push_back(CylPart(0, 0, 0.2f, h - 0.25f, h));
+    else
+      it.parts.push_back(CylPart(0, 0, 0.2f, h - 0.05f, h));
     return it;
   }
   if (c == "ottoman") return Item{c, kFree, 0.5f, 0.5f, {Block(0.5f, 0.5f, 0, 0.42f)}, {}};
@@ -157,6 +245,7 @@ Item Build(const std::string& c, Rng& rng) {
     const float w = U(rng, 1.4f, 2.4f), d = U(rng, 1.0f, 1.8f);
     return Item{c, kFree, w, d, {Block(w, d, 0, 0.01f)}, {}};
   }
+  if (Item decor; BuildDecor(c, rng, &decor)) return decor;
   return Item{c, kFree, 0.5f, 0.5f, {Block(0.5f, 0.5f, 0, 0.8f)}, {}};
 }
 
@@ -170,6 +259,15 @@ Vec3f BaseColour(const std::string& c, Rng& rng) {
       {"bathtub", {{0.95f, 0.95f, 0.95f}}},
       {"toilet", {{0.95f, 0.95f, 0.95f}}},
       {"sink", {{0.92f, 0.92f, 0.95f}}},
+      {"painting",
+       {{0.75f, 0.2f, 0.15f}, {0.2f, 0.3f, 0.7f}, {0.85f, 0.7f, 0.2f}, {0.25f, 0.55f, 0.3f}}},
+      {"mirror", {{0.8f, 0.85f, 0.9f}}},
+      {"television", {{0.08f, 0.08f, 0.09f}}},
+      {"fireplace", {{0.6f, 0.3f, 0.22f}, {0.85f, 0.83f, 0.8f}, {0.35f, 0.35f, 0.37f}}},
+      {"staircase", {{0.55f, 0.38f, 0.22f}, {0.85f, 0.85f, 0.82f}}},
+      {"vase", {{0.2f, 0.35f, 0.7f}, {0.9f, 0.9f, 0.88f}, {0.7f, 0.3f, 0.2f}}},
+      {"statue", {{0.85f, 0.85f, 0.82f}, {0.55f, 0.45f, 0.3f}}},
+      {"aquarium", {{0.35f, 0.6f, 0.75f}}},
   };
   auto it = kPalette.find(c);
   if (it != kPalette.end()) return it->second[rng.UniformInt(it->second.size())];
@@ -204,31 +302,64 @@ Item Make(const std::string& class_name, Rng& rng) {
 std::vector<std::string> RoomWishList(const std::string& room_type, Rng& rng) {
   static const std::map<std::string, std::vector<Wish>> kWishes = {
       {"bedroom",
-       {{"bed", 1, 1}, {"wardrobe", 0.8f, 1}, {"dresser", 0.5f, 1}, {"nightstand", 0.8f, 2},
-        {"desk", 0.2f, 1}, {"wall shelf", 0.4f, 1}, {"plant", 0.3f, 1}, {"floor lamp", 0.3f, 1},
+       {{"bed", 1, 1},
+        {"wardrobe", 0.8f, 1},
+        {"dresser", 0.5f, 1},
+        {"nightstand", 0.8f, 2},
+        {"desk", 0.2f, 1},
+        {"wall shelf", 0.4f, 1},
+        {"plant", 0.3f, 1},
+        {"floor lamp", 0.3f, 1},
         {"rug", 0.3f, 1}}},
       {"living room",
-       {{"sofa", 1, 1}, {"piano", 0.15f, 1}, {"tv stand", 0.8f, 1}, {"bookcase", 0.5f, 1},
-        {"coffee table", 0.9f, 1}, {"armchair", 0.6f, 2}, {"side table", 0.4f, 1},
-        {"ottoman", 0.4f, 1}, {"wall shelf", 0.4f, 1}, {"plant", 0.6f, 2},
-        {"floor lamp", 0.5f, 1}, {"rug", 0.5f, 1}}},
+       {{"sofa", 1, 1},
+        {"piano", 0.15f, 1},
+        {"tv stand", 0.8f, 1},
+        {"bookcase", 0.5f, 1},
+        {"coffee table", 0.9f, 1},
+        {"armchair", 0.6f, 2},
+        {"side table", 0.4f, 1},
+        {"ottoman", 0.4f, 1},
+        {"wall shelf", 0.4f, 1},
+        {"plant", 0.6f, 2},
+        {"floor lamp", 0.5f, 1},
+        {"rug", 0.5f, 1}}},
       {"kitchen",
-       {{"kitchen counter", 1, 2}, {"fridge", 0.9f, 1}, {"stove", 0.8f, 1},
-        {"kitchen island", 0.3f, 1}, {"wall cabinet", 0.9f, 2}, {"plant", 0.2f, 1}}},
+       {{"kitchen counter", 1, 2},
+        {"fridge", 0.9f, 1},
+        {"stove", 0.8f, 1},
+        {"kitchen island", 0.3f, 1},
+        {"wall cabinet", 0.9f, 2},
+        {"plant", 0.2f, 1}}},
       {"dining room",
-       {{"dining table", 1, 1}, {"cabinet", 0.5f, 1}, {"wall shelf", 0.3f, 1},
-        {"plant", 0.4f, 1}, {"floor lamp", 0.2f, 1}}},
+       {{"dining table", 1, 1},
+        {"cabinet", 0.5f, 1},
+        {"wall shelf", 0.3f, 1},
+        {"plant", 0.4f, 1},
+        {"floor lamp", 0.2f, 1}}},
       {"bathroom",
-       {{"bathtub", 0.8f, 1}, {"toilet", 1, 1}, {"sink", 1, 1}, {"washing machine", 0.2f, 1},
+       {{"bathtub", 0.8f, 1},
+        {"toilet", 1, 1},
+        {"sink", 1, 1},
+        {"washing machine", 0.2f, 1},
         {"wall cabinet", 0.5f, 1}}},
       {"office",
-       {{"desk", 1, 1}, {"bookcase", 0.8f, 2}, {"cabinet", 0.4f, 1}, {"wall shelf", 0.5f, 1},
-        {"plant", 0.4f, 1}, {"floor lamp", 0.3f, 1}}},
+       {{"desk", 1, 1},
+        {"bookcase", 0.8f, 2},
+        {"cabinet", 0.4f, 1},
+        {"wall shelf", 0.5f, 1},
+        {"plant", 0.4f, 1},
+        {"floor lamp", 0.3f, 1}}},
       {"hallway",
-       {{"shoe rack", 0.5f, 1}, {"coat rack", 0.5f, 1}, {"side table", 0.3f, 1},
-        {"wall shelf", 0.3f, 1}, {"plant", 0.4f, 1}}},
+       {{"shoe rack", 0.5f, 1},
+        {"coat rack", 0.5f, 1},
+        {"side table", 0.3f, 1},
+        {"wall shelf", 0.3f, 1},
+        {"plant", 0.4f, 1}}},
       {"laundry",
-       {{"washing machine", 1, 2}, {"kitchen counter", 0.5f, 1}, {"wall cabinet", 0.6f, 1},
+       {{"washing machine", 1, 2},
+        {"kitchen counter", 0.5f, 1},
+        {"wall cabinet", 0.6f, 1},
         {"cabinet", 0.4f, 1}}},
   };
   std::vector<std::string> out;
@@ -242,28 +373,122 @@ std::vector<std::string> RoomWishList(const std::string& room_type, Rng& rng) {
   return out;
 }
 
+std::vector<std::string> RoomDecorWishList(const std::string& room_type, Rng& rng) {
+  static const std::map<std::string, std::vector<Wish>> kWishes = {
+      {"bedroom",
+       {{"painting", 0.6f, 2},
+        {"mirror", 0.4f, 1},
+        {"chest", 0.3f, 1},
+        {"television", 0.2f, 1},
+        {"radiator", 0.3f, 1},
+        {"vase", 0.2f, 1}}},
+      {"living room",
+       {{"fireplace", 0.5f, 1},
+        {"painting", 0.8f, 2},
+        {"television", 0.5f, 1},
+        {"staircase", 0.25f, 1},
+        {"vase", 0.4f, 1},
+        {"statue", 0.2f, 1},
+        {"clock", 0.25f, 1},
+        {"aquarium", 0.15f, 1},
+        {"radiator", 0.3f, 1}}},
+      {"kitchen",
+       {{"trash can", 0.7f, 1}, {"painting", 0.3f, 1}, {"clock", 0.15f, 1}, {"radiator", 0.2f, 1}}},
+      {"dining room",
+       {{"painting", 0.8f, 2},
+        {"mirror", 0.3f, 1},
+        {"vase", 0.4f, 1},
+        {"clock", 0.3f, 1},
+        {"fireplace", 0.2f, 1},
+        {"statue", 0.15f, 1}}},
+      {"bathroom", {{"mirror", 0.9f, 1}, {"towel rack", 0.7f, 1}, {"trash can", 0.5f, 1}}},
+      {"office",
+       {{"painting", 0.5f, 1},
+        {"trash can", 0.5f, 1},
+        {"clock", 0.2f, 1},
+        {"radiator", 0.3f, 1},
+        {"television", 0.15f, 1}}},
+      {"hallway",
+       {{"painting", 0.7f, 2},
+        {"mirror", 0.4f, 1},
+        {"bench", 0.4f, 1},
+        {"staircase", 0.3f, 1},
+        {"umbrella stand", 0.3f, 1},
+        {"vase", 0.3f, 1},
+        {"clock", 0.2f, 1},
+        {"radiator", 0.3f, 1},
+        {"statue", 0.1f, 1}}},
+      {"laundry", {{"trash can", 0.4f, 1}, {"radiator", 0.3f, 1}, {"mirror", 0.2f, 1}}},
+  };
+  std::vector<std::string> out;
+  auto it = kWishes.find(room_type);
+  if (it == kWishes.end()) return out;
+  for (const Wish& w : it->second) {
+    for (int k = 0; k < w.max_count; ++k) {
+      if (rng.Bernoulli(w.probability)) out.emplace_back(w.name);
+    }
+  }
+  // Largest first, as the furniture, so that the big ones find a wall.
+  std::stable_sort(out.begin(), out.end(), [](const std::string& a, const std::string& b) {
+    return (a == "staircase" || a == "fireplace") > (b == "staircase" || b == "fireplace");
+  });
+  return out;
+}
+
 }  // namespace safevln::furniture
 
 namespace safevln {
 
 const std::vector<FurnitureClassInfo>& FurnitureCatalogue() {
   static const std::vector<FurnitureClassInfo> kCatalogue = {
-      {"bed", "low", 0.5f},           {"nightstand", "box", 0.55f},
-      {"wardrobe", "tall", 2.0f},     {"dresser", "box", 0.85f},
-      {"desk", "legs", 0.75f},        {"office chair", "legs", 1.0f},
-      {"dining chair", "legs", 0.9f}, {"bookcase", "tall", 1.9f},
-      {"sofa", "low", 0.85f},         {"armchair", "low", 0.85f},
-      {"coffee table", "low", 0.45f}, {"side table", "legs", 0.55f},
-      {"dining table", "legs", 0.76f}, {"tv stand", "box", 1.2f},
-      {"kitchen counter", "box", 0.9f}, {"kitchen island", "box", 0.9f},
-      {"wall cabinet", "overhang", 2.0f}, {"wall shelf", "overhang", 1.6f},
-      {"fridge", "tall", 1.8f},       {"stove", "box", 0.9f},
-      {"bathtub", "low", 0.55f},      {"toilet", "low", 0.78f},
-      {"sink", "thin", 0.88f},        {"washing machine", "box", 0.85f},
-      {"plant", "thin", 1.2f},        {"floor lamp", "thin", 1.6f},
-      {"coat rack", "thin", 1.75f},   {"ottoman", "low", 0.42f},
-      {"piano", "tall", 1.25f},       {"cabinet", "box", 1.0f},
-      {"shoe rack", "low", 0.5f},     {"rug", "flat", 0.01f},
+      {"bed", "low", 0.5f},
+      {"nightstand", "box", 0.55f},
+      {"wardrobe", "tall", 2.0f},
+      {"dresser", "box", 0.85f},
+      {"desk", "legs", 0.75f},
+      {"office chair", "legs", 1.0f},
+      {"dining chair", "legs", 0.9f},
+      {"bookcase", "tall", 1.9f},
+      {"sofa", "low", 0.85f},
+      {"armchair", "low", 0.85f},
+      {"coffee table", "low", 0.45f},
+      {"side table", "legs", 0.55f},
+      {"dining table", "legs", 0.76f},
+      {"tv stand", "box", 1.2f},
+      {"kitchen counter", "box", 0.9f},
+      {"kitchen island", "box", 0.9f},
+      {"wall cabinet", "overhang", 2.0f},
+      {"wall shelf", "overhang", 1.6f},
+      {"fridge", "tall", 1.8f},
+      {"stove", "box", 0.9f},
+      {"bathtub", "low", 0.55f},
+      {"toilet", "low", 0.78f},
+      {"sink", "thin", 0.88f},
+      {"washing machine", "box", 0.85f},
+      {"plant", "thin", 1.2f},
+      {"floor lamp", "thin", 1.6f},
+      {"coat rack", "thin", 1.75f},
+      {"ottoman", "low", 0.42f},
+      {"piano", "tall", 1.25f},
+      {"cabinet", "box", 1.0f},
+      {"shoe rack", "low", 0.5f},
+      {"rug", "flat", 0.01f},
+      // Landmarks::kRich only.
+      {"painting", "flat", 2.0f},
+      {"mirror", "flat", 1.9f},
+      {"television", "flat", 1.8f},
+      {"towel rack", "flat", 1.4f},
+      {"fireplace", "box", 1.15f},
+      {"staircase", "tall", 2.4f},
+      {"vase", "thin", 0.75f},
+      {"trash can", "low", 0.5f},
+      {"umbrella stand", "thin", 0.6f},
+      {"clock", "tall", 2.05f},
+      {"statue", "thin", 1.8f},
+      {"bench", "legs", 0.46f},
+      {"radiator", "low", 0.7f},
+      {"aquarium", "box", 1.3f},
+      {"chest", "box", 0.5f},
   };
   return kCatalogue;
 }

@@ -31,5 +31,8 @@ Item Make(const std::string& class_name, Rng& rng);
 
 // Items a room of `room_type` asks for, in placement order (largest first).
 std::vector<std::string> RoomWishList(const std::string& room_type, Rng& rng);
+// The extra landmarks (paintings, mirrors, fireplaces, stairs, ...) a room of `room_type` asks
+// for with HouseConfig::Landmarks::kRich, largest first.
+std::vector<std::string> RoomDecorWishList(const std::string& room_type, Rng& rng);
 
 }  // namespace safevln::furniture

@@ -159,7 +159,8 @@ void AddWalls(Mesh& m, const std::vector<WallLine>& lines, const std::vector<Ope
         cuts.push_back(d);
       }
     }
-    std::sort(cuts.begin(), cuts.end(), [](const Opening& x, const Opening& y) { return x.a < y.a; });
+    std::sort(cuts.begin(), cuts.end(),
+              [](const Opening& x, const Opening& y) { return x.a < y.a; });
     float cursor = w.a - t;
     for (const Opening& d : cuts) {
       emit(w.vertical, w.c, cursor, d.a, 0, h);
@@ -176,8 +177,8 @@ std::vector<std::string> AssignRoomTypes(const std::vector<Rect>& rooms, Rng& rn
   std::sort(by_area.begin(), by_area.end(),
             [&](int a, int b) { return rooms[a].Area() > rooms[b].Area(); });
   std::vector<std::string> types(rooms.size());
-  static const char* kLarge[] = {"living room", "kitchen", "bedroom", "dining room", "bedroom",
-                                 "office", "bedroom", "office"};
+  static const char* kLarge[] = {"living room", "kitchen", "bedroom", "dining room",
+                                 "bedroom",     "office",  "bedroom", "office"};
   static const char* kSmall[] = {"bathroom", "laundry", "bathroom", "hallway"};
   size_t large = 0, small = 0;
   for (int idx : by_area) {
@@ -196,16 +197,21 @@ std::vector<std::string> AssignRoomTypes(const std::vector<Rect>& rooms, Rng& rn
 
 // Footprint of an item at (cx, cz) with rotation r (quarter turns).
 Rect Footprint(const furniture::Item& it, float cx, float cz, int r) {
-  const float hw = (r % 2 ? it.depth_m : it.width_m) / 2, hd = (r % 2 ? it.width_m : it.depth_m) / 2;
+  const float hw = (r % 2 ? it.depth_m : it.width_m) / 2,
+              hd = (r % 2 ? it.width_m : it.depth_m) / 2;
   return {cx - hw, cz - hd, cx + hw, cz + hd};
 }
 
 Vec3f RotateLocal(const Vec3f& p, int r) {
   switch (r) {
-    case 1: return {p.z(), p.y(), -p.x()};
-    case 2: return {-p.x(), p.y(), -p.z()};
-    case 3: return {-p.z(), p.y(), p.x()};
-    default: return p;
+    case 1:
+      return {p.z(), p.y(), -p.x()};
+    case 2:
+      return {-p.x(), p.y(), -p.z()};
+    case 3:
+      return {-p.z(), p.y(), p.x()};
+    default:
+      return p;
   }
 }
 
@@ -292,7 +298,7 @@ Rect AddPit(Mesh& m, const Rect& room, const Rect& pit, uint32_t floor_mat, uint
 }
 
 Vec3f FloorColour(Rng& rng) {
-  static const Vec3f kFloors[] = {{0.62f, 0.45f, 0.3f}, {0.75f, 0.62f, 0.45f},
+  static const Vec3f kFloors[] = {{0.62f, 0.45f, 0.3f},  {0.75f, 0.62f, 0.45f},
                                   {0.55f, 0.55f, 0.55f}, {0.82f, 0.8f, 0.75f},
                                   {0.4f, 0.42f, 0.5f},   {0.6f, 0.5f, 0.45f}};
   Vec3f c = kFloors[rng.UniformInt(6)];
@@ -303,7 +309,8 @@ Vec3f FloorColour(Rng& rng) {
 }  // namespace
 
 void HouseConfig::Validate() const {
-  if (min_rooms < 1 || max_rooms < min_rooms) throw ConfigError("house.rooms", "need 1 <= min <= max");
+  if (min_rooms < 1 || max_rooms < min_rooms)
+    throw ConfigError("house.rooms", "need 1 <= min <= max");
   if (min_room_side_m < 1.5f) throw ConfigError("house.min_room_side_m", "must be >= 1.5");
   if (wall_height_m < 2.0f) throw ConfigError("house.wall_height_m", "must be >= 2.0");
   if (door_min_width_m < 0.5f || door_max_width_m < door_min_width_m) {
@@ -358,18 +365,20 @@ Mesh GenerateHouse(const HouseConfig& cfg, Rng& rng) {
       placer.floor.push_back(keep);
       placer.mounted.push_back(keep);
     }
-    const bool pit = i == largest && r.W() > 4.5f && r.D() > 4.0f && rng.Bernoulli(cfg.pit_probability);
+    const bool pit =
+        i == largest && r.W() > 4.5f && r.D() > 4.0f && rng.Bernoulli(cfg.pit_probability);
     if (pit) {
       const float pw = U(rng, 1.2f, 2.0f), pd = U(rng, 1.0f, 1.6f);
       const float px = U(rng, placer.inner.x0 + 0.8f, placer.inner.x1 - 0.8f - pw);
       const float pz = U(rng, placer.inner.z0 + 0.8f, placer.inner.z1 - 0.8f - pd);
       const Rect pr{px, pz, px + pw, pz + pd};
-      placer.floor.push_back(AddPit(m, r, pr, floor_mat, pit_mat, floor_label,
-                                    {instance++, pit_class, i}));
+      placer.floor.push_back(
+          AddPit(m, r, pr, floor_mat, pit_mat, floor_label, {instance++, pit_class, i}));
     } else {
       AddFloor(m, r, 0, floor_mat, floor_label);
     }
-    if (cfg.ceiling) AddCeiling(m, r, cfg.wall_height_m, ceiling_mat, {instance++, ceiling_class, i});
+    if (cfg.ceiling)
+      AddCeiling(m, r, cfg.wall_height_m, ceiling_mat, {instance++, ceiling_class, i});
     for (const std::string& name : furniture::RoomWishList(types[i], rng)) {
       if (!rng.Bernoulli(std::min(1.0f, cfg.furniture_density))) continue;
       const furniture::Item it = furniture::Make(name, rng);
@@ -385,12 +394,20 @@ Mesh GenerateHouse(const HouseConfig& cfg, Rng& rng) {
         for (int side : {-1, 1}) {
           for (float s : {-0.35f, 0.35f}) {
             const furniture::Item chair = furniture::Make("dining chair", rng);
-            const Vec3f off = RotateLocal(Vec3f(s * it.width_m, 0, side * (it.depth_m / 2 + 0.3f)), rot);
+            const Vec3f off =
+                RotateLocal(Vec3f(s * it.width_m, 0, side * (it.depth_m / 2 + 0.3f)), rot);
             EmitItem(m, chair, cx + off.x(), cz + off.z(), side > 0 ? (rot + 2) % 4 : rot, i,
                      instance++);
           }
         }
       }
+    }
+    if (cfg.landmarks != HouseConfig::Landmarks::kRich) continue;
+    for (const std::string& name : furniture::RoomDecorWishList(types[i], rng)) {
+      const furniture::Item it = furniture::Make(name, rng);
+      float cx = 0, cz = 0;
+      int rot = 0;
+      if (placer.Place(it, rng, cx, cz, rot)) EmitItem(m, it, cx, cz, rot, i, instance++);
     }
   }
   m.CheckConsistent();

@@ -21,6 +21,9 @@ struct SceneObject {
   std::string class_name;
   int room_id = -1;  // room whose floor the object stands on (-1: none)
   Aabb bounds;       // of all triangles of the instance
+  // Colour word of its dominant material ("red", "white", "wooden", ...; ColourName), "" when
+  // not annotated (files of the templated benchmark have none).
+  std::string colour;
 };
 
 struct SceneSemantics {
@@ -39,7 +42,11 @@ struct SceneSemantics {
 bool IsStructuralClass(const std::string& class_name);
 
 // Every labelled instance of `mesh` with its class, room and bounds; rooms copied from the mesh.
-SceneSemantics ExtractSemantics(const Mesh& mesh);
+// With `colours`, each object's colour word from the albedo of its largest-area material.
+SceneSemantics ExtractSemantics(const Mesh& mesh, bool colours = false);
+// The colour word an instruction uses for an albedo (linear RGB in [0, 1]): the nearest of a
+// fixed palette of named colours (white, black, gray, brown as "wooden", red, blue, ...).
+std::string ColourName(const Vec3f& albedo);
 
 // Horizontal (x, z) distance from point p to the footprint of `box` (0 inside).
 float HorizontalDistanceToBox(const Vec3f& p, const Aabb& box);
