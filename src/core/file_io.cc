@@ -16,7 +16,8 @@
 namespace safevln {
 namespace {
 bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 bool IsGzip(const std::string& b) {
   return b.size() >= 2 && static_cast<unsigned char>(b[0]) == 0x1f &&
@@ -114,7 +115,12 @@ void WriteJsonFile(const std::string& path, const nlohmann::json& j, int indent)
   WriteFileAtomic(path, j.dump(indent) + (indent >= 0 ? "\n" : ""));
 }
 
-bool FileExists(const std::string& path) { return std::filesystem::exists(path); }
+// The error_code overload: a name the file system refuses (too long, a component that is a
+// file) does not exist rather than throwing filesystem_error.
+bool FileExists(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::exists(path, ec);
+}
 
 void MakeDirs(const std::string& path) {
   std::error_code ec;

@@ -146,6 +146,7 @@ PathDescription DescribePath(const SceneSemantics& sem, const std::vector<Vec3f>
   cfg.Validate();
   SAFEVLN_CHECK(pts.size() >= 2);
   PathDescription out;
+  out.points = pts;
   std::vector<Placed> ev;
   PathEvent start{PathEvent::Kind::kStartTurn, 0};
   start.turn = ClassifyTurn(YawTowards(pts[0], pts[1]) - start_yaw);

@@ -169,7 +169,10 @@ struct Step {
   int room_from = -1, room_to = -1;
   int object = -1;  // kPass / kStop; kTurn: a landmark at the turn (-1: none)
   int side = 0;     // kPass
-  int second = -1;  // kPass: a landmark on the other side ("between")
+  // kPass: a landmark on the other side ("between"); kStop without a landmark: 1 the goal is
+  // near the room's centre, 2 near a corner.
+  int second = -1;
+  float distance_m = 0;  // kTurn: length of the leg after the turn
   bool optional = false;
   int detail = 1;
 };
@@ -334,9 +337,23 @@ class Realiser {
                 Object(s.object, s.detail - 1, r);
     }
     if (s.detail > 1 && s.turn != TurnKind::kAround) {
-      r.text += Pick(rng_, {" and keep going", " and walk straight", " and continue forward",
-                            " and go forward"});
+      r.text += s.distance_m >= 1.5f
+                    ? Pick(rng_, {" and walk about ", " and go roughly ", " and continue about ",
+                                  " and walk approximately "}) +
+                          Metres(s.distance_m)
+                    : Pick(rng_, {" and keep going", " and walk straight", " and continue forward",
+                                  " and go forward", " and take a few steps"});
     }
+  }
+
+  // "two meters", "three and a half meters": the distance rounded to half a metre.
+  static std::string Metres(float m) {
+    static const char* kNumbers[] = {"zero",  "one",   "two",  "three", "four",   "five",  "six",
+                                     "seven", "eight", "nine", "ten",   "eleven", "twelve"};
+    const int halves = std::clamp(static_cast<int>(std::lround(m * 2)), 2, 24);
+    std::string t = kNumbers[halves / 2];
+    if (halves % 2) t += " and a half";
+    return t + (halves == 2 ? " meter" : " meters");
   }
 
   void Stop(const Step& s, Realised& r) {
@@ -368,10 +385,12 @@ class Realiser {
       }
     }
     if (s.room_to >= 0) {
-      r.text = verb + " " +
-               Pick(rng_, {"in the", "inside the", "once you are in the",
-                           "as soon as you enter the", "just inside the"}) +
-               " " + Room(s.room_to, r);
+      const std::string part =
+          s.second == 1   ? Pick(rng_, {"in the middle of the ", "in the center of the "})
+          : s.second == 2 ? Pick(rng_, {"in the corner of the ", "in a corner of the "})
+                          : Pick(rng_, {"in the ", "inside the ", "once you are in the ",
+                                        "as soon as you enter the ", "just inside the "});
+      r.text = verb + " " + part + Room(s.room_to, r);
       return;
     }
     r.text = Pick(rng_, {"stop there", "wait there", "and stop", "stop"});
@@ -381,6 +400,17 @@ class Realiser {
   Rng& rng_;
   Phrases p_;
 };
+
+// 1 when p lies in the middle fifth (per axis) of the room, 2 within 1 m of two of its walls
+// (a corner), else 0.
+int RoomPart(const Aabb& room, const Vec3f& p) {
+  const float w = room.max.x() - room.min.x(), d = room.max.z() - room.min.z();
+  const float fx = (p.x() - room.min.x()) / w, fz = (p.z() - room.min.z()) / d;
+  if (std::abs(fx - 0.5f) < 0.1f && std::abs(fz - 0.5f) < 0.1f) return 1;
+  const bool near_x = p.x() - room.min.x() < 1.0f || room.max.x() - p.x() < 1.0f;
+  const bool near_z = p.z() - room.min.z() < 1.0f || room.max.z() - p.z() < 1.0f;
+  return near_x && near_z ? 2 : 0;
+}
 
 // The plan: steps in path order. Landmarks near a turn anchor it; two landmarks on opposite
 // sides at nearly the same place become "between".
@@ -413,11 +443,13 @@ std::vector<Step> Plan(const SceneSemantics& sem, const PathDescription& path, R
         if (j < ev.size() && !turn_between && j + 1 < ev.size() && Chance(rng, 0.5)) {
           s.kind = Step::Kind::kThrough;
         }
+        // Rooms on the way may go unnamed (R2R often names only some); the last one is kept.
+        s.optional = j < ev.size();
         out.push_back(s);
         break;
       }
       case PathEvent::Kind::kPassObject: {
-        if (used_objects.count(e.object)) break;
+        if (used_objects.count(e.object) || !Chance(rng, 0.7)) break;
         s.kind = Step::Kind::kPass;
         s.object = e.object;
         s.side = e.side;
@@ -435,6 +467,11 @@ std::vector<Step> Plan(const SceneSemantics& sem, const PathDescription& path, R
       case PathEvent::Kind::kTurn:
         s.kind = Step::Kind::kTurn;
         s.turn = e.turn;
+        if (e.vertex + 1 < static_cast<int>(path.points.size())) {
+          const Vec3f d = path.points[static_cast<size_t>(e.vertex) + 1] -
+                          path.points[static_cast<size_t>(e.vertex)];
+          s.distance_m = std::hypot(d.x(), d.z());
+        }
         s.optional = e.turn == TurnKind::kSlightLeft || e.turn == TurnKind::kSlightRight;
         // A landmark passed on the segment that ends at this turn anchors it.
         if (!out.empty() && out.back().kind == Step::Kind::kPass && out.back().second < 0 &&
@@ -448,6 +485,9 @@ std::vector<Step> Plan(const SceneSemantics& sem, const PathDescription& path, R
         s.kind = Step::Kind::kStop;
         s.object = e.object;
         s.room_to = e.room_id;
+        if (e.object < 0 && e.room_id >= 0 && !path.points.empty()) {
+          s.second = RoomPart(sem.rooms[static_cast<size_t>(e.room_id)].bounds, path.points.back());
+        }
         out.push_back(s);
         break;
       case PathEvent::Kind::kEnterRoom:
@@ -537,7 +577,7 @@ std::vector<Step> FitPlan(std::vector<Step> steps, int target, const SceneSemant
       for (size_t i = 0; i < steps.size(); ++i) {
         if (steps[i].detail > 0) can.push_back(i);
       }
-      const bool drop = can.empty() || Chance(rng, 0.35);
+      const bool drop = can.empty() || Chance(rng, 0.5);
       if (drop) {
         std::vector<size_t> optional;
         for (size_t i = 0; i < steps.size(); ++i) {

@@ -146,8 +146,13 @@ UpAxisChoice ResolveUpAxis(const std::string& path, const LoadOptions& options) 
 
 Mesh LoadMesh(const std::string& path, const LoadOptions& options) {
   namespace si = scene_internal;
-  if (std::filesystem::is_directory(path)) ThrowInput(path, "", "is a directory");
-  if (!std::filesystem::is_regular_file(path)) ThrowInput(path, "file", "no such file");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) ThrowInput(path, "", "is a directory");
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    const bool missing = !ec || ec == std::errc::no_such_file_or_directory;
+    ThrowInput(path, "file",
+               missing ? std::string("no such file") : "cannot be read: " + ec.message());
+  }
   const std::string ext = LowerExtension(path);
   Mesh mesh;
   if (ext == ".glb" || ext == ".gltf") {

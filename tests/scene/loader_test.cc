@@ -364,6 +364,24 @@ TEST(BadInput, GarbageObjIsRejected) {
   ExpectInputError(dir.Write("text.obj", "this is not an obj file\n"));
 }
 
+// A fuzzer finding: an mtllib name longer than the file system allows made the existence check
+// throw std::filesystem::filesystem_error. Such a library cannot exist: the mesh loads without
+// its colours, like any missing .mtl.
+TEST(BadInput, MtllibNameTooLongLoadsWithoutColours) {
+  TempDir dir;
+  const std::string obj = "mtllib " + std::string(300, 'a') + ".mtl\nusemtl red\n" +
+                          "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  const Mesh m = LoadMesh(dir.Write("long_mtllib.obj", obj));
+  EXPECT_EQ(m.NumTriangles(), 1u);
+  const std::string found =
+      std::string(SAFEVLN_SOURCE_DIR) + "/tests/scene/regress/obj_mtllib_name_too_long.obj";
+  ASSERT_TRUE(FileExists(found));
+  try {
+    LoadMesh(found);
+  } catch (const InputError&) {  // either outcome is fine; any other exception is not
+  }
+}
+
 TEST(BadInput, NanVertexIsRejected) {
   TempDir dir;
   std::string what =

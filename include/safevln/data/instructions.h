@@ -54,6 +54,7 @@ struct PathEvent {
 };
 
 struct PathDescription {
+  std::vector<Vec3f> points;        // the path's floor points (DescribePath's input)
   std::vector<int> rooms;           // rooms passed in order (consecutive duplicates removed)
   std::vector<int> nearby_objects;  // objects within landmark_radius_m of the path (any room)
   std::vector<PathEvent> events;    // in path order, ending with kStop
