@@ -117,9 +117,6 @@ class Phrases {
   std::string Door() {
     return Pick(rng_, {"doorway", "doorway", "door", "entrance", "opening", "entryway"});
   }
-  std::string Adverb() {
-    return Pick(rng_, {"just ", "right ", "directly ", "immediately ", "slowly ", "carefully "});
-  }
 
   std::string TurnWords(TurnKind k) {
     const bool left = k == TurnKind::kLeft || k == TurnKind::kSlightLeft;
@@ -374,7 +371,7 @@ class Realiser {
                    " " + o;
           return;
         case 2:
-          r.text = verb + " " + Pick(rng_, {"just ", "right ", ""}) +
+          r.text = verb + " " + Pick(rng_, {"just ", "directly ", ""}) +
                    Pick(rng_, {"next to", "in front of", "beside"}) + " " + o + " and " +
                    Pick(rng_, {"wait there", "wait", "you are done", "that is your goal"});
           return;

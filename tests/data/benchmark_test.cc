@@ -373,3 +373,126 @@ TEST(ClassifyTurn, ThresholdsAndSign) {
 
 }  // namespace
 }  // namespace safevln
+
+namespace safevln {
+namespace {
+
+// The tiny split with R2R-like language: every claim the text makes (rooms, landmarks, their
+// sides, turns, the stop landmark) is checked against the path's geometry, and every
+// left / right in the text is one of those claims.
+class R2rTinyBenchmark : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = new std::string(testing::ScratchDir("bench_r2r"));
+    BenchmarkConfig c = TinyConfig(*root_, 7);
+    c.paths_tiny = 8;
+    c.instructions.language = InstructionLanguage::kR2r;
+    c.house.landmarks = HouseConfig::Landmarks::kRich;
+    GenerateBenchmark(c);
+  }
+  static void TearDownTestSuite() { delete root_; }
+  static std::string* root_;
+};
+std::string* R2rTinyBenchmark::root_ = nullptr;
+
+int CountWord(const std::string& text, const std::string& word) {
+  int n = 0;
+  for (const std::string& t : Tokenize(text)) n += t == word;
+  return n;
+}
+
+TEST_F(R2rTinyBenchmark, EveryClaimMatchesThePathGeometry) {
+  const EpisodeFile f = ReadEpisodes(BenchmarkSplitFile(*root_, "tiny", ".json.gz"));
+  const nlohmann::json meta = ReadJsonFile(BenchmarkSplitFile(*root_, "tiny", "_meta.json.gz"));
+  ASSERT_FALSE(f.episodes.empty());
+  const InstructionConfig cfg;
+  int landmarks = 0, turns = 0, sides = 0;
+  for (const Episode& e : f.episodes) {
+    const std::string name = SceneName(e);
+    const SceneSemantics sem =
+        ReadSceneSemantics(*root_ + "/scenes/" + name + "/" + name + ".semantic.json");
+    std::map<int, const SceneObject*> by_instance;
+    for (const SceneObject& o : sem.objects) by_instance[o.instance_id] = &o;
+    const nlohmann::json& m = meta.at(std::to_string(e.episode_id));
+    const std::string& text = e.instruction.instruction_text;
+    const auto& p = e.reference_path;
+    auto near_path = [&](const SceneObject& o) {
+      float best = INFINITY;
+      for (size_t s = 0; s + 1 < p.size(); ++s) {
+        best = std::min(best, HorizontalSegmentBoxDistance(p[s], p[s + 1], o.bounds));
+      }
+      return best;
+    };
+    for (const auto& o : m.at("objects_named")) {
+      const SceneObject& obj = *by_instance.at(o.at("instance_id").get<int>());
+      EXPECT_LE(near_path(obj), cfg.landmark_radius_m + 1e-3f) << obj.class_name << ": " << text;
+      ++landmarks;
+    }
+    if (!m.at("stop_object").is_null()) {
+      const SceneObject& obj = *by_instance.at(m.at("stop_object").get<int>());
+      EXPECT_LE(HorizontalDistanceToBox(p.back(), obj.bounds), cfg.stop_radius_m + 1e-3f) << text;
+    }
+    int left = 0, right = 0;
+    for (const auto& t : m.at("turns_named")) {
+      const int v = t.at("vertex").get<int>();
+      ASSERT_LT(v + 1, static_cast<int>(p.size()));
+      const double before = v == 0 ? YawFromQuat(e.start_rotation) : YawTowards(p[v - 1], p[v]);
+      const TurnKind k = ClassifyTurn(YawTowards(p[v], p[v + 1]) - before);
+      const std::string d = t.at("direction").get<std::string>();
+      const bool ok = d == "around" ? k == TurnKind::kAround
+                      : d == "left" ? (k == TurnKind::kLeft || k == TurnKind::kSlightLeft)
+                                    : (k == TurnKind::kRight || k == TurnKind::kSlightRight);
+      EXPECT_TRUE(ok) << "turn " << d << " at vertex " << v << ": " << text;
+      left += d == "left", right += d == "right";
+      ++turns;
+    }
+    for (const auto& s : m.at("sides_named")) {
+      const SceneObject& obj = *by_instance.at(s.at("instance_id").get<int>());
+      const Vec3f c = (obj.bounds.min + obj.bounds.max) / 2;
+      // The side at the path segment closest to the object.
+      size_t seg = 0;
+      float best = INFINITY;
+      for (size_t k = 0; k + 1 < p.size(); ++k) {
+        const float d = HorizontalSegmentBoxDistance(p[k], p[k + 1], obj.bounds);
+        if (d < best) best = d, seg = k;
+      }
+      const Vec3f u = p[seg + 1] - p[seg], w = c - p[seg];
+      const bool is_left = u.z() * w.x() - u.x() * w.z() > 0;  // left of the heading
+      EXPECT_EQ(s.at("side").get<std::string>(), is_left ? "left" : "right") << text;
+      left += s.at("side") == "left", right += s.at("side") == "right";
+      ++sides;
+    }
+    EXPECT_EQ(CountWord(text, "left"), left) << text;
+    EXPECT_EQ(CountWord(text, "right"), right) << text;
+    EXPECT_GE(CountWords(text), cfg.min_words) << text;
+  }
+  EXPECT_GT(landmarks, 0);
+  EXPECT_GT(turns, 0);
+}
+
+TEST_F(R2rTinyBenchmark, ObjectsCarryColoursAndTheHousesRichLandmarks) {
+  const EpisodeFile f = ReadEpisodes(BenchmarkSplitFile(*root_, "tiny", ".json.gz"));
+  const std::string name = SceneName(f.episodes.front());
+  const SceneSemantics sem =
+      ReadSceneSemantics(*root_ + "/scenes/" + name + "/" + name + ".semantic.json");
+  std::set<std::string> classes;
+  for (const SceneObject& o : sem.objects) {
+    if (IsStructuralClass(o.class_name)) continue;
+    EXPECT_FALSE(o.colour.empty()) << o.class_name;
+    classes.insert(o.class_name);
+  }
+  const std::set<std::string> rich = {"painting", "mirror",    "fireplace", "staircase", "vase",
+                                      "clock",    "trash can", "radiator",  "television"};
+  EXPECT_TRUE(std::any_of(rich.begin(), rich.end(),
+                          [&](const std::string& c) { return classes.count(c) > 0; }));
+}
+
+TEST(ColourName, NearestNamedColour) {
+  EXPECT_EQ(ColourName(Vec3f(0.95f, 0.95f, 0.95f)), "white");
+  EXPECT_EQ(ColourName(Vec3f(0.05f, 0.05f, 0.05f)), "black");
+  EXPECT_EQ(ColourName(Vec3f(0.8f, 0.15f, 0.1f)), "red");
+  EXPECT_EQ(ColourName(Vec3f(0.55f, 0.38f, 0.22f)), "wooden");
+}
+
+}  // namespace
+}  // namespace safevln
