@@ -27,12 +27,24 @@ void WritePng(const std::string& path, const ImageU8& img) {
   WriteFileAtomic(path, bytes);
 }
 
+// No format stb reads packs more pixels into one byte than this (deflate stays below 1032:1,
+// GIF's LZW below about 2730:1); a header that claims more lies, and decoding it would fill
+// gigabytes from a few bytes (a fuzzer found a 20-byte TGA header asking for 64 M pixels).
+constexpr double kMaxPixelsPerByte = 4096;
+
 ImageU8 ReadImage8(const std::string& path, int channels) {
   const std::string bytes = ReadFileBytes(path);
   int w = 0, h = 0, c = 0;
-  unsigned char* pixels = stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()),
-                                                static_cast<int>(bytes.size()), &w, &h, &c,
-                                                channels);
+  if (stbi_info_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()),
+                            static_cast<int>(bytes.size()), &w, &h, &c) &&
+      static_cast<double>(w) * h > kMaxPixelsPerByte * static_cast<double>(bytes.size())) {
+    ThrowInput(path, "image",
+               std::to_string(w) + " x " + std::to_string(h) + " pixels cannot be stored in " +
+                   std::to_string(bytes.size()) + " bytes (a damaged or truncated header)");
+  }
+  unsigned char* pixels =
+      stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()),
+                            static_cast<int>(bytes.size()), &w, &h, &c, channels);
   if (!pixels) ThrowInput(path, "image", std::string("cannot decode: ") + stbi_failure_reason());
   ImageU8 img(w, h, channels ? channels : c);
   std::copy(pixels, pixels + img.data.size(), img.data.begin());
@@ -43,12 +55,18 @@ ImageU8 ReadImage8(const std::string& path, int channels) {
 void TurboColor(float t, uint8_t rgb[3]) {
   // Polynomial approximation of Google's turbo colour map.
   t = std::clamp(t, 0.0f, 1.0f);
-  const float r = 0.13572138f + t * (4.61539260f + t * (-42.66032258f + t * (132.13108234f +
-                  t * (-152.94239396f + t * 59.28637943f))));
-  const float g = 0.09140261f + t * (2.19418839f + t * (4.84296658f + t * (-14.18503333f +
-                  t * (4.27729857f + t * 2.82956604f))));
-  const float b = 0.10667330f + t * (12.64194608f + t * (-60.58204836f + t * (110.36276771f +
-                  t * (-89.90310912f + t * 27.34824973f))));
+  const float r =
+      0.13572138f +
+      t * (4.61539260f +
+           t * (-42.66032258f + t * (132.13108234f + t * (-152.94239396f + t * 59.28637943f))));
+  const float g =
+      0.09140261f +
+      t * (2.19418839f +
+           t * (4.84296658f + t * (-14.18503333f + t * (4.27729857f + t * 2.82956604f))));
+  const float b =
+      0.10667330f +
+      t * (12.64194608f +
+           t * (-60.58204836f + t * (110.36276771f + t * (-89.90310912f + t * 27.34824973f))));
   rgb[0] = static_cast<uint8_t>(std::clamp(r, 0.0f, 1.0f) * 255.0f + 0.5f);
   rgb[1] = static_cast<uint8_t>(std::clamp(g, 0.0f, 1.0f) * 255.0f + 0.5f);
   rgb[2] = static_cast<uint8_t>(std::clamp(b, 0.0f, 1.0f) * 255.0f + 0.5f);

@@ -143,5 +143,30 @@ TEST(Image, PngRoundTrip) {
   EXPECT_EQ(back.data, img.data);
 }
 
+// A TGA header (stb reads TGA without a magic) claiming 4000 x 4000 pixels in 18 bytes: refused
+// from the header, before stb would decode 16 M pixels out of nothing.
+TEST(Image, HeaderClaimingMorePixelsThanTheFileCanHoldIsRefused) {
+  const std::string path = ::testing::TempDir() + "/huge_header.tga";
+  // id length 0, no colour map, type 3 (uncompressed grey), colour map spec, origin 0 0,
+  // width 4000, height 4000 (little endian), 8 bits per pixel, descriptor 0.
+  const unsigned char header[18] = {0, 0, 3, 0,    0,    0,    0,    0, 0,
+                                    0, 0, 0, 0xa0, 0x0f, 0xa0, 0x0f, 8, 0};
+  WriteFileAtomic(path, std::string(reinterpret_cast<const char*>(header), sizeof(header)));
+  try {
+    ReadImage8(path);
+    FAIL() << "decoded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("4000 x 4000 pixels cannot be stored in 18 bytes"),
+              std::string::npos)
+        << e.what();
+  }
+  // A real PNG of a uniform 512 x 512 image (a few hundred bytes) still loads.
+  ImageU8 flat(512, 512, 1);
+  std::fill(flat.data.begin(), flat.data.end(), 200);
+  const std::string png = ::testing::TempDir() + "/flat.png";
+  WritePng(png, flat);
+  EXPECT_EQ(ReadImage8(png).data, flat.data);
+}
+
 }  // namespace
 }  // namespace safevln

@@ -51,6 +51,20 @@ double FloorArea(const Mesh& m) {
   return a;
 }
 
+// A fuzzer finding: 20 bytes that stb reads as a TGA header of 13364 x 13366 pixels took 30 s
+// of decoding zeros; the header is refused at once.
+TEST(FloorPlan, ImpossibleImageHeaderIsRefusedAtOnce) {
+  const std::string path =
+      std::string(SAFEVLN_SOURCE_DIR) + "/tests/scene/regress/floorplan_tga_header_13364x13366.img";
+  try {
+    LoadOccupancyImage(path);
+    FAIL() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot be stored in 20 bytes"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(FloorPlan, RosTrinaryThresholds) {
   // p = (255 - v) / 255: occupied when p > 0.65 (v <= 89), free when p < 0.196 (v >= 206).
   ImageU8 img(6, 1, 1);
