@@ -5,6 +5,7 @@
 
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/printable.h"
 
 namespace safevln::nn_internal {
 
@@ -51,6 +52,19 @@ void LoadWeights(const std::string& path, const std::string& weights, torch::nn:
     net.load(archive);
   } catch (const c10::Error& e) {
     ThrowInput(path, "weights", std::string("cannot load: ") + e.what_without_backtrace());
+  }
+}
+
+torch::jit::Module LoadScriptModule(const std::string& path, const std::string& bytes) {
+  try {
+    std::istringstream in(bytes);
+    return torch::jit::load(in);
+  } catch (const c10::Error& e) {
+    ThrowInput(path, "torchscript", std::string("cannot load: ") + e.what_without_backtrace());
+  } catch (const std::exception& e) {  // e.g. torch::jit::ErrorReport
+    std::string what = e.what();
+    what = what.substr(0, what.find('\n', what.find_first_not_of('\n')));
+    ThrowInput(path, "torchscript", "cannot load: " + PrintableExcerpt(what, 160));
   }
 }
 

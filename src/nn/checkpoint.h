@@ -3,6 +3,7 @@
 // then the LibTorch archive of the module's parameters and buffers.
 #pragma once
 
+#include <torch/script.h>
 #include <torch/torch.h>
 
 #include <cstdint>
@@ -29,5 +30,10 @@ CheckpointContents ParseCheckpoint(const std::string& path, const std::string& b
 
 // Loads `weights` into `net`; throws InputError(path, "weights", ...) on mismatch.
 void LoadWeights(const std::string& path, const std::string& weights, torch::nn::Module& net);
+
+// A TorchScript module from a file's bytes. Every failure of LibTorch's loader (c10::Error, and
+// torch::jit::ErrorReport for an archive whose code names unknown types) becomes one InputError
+// naming `path`.
+torch::jit::Module LoadScriptModule(const std::string& path, const std::string& bytes);
 
 }  // namespace safevln::nn_internal

@@ -80,7 +80,7 @@ PlannerModel PlannerModel::Create(const PlannerModelConfig& config, uint64_t see
 }
 
 PlannerModel PlannerModel::Load(const std::string& path) {
-  return PlannerModel(Torch().LoadPlannerModel(path));
+  return PlannerModel(LoadModelFile(path, [&] { return Torch().LoadPlannerModel(path); }));
 }
 
 void PlannerModel::Save(const std::string& path, const nlohmann::json& meta) const {

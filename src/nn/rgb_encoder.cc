@@ -139,8 +139,7 @@ namespace {
 std::unique_ptr<TorchRgbEncoder> LoadScript(const std::string& path, const std::string& bytes) {
   auto impl = std::make_unique<TorchRgbEncoder>();
   try {
-    std::istringstream in(bytes);
-    impl->script = torch::jit::load(in);
+    impl->script = nn_internal::LoadScriptModule(path, bytes);
     impl->script->eval();
     if (impl->script->hasattr("input_resolution")) {
       impl->config.input_resolution =

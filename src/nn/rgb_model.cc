@@ -67,7 +67,7 @@ RgbEncoder RgbEncoder::Create(const RgbEncoderConfig& config, uint64_t seed) {
 }
 
 RgbEncoder RgbEncoder::Load(const std::string& path) {
-  return RgbEncoder(Torch().LoadRgbEncoder(path));
+  return RgbEncoder(LoadModelFile(path, [&] { return Torch().LoadRgbEncoder(path); }));
 }
 
 void RgbEncoder::Save(const std::string& path, const nlohmann::json& meta) const {

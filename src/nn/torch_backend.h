@@ -14,7 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "safevln/core/error.h"
 #include "safevln/core/image.h"
+#include "safevln/core/printable.h"
 #include "safevln/nn/planner_model.h"
 #include "safevln/nn/planner_train.h"
 #include "safevln/nn/rgb_encoder.h"
@@ -118,5 +120,24 @@ const TorchBackend& Torch();
 // The name of the function libsafevln_nn_torch.so exports (extern "C", returns the backend).
 constexpr const char* kTorchBackendEntry = "safevln_torch_backend_v1";
 constexpr const char* kTorchBackendLibrary = "libsafevln_nn_torch.so";
+
+// Runs a backend's model loader for `path`: LibTorch's own failures on a damaged file (c10::Error,
+// torch::jit::ErrorReport from TorchScript code compiled lazily after loading, ...) become one
+// InputError naming the file; safevln's InputError and ConfigError pass unchanged.
+template <typename Load>
+auto LoadModelFile(const std::string& path, Load&& load) -> decltype(load()) {
+  try {
+    return load();
+  } catch (const InputError&) {
+    throw;
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const std::exception& e) {
+    std::string what = e.what();
+    const size_t start = what.find_first_not_of('\n');
+    what = start == std::string::npos ? "" : what.substr(start, what.find('\n', start) - start);
+    ThrowInput(path, "model", "cannot load: " + PrintableExcerpt(what, 160));
+  }
+}
 
 }  // namespace safevln

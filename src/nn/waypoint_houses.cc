@@ -40,8 +40,8 @@ std::vector<WaypointHouse> LoadBenchmarkHouses(const std::string& root, const st
                                                int max_houses) {
   const std::string episodes = root + "/" + split + "/" + split + ".json.gz";
   if (!FileExists(episodes)) {
-    ThrowInput(episodes, "split", "episode file not found; run `safevln gen benchmark --out " +
-                                      root + "` first");
+    ThrowInput(episodes, "split",
+               "episode file not found; run `safevln gen benchmark --out " + root + "` first");
   }
   std::set<std::string> names;
   for (const Episode& e : ReadEpisodes(episodes).episodes) names.insert(SceneName(e));

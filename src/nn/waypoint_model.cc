@@ -100,7 +100,8 @@ WaypointPredictor WaypointPredictor::Create(const WaypointModelConfig& config, u
 }
 
 WaypointPredictor WaypointPredictor::Load(const std::string& path) {
-  return WaypointPredictor(Torch().LoadWaypointPredictor(path));
+  return WaypointPredictor(
+      LoadModelFile(path, [&] { return Torch().LoadWaypointPredictor(path); }));
 }
 
 void WaypointPredictor::Save(const std::string& path, const nlohmann::json& meta) const {

@@ -149,12 +149,7 @@ std::unique_ptr<WaypointPredictor::Impl> TorchBackendImpl::LoadWaypointPredictor
   const std::string bytes = ReadFileBytes(path);
   auto impl = std::make_unique<TorchWaypointPredictor>();
   if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] == 'K') {
-    try {
-      std::istringstream in(bytes);
-      impl->script = torch::jit::load(in);
-    } catch (const c10::Error& e) {
-      ThrowInput(path, "torchscript", std::string("cannot load: ") + e.what_without_backtrace());
-    }
+    impl->script = nn_internal::LoadScriptModule(path, bytes);
     impl->script->eval();
     if (impl->script->hasattr("input_resolution")) {
       impl->config.input_resolution =

@@ -11,6 +11,7 @@
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/rng.h"
+#include "safevln/nn/rgb_encoder.h"
 
 namespace safevln {
 namespace {
@@ -173,6 +174,23 @@ TEST(WaypointPredictor, LoadsATorchScriptModule) {
   auto q = WaypointPredictor::Load(path);
   q.set_logit_scale(0.5f);
   EXPECT_NEAR(q.PredictLogits(views).at(13, 5), 0.5f * (2.0f * 0.05f + 13), 1e-5);
+}
+
+// A fuzzer finding: a TorchScript archive whose code names an unknown type made LibTorch throw
+// torch::jit::ErrorReport, which is not a c10::Error and escaped as an internal failure.
+TEST(WaypointPredictor, TorchScriptWithUnknownTypeIsInputError) {
+  const std::string path =
+      std::string(SAFEVLN_SOURCE_DIR) + "/tests/nn/regress/torchscript_unknown_type.ckpt";
+  ASSERT_TRUE(FileExists(path));
+  for (int model = 0; model < 2; ++model) {
+    try {
+      if (model == 0) WaypointPredictor::Load(path);
+      if (model == 1) RgbEncoder::Load(path);
+      FAIL() << "loaded";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("torchscript"), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace
