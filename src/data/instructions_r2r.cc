@@ -49,7 +49,7 @@ const std::map<std::string, std::vector<std::string>>& NameTable() {
       {"plant", {"plant", "potted plant", "houseplant", "fern"}},
       {"floor lamp", {"lamp", "floor lamp", "standing lamp"}},
       {"coat rack", {"coat rack", "coat stand", "coat hanger"}},
-      {"ottoman", {"ottoman", "footstool", "stool", "pouf"}},
+      {"ottoman", {"ottoman", "footstool", "pouf"}},
       {"piano", {"piano", "upright piano"}},
       {"cabinet", {"cabinet", "cupboard", "sideboard"}},
       {"shoe rack", {"shoe rack", "shoe shelf"}},
@@ -69,14 +69,45 @@ const std::map<std::string, std::vector<std::string>>& NameTable() {
       {"radiator", {"radiator", "heater"}},
       {"aquarium", {"aquarium", "fish tank"}},
       {"chest", {"chest", "trunk", "storage chest"}},
-      {"living room", {"living room", "lounge", "family room", "den", "sitting room"}},
-      {"office", {"office", "study", "home office"}},
-      {"hallway", {"hallway", "hall", "corridor", "passage"}},
-      {"bathroom", {"bathroom", "washroom", "restroom"}},
+      {"window", {"window", "large window"}},
+      {"curtains", {"curtains", "drapes"}},
+      {"microwave", {"microwave", "microwave oven"}},
+      {"globe", {"globe"}},
+      {"basket", {"basket", "wicker basket"}},
+      {"laundry basket", {"laundry basket", "clothes basket"}},
+      {"stool", {"stool", "bar stool"}},
+      {"rocking chair", {"rocking chair", "rocker"}},
+      {"bean bag", {"bean bag", "beanbag chair"}},
+      {"guitar", {"guitar"}},
+      {"speaker", {"speaker", "loudspeaker"}},
+      {"treadmill", {"treadmill"}},
+      {"exercise bike", {"exercise bike", "stationary bike"}},
+      {"ironing board", {"ironing board"}},
+      {"dishwasher", {"dishwasher"}},
+      {"water cooler", {"water cooler", "water dispenser"}},
+      {"fan", {"fan", "standing fan"}},
+      {"fire extinguisher", {"fire extinguisher"}},
+      {"suitcase", {"suitcase", "luggage"}},
+      {"boxes", {"boxes", "cardboard boxes", "stack of boxes"}},
+      {"crib", {"crib", "baby crib", "cot"}},
+      {"dog bed", {"dog bed", "pet bed"}},
+      {"hamper", {"hamper", "clothes hamper"}},
+      {"wine rack", {"wine rack"}},
+      {"pillar", {"pillar", "column"}},
+      {"shower", {"shower", "shower stall"}},
+      {"bar", {"bar", "bar counter", "wet bar"}},
+      {"pool table", {"pool table", "billiard table", "billiards table"}},
+      {"ping pong table", {"ping pong table", "table tennis table"}},
+      {"tree", {"tree", "indoor tree", "ficus"}},
+      {"living room",
+       {"living room", "lounge", "family room", "den", "sitting room", "front room"}},
+      {"office", {"office", "study", "home office", "workroom"}},
+      {"hallway", {"hallway", "hall", "corridor", "passage", "passageway", "foyer"}},
+      {"bathroom", {"bathroom", "washroom", "restroom", "powder room"}},
       {"laundry", {"laundry room", "utility room", "laundry"}},
-      {"bedroom", {"bedroom", "guest room", "bed room"}},
-      {"kitchen", {"kitchen", "kitchen area"}},
-      {"dining room", {"dining room", "dining area"}},
+      {"bedroom", {"bedroom", "guest room", "bed room", "master bedroom"}},
+      {"kitchen", {"kitchen", "kitchen area", "kitchenette"}},
+      {"dining room", {"dining room", "dining area", "eating area"}},
   };
   return kNames;
 }
@@ -85,7 +116,24 @@ class Phrases {
  public:
   Phrases(const SceneSemantics& sem, Rng& rng) : sem_(sem), rng_(rng) {}
 
-  std::string RoomName(int id) { return NameOf(sem_.rooms[static_cast<size_t>(id)].type); }
+  // "bathroom", sometimes with its size: "the small bathroom" (< 8 m2), "the large living
+  // room" (> 25 m2), "the long hallway" (a hallway three times as long as wide).
+  std::string RoomName(int id) {
+    const Room& room = sem_.rooms[static_cast<size_t>(id)];
+    const float w = room.bounds.max.x() - room.bounds.min.x();
+    const float d = room.bounds.max.z() - room.bounds.min.z();
+    std::string adjective;
+    if (Chance(rng_, 0.25)) {
+      if (room.type == "hallway" && std::max(w, d) > 3 * std::min(w, d)) {
+        adjective = Pick(rng_, {"long ", "narrow "});
+      } else if (w * d < 8.0f) {
+        adjective = Pick(rng_, {"small ", "little ", "tiny "});
+      } else if (w * d > 25.0f) {
+        adjective = Pick(rng_, {"large ", "big ", "spacious "});
+      }
+    }
+    return adjective + NameOf(room.type);
+  }
   std::string NameOf(const std::string& canonical) {
     const std::vector<std::string>& names = R2rNames(canonical);
     return names.empty() ? canonical : names[rng_.UniformInt(names.size())];
@@ -105,17 +153,21 @@ class Phrases {
     return "the " + adjective + NameOf(o.class_name);
   }
   std::string Walk() {
-    return Pick(rng_, {"walk", "walk", "walk", "go", "go", "head", "move", "proceed", "continue"});
+    return Pick(rng_, {"walk", "walk", "walk", "go", "go", "head", "move", "proceed", "continue",
+                       "make your way", "travel", "keep walking", "carry on"});
   }
   std::string Forward() {
-    return Pick(rng_, {"straight", "forward", "straight ahead", "ahead", "straight forward"});
+    return Pick(rng_, {"straight", "forward", "straight ahead", "ahead", "straight forward",
+                       "straight on", "forward a bit", "onward"});
   }
   std::string Side(int side) {
     const std::string s = side > 0 ? "left" : "right";
-    return Pick(rng_, {"on your ", "on your ", "on the ", "to your "}) + s;
+    return Pick(rng_, {"on your ", "on your ", "on the ", "to your ", "at your "}) + s +
+           Pick(rng_, {"", "", "", " side", " hand side"});
   }
   std::string Door() {
-    return Pick(rng_, {"doorway", "doorway", "door", "entrance", "opening", "entryway"});
+    return Pick(rng_, {"doorway", "doorway", "door", "entrance", "opening", "entryway", "doorframe",
+                       "open door"});
   }
 
   std::string TurnWords(TurnKind k) {
@@ -170,6 +222,7 @@ struct Step {
   // near the room's centre, 2 near a corner.
   int second = -1;
   float distance_m = 0;  // kTurn: length of the leg after the turn
+  int also = -1;         // kPass: the next landmark passed, named in the same phrase
   bool optional = false;
   int detail = 1;
 };
@@ -308,10 +361,22 @@ class Realiser {
       side = " " + p_.Side(s.side);
       r.sides.push_back({s.object, s.side > 0 ? "left" : "right"});
     }
-    switch (rng_.UniformInt(say_side ? 4 : 3)) {
+    if (s.also >= 0 && s.detail > 0) {  // two landmarks in one phrase
+      r.text = Pick(rng_, {"walk past", "go past", "pass", "continue past"}) + " " + o + side +
+               " and " + Object(s.also, s.detail - 1, r);
+      return;
+    }
+    switch (rng_.UniformInt(say_side ? 6 : 4)) {
       case 0:
         r.text = p_.Walk() + " " + Pick(rng_, {"past", "past", "by", "beside", "alongside"}) + " " +
                  o + side;
+        return;
+      case 3:
+        r.text = Pick(rng_, {"you will see ", "you will pass ", "you should see "}) + o + side;
+        return;
+      case 4:
+        r.text =
+            Pick(rng_, {"with ", "keeping "}) + o + side + ", " + p_.Walk() + " " + p_.Forward();
         return;
       case 1:
         r.text = Pick(rng_, {"pass", "go past", "walk by", "move past", "continue past"}) + " " +
@@ -354,7 +419,8 @@ class Realiser {
   }
 
   void Stop(const Step& s, Realised& r) {
-    const std::string verb = Pick(rng_, {"stop", "stop", "stop", "wait", "wait", "stand", "halt"});
+    const std::string verb = Pick(rng_, {"stop", "stop", "stop", "wait", "wait", "stand", "halt",
+                                         "pause", "stay", "come to a stop", "remain"});
     if (s.object >= 0) {
       r.stop_object = s.object;
       const std::string o = Object(s.object, s.detail, r);
@@ -446,7 +512,7 @@ std::vector<Step> Plan(const SceneSemantics& sem, const PathDescription& path, R
         break;
       }
       case PathEvent::Kind::kPassObject: {
-        if (used_objects.count(e.object) || !Chance(rng, 0.7)) break;
+        if (used_objects.count(e.object) || !Chance(rng, 0.8)) break;
         s.kind = Step::Kind::kPass;
         s.object = e.object;
         s.side = e.side;
@@ -457,6 +523,10 @@ std::vector<Step> Plan(const SceneSemantics& sem, const PathDescription& path, R
             Chance(rng, 0.5)) {
           s.second = ev[++i].object;
           used_objects.insert(s.second);
+        } else if (i + 1 < ev.size() && ev[i + 1].kind == PathEvent::Kind::kPassObject &&
+                   !used_objects.count(ev[i + 1].object) && Chance(rng, 0.35)) {
+          s.also = ev[++i].object;
+          used_objects.insert(s.also);
         }
         out.push_back(s);
         break;
@@ -521,12 +591,13 @@ Joined Join(const std::vector<std::string>& parts, Rng& rng) {
         text += ". ";
         in_sentence = 0;
         if (Chance(rng, 0.3)) {
-          part =
-              Pick(rng, {"then ", "next ", "after that ", "now ", "from there ", "once there "}) +
-              part;
+          part = Pick(rng, {"then ", "next ", "after that ", "now ", "from there ", "once there ",
+                            "afterwards ", "at that point ", "from here ", "when you get there ",
+                            "once you are there "}) +
+                 part;
         }
       } else if (last) {
-        text += Pick(rng, {" and ", ", then ", " and then ", " then "});
+        text += Pick(rng, {" and ", ", then ", " and then ", " then ", ". finally ", ". lastly "});
       } else {
         text += Pick(rng, {" and ", " and ", ", ", ", then ", " then "});
       }

@@ -41,7 +41,8 @@ const std::set<std::string>& TurnWords() {
 }
 
 const std::set<std::string>& StopWords() {
-  static const std::set<std::string> k = {"stop", "wait", "halt", "stand", "goal", "done"};
+  static const std::set<std::string> k = {"stop",  "wait",   "halt", "stand", "goal",
+                                          "pause", "remain", "stay", "done",  "destination"};
   return k;
 }
 

@@ -54,9 +54,65 @@ Item Chair(const std::string& name, float seat, float back_h, bool pole) {
 
 // The landmark classes R2R's instructions lean on beyond furniture (paintings, mirrors,
 // fireplaces, stairs, ...): HouseConfig::Landmarks::kRich adds them.
+// Landmarks whose shape is one box or cylinder: footprint w x d (m), from y0 to y1 above the
+// floor.
+struct SimpleDecor {
+  const char* name;
+  Placement placement;
+  float w, d, y0, y1;
+  bool cylinder;
+};
+
+const SimpleDecor* FindSimpleDecor(const std::string& c) {
+  constexpr Placement kWall = Placement::kAgainstWall, kFree = Placement::kFree,
+                      kMounted = Placement::kWallMounted;
+  static const SimpleDecor kDecor[] = {
+      {"window", kMounted, 1.2f, 0.03f, 0.9f, 2.0f, false},
+      {"curtains", kMounted, 1.4f, 0.06f, 0.3f, 2.3f, false},
+      {"microwave", kMounted, 0.5f, 0.4f, 1.4f, 1.7f, false},
+      {"globe", kFree, 0.4f, 0.4f, 0.0f, 1.0f, true},
+      {"basket", kWall, 0.4f, 0.4f, 0.0f, 0.35f, true},
+      {"laundry basket", kWall, 0.5f, 0.5f, 0.0f, 0.55f, true},
+      {"stool", kFree, 0.36f, 0.36f, 0.0f, 0.65f, true},
+      {"rocking chair", kFree, 0.6f, 0.8f, 0.0f, 1.0f, false},
+      {"bean bag", kFree, 0.8f, 0.8f, 0.0f, 0.5f, true},
+      {"guitar", kWall, 0.4f, 0.15f, 0.0f, 1.0f, false},
+      {"speaker", kWall, 0.3f, 0.3f, 0.0f, 1.0f, false},
+      {"treadmill", kWall, 0.8f, 1.8f, 0.0f, 1.3f, false},
+      {"exercise bike", kFree, 0.6f, 1.1f, 0.0f, 1.2f, false},
+      {"ironing board", kWall, 1.2f, 0.35f, 0.0f, 0.9f, false},
+      {"dishwasher", kWall, 0.6f, 0.6f, 0.0f, 0.85f, false},
+      {"water cooler", kWall, 0.35f, 0.35f, 0.0f, 1.1f, false},
+      {"fan", kFree, 0.5f, 0.5f, 0.0f, 1.2f, true},
+      {"fire extinguisher", kWall, 0.2f, 0.2f, 0.0f, 0.6f, true},
+      {"suitcase", kWall, 0.5f, 0.3f, 0.0f, 0.7f, false},
+      {"boxes", kWall, 0.6f, 0.5f, 0.0f, 0.6f, false},
+      {"crib", kWall, 1.3f, 0.7f, 0.0f, 1.0f, false},
+      {"dog bed", kFree, 0.9f, 0.9f, 0.0f, 0.2f, true},
+      {"hamper", kWall, 0.44f, 0.44f, 0.0f, 0.6f, true},
+      {"wine rack", kWall, 0.8f, 0.35f, 0.0f, 1.2f, false},
+      {"pillar", kFree, 0.4f, 0.4f, 0.0f, 2.6f, true},
+      {"shower", kWall, 0.9f, 0.9f, 0.0f, 2.0f, false},
+      {"bar", kWall, 1.6f, 0.6f, 0.0f, 1.05f, false},
+      {"pool table", kFree, 2.2f, 1.2f, 0.0f, 0.8f, false},
+      {"ping pong table", kFree, 2.7f, 1.5f, 0.0f, 0.76f, false},
+      {"tree", kFree, 0.6f, 0.6f, 0.0f, 2.0f, true},
+  };
+  for (const SimpleDecor& d : kDecor) {
+    if (c == d.name) return &d;
+  }
+  return nullptr;
+}
+
 bool BuildDecor(const std::string& c, Rng& rng, Item* out) {
   const Placement kWall = Placement::kAgainstWall, kFree = Placement::kFree,
                   kMounted = Placement::kWallMounted;
+  if (const SimpleDecor* d = FindSimpleDecor(c)) {
+    const Part part =
+        d->cylinder ? CylPart(0, 0, d->w / 2, d->y0, d->y1) : Block(d->w, d->d, d->y0, d->y1);
+    *out = Item{c, d->placement, d->w, d->d, {part}, {}};
+    return true;
+  }
   auto flat_on_wall = [&](float w, float y0, float y1, float depth) {
     *out = Item{c, kMounted, w, depth, {Block(w, depth, y0, y1)}, {}};
     return true;
@@ -401,13 +457,25 @@ std::vector<std::string> RoomDecorWishList(const std::string& room_type, Rng& rn
         {"clock", 0.3f, 1},
         {"fireplace", 0.2f, 1},
         {"statue", 0.15f, 1}}},
-      {"bathroom", {{"mirror", 0.9f, 1}, {"towel rack", 0.7f, 1}, {"trash can", 0.5f, 1}}},
+      {"bathroom",
+       {{"mirror", 0.9f, 1},
+        {"towel rack", 0.7f, 1},
+        {"trash can", 0.5f, 1},
+        {"shower", 0.3f, 1},
+        {"hamper", 0.3f, 1},
+        {"basket", 0.2f, 1}}},
       {"office",
        {{"painting", 0.5f, 1},
         {"trash can", 0.5f, 1},
         {"clock", 0.2f, 1},
         {"radiator", 0.3f, 1},
-        {"television", 0.15f, 1}}},
+        {"television", 0.15f, 1},
+        {"window", 0.5f, 1},
+        {"globe", 0.2f, 1},
+        {"speaker", 0.15f, 1},
+        {"boxes", 0.2f, 1},
+        {"treadmill", 0.1f, 1},
+        {"exercise bike", 0.1f, 1}}},
       {"hallway",
        {{"painting", 0.7f, 2},
         {"mirror", 0.4f, 1},
@@ -418,7 +486,15 @@ std::vector<std::string> RoomDecorWishList(const std::string& room_type, Rng& rn
         {"clock", 0.2f, 1},
         {"radiator", 0.3f, 1},
         {"statue", 0.1f, 1}}},
-      {"laundry", {{"trash can", 0.4f, 1}, {"radiator", 0.3f, 1}, {"mirror", 0.2f, 1}}},
+      {"laundry",
+       {{"trash can", 0.4f, 1},
+        {"radiator", 0.3f, 1},
+        {"mirror", 0.2f, 1},
+        {"laundry basket", 0.6f, 1},
+        {"ironing board", 0.4f, 1},
+        {"hamper", 0.3f, 1},
+        {"boxes", 0.3f, 1},
+        {"window", 0.3f, 1}}},
   };
   std::vector<std::string> out;
   auto it = kWishes.find(room_type);
@@ -490,7 +566,45 @@ const std::vector<FurnitureClassInfo>& FurnitureCatalogue() {
       {"aquarium", "box", 1.3f},
       {"chest", "box", 0.5f},
   };
-  return kCatalogue;
+  static const std::vector<FurnitureClassInfo> kAll = [] {
+    std::vector<FurnitureClassInfo> all = kCatalogue;
+    for (const char* name : {"window",
+                             "curtains",
+                             "microwave",
+                             "globe",
+                             "basket",
+                             "laundry basket",
+                             "stool",
+                             "rocking chair",
+                             "bean bag",
+                             "guitar",
+                             "speaker",
+                             "treadmill",
+                             "exercise bike",
+                             "ironing board",
+                             "dishwasher",
+                             "water cooler",
+                             "fan",
+                             "fire extinguisher",
+                             "suitcase",
+                             "boxes",
+                             "crib",
+                             "dog bed",
+                             "hamper",
+                             "wine rack",
+                             "pillar",
+                             "shower",
+                             "bar",
+                             "pool table",
+                             "ping pong table",
+                             "tree"}) {
+      const auto* d = furniture::FindSimpleDecor(name);
+      const bool flat = d->placement == furniture::Placement::kWallMounted;
+      all.push_back({name, flat ? "flat" : d->cylinder ? "thin" : "box", d->y1});
+    }
+    return all;
+  }();
+  return kAll;
 }
 
 }  // namespace safevln

@@ -53,6 +53,34 @@ TEST(HouseGenerator, CatalogueCoversAtLeast25ClassesAcrossHouses) {
   EXPECT_GE(FurnitureCatalogue().size(), 25u);
 }
 
+// Rich landmarks (the catalogue beyond its first 32 classes, the furniture of the templated
+// benchmark): every rich house has some, no furniture-only house (the default) has any.
+TEST(HouseGenerator, RichLandmarksOnlyWithTheirOption) {
+  const auto& catalogue = FurnitureCatalogue();
+  ASSERT_GT(catalogue.size(), 32u);
+  std::set<std::string> rich_classes;
+  for (size_t i = 32; i < catalogue.size(); ++i) rich_classes.insert(catalogue[i].name);
+  std::set<std::string> seen;
+  for (uint64_t seed = 0; seed < 20; ++seed) {
+    HouseConfig c;
+    Rng a(seed);
+    for (const std::string& n : GenerateHouse(c, a).class_names) {
+      EXPECT_FALSE(rich_classes.count(n)) << n;
+    }
+    c.landmarks = HouseConfig::Landmarks::kRich;
+    Rng b(seed);
+    const Mesh m = GenerateHouse(c, b);
+    int rich = 0;
+    for (const TriangleLabel& l : m.triangle_labels) {
+      const std::string& n = m.class_names[static_cast<size_t>(l.class_id)];
+      rich += rich_classes.count(n) > 0;
+      if (rich_classes.count(n)) seen.insert(n);
+    }
+    EXPECT_GT(rich, 0) << "seed " << seed;
+  }
+  EXPECT_GE(seen.size(), 10u);
+}
+
 // Height range of all triangles of one class.
 std::pair<float, float> ClassHeightRange(const Mesh& m, const std::string& name) {
   float lo = INFINITY, hi = -INFINITY;
