@@ -5,6 +5,7 @@
 #include "benchmark_internal.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/math.h"
+#include "safevln/data/instruction_grounding.h"
 #include "safevln/data/nav_graph.h"
 #include "safevln/scene/loader.h"
 
@@ -169,6 +170,9 @@ Trajectory MakeTrajectory(SceneBundle& scene, const GraphPath& path, const Bench
   t.path = path;
   for (int v : path.viewpoints) t.reference.push_back(scene.graph.floor[static_cast<size_t>(v)]);
   t.description = DescribePath(scene.semantics, t.reference, path.start_yaw, cfg.instructions);
+  if (cfg.instructions.language == InstructionLanguage::kR2r) {
+    KeepVisibleLandmarks(scene.semantics, scene.sim->ray_scene(), cfg.instructions, &t.description);
+  }
   t.instructions = GenerateInstructions(scene.semantics, t.description, cfg.instructions_per_path,
                                         rng, cfg.instructions);
   t.gt = OracleGroundTruth(*scene.sim, t.reference.front(), QuatFromYaw(path.start_yaw),

@@ -94,6 +94,12 @@ DataCheckReport CheckEpisodeDocument(const json& doc, const std::string& file,
   if (!opt.scenes_dir.empty() && r.schema_errors.empty()) {
     r.scenes_checked = true;
     r.placement_errors = PlacementErrors(doc, file, opt.scenes_dir);
+    const std::string meta_file = file.substr(0, file.find(".json")) + "_meta.json.gz";
+    if (r.placement_errors.empty() && FileExists(meta_file)) {
+      r.grounding = CheckInstructionGrounding(EpisodesFromJson(doc, file), ReadJsonFile(meta_file),
+                                              meta_file, opt.scenes_dir);
+      r.grounding_checked = r.grounding.instructions > 0;
+    }
   }
   if (!VocabUsable(doc, r.schema_errors)) return r;
   const Vocab vocab =
@@ -134,6 +140,10 @@ std::string FormatCheckReport(const DataCheckReport& r, int max_problems) {
     << " schema errors, " << r.token_mismatches.size() << " token mismatches (" << r.num_tokenized
     << " instructions re-tokenized)";
   if (r.scenes_checked) s << ", " << r.placement_errors.size() << " placement errors";
+  if (r.grounding_checked) {
+    s << ", " << r.grounding.instructions_grounded << " of " << r.grounding.instructions
+      << " instructions grounded (" << r.grounding.claims << " claims checked)";
+  }
   s << (r.ok() ? ": OK" : ": FAILED") << "\n";
   const size_t cap = static_cast<size_t>(std::max(0, max_problems));
   for (size_t k = 0; k < std::min(cap, r.schema_errors.size()); ++k) {
@@ -152,6 +162,12 @@ std::string FormatCheckReport(const DataCheckReport& r, int max_problems) {
   }
   if (r.placement_errors.size() > cap) {
     s << "  ... " << r.placement_errors.size() - cap << " more placement errors\n";
+  }
+  for (size_t k = 0; k < std::min(cap, r.grounding.problems.size()); ++k) {
+    s << "  " << r.grounding.problems[k] << "\n";
+  }
+  if (r.grounding.problems.size() > cap) {
+    s << "  ... " << r.grounding.problems.size() - cap << " more grounding problems\n";
   }
   return s.str();
 }
@@ -184,6 +200,16 @@ json CheckReportToJson(const DataCheckReport& r, int max_problems) {
     j["placement_errors"] = json::array();
     for (size_t k = 0; k < std::min(cap, r.placement_errors.size()); ++k) {
       j["placement_errors"].push_back(r.placement_errors[k].Message());
+    }
+  }
+  if (r.grounding_checked) {
+    j["grounding"] = {{"instructions", r.grounding.instructions},
+                      {"instructions_grounded", r.grounding.instructions_grounded},
+                      {"claims", r.grounding.claims},
+                      {"num_problems", r.grounding.problems.size()},
+                      {"problems", json::array()}};
+    for (size_t k = 0; k < std::min(cap, r.grounding.problems.size()); ++k) {
+      j["grounding"]["problems"].push_back(r.grounding.problems[k]);
     }
   }
   return j;

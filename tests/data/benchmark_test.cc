@@ -12,8 +12,10 @@
 #include <set>
 
 #include "safevln/core/file_io.h"
+#include "safevln/data/data_check.h"
 #include "safevln/data/episode.h"
 #include "safevln/data/ground_truth.h"
+#include "safevln/data/instruction_grounding.h"
 #include "safevln/data/nav_graph.h"
 #include "safevln/data/scene_semantics.h"
 #include "safevln/data/vocab.h"
@@ -468,6 +470,59 @@ TEST_F(R2rTinyBenchmark, EveryClaimMatchesThePathGeometry) {
   }
   EXPECT_GT(landmarks, 0);
   EXPECT_GT(turns, 0);
+}
+
+// The grounding checker (`data check --scenes-dir`) passes every instruction of the split and
+// finds each kind of false claim planted in its meta file.
+TEST_F(R2rTinyBenchmark, GroundingCheckerPassesTheSplitAndCatchesFalseClaims) {
+  const std::string episodes = BenchmarkSplitFile(*root_, "tiny", ".json.gz");
+  const std::string meta_file = BenchmarkSplitFile(*root_, "tiny", "_meta.json.gz");
+  const EpisodeFile f = ReadEpisodes(episodes);
+  const nlohmann::json meta = ReadJsonFile(meta_file);
+  const GroundingReport ok = CheckInstructionGrounding(f, meta, meta_file, *root_);
+  EXPECT_EQ(ok.instructions, static_cast<int>(f.episodes.size()));
+  EXPECT_EQ(ok.instructions_grounded, ok.instructions);
+  EXPECT_TRUE(ok.problems.empty()) << ok.problems.front();
+  EXPECT_GT(ok.claims, ok.instructions);
+  DataCheckOptions opt;
+  opt.scenes_dir = *root_;
+  const DataCheckReport report = CheckEpisodeFile(episodes, opt);
+  EXPECT_TRUE(report.grounding_checked);
+  EXPECT_TRUE(report.ok());
+
+  // A turn said the wrong way, a landmark that is not a claim, a claimed side flipped.
+  for (const Episode& e : f.episodes) {
+    const std::string id = std::to_string(e.episode_id);
+    nlohmann::json bad = meta;
+    nlohmann::json& m = bad[id];
+    std::string expected;
+    if (!m["turns_named"].empty()) {
+      std::string& d = m["turns_named"][0]["direction"].get_ref<std::string&>();
+      d = d == "left" ? "right" : "left";
+      expected = "where the path does not";
+    } else if (!m["sides_named"].empty()) {
+      std::string& d = m["sides_named"][0]["side"].get_ref<std::string&>();
+      d = d == "left" ? "right" : "left";
+      expected = "it is on the other side";
+    } else {
+      continue;
+    }
+    const GroundingReport r = CheckInstructionGrounding(f, bad, meta_file, *root_);
+    ASSERT_FALSE(r.problems.empty()) << e.instruction.instruction_text;
+    EXPECT_NE(r.problems.front().find(expected), std::string::npos) << r.problems.front();
+    EXPECT_EQ(r.problems.front().rfind("episode " + id + ":", 0), 0u) << r.problems.front();
+  }
+  for (const Episode& e : f.episodes) {
+    nlohmann::json bad = meta;
+    nlohmann::json& m = bad[std::to_string(e.episode_id)];
+    if (m["objects_named"].empty()) continue;
+    m["objects_named"].erase(m["objects_named"].begin());
+    if (!m["stop_object"].is_null()) m["stop_object"] = nullptr;
+    const GroundingReport r = CheckInstructionGrounding(f, bad, meta_file, *root_);
+    ASSERT_FALSE(r.problems.empty()) << e.instruction.instruction_text;
+    EXPECT_NE(r.problems.back().find("not a claim"), std::string::npos) << r.problems.back();
+    break;
+  }
 }
 
 TEST_F(R2rTinyBenchmark, ObjectsCarryColoursAndTheHousesRichLandmarks) {

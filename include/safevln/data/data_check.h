@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "safevln/data/instruction_grounding.h"
 #include "safevln/data/schema.h"
 #include "safevln/data/vocab.h"
 
@@ -39,8 +40,13 @@ struct DataCheckReport {
   std::vector<TokenMismatch> token_mismatches;
   bool scenes_checked = false;                // placement ran (scenes_dir set, schema valid)
   std::vector<SchemaError> placement_errors;  // start / goal outside the scene or off its navmesh
+  // With scenes_dir and a <stem>_meta.json.gz beside the file that records r2r claims: the
+  // grounding checker's result (instruction_grounding.h).
+  bool grounding_checked = false;
+  GroundingReport grounding;
   bool ok() const {
-    return schema_errors.empty() && token_mismatches.empty() && placement_errors.empty();
+    return schema_errors.empty() && token_mismatches.empty() && placement_errors.empty() &&
+           grounding.problems.empty();
   }
 };
 
