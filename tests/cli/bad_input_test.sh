@@ -104,6 +104,18 @@ expect_error "--robot-radius" "$BIN" lidar waypoints "$TMP/one.log" --robot-radi
 printf 'FLASER 3 1.0 2.0 1.5 nan 0 0 0 0 0 1.0 host 1.0\n' > "$TMP/nanpose.log"
 expect_error "nanpose.log: line 1: laser pose" "$BIN" lidar waypoints "$TMP/nanpose.log" --out "$TMP/lw"
 if [ -e "$TMP/lw" ]; then echo "FAIL: lidar waypoints wrote $TMP/lw"; fail=1; fi
+# Language options and the language statistics.
+expect_error "--instructions: foo not in" "$BIN" eval --instructions foo --out "$TMP/ev"
+expect_error "--language: foo not in" "$BIN" gen benchmark --language foo --out "$TMP/gb"
+expect_error "missing.json.gz: cannot open" "$BIN" data stats "$TMP/missing.json.gz"
+expect_error "is a directory" "$BIN" data stats "$TMP"
+zcat "$DATA/r2r-ce/val_unseen.json.gz" | /usr/bin/python3 -c '
+import json, sys
+d = json.load(sys.stdin)
+d["episodes"] = []
+json.dump(d, sys.stdout)' > "$TMP/none.json"
+expect_error "none.json: episodes: no instructions" "$BIN" data stats "$TMP/none.json"
+if [ -e "$TMP/ev" ] || [ -e "$TMP/gb" ]; then echo "FAIL: an output was written"; fail=1; fi
 # No half-written outputs were left in the temp dir.
 if ls "$TMP" | grep -q '\.tmp\.'; then echo "FAIL: temp files left"; fail=1; fi
 exit $fail
