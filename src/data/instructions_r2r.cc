@@ -216,13 +216,13 @@ struct Step {
   int vertex = 0;
   TurnKind turn = TurnKind::kStraight;
   int room_from = -1, room_to = -1;
-  int object = -1;  // kPass / kStop; kTurn: a landmark at the turn (-1: none)
-  int side = 0;     // kPass
-  // kPass: a landmark on the other side ("between"); kStop without a landmark: 1 the goal is
-  // near the room's centre, 2 near a corner.
-  int second = -1;
-  float distance_m = 0;  // kTurn: length of the leg after the turn
-  int also = -1;         // kPass: the next landmark passed, named in the same phrase
+  int object = -1;         // kPass / kStop; kTurn: a landmark at the turn (-1: none)
+  int side = 0;            // kPass
+  int second = -1;         // kPass: a landmark on the other side ("between")
+  int next_landmark = -1;  // kPass: the next landmark passed, named in the same phrase
+  float distance_m = 0;    // kTurn: length of the leg after the turn
+  // kStop without a landmark: where in the room the goal is (RoomPart: 1 middle, 2 corner).
+  int room_part = 0;
   bool optional = false;
   int detail = 1;
 };
@@ -361,9 +361,9 @@ class Realiser {
       side = " " + p_.Side(s.side);
       r.sides.push_back({s.object, s.side > 0 ? "left" : "right"});
     }
-    if (s.also >= 0 && s.detail > 0) {  // two landmarks in one phrase
+    if (s.next_landmark >= 0 && s.detail > 0) {  // two landmarks in one phrase
       r.text = Pick(rng_, {"walk past", "go past", "pass", "continue past"}) + " " + o + side +
-               " and " + Object(s.also, s.detail - 1, r);
+               " and " + Object(s.next_landmark, s.detail - 1, r);
       return;
     }
     switch (rng_.UniformInt(say_side ? 6 : 4)) {
@@ -449,10 +449,10 @@ class Realiser {
     }
     if (s.room_to >= 0) {
       const std::string part =
-          s.second == 1   ? Pick(rng_, {"in the middle of the ", "in the center of the "})
-          : s.second == 2 ? Pick(rng_, {"in the corner of the ", "in a corner of the "})
-                          : Pick(rng_, {"in the ", "inside the ", "once you are in the ",
-                                        "as soon as you enter the ", "just inside the "});
+          s.room_part == 1   ? Pick(rng_, {"in the middle of the ", "in the center of the "})
+          : s.room_part == 2 ? Pick(rng_, {"in the corner of the ", "in a corner of the "})
+                             : Pick(rng_, {"in the ", "inside the ", "once you are in the ",
+                                           "as soon as you enter the ", "just inside the "});
       r.text = verb + " " + part + Room(s.room_to, r);
       return;
     }
@@ -525,8 +525,8 @@ std::vector<Step> Plan(const SceneSemantics& sem, const PathDescription& path, R
           used_objects.insert(s.second);
         } else if (i + 1 < ev.size() && ev[i + 1].kind == PathEvent::Kind::kPassObject &&
                    !used_objects.count(ev[i + 1].object) && Chance(rng, 0.35)) {
-          s.also = ev[++i].object;
-          used_objects.insert(s.also);
+          s.next_landmark = ev[++i].object;
+          used_objects.insert(s.next_landmark);
         }
         out.push_back(s);
         break;
@@ -553,7 +553,8 @@ std::vector<Step> Plan(const SceneSemantics& sem, const PathDescription& path, R
         s.object = e.object;
         s.room_to = e.room_id;
         if (e.object < 0 && e.room_id >= 0 && !path.points.empty()) {
-          s.second = RoomPart(sem.rooms[static_cast<size_t>(e.room_id)].bounds, path.points.back());
+          s.room_part =
+              RoomPart(sem.rooms[static_cast<size_t>(e.room_id)].bounds, path.points.back());
         }
         out.push_back(s);
         break;
