@@ -171,7 +171,9 @@ void AddWalls(Mesh& m, const std::vector<WallLine>& lines, const std::vector<Ope
   }
 }
 
-std::vector<std::string> AssignRoomTypes(const std::vector<Rect>& rooms, Rng& rng) {
+// `small_area_m2`: rooms below it become bathrooms, laundries and hallways (at most four).
+std::vector<std::string> AssignRoomTypes(const std::vector<Rect>& rooms, float small_area_m2,
+                                         Rng& rng) {
   std::vector<int> by_area(rooms.size());
   for (size_t i = 0; i < rooms.size(); ++i) by_area[i] = static_cast<int>(i);
   std::sort(by_area.begin(), by_area.end(),
@@ -186,7 +188,7 @@ std::vector<std::string> AssignRoomTypes(const std::vector<Rect>& rooms, Rng& rn
     const float aspect = std::max(r.W(), r.D()) / std::min(r.W(), r.D());
     if (aspect > 2.4f && types[by_area[0]] != "" && rng.Bernoulli(0.7)) {
       types[idx] = "hallway";
-    } else if (r.Area() < 9.0f && small < 4) {
+    } else if (r.Area() < small_area_m2 && small < 4) {
       types[idx] = kSmall[small++];
     } else {
       types[idx] = kLarge[large++ % 8];
@@ -331,7 +333,10 @@ Mesh GenerateHouse(const HouseConfig& cfg, Rng& rng) {
                                  {false, outer.z1, outer.x0, outer.x1}};
   const std::vector<Rect> rects = SplitRooms(outer, n, cfg.min_room_side_m, rng, lines);
   const std::vector<Opening> doors = PlaceDoors(rects, cfg, rng);
-  const std::vector<std::string> types = AssignRoomTypes(rects, rng);
+  // Rich houses follow R2R's homes, which have more bathrooms and hallways than rooms under
+  // 9 m2 give (3 bathrooms in the 410 rooms of the templated benchmark's 47 houses).
+  const float small_area_m2 = cfg.landmarks == HouseConfig::Landmarks::kRich ? 13.0f : 9.0f;
+  const std::vector<std::string> types = AssignRoomTypes(rects, small_area_m2, rng);
 
   Mesh m;
   const Vec3f wall_colour(U(rng, 0.8f, 0.95f), U(rng, 0.78f, 0.92f), U(rng, 0.72f, 0.9f));
