@@ -43,9 +43,8 @@ std::vector<int> WithoutTrailingPad(std::vector<int> tokens, int pad) {
   return tokens;
 }
 
-std::vector<SchemaError> PlacementErrors(const json& doc, const std::string& file,
+std::vector<SchemaError> PlacementErrors(const EpisodeFile& episodes, const std::string& file,
                                          const std::string& scenes_dir) {
-  const EpisodeFile episodes = EpisodesFromJson(doc, file);
   std::vector<size_t> all(episodes.episodes.size());
   for (size_t i = 0; i < all.size(); ++i) all[i] = i;
   return CheckEpisodePlacement(episodes, all, file, [&](const std::string& scene_id) {
@@ -93,11 +92,12 @@ DataCheckReport CheckEpisodeDocument(const json& doc, const std::string& file,
   r.num_episodes = static_cast<int>(eps.size());
   if (!opt.scenes_dir.empty() && r.schema_errors.empty()) {
     r.scenes_checked = true;
-    r.placement_errors = PlacementErrors(doc, file, opt.scenes_dir);
+    const EpisodeFile episodes = EpisodesFromJson(doc, file);
+    r.placement_errors = PlacementErrors(episodes, file, opt.scenes_dir);
     const std::string meta_file = file.substr(0, file.find(".json")) + "_meta.json.gz";
     if (r.placement_errors.empty() && FileExists(meta_file)) {
-      r.grounding = CheckInstructionGrounding(EpisodesFromJson(doc, file), ReadJsonFile(meta_file),
-                                              meta_file, opt.scenes_dir);
+      r.grounding =
+          CheckInstructionGrounding(episodes, ReadJsonFile(meta_file), meta_file, opt.scenes_dir);
       r.grounding_checked = r.grounding.instructions > 0;
     }
   }

@@ -175,21 +175,17 @@ std::vector<std::string> CheckOne(const Episode& e, const nlohmann::json& m, con
 
 }  // namespace
 
-bool LandmarkVisible(const RayScene& rays, const std::vector<Vec3f>& path,
-                     const SceneObject& object, float radius_m, bool from_goal_only) {
-  return from_goal_only ? VisibleFromPoints(rays, {path.back()}, object, radius_m)
-                        : VisibleFromPoints(rays, SamplePath(path), object, radius_m);
-}
-
 void KeepVisibleLandmarks(const SceneSemantics& sem, const RayScene& rays,
                           const InstructionConfig& cfg, PathDescription* d) {
+  const std::vector<Vec3f> samples = SamplePath(d->points);
   std::vector<PathEvent> kept;
   for (PathEvent e : d->events) {
     if (e.object >= 0) {
       const SceneObject& o = sem.objects[static_cast<size_t>(e.object)];
       const bool stop = e.kind == PathEvent::Kind::kStop;
-      if (!LandmarkVisible(rays, d->points, o, stop ? cfg.stop_radius_m : cfg.landmark_radius_m,
-                           stop)) {
+      const bool visible = stop ? VisibleFromPoints(rays, {d->points.back()}, o, cfg.stop_radius_m)
+                                : VisibleFromPoints(rays, samples, o, cfg.landmark_radius_m);
+      if (!visible) {
         if (!stop) continue;
         e.object = -1;  // stop in the room instead
       }

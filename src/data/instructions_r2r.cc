@@ -701,10 +701,7 @@ std::vector<GeneratedInstruction> GenerateR2rInstructions(const SceneSemantics& 
       g.sides_named.insert(g.sides_named.end(), r.sides.begin(), r.sides.end());
       if (r.stop_object >= 0) g.stop_object = r.stop_object;
     }
-    for (auto* v : {&g.rooms_named, &g.objects_named}) {
-      std::sort(v->begin(), v->end());
-      v->erase(std::unique(v->begin(), v->end()), v->end());
-    }
+    g.SortNamed();
     out.push_back(std::move(g));
   }
   return out;

@@ -270,6 +270,13 @@ void Lengthen(std::vector<Clause>& clauses, const SceneSemantics& sem, const Pat
 
 }  // namespace
 
+void GeneratedInstruction::SortNamed() {
+  for (auto* v : {&rooms_named, &objects_named}) {
+    std::sort(v->begin(), v->end());
+    v->erase(std::unique(v->begin(), v->end()), v->end());
+  }
+}
+
 std::vector<GeneratedInstruction> GenerateInstructions(const SceneSemantics& sem,
                                                        const PathDescription& path, int count,
                                                        Rng& rng, const InstructionConfig& cfg) {
@@ -291,10 +298,7 @@ std::vector<GeneratedInstruction> GenerateInstructions(const SceneSemantics& sem
       g.rooms_named.insert(g.rooms_named.end(), c.rooms.begin(), c.rooms.end());
       g.objects_named.insert(g.objects_named.end(), c.objects.begin(), c.objects.end());
     }
-    for (auto* v : {&g.rooms_named, &g.objects_named}) {
-      std::sort(v->begin(), v->end());
-      v->erase(std::unique(v->begin(), v->end()), v->end());
-    }
+    g.SortNamed();
     out.push_back(std::move(g));
   }
   return out;

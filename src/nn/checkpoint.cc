@@ -5,7 +5,6 @@
 
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
-#include "safevln/core/printable.h"
 
 namespace safevln::nn_internal {
 
@@ -59,12 +58,8 @@ torch::jit::Module LoadScriptModule(const std::string& path, const std::string& 
   try {
     std::istringstream in(bytes);
     return torch::jit::load(in);
-  } catch (const c10::Error& e) {
+  } catch (const c10::Error& e) {  // other LibTorch failures: LoadModelFile
     ThrowInput(path, "torchscript", std::string("cannot load: ") + e.what_without_backtrace());
-  } catch (const std::exception& e) {  // e.g. torch::jit::ErrorReport
-    std::string what = e.what();
-    what = what.substr(0, what.find('\n', what.find_first_not_of('\n')));
-    ThrowInput(path, "torchscript", "cannot load: " + PrintableExcerpt(what, 160));
   }
 }
 

@@ -31,9 +31,9 @@ CheckpointContents ParseCheckpoint(const std::string& path, const std::string& b
 // Loads `weights` into `net`; throws InputError(path, "weights", ...) on mismatch.
 void LoadWeights(const std::string& path, const std::string& weights, torch::nn::Module& net);
 
-// A TorchScript module from a file's bytes. Every failure of LibTorch's loader (c10::Error, and
-// torch::jit::ErrorReport for an archive whose code names unknown types) becomes one InputError
-// naming `path`.
+// A TorchScript module from a file's bytes; a c10::Error of LibTorch's loader becomes one
+// InputError naming `path` (the model loaders' LoadModelFile maps every other exception, such
+// as torch::jit::ErrorReport for an archive whose code names unknown types).
 torch::jit::Module LoadScriptModule(const std::string& path, const std::string& bytes);
 
 }  // namespace safevln::nn_internal

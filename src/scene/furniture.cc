@@ -345,6 +345,22 @@ struct Wish {
   float probability;
   int max_count;
 };
+using WishTable = std::map<std::string, std::vector<Wish>>;
+
+// The items a room of `room_type` gets from `table`: each wish up to max_count times, each
+// time with its probability, in table order.
+std::vector<std::string> DrawWishes(const WishTable& table, const std::string& room_type,
+                                    Rng& rng) {
+  std::vector<std::string> out;
+  const auto it = table.find(room_type);
+  if (it == table.end()) return out;
+  for (const Wish& w : it->second) {
+    for (int k = 0; k < w.max_count; ++k) {
+      if (rng.Bernoulli(w.probability)) out.emplace_back(w.name);
+    }
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -356,7 +372,7 @@ Item Make(const std::string& class_name, Rng& rng) {
 }
 
 std::vector<std::string> RoomWishList(const std::string& room_type, Rng& rng) {
-  static const std::map<std::string, std::vector<Wish>> kWishes = {
+  static const WishTable kWishes = {
       {"bedroom",
        {{"bed", 1, 1},
         {"wardrobe", 0.8f, 1},
@@ -418,19 +434,11 @@ std::vector<std::string> RoomWishList(const std::string& room_type, Rng& rng) {
         {"wall cabinet", 0.6f, 1},
         {"cabinet", 0.4f, 1}}},
   };
-  std::vector<std::string> out;
-  auto it = kWishes.find(room_type);
-  if (it == kWishes.end()) return out;
-  for (const Wish& w : it->second) {
-    for (int k = 0; k < w.max_count; ++k) {
-      if (rng.Bernoulli(w.probability)) out.emplace_back(w.name);
-    }
-  }
-  return out;
+  return DrawWishes(kWishes, room_type, rng);
 }
 
 std::vector<std::string> RoomDecorWishList(const std::string& room_type, Rng& rng) {
-  static const std::map<std::string, std::vector<Wish>> kWishes = {
+  static const WishTable kWishes = {
       {"bedroom",
        {{"painting", 0.6f, 2},
         {"mirror", 0.4f, 1},
@@ -496,14 +504,7 @@ std::vector<std::string> RoomDecorWishList(const std::string& room_type, Rng& rn
         {"boxes", 0.3f, 1},
         {"window", 0.3f, 1}}},
   };
-  std::vector<std::string> out;
-  auto it = kWishes.find(room_type);
-  if (it == kWishes.end()) return out;
-  for (const Wish& w : it->second) {
-    for (int k = 0; k < w.max_count; ++k) {
-      if (rng.Bernoulli(w.probability)) out.emplace_back(w.name);
-    }
-  }
+  std::vector<std::string> out = DrawWishes(kWishes, room_type, rng);
   // Largest first, as the furniture, so that the big ones find a wall.
   std::stable_sort(out.begin(), out.end(), [](const std::string& a, const std::string& b) {
     return (a == "staircase" || a == "fireplace") > (b == "staircase" || b == "fireplace");

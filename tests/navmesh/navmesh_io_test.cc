@@ -207,34 +207,31 @@ TEST(NavMeshIoTest, DamagedTileDataIsInputError) {
 namespace safevln {
 namespace {
 
-// A fuzzer-found tile (161 polygons, no detail vertices) with a few vertex floats mutated to
-// 1e29..1e37: it passed the structural checks and loaded, then snapping a point segfaulted in
-// Detour. Vertices outside the tile bounds are refused at load.
-TEST(NavMeshIoTest, VertexFarOutsideTileBoundsIsRefused) {
-  const std::string path =
-      std::string(SAFEVLN_SOURCE_DIR) + "/tests/navmesh/regress/navmesh_snap_segv.navmesh";
+// Loading the regression file `name` (tests/navmesh/regress/) is one InputError whose problem
+// contains `problem`.
+void ExpectRegressionRefused(const std::string& name, const std::string& problem) {
+  const std::string path = std::string(SAFEVLN_SOURCE_DIR) + "/tests/navmesh/regress/" + name;
   ASSERT_TRUE(FileExists(path));
   try {
     NavMesh::Load(path);
     FAIL() << "loaded";
   } catch (const InputError& e) {
-    EXPECT_NE(e.problem().find("outside the tile bounds"), std::string::npos) << e.what();
+    EXPECT_NE(e.problem().find(problem), std::string::npos) << e.what();
   }
+}
+
+// A fuzzer-found tile (161 polygons, no detail vertices) with a few vertex floats mutated to
+// 1e29..1e37: it passed the structural checks and loaded, then snapping a point segfaulted in
+// Detour. Vertices outside the tile bounds are refused at load.
+TEST(NavMeshIoTest, VertexFarOutsideTileBoundsIsRefused) {
+  ExpectRegressionRefused("navmesh_snap_segv.navmesh", "outside the tile bounds");
 }
 
 // The same tile mutated elsewhere: polygon 109's detail triangles have no boundary edge flag,
 // and Detour's closest-point search found no edge and read through a null pointer.
 TEST(NavMeshIoTest, PolygonWithoutBoundaryEdgeIsRefused) {
-  const std::string path =
-      std::string(SAFEVLN_SOURCE_DIR) + "/tests/navmesh/regress/navmesh_no_boundary_edge.navmesh";
-  ASSERT_TRUE(FileExists(path));
-  try {
-    NavMesh::Load(path);
-    FAIL() << "loaded";
-  } catch (const InputError& e) {
-    EXPECT_NE(e.problem().find("polygon 109: no detail triangle edge"), std::string::npos)
-        << e.what();
-  }
+  ExpectRegressionRefused("navmesh_no_boundary_edge.navmesh",
+                          "polygon 109: no detail triangle edge");
 }
 
 // A fuzzer-found file whose settings block stores verts_per_poly as -3.5e25: casting it to int

@@ -24,12 +24,9 @@ namespace safevln {
 
 class RayScene;
 
-// The checker's visibility rule, which the r2r generator applies too: `object` is seen from
-// some point of `path` within `radius_m` of its box (or, with `from_goal_only`, from the goal).
-bool LandmarkVisible(const RayScene& rays, const std::vector<Vec3f>& path,
-                     const SceneObject& object, float radius_m, bool from_goal_only = false);
-// Drops the landmark events of `description` that LandmarkVisible rejects (the stop landmark is
-// checked from the goal with `config.stop_radius_m`).
+// Drops the landmark events of `description` that the checker's visibility rule rejects (the
+// stop landmark is checked from the goal with `config.stop_radius_m`, and the stop then names
+// the room), so that the r2r generator names only what the checker accepts.
 void KeepVisibleLandmarks(const SceneSemantics& semantics, const RayScene& rays,
                           const InstructionConfig& config, PathDescription* description);
 

@@ -88,6 +88,9 @@ struct GeneratedInstruction {
   std::vector<NamedTurn> turns_named;
   std::vector<NamedSide> sides_named;
   int stop_object = -1;  // the object the stop phrase names (-1: a room or "there")
+  // Sorts rooms_named and objects_named and drops repeats (both generators collect them in
+  // text order).
+  void SortNamed();
 };
 
 // `count` pairwise different instructions (fewer only if the variants run out).
