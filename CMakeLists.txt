@@ -57,7 +57,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 # Each module is one target `safevln_<module>`; dependencies point down this list.
-set(SAFEVLN_MODULES core scene render navmesh sim sensors grid data nn agent eval)
+set(SAFEVLN_MODULES core scene render navmesh sim sensors safety grid data nn agent eval)
 
 function(safevln_module name)
   cmake_parse_arguments(M "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
@@ -111,6 +111,9 @@ foreach(m ${SAFEVLN_MODULES})
 endforeach()
 
 add_subdirectory(apps/safevln)
+if(TARGET safevln_safety)
+  add_subdirectory(examples/cpp)
+endif()
 
 if(SAFEVLN_BUILD_TESTS)
   foreach(m ${SAFEVLN_MODULES})

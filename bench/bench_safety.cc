@@ -4,13 +4,14 @@
 
 #include <string>
 
-#include "../tests/sensors/synthetic_depth.h"
-#include "safevln/agent/heatmap.h"
+#include "../tests/support/synthetic_depth.h"
 #include "safevln/agent/scan_waypoints.h"
 #include "safevln/core/rng.h"
+#include "safevln/safety/heatmap.h"
+#include "safevln/safety/occupancy_mask.h"
+#include "safevln/safety/safe_waypoints.h"
 #include "safevln/sensors/carmen_log.h"
 #include "safevln/sensors/depth_lidar.h"
-#include "safevln/sensors/occupancy_mask.h"
 
 namespace safevln {
 namespace {

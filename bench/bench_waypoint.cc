@@ -4,14 +4,15 @@
 #include <benchmark/benchmark.h>
 #include <malloc.h>
 
-#include "safevln/agent/heatmap.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/rng.h"
 #include "safevln/nn/waypoint_data.h"
 #include "safevln/nn/waypoint_model.h"
 #include "safevln/render/panorama.h"
+#include "safevln/safety/heatmap.h"
+#include "safevln/safety/occupancy_mask.h"
+#include "safevln/safety/safe_waypoints.h"
 #include "safevln/sensors/depth_lidar.h"
-#include "safevln/sensors/occupancy_mask.h"
 
 namespace safevln {
 namespace {

@@ -33,7 +33,7 @@
 #include "safevln/nn/waypoint_model.h"
 #include "safevln/nn/waypoint_train.h"
 #include "safevln/render/panorama.h"
-#include "safevln/sensors/occupancy_mask.h"
+#include "safevln/safety/occupancy_mask.h"
 
 namespace safevln::cli {
 namespace {

@@ -92,7 +92,7 @@ EtpNavAgent::EtpNavAgent(const EtpNavConfig& config, std::unique_ptr<Planner> pl
       predictor_(std::move(predictor)),
       graph_(config.graph),
       controller_(config.controller),
-      stall_(config.reselection),
+      stall_(config.reselection.stall),
       dynamic_(config.dynamic) {
   config_.Validate();
   SAFEVLN_CHECK(planner_ && predictor_);
@@ -142,8 +142,7 @@ void EtpNavAgent::Reset(Simulator& sim, const EpisodeContext& ctx) {
   reselections_in_step_ = 0;
   planning_steps_ = reselections_ = stalls_ = blocked_ = nav_collisions_ = actions_ = 0;
   detours_ = detours_reached_ = 0;
-  wc_sum_ = 0.0;
-  wc_steps_ = 0;
+  wc_ = WaypointCollisionRateMeter();
   po_ = OccupiedProportionMeter();
   decision_ms_.clear();
   sensor_ms_.clear();
@@ -340,10 +339,8 @@ void EtpNavAgent::Decide(Simulator& sim) {
     int bad = 0;
     for (const WaypointCandidate& c : prop.candidates)
       bad += !sim.navmesh().IsNavigable(c.position);
-    const double wc = static_cast<double>(bad) / prop.candidates.size();
-    decisions_.back().waypoint_collision = wc;
-    wc_sum_ += wc;
-    ++wc_steps_;
+    decisions_.back().waypoint_collision = static_cast<double>(bad) / prop.candidates.size();
+    wc_.Add(bad, static_cast<int>(prop.candidates.size()));
   }
   if (mask) decisions_.back().occupied_proportion = OccupiedProportion(*mask);
 }
@@ -499,7 +496,7 @@ void EtpNavAgent::FinishTravel(Simulator& sim) {
 
 nlohmann::json EtpNavAgent::EpisodeStats() const {
   nlohmann::json j;
-  j["waypoint_collision"] = wc_steps_ ? wc_sum_ / wc_steps_ : 0.0;
+  j["waypoint_collision"] = wc_.Mean();
   if (po_.steps() > 0) j["occupied_proportion"] = po_.Mean();
   j["reselections"] = reselections_;
   j["dynamic_events"] = static_cast<int>(dynamic_.events().size());

@@ -7,6 +7,7 @@
 
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
+#include "safevln/safety/candidate_ranking.h"
 
 namespace safevln {
 namespace {
@@ -21,8 +22,8 @@ float PairDistance(const TopoGraph& g, int a, int b) {
   if (!gb) return g.PathDistance(b, a);
   float best = kInf;
   for (int f : g.node(a).front_nodes) {
-    best = std::min(best, EdgeLength(g.node(a).position, g.node(f).position) +
-                              g.PathDistance(f, b));
+    best =
+        std::min(best, EdgeLength(g.node(a).position, g.node(f).position) + g.PathDistance(f, b));
   }
   return best;
 }
@@ -100,12 +101,9 @@ std::vector<float> MaskedSoftmax(const std::vector<float>& logits, const Planner
 
 std::vector<int> RankSelectable(const std::vector<float>& logits, const PlannerInput& input) {
   SAFEVLN_CHECK(logits.size() == input.nodes.size());
-  std::vector<int> idx;
-  for (size_t i = 0; i < logits.size(); ++i) {
-    if (input.nodes[i].selectable) idx.push_back(static_cast<int>(i));
-  }
-  std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) { return logits[a] > logits[b]; });
-  return idx;
+  std::vector<bool> selectable(input.nodes.size());
+  for (size_t i = 0; i < input.nodes.size(); ++i) selectable[i] = input.nodes[i].selectable;
+  return RankCandidates(logits, selectable);
 }
 
 void TeacherConfig::Validate() const {
@@ -155,9 +153,8 @@ std::vector<float> TeacherLogits(const TeacherTargets& t, const PlannerInput& in
     const PlannerNode& n = input.nodes[i];
     if (n.kind != PlannerNodeKind::kGhost) continue;
     const float d = t.ghost_distance_m[i];
-    logits[i] = std::isfinite(d)
-                    ? -d
-                    : -1e4f - (input.graph->node(n.graph_id).position - goal).norm();
+    logits[i] =
+        std::isfinite(d) ? -d : -1e4f - (input.graph->node(n.graph_id).position - goal).norm();
   }
   return logits;
 }

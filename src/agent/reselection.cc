@@ -3,13 +3,12 @@
 #include <algorithm>
 
 #include "safevln/core/error.h"
+#include "safevln/safety/candidate_ranking.h"
 
 namespace safevln {
 
 void ReselectionConfig::Validate() const {
-  if (collision_window < 1) throw ConfigError("reselection.collision_window", "must be >= 1");
-  if (!(min_gain_m >= 0.0f)) throw ConfigError("reselection.min_gain_m", "must be >= 0");
-  if (stall_window < 1) throw ConfigError("reselection.stall_window", "must be >= 1");
+  stall.Validate();
   if (!(return_after_stall_m >= 0.0f)) {
     throw ConfigError("reselection.return_after_stall_m", "must be >= 0");
   }
@@ -26,45 +25,18 @@ void ReselectionConfig::Validate() const {
   }
 }
 
-StallDetector::StallDetector(const ReselectionConfig& config) : config_(config) {
-  config_.Validate();
-}
-
-void StallDetector::Reset() { history_.clear(); }
-
-bool StallDetector::Add(bool collided, float distance_before, float distance_after) {
-  history_.push_back({collided, distance_before - distance_after});
-  const size_t keep = static_cast<size_t>(std::max(config_.collision_window, config_.stall_window));
-  while (history_.size() > keep) history_.pop_front();
-  auto recent = [&](int k, bool* all_collided) {
-    float gain = 0.0f;
-    *all_collided = true;
-    for (size_t i = history_.size() - k; i < history_.size(); ++i) {
-      gain += history_[i].gain;
-      *all_collided = *all_collided && history_[i].collided;
-    }
-    return gain;
-  };
-  bool all = false;
-  const int n = static_cast<int>(history_.size());
-  if (n >= config_.collision_window) {
-    const float gain = recent(config_.collision_window, &all);
-    if (all && gain < config_.min_gain_m) return true;
-  }
-  if (n >= config_.stall_window && recent(config_.stall_window, &all) <= 0.0f) return true;
-  return false;
-}
-
 int NextBestGhost(const std::vector<float>& logits, const PlannerInput& input,
-                  const std::vector<int>& excluded) {
-  for (int i : RankSelectable(logits, input)) {
+                  const std::vector<int>& excluded_graph_ids) {
+  std::vector<bool> eligible(input.nodes.size(), false);
+  for (size_t i = 0; i < input.nodes.size(); ++i) {
     const PlannerNode& n = input.nodes[i];
-    if (n.kind != PlannerNodeKind::kGhost) continue;
-    if (std::find(excluded.begin(), excluded.end(), n.graph_id) != excluded.end()) continue;
-    if (input.graph->node(n.graph_id).blocked || input.graph->node(n.graph_id).removed) continue;
-    return i;
+    if (!n.selectable || n.kind != PlannerNodeKind::kGhost) continue;
+    const GraphNode& g = input.graph->node(n.graph_id);
+    eligible[i] = !g.blocked && !g.removed &&
+                  std::find(excluded_graph_ids.begin(), excluded_graph_ids.end(), n.graph_id) ==
+                      excluded_graph_ids.end();
   }
-  return -1;
+  return NextBestCandidate(logits, eligible, {});
 }
 
 }  // namespace safevln

@@ -9,16 +9,10 @@
 namespace safevln {
 
 void ScanWaypointConfig::Validate() const {
-  nms.Validate();
+  SafeWaypointConfig::Validate();
   geometric.Validate();
-  if (!(delta >= 0.0f) || !std::isfinite(delta)) {
-    throw ConfigError("scan_waypoints.delta", "must be a finite number >= 0");
-  }
   if (!(mask.clearance_m >= 0.0f) || !std::isfinite(mask.clearance_m)) {
     throw ConfigError("scan_waypoints.mask.clearance_m", "must be a finite number >= 0");
-  }
-  if (!(min_score >= 0.0f && min_score < 1.0f)) {
-    throw ConfigError("scan_waypoints.min_score", "must be in [0, 1)");
   }
   if (!std::isfinite(mask.sensor_yaw_offset_rad)) {
     throw ConfigError("scan_waypoints.mask.sensor_yaw_offset_rad", "must be finite");
@@ -70,24 +64,15 @@ ScanWaypoints ProposeScanWaypoints(const LaserScan& scan, const ScanWaypointConf
   out.occupied_proportion = OccupiedProportion(out.mask);
   const std::vector<float> free = FreeRangePerRow(ranges, scan.range_max, &out.covered_rows);
   out.heatmap = GeometricHeatmapPredictor(config.geometric).HeatmapFromRanges(free);
-  out.fused = FuseHeatmap(out.heatmap, out.mask, config.delta);
   out.hits = ranges.hits;
-  for (const HeatmapPeak& peak : HeatmapNms(out.fused, config.nms)) {
-    if (peak.score < config.min_score) {
-      ++out.dropped_below_min_score;
-      continue;
-    }
-    ScanWaypoint w;
-    w.heading_bin = peak.heading_bin;
-    w.range_bin = peak.range_bin;
-    w.rel_heading_rad = HeadingBinToRelativeYaw(peak.heading_bin);
-    w.distance_m = RangeBinToDistance(peak.range_bin);
-    w.forward_m = w.distance_m * std::cos(w.rel_heading_rad);
-    w.left_m = w.distance_m * std::sin(w.rel_heading_rad);
-    w.score = peak.score;
-    w.in_mask = out.mask.at(peak.heading_bin, peak.range_bin) < 0.0f;
-    w.clearance_m = NearestHitDistance(out.hits, Vec2f(w.forward_m, w.left_m));
-    out.waypoints.push_back(w);
+  SafeWaypointSet safe = ProposeSafeWaypoints(out.heatmap, &out.mask, config);
+  out.fused = safe.fused;
+  out.dropped_below_min_score = safe.dropped_below_min_score;
+  for (const SafeWaypoint& w : safe.waypoints) {
+    ScanWaypoint s;
+    static_cast<SafeWaypoint&>(s) = w;
+    s.clearance_m = NearestHitDistance(out.hits, Vec2f(w.forward_m, w.left_m));
+    out.waypoints.push_back(s);
   }
   return out;
 }

@@ -6,7 +6,7 @@
 #include "safevln/agent/jps_navigator.h"
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
-#include "safevln/sensors/occupancy_mask.h"
+#include "safevln/safety/occupancy_mask.h"
 
 namespace safevln {
 
@@ -22,11 +22,6 @@ void GeometricWaypointConfig::Validate() const {
   }
   if (!(max_range_m > 0.25f)) throw ConfigError("geometric.max_range_m", "must be > 0.25");
   if (embedding_grid < 1) throw ConfigError("geometric.embedding_grid", "must be >= 1");
-}
-
-void WaypointConfig::Validate() const {
-  nms.Validate();
-  if (!(delta >= 0.0f)) throw ConfigError("waypoints.delta", "must be >= 0");
 }
 
 GeometricHeatmapPredictor::GeometricHeatmapPredictor(const GeometricWaypointConfig& config)
@@ -113,9 +108,11 @@ WaypointProposal ProposeWaypoints(HeatmapPredictor& predictor, const Panorama& p
                                   const PolarGrid* mask, const WaypointConfig& config) {
   HeatmapPrediction pred = predictor.Predict(panorama, rig);
   WaypointProposal p;
-  p.heatmap = pred.heatmap;
-  p.fused = mask ? FuseHeatmap(pred.heatmap, *mask, config.delta) : pred.heatmap;
-  p.candidates = ExtractCandidates(p.fused, position, yaw_rad, config.nms);
+  SafeWaypointSet safe = ProposeSafeWaypoints(pred.heatmap, mask, config);
+  p.heatmap = safe.heatmap;
+  p.fused = safe.fused;
+  for (const SafeWaypoint& w : safe.waypoints)
+    p.candidates.push_back(PlaceInWorld(w, position, yaw_rad));
   p.view_embeddings = std::move(pred.view_embeddings);
   return p;
 }

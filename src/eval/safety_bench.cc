@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "safevln/agent/heatmap.h"
 #include "safevln/agent/jps_navigator.h"
 #include "safevln/core/error.h"
 #include "safevln/core/progress.h"
@@ -15,8 +14,9 @@
 #include "safevln/grid/movingai.h"
 #include "safevln/navmesh/navmesh.h"
 #include "safevln/render/panorama.h"
+#include "safevln/safety/heatmap.h"
+#include "safevln/safety/occupancy_mask.h"
 #include "safevln/sensors/depth_lidar.h"
-#include "safevln/sensors/occupancy_mask.h"
 
 namespace safevln {
 namespace {

@@ -16,8 +16,9 @@
 #include "safevln/core/rng.h"
 #include "safevln/eval/waypoint_collision.h"
 #include "safevln/render/panorama.h"
+#include "safevln/safety/occupancy_mask.h"
+#include "safevln/safety/safe_waypoints.h"
 #include "safevln/scene/recon_noise.h"
-#include "safevln/sensors/occupancy_mask.h"
 
 namespace safevln {
 namespace {

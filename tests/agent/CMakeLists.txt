@@ -1,4 +1,3 @@
-safevln_test(heatmap_test SOURCES heatmap_test.cc DEPS safevln_agent)
 safevln_test(jps_navigator_test SOURCES jps_navigator_test.cc DEPS safevln_agent)
 safevln_test(topo_graph_test SOURCES topo_graph_test.cc DEPS safevln_agent)
 safevln_test(agent_controller_test SOURCES controller_test.cc DEPS safevln_agent)

@@ -110,17 +110,5 @@ TEST_F(TeacherTest, RanksGhostsByGeodesicAndStopsNearTheGoal) {
   EXPECT_GT(MaskedSoftmax(TeacherLogits(s, in, goal_), in)[0], 0.99f);
 }
 
-TEST(StallDetector, CollidingStepsWithoutGainAndLongStallsTrigger) {
-  StallDetector d;
-  EXPECT_FALSE(d.Add(true, 2.0f, 1.96f));
-  EXPECT_TRUE(d.Add(true, 1.96f, 1.92f));  // 2 colliding steps gaining 0.08 m < 0.1 m
-  d.Reset();
-  EXPECT_FALSE(d.Add(true, 2.0f, 1.8f));
-  EXPECT_FALSE(d.Add(true, 1.8f, 1.6f));  // sliding, but gaining 0.2 m per step
-  d.Reset();
-  for (int i = 0; i < 3; ++i) EXPECT_FALSE(d.Add(false, 2.0f, 2.0f));
-  EXPECT_TRUE(d.Add(false, 2.0f, 2.0f));  // 4 steps without gain
-}
-
 }  // namespace
 }  // namespace safevln

@@ -6,7 +6,7 @@
 
 #include "safevln/core/error.h"
 #include "safevln/core/math.h"
-#include "safevln/sensors/occupancy_mask.h"
+#include "safevln/safety/occupancy_mask.h"
 #include "synthetic_depth.h"
 
 namespace safevln {

@@ -35,6 +35,7 @@
 #include "safevln/agent/reselection.h"
 #include "safevln/agent/topo_graph.h"
 #include "safevln/agent/waypoint_source.h"
+#include "safevln/safety/waypoint_collision_rate.h"
 
 namespace safevln {
 
@@ -184,8 +185,7 @@ class EtpNavAgent : public NavigationAgent {
   int planning_steps_ = 0, reselections_ = 0, stalls_ = 0, blocked_ = 0, nav_collisions_ = 0;
   int detours_ = 0, detours_reached_ = 0;
   int actions_ = 0;
-  double wc_sum_ = 0.0;
-  int wc_steps_ = 0;
+  WaypointCollisionRateMeter wc_;
   OccupiedProportionMeter po_;
   std::vector<double> decision_ms_, sensor_ms_;
   std::vector<DecisionRecord> decisions_;

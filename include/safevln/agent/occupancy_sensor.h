@@ -1,7 +1,7 @@
-// The Safe-VLN occupancy mask as the agent computes it every decision step: the 12 depth views
-// are rendered again with the camera at the LiDAR height (a second, depth-only rig at low
-// resolution), turned into a simulated 2-D (and optionally 3-D) LiDAR scan, and binned into
-// the mask M on the heatmap grid (M = norm(M_2D + M_3D) when both are on).
+// The Safe-VLN occupancy mask as the simulated agent computes it every decision step: the 12
+// depth views are rendered again with the camera at the LiDAR height (a second, depth-only rig
+// at low resolution) and handed to the safety module's DepthMask (simulated 2-D and optionally
+// 3-D LiDAR scan, binned into M on the heatmap grid).
 #pragma once
 
 #include <memory>
@@ -9,20 +9,15 @@
 #include "safevln/core/math.h"
 #include "safevln/render/panorama.h"
 #include "safevln/render/ray_scene.h"
-#include "safevln/sensors/depth_lidar.h"
-#include "safevln/sensors/occupancy_mask.h"
+#include "safevln/safety/depth_mask.h"
 
 namespace safevln {
 
-struct OccupancySensorConfig {
+// The LiDAR rig's render settings on top of the mask's (use_2d, use_3d, lidar2d, lidar3d, mask).
+struct OccupancySensorConfig : DepthMaskConfig {
   float lidar_height_m = 1.0f;  // 1.0 m or 1.5 m in the paper
   int resolution = 128;         // depth views of the LiDAR rig
-  bool use_2d = true;
-  bool use_3d = false;
-  Lidar2DConfig lidar2d;
-  Lidar3DConfig lidar3d;
-  MaskConfig mask;        // clearance_m > 0: configuration-space mask (occupancy_mask.h)
-  void Validate() const;  // throws ConfigError
+  void Validate() const;        // throws ConfigError
 };
 
 class OccupancySensor {
@@ -37,7 +32,7 @@ class OccupancySensor {
  private:
   OccupancySensorConfig config_;
   PanoramaConfig lidar_rig_;
-  DepthLidar lidar_;
+  DepthMask mask_;
   Panorama pano_;
 };
 

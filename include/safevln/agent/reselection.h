@@ -3,14 +3,9 @@
 // planning step) and the next best ghost of the planner's scores is chosen instead of
 // retrying the same one.
 //
-// "Stops making progress" (StallDetector), over the controller's forward steps of the current
-// leg (tryout probes excluded), gain = decrease of the horizontal distance to the leg target:
-//   (a) the last `collision_window` (2) forward steps all collided and gained < min_gain_m
-//       (0.1 m) together, or
-//   (b) the last `stall_window` (4) forward steps gained <= 0 together.
-// The history restarts with every leg. Measured on 60 val_unseen episodes (teacher, geometric
-// waypoints, no re-selection): of 240 travels with a stall only 3 still ended within 0.5 m of
-// their ghost, so the rule does not fire on slides that would have arrived; it is unchanged.
+// "Stops making progress" is the safety module's StallDetector (safety/stall_detector.h), over
+// the controller's forward steps of the current leg (tryout probes excluded); the next ghost
+// is the safety module's NextBestCandidate over the same step's scores.
 //
 // What a stall blocks, and what undoes it (the rules that keep re-selection from costing SR;
 // docs/agent.md has the measurements):
@@ -31,19 +26,17 @@
 //      act. A person standing on the ghost is the case it is for.
 #pragma once
 
-#include <deque>
 #include <vector>
 
 #include "safevln/agent/planner.h"
+#include "safevln/safety/stall_detector.h"
 
 namespace safevln {
 
 inline constexpr float kMaxDetourBeyondM = 3.0f;  // a detour point stays on the 6 m JPS grid
 
 struct ReselectionConfig {
-  int collision_window = 2;
-  float min_gain_m = 0.1f;
-  int stall_window = 4;
+  StallConfig stall;
   int max_per_planning_step = 3;  // re-selections before giving up the planning step
   // Rule 1: a stall blocks the (ghost, front node) pair the leg started from, not the ghost
   // (TopoGraph::BlockGhostFrom); rule 2 (TopoGraphConfig::unblock_on_new_front) lets a later
@@ -65,22 +58,6 @@ struct ReselectionConfig {
   float detour_radius_m = 0.5f;  // as TopoGraphConfig's 0.5 m localisation radius
   int detour_max_actions = 40;
   void Validate() const;  // throws ConfigError
-};
-
-class StallDetector {
- public:
-  explicit StallDetector(const ReselectionConfig& config = {});
-  void Reset();
-  // One forward step of the current leg; true when the agent is stalled after it.
-  bool Add(bool collided, float distance_before, float distance_after);
-
- private:
-  struct Step {
-    bool collided;
-    float gain;
-  };
-  ReselectionConfig config_;
-  std::deque<Step> history_;
 };
 
 // The best selectable ghost by `logits` whose graph id is not in `excluded` (the graph's

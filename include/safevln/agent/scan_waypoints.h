@@ -8,36 +8,24 @@
 
 #include <vector>
 
-#include "safevln/agent/heatmap.h"
 #include "safevln/agent/waypoint_source.h"
+#include "safevln/safety/occupancy_mask.h"
 #include "safevln/sensors/carmen_log.h"
 #include "safevln/sensors/laser_scan.h"
-#include "safevln/sensors/occupancy_mask.h"
 
 namespace safevln {
 
-struct ScanWaypointConfig {
-  MaskConfig mask;      // clearance_m = 0 is the paper's mask
-  float delta = 1e-4f;  // H* = norm(H + delta * M)
-  NmsConfig nms;
+// The safety module's waypoint settings (nms, delta, min_score), with min_score 1e-6: a scan
+// with one or two open directions would otherwise also get NMS picks from the heatmap's
+// Gaussian tail, which lie next to walls.
+struct ScanWaypointConfig : SafeWaypointConfig {
+  ScanWaypointConfig() { min_score = 1e-6f; }
+  MaskConfig mask;  // clearance_m = 0 is the paper's mask
   GeometricWaypointConfig geometric;
-  // ETPNav's NMS always returns up to 5 picks, so a scan with one or two open directions also
-  // gets picks from the heatmap's Gaussian tail, which lie next to walls. Picks whose fused
-  // score H* is below this are dropped (0 keeps every pick, as the reference does).
-  float min_score = 1e-6f;
   void Validate() const;  // throws ConfigError
 };
 
-struct ScanWaypoint {
-  int heading_bin = 0;
-  int range_bin = 0;
-  float rel_heading_rad = 0.0f;  // CCW from the agent heading, (0, 2 pi]
-  float distance_m = 0.0f;
-  float forward_m = 0.0f;  // agent frame (x forward, y left)
-  float left_m = 0.0f;
-  float score = 0.0f;  // H* at the pick
-  // The cell is occupied in M: H put more than delta there (or the fusion fell back to H).
-  bool in_mask = false;
+struct ScanWaypoint : SafeWaypoint {
   float clearance_m = 0.0f;  // distance to the nearest hit of the scan (+inf without hits)
 };
 

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "safevln/agent/heatmap.h"
 #include "safevln/render/panorama.h"
+#include "safevln/safety/safe_waypoints.h"
 #include "safevln/sensors/depth_lidar.h"
 
 namespace safevln {
@@ -93,11 +93,8 @@ class GeometricHeatmapPredictor : public HeatmapPredictor {
 // tiling (row-major), grid * grid floats.
 std::vector<float> DepthGridEmbedding(const ImageF& depth, int grid);
 
-struct WaypointConfig {
-  NmsConfig nms;
-  float delta = 1e-4f;  // H* = norm(H + delta * M)
-  void Validate() const;
-};
+// The agent's waypoint settings are the safety module's (min_score 0: every NMS pick, as ETPNav).
+using WaypointConfig = SafeWaypointConfig;
 
 struct WaypointProposal {
   Heatmap heatmap;  // the predictor's H
@@ -108,9 +105,8 @@ struct WaypointProposal {
 
 // Predict -> (fuse with `mask` when non-null) -> NMS -> world candidates.
 WaypointProposal ProposeWaypoints(HeatmapPredictor& predictor, const Panorama& panorama,
-                                  const PanoramaConfig& rig, const Vec3f& position,
-                                  float yaw_rad, const PolarGrid* mask,
-                                  const WaypointConfig& config = {});
+                                  const PanoramaConfig& rig, const Vec3f& position, float yaw_rad,
+                                  const PolarGrid* mask, const WaypointConfig& config = {});
 
 // Index of the panorama view facing relative heading `rel_heading_rad` (CCW).
 int ViewFacing(float rel_heading_rad, const PanoramaConfig& rig);

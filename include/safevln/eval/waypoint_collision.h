@@ -12,9 +12,9 @@
 
 #include <vector>
 
-#include "safevln/agent/heatmap.h"
 #include "safevln/core/math.h"
 #include "safevln/navmesh/navmesh.h"
+#include "safevln/safety/heatmap.h"
 
 namespace safevln {
 

@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "safevln/agent/heatmap.h"
 #include "safevln/agent/waypoint_source.h"
 #include "safevln/nn/waypoint_data.h"
 #include "safevln/nn/waypoint_model.h"
+#include "safevln/safety/heatmap.h"
 
 namespace safevln {
 

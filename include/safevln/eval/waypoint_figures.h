@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "safevln/agent/heatmap.h"
 #include "safevln/core/canvas.h"
 #include "safevln/core/ticks.h"
 #include "safevln/nn/waypoint_data.h"
+#include "safevln/safety/heatmap.h"
 
 namespace safevln {
 

@@ -2,8 +2,8 @@
 #include <array>
 #include <cmath>
 
-#include "safevln/agent/heatmap.h"
 #include "safevln/core/error.h"
+#include "safevln/safety/heatmap.h"
 
 namespace safevln {
 namespace {
@@ -75,22 +75,6 @@ Vec3f CandidatePosition(const Vec3f& agent_pos, float agent_yaw_rad, float rel_y
   const float t = agent_yaw_rad + rel_yaw_rad;
   return Vec3f(agent_pos.x() - distance_m * std::sin(t), agent_pos.y(),
                agent_pos.z() - distance_m * std::cos(t));
-}
-
-std::vector<WaypointCandidate> ExtractCandidates(const Heatmap& h, const Vec3f& agent_pos,
-                                                 float agent_yaw_rad, const NmsConfig& config) {
-  std::vector<WaypointCandidate> out;
-  for (const HeatmapPeak& p : HeatmapNms(h, config)) {
-    WaypointCandidate c;
-    c.heading_bin = p.heading_bin;
-    c.range_bin = p.range_bin;
-    c.rel_heading_rad = HeadingBinToRelativeYaw(p.heading_bin);
-    c.distance_m = RangeBinToDistance(p.range_bin);
-    c.position = CandidatePosition(agent_pos, agent_yaw_rad, c.rel_heading_rad, c.distance_m);
-    c.score = p.score;
-    out.push_back(c);
-  }
-  return out;
 }
 
 }  // namespace safevln

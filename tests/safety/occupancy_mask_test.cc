@@ -1,4 +1,4 @@
-#include "safevln/sensors/occupancy_mask.h"
+#include "safevln/safety/occupancy_mask.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 #include <algorithm>
 
-#include "safevln/agent/heatmap.h"
+#include "safevln/safety/heatmap.h"
 
 namespace safevln {
 

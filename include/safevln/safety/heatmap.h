@@ -68,8 +68,4 @@ struct WaypointCandidate {
   float score = 0.0f;
 };
 
-// NMS peaks turned into candidate waypoints around the agent.
-std::vector<WaypointCandidate> ExtractCandidates(const Heatmap& h, const Vec3f& agent_pos,
-                                                 float agent_yaw_rad, const NmsConfig& config = {});
-
 }  // namespace safevln

@@ -1,4 +1,4 @@
-#include "safevln/agent/heatmap.h"
+#include "safevln/safety/heatmap.h"
 
 #include <gtest/gtest.h>
 
@@ -7,6 +7,7 @@
 #include "safevln/core/error.h"
 #include "safevln/core/math.h"
 #include "safevln/core/rng.h"
+#include "safevln/safety/safe_waypoints.h"
 
 namespace safevln {
 namespace {
