@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "eval_args.h"
+#include "safevln/agent/learned_candidate_policy.h"
 #include "safevln/agent/learned_planner.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
@@ -11,9 +12,9 @@
 namespace safevln::cli {
 namespace {
 
-// The first of the files a learned agent needs that `dir` lacks; "" when all are there.
-std::string MissingAgentModelFile(const std::string& dir) {
-  for (const char* f : {kPlannerFile, kRgbEncoderFile, kDepthEncoderFile}) {
+// The first of the layout's files that `dir` lacks; "" when all are there.
+std::string MissingAgentModelFile(const std::string& dir, const AgentModelLayout& layout) {
+  for (const std::string& f : layout.files) {
     if (!FileExists(dir + "/" + f)) return f;
   }
   return "";
@@ -33,7 +34,19 @@ nlohmann::json ResolvedAgentChoice::ToJson() const {
   return j;
 }
 
-void ResolvePlanner(const EtpNavArgs& e, ResolvedAgentChoice* out) {
+AgentModelLayout EtpNavModelLayout() {
+  return {DefaultAgentModelDir(),
+          {kPlannerFile, kRgbEncoderFile, kDepthEncoderFile},
+          "safevln train agent"};
+}
+
+AgentModelLayout CwpModelLayout() {
+  return {DefaultCwpModelDir(),
+          {kCandidatePolicyFile, kRgbEncoderFile, kDepthEncoderFile},
+          "safevln train cwp"};
+}
+
+void ResolvePlanner(const EtpNavArgs& e, const AgentModelLayout& layout, ResolvedAgentChoice* out) {
   if (e.planner != "auto" && e.planner != "learned" && e.planner != "teacher") {
     ThrowInput("", "--planner",
                "unknown value '" + e.planner + "' (expected learned, teacher or auto)");
@@ -47,16 +60,16 @@ void ResolvePlanner(const EtpNavArgs& e, ResolvedAgentChoice* out) {
     out->planner = "teacher";
     return;
   }
-  const std::string dir = e.agent_model.empty() ? DefaultAgentModelDir() : e.agent_model;
-  const std::string missing = MissingAgentModelFile(dir);
+  const std::string dir = e.agent_model.empty() ? layout.default_dir : e.agent_model;
+  const std::string missing = MissingAgentModelFile(dir, layout);
   if (missing.empty()) {
     out->planner = "learned";
     return;
   }
   if (e.planner == "learned" || !e.agent_model.empty()) {
     ThrowInput(dir + "/" + missing, "--agent-model",
-               "model directory " + dir + " lacks " + missing +
-                   "; train with `safevln train agent` or fix the path");
+               "model directory " + dir + " lacks " + missing + "; train with `" +
+                   layout.train_command + "` or fix the path");
   }
   out->planner = "teacher";
   out->planner_fallback_reason = "--planner auto: no learned planner in " + dir + " (no " +

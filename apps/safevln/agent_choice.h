@@ -31,11 +31,21 @@ struct ResolvedAgentChoice {
   nlohmann::json ToJson() const;
 };
 
+// Where a learned agent's models live: the default directory, the files it must hold and the
+// command that trains them.
+struct AgentModelLayout {
+  std::string default_dir;
+  std::vector<std::string> files;
+  std::string train_command;
+};
+AgentModelLayout EtpNavModelLayout();  // models/agent
+AgentModelLayout CwpModelLayout();     // models/cwp
+
 // "learned" or "teacher" for --planner/--agent-model (the directory defaults to
-// DefaultAgentModelDir()). Throws InputError for an unknown --planner, for --agent-model with
+// layout.default_dir). Throws InputError for an unknown --planner, for --agent-model with
 // --planner teacher, and naming the missing file when --planner learned or a named
 // --agent-model lacks a model file.
-void ResolvePlanner(const EtpNavArgs& e, ResolvedAgentChoice* out);
+void ResolvePlanner(const EtpNavArgs& e, const AgentModelLayout& layout, ResolvedAgentChoice* out);
 // "learned" or "geometric" for --waypoints/--waypoint-model. Throws InputError for
 // --waypoint-model with --waypoints geometric; a named model that is missing is reported by the
 // loader.

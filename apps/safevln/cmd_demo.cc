@@ -79,7 +79,7 @@ DemoRun MakeRun(const DemoArgs& d, const std::string& safe_vln, double dynamic,
             {"threads", a.run.num_threads},
             {"delta", a.etpnav.delta},
             {"mask", a.etpnav.mask}};
-  r.meta.update(EtpNavModelRecord(a.etpnav));
+  r.meta.update(EtpNavModelRecord(a.etpnav, EtpNavModelLayout()));
   return r;
 }
 

@@ -12,7 +12,9 @@
 #include "figure_path.h"
 #include "flag_checks.h"
 #include "run_manifest.h"
+#include "safevln/agent/candidate_teacher.h"
 #include "safevln/agent/etpnav_agent.h"
+#include "safevln/agent/learned_candidate_policy.h"
 #include "safevln/agent/learned_planner.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
@@ -30,7 +32,10 @@
 namespace safevln::cli {
 
 void AddEvalFlags(CLI::App* c, EvalArgs& a) {
-  c->add_option("--agent", a.agent, "oracle | random | forward | etpnav")->capture_default_str();
+  c->add_option("--agent", a.agent,
+                "oracle | random | forward | etpnav (graph) | cwp (CWP-style recurrent); flags "
+                "marked etpnav apply to cwp too unless they say etpnav only")
+      ->capture_default_str();
   c->add_option("--safe-vln", a.etpnav.safe_vln,
                 "etpnav: Safe-VLN parts on: off | mask | reselect | full")
       ->capture_default_str();
@@ -56,9 +61,10 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
                 ",c=<m> (also mask cells within this many m of a LiDAR hit: a configuration-space "
                 "mask), or none (no LiDAR, no p_o; not with --safe-vln mask|full). --safe-vln "
                 "mask|full fuses it into the heatmap; otherwise it is only measured (p_o)");
-  c->add_option("--controller", a.etpnav.controller,
-                "etpnav: low-level controller: straight (rotate-then-forward) | jps (JPS on the "
-                "50 x 50 egocentric depth grid, the \"ETPNav w/ JPS\" baseline)")
+  c->add_option(
+       "--controller", a.etpnav.controller,
+       "etpnav only: low-level controller: straight (rotate-then-forward) | jps (JPS on the "
+       "50 x 50 egocentric depth grid, the \"ETPNav w/ JPS\" baseline)")
       ->capture_default_str();
   c->add_option("--delta", a.etpnav.delta, "etpnav: mask weight in H* = norm(H + delta M)")
       ->capture_default_str()
@@ -69,10 +75,11 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
                 "with 0) the agent plans again where it stands")
       ->capture_default_str()
       ->check(IntRange(0, 1000));
-  c->add_option("--detour-beyond", a.etpnav.detour_beyond_m,
-                "etpnav, --safe-vln reselect|full: after a stall on the leg into the ghost, first "
-                "try to get this many m beyond the ghost with the JPS local planner (0 = off, "
-                "else >= 0.5, the arrival radius)")
+  c->add_option(
+       "--detour-beyond", a.etpnav.detour_beyond_m,
+       "etpnav only, --safe-vln reselect|full: after a stall on the leg into the ghost, first "
+       "try to get this many m beyond the ghost with the JPS local planner (0 = off, "
+       "else >= 0.5, the arrival radius)")
       ->capture_default_str()
       ->check(RealRange(0.0, kMaxDetourBeyondM));
   c->add_option("--detour-actions", a.etpnav.detour_actions,
@@ -83,7 +90,7 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
                 "etpnav: learned | teacher | auto (learned when the agent model exists)")
       ->capture_default_str();
   c->add_option("--agent-model", a.etpnav.agent_model,
-                "etpnav: learned planner model directory (default models/agent)");
+                "etpnav: learned planner model directory (default models/agent; cwp: models/cwp)");
   c->add_option("--waypoints", a.etpnav.waypoints,
                 "etpnav: waypoint source: learned | geometric | auto (learned when "
                 "models/waypoint exists)")
@@ -179,9 +186,9 @@ nlohmann::json ModelDirHashes(const std::string& dir) {
 
 }  // namespace
 
-nlohmann::json EtpNavModelRecord(const EtpNavArgs& e) {
+nlohmann::json EtpNavModelRecord(const EtpNavArgs& e, const AgentModelLayout& layout) {
   nlohmann::json m;
-  const std::string agent_dir = e.agent_model.empty() ? DefaultAgentModelDir() : e.agent_model;
+  const std::string agent_dir = e.agent_model.empty() ? layout.default_dir : e.agent_model;
   m["agent_model"] = agent_dir;
   m["agent_model_sha256"] = ModelDirHashes(agent_dir);
   const std::string waypoint_model =
@@ -308,21 +315,81 @@ HeatmapPredictorFactory WaypointSourceFromArgs(const EtpNavArgs& e) {
   };
 }
 
+namespace {
+
+// The waypoint source `--waypoints` resolves to (learned or geometric) for the agents that
+// propose waypoints; records the choice in a.resolved.
+HeatmapPredictorFactory ResolvedWaypointSource(EvalArgs& a) {
+  ResolveWaypoints(a.etpnav, &a.resolved);
+  EtpNavArgs resolved_args = a.etpnav;
+  if (a.resolved.waypoints == "geometric") resolved_args.waypoints = "geometric";
+  return WaypointSourceFromArgs(resolved_args);
+}
+
+// The CWP-style agent's settings from the flags it shares with etpnav.
+CandidateAgentConfig CandidateConfigFromArgs(const EtpNavArgs& e) {
+  if (e.controller != "straight") {
+    ThrowInput("", "--controller",
+               "'" + e.controller + "' is etpnav's; the cwp agent walks rotate-then-forward");
+  }
+  if (e.detour_beyond_m > 0.0f) {
+    ThrowInput("", "--detour-beyond", "etpnav only (rule 5 of its graph re-selection)");
+  }
+  const EtpNavConfig g = EtpNavConfigFromArgs(e);
+  CandidateAgentConfig c;
+  c.safe_vln = g.safe_vln;
+  c.occupancy = g.occupancy;
+  c.track_occupancy = g.track_occupancy;
+  c.dynamic = g.dynamic;
+  c.safety.waypoints = g.waypoints;
+  c.safety.stall = g.reselection.stall;
+  c.safety.max_reselections_per_step = g.reselection.max_per_planning_step;
+  c.Validate();
+  return c;
+}
+
+AgentFactory CwpAgentByName(EvalArgs& a) {
+  const CandidateAgentConfig config = CandidateConfigFromArgs(a.etpnav);
+  ResolvePlanner(a.etpnav, CwpModelLayout(), &a.resolved);
+  const HeatmapPredictorFactory waypoints = ResolvedWaypointSource(a);
+  SetTorchThreads(1);  // the runner parallelises over episodes
+  AnnounceFallbacks(a.resolved);
+  if (a.resolved.planner == "learned") {
+    const std::string dir =
+        a.etpnav.agent_model.empty() ? DefaultCwpModelDir() : a.etpnav.agent_model;
+    const CandidateAgentModels models = LoadCandidateAgentModels(dir);
+    a.resolved.planner_dir = dir;
+    a.resolved.planner_vocab_sizes = {models.policy->config().vocab_size};
+    a.resolved.planner_vocab = models.encoders.vocab;
+    ConfigureSimForLearnedAgent(models.encoders, &a.run.sim);
+    return [config, models, waypoints]() -> std::unique_ptr<NavigationAgent> {
+      return MakeCandidateAgent(config, models.encoders,
+                                std::make_unique<LearnedCandidatePolicy>(models.policy), waypoints);
+    };
+  }
+  return [config, waypoints]() -> std::unique_ptr<NavigationAgent> {
+    return std::make_unique<CandidateAgent>(
+        config, std::make_unique<CandidateTeacher>(),
+        waypoints ? waypoints() : std::make_unique<GeometricHeatmapPredictor>());
+  };
+}
+
+}  // namespace
+
 AgentFactory AgentByName(EvalArgs& a) {
   a.resolved = {};
+  if (a.agent == "cwp") return CwpAgentByName(a);
   if (a.agent != "etpnav") {
     if (!MakeBaselineAgent(a.agent)) {
-      ThrowInput("", "--agent",
-                 "unknown agent '" + a.agent + "' (expected oracle, random, forward or etpnav)");
+      ThrowInput(
+          "", "--agent",
+          "unknown agent '" + a.agent + "' (expected oracle, random, forward, etpnav or cwp)");
     }
     return AgentByName(a.agent);
   }
   const EtpNavConfig config = EtpNavConfigFromArgs(a.etpnav);
-  ResolvePlanner(a.etpnav, &a.resolved);
-  ResolveWaypoints(a.etpnav, &a.resolved);
-  EtpNavArgs resolved_args = a.etpnav;
-  if (a.resolved.waypoints == "geometric") resolved_args.waypoints = "geometric";
-  const HeatmapPredictorFactory waypoints = WaypointSourceFromArgs(resolved_args);
+  ResolvePlanner(a.etpnav, EtpNavModelLayout(), &a.resolved);
+  const HeatmapPredictorFactory waypoints = ResolvedWaypointSource(a);
   SetTorchThreads(1);  // the runner parallelises over episodes
   AnnounceFallbacks(a.resolved);
   if (a.resolved.planner == "learned") {
@@ -366,7 +433,7 @@ std::string NameNumber(double v) {
 // rest).
 std::string DefaultEvalDir(const EvalArgs& a) {
   std::string name = "out/eval/" + EpisodeSetName(a) + "_" + a.agent;
-  if (a.agent == "etpnav") {
+  if (IsWaypointAgent(a.agent)) {
     const EtpNavArgs& e = a.etpnav;
     name += "_" + e.safe_vln;
     if (e.dynamic >= 0) {
@@ -405,7 +472,7 @@ nlohmann::json EvalRunConfig(const EvalArgs& a, const LoadedEpisodes& eps, const
     m["instructions_changed"] = eps.instruction_swap.changed;
     m["instructions_unchanged"] = eps.instruction_swap.unchanged;
   }
-  if (a.agent != "etpnav") return m;
+  if (!IsWaypointAgent(a.agent)) return m;
   const EtpNavArgs& e = a.etpnav;
   m["safe_vln"] = e.safe_vln;
   m["dynamic"] = e.dynamic;
@@ -430,7 +497,7 @@ nlohmann::json EvalRunConfig(const EvalArgs& a, const LoadedEpisodes& eps, const
   }
   m["planner"] = e.planner;
   m["waypoints"] = e.waypoints;
-  m.update(EtpNavModelRecord(e));
+  m.update(EtpNavModelRecord(e, a.agent == "cwp" ? CwpModelLayout() : EtpNavModelLayout()));
   m["waypoint_logit_scale_override"] = e.waypoint_logit_scale;
   m.update(a.resolved.ToJson());  // what --planner / --waypoints auto chose, and why
   if (!eps.vocab_check.empty()) m["planner_vocab_check"] = eps.vocab_check;
@@ -554,7 +621,7 @@ std::string EpisodeFigureStem(const EvalArgs& a, int id) {
 // obstacles.
 std::string RunLabel(const EvalArgs& a) {
   std::string label = a.agent;
-  if (a.agent == "etpnav") {
+  if (IsWaypointAgent(a.agent)) {
     label += ", safe-vln " + a.etpnav.safe_vln;
     if (a.etpnav.dynamic >= 0) {
       char buf[64];

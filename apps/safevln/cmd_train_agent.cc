@@ -25,6 +25,7 @@
 #include "safevln/nn/kernel_dispatch.h"
 #include "safevln/nn/rgb_data.h"
 #include "safevln/nn/waypoint_model.h"
+#include "train_inputs.h"
 
 namespace safevln::cli {
 namespace {
@@ -47,18 +48,6 @@ struct TrainAgentArgs {
   bool no_reselect_loss = false;
   bool no_progress = false;
 };
-
-// "train,train_aug" -> {"train", "train_aug"}; empty names are kept so callers can reject them.
-std::vector<std::string> SplitList(const std::string& splits) {
-  std::vector<std::string> out;
-  size_t start = 0;
-  while (true) {
-    const size_t comma = splits.find(',', start);
-    out.push_back(splits.substr(start, comma == std::string::npos ? comma : comma - start));
-    if (comma == std::string::npos) return out;
-    start = comma + 1;
-  }
-}
 
 // The RGB pretraining houses: every house of the training splits, at most `max_houses` (0 =
 // all) in split order.
@@ -104,44 +93,6 @@ std::shared_ptr<const RgbEncoder> PretrainRgb(const TrainAgentArgs& a) {
   std::fprintf(stderr, "rgb encoder: %zu train views, %s\n", train.size(),
                meta["val"].dump().c_str());
   return std::make_shared<const RgbEncoder>(std::move(enc));
-}
-
-// The episodes of every split in `splits` (comma-separated); the vocab is the first split's.
-EpisodeFile ReadTrainSplits(const std::string& data_dir, const std::string& splits) {
-  EpisodeFile all;
-  bool first = true;
-  for (const std::string& split : SplitList(splits)) {
-    const std::string file = BenchmarkSplitFile(data_dir, split, ".json.gz");
-    if (split.empty() || !FileExists(file)) {
-      ThrowInput(file, "--train-splits", "split '" + split + "' not found under --data-dir");
-    }
-    EpisodeFile f = ReadEpisodes(file);
-    if (first) all.vocab = f.vocab;
-    first = false;
-    for (Episode& e : f.episodes) all.episodes.push_back(std::move(e));
-  }
-  std::set<int> ids;
-  for (const Episode& e : all.episodes) {
-    if (!ids.insert(e.episode_id).second) {
-      ThrowInput(splits, "episode_id",
-                 "id " + std::to_string(e.episode_id) + " occurs in two train splits");
-    }
-  }
-  return all;
-}
-
-// Rollout and validation waypoints: the learned predictor (as `safevln eval` uses by default)
-// or, when empty, the geometric one.
-HeatmapPredictorFactory RolloutWaypoints(const TrainAgentArgs& a) {
-  if (a.waypoints == "geometric") return {};
-  if (a.waypoints != "learned") {
-    ThrowInput("", "--waypoints",
-               "unknown value '" + a.waypoints + "' (expected learned or geometric)");
-  }
-  const std::shared_ptr<const WaypointPredictor> model = LoadWaypointModel(a.waypoint_model);
-  return [model]() -> std::unique_ptr<HeatmapPredictor> {
-    return std::make_unique<LearnedHeatmapPredictor>(model, true);
-  };
 }
 
 // SR/SPL (and the other metrics) of the learned agent on the first `n` validation episodes.
@@ -442,7 +393,7 @@ void AddTrainAgent(CLI::App& app) {
     }
     EtpNavConfig agent;
     agent.track_occupancy = false;
-    a->train.waypoints = RolloutWaypoints(*a);
+    a->train.waypoints = RolloutWaypoints(a->waypoints, a->waypoint_model);
     a->train.waypoint_source = a->waypoints;
     const PlannerValidator validate =
         a->val_episodes > 0 ? MakeValidator(*a, agent, a->train.waypoints) : nullptr;

@@ -42,6 +42,11 @@ struct EtpNavArgs {
   float waypoint_logit_scale = 0;  // > 0 replaces the model's logit scale (TorchScript modules)
 };
 
+// The agents that propose waypoints and take the Safe-VLN flags: etpnav and cwp.
+inline bool IsWaypointAgent(const std::string& agent) {
+  return agent == "etpnav" || agent == "cwp";
+}
+
 inline RunConfig WithSeed(uint64_t seed) {
   RunConfig c;
   c.seed = seed;
@@ -67,7 +72,7 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a);
 MaskSpec ParseAgentMask(const std::string& text, const char* flag = "--mask");
 // The model files an etpnav run reads and their sha256: agent_model (directory),
 // agent_model_sha256 ({file: hash} of its .ckpt files), waypoint_model, waypoint_model_sha256.
-nlohmann::json EtpNavModelRecord(const EtpNavArgs& e);
+nlohmann::json EtpNavModelRecord(const EtpNavArgs& e, const AgentModelLayout& layout);
 // Throws InputError naming `flag` unless the logit-scale override `scale` is finite and >= 0
 // (0 = the model's own); for every command that takes one, before anything is loaded.
 void CheckLogitScaleFlag(float scale, const char* flag);

@@ -92,4 +92,22 @@ std::optional<DynamicEvent> DynamicObstacleInjector::OnSelect(Simulator& sim, Rn
   return e;
 }
 
+void AddDynamicStats(const DynamicObstacleConfig& config, const DynamicObstacleInjector& injector,
+                     nlohmann::json* stats) {
+  nlohmann::json& j = *stats;
+  j["dynamic_events"] = static_cast<int>(injector.events().size());
+  j["dynamic_unreachable_skips"] = injector.unreachable_skips();
+  if (std::isfinite(config.max_route_increase_m)) {
+    j["dynamic_long_route_skips"] = injector.long_route_skips();
+  }
+  if (config.enabled && config.mode == DynamicMode::kPhysical) {
+    AddDynamicRouteStats(injector.events(), &j);
+  }
+  j["dynamic_probability"] = config.enabled ? config.probability : 0.0;
+  j["dynamic_mode"] = !config.enabled                        ? "none"
+                      : config.mode == DynamicMode::kLogical ? "logical"
+                      : config.visible                       ? "physical"
+                                                             : "invisible";
+}
+
 }  // namespace safevln

@@ -5,6 +5,7 @@
 
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
+#include "safevln/core/median.h"
 #include "safevln/core/progress.h"
 #include "safevln/core/rng.h"
 
@@ -34,20 +35,6 @@ bool TryoutEnabled(TryoutMode m, const Simulator& sim) {
 
 }  // namespace
 
-const char* SafeVlnModeName(SafeVlnMode m) {
-  switch (m) {
-    case SafeVlnMode::kOff:
-      return "off";
-    case SafeVlnMode::kMask:
-      return "mask";
-    case SafeVlnMode::kReselect:
-      return "reselect";
-    case SafeVlnMode::kFull:
-      return "full";
-  }
-  return "off";
-}
-
 const char* LowLevelControllerName(LowLevelController c) {
   return c == LowLevelController::kJps ? "jps" : "straight";
 }
@@ -55,14 +42,6 @@ const char* LowLevelControllerName(LowLevelController c) {
 std::optional<LowLevelController> ParseLowLevelController(const std::string& s) {
   for (LowLevelController c : {LowLevelController::kStraight, LowLevelController::kJps}) {
     if (s == LowLevelControllerName(c)) return c;
-  }
-  return std::nullopt;
-}
-
-std::optional<SafeVlnMode> ParseSafeVlnMode(const std::string& s) {
-  for (SafeVlnMode m :
-       {SafeVlnMode::kOff, SafeVlnMode::kMask, SafeVlnMode::kReselect, SafeVlnMode::kFull}) {
-    if (s == SafeVlnModeName(m)) return m;
   }
   return std::nullopt;
 }
@@ -76,13 +55,6 @@ void EtpNavConfig::Validate() const {
   jps.Validate();
   reselection.Validate();
   dynamic.Validate();
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 EtpNavAgent::EtpNavAgent(const EtpNavConfig& config, std::unique_ptr<Planner> planner,
@@ -499,14 +471,7 @@ nlohmann::json EtpNavAgent::EpisodeStats() const {
   j["waypoint_collision"] = wc_.Mean();
   if (po_.steps() > 0) j["occupied_proportion"] = po_.Mean();
   j["reselections"] = reselections_;
-  j["dynamic_events"] = static_cast<int>(dynamic_.events().size());
-  j["dynamic_unreachable_skips"] = dynamic_.unreachable_skips();
-  if (std::isfinite(config_.dynamic.max_route_increase_m)) {
-    j["dynamic_long_route_skips"] = dynamic_.long_route_skips();
-  }
-  if (config_.dynamic.enabled && config_.dynamic.mode == DynamicMode::kPhysical) {
-    AddDynamicRouteStats(dynamic_.events(), &j);
-  }
+  AddDynamicStats(config_.dynamic, dynamic_, &j);
   j["planning_steps"] = planning_steps_;
   // Undefined (null) in an episode without a decision (max_planning_steps 0).
   j["decision_ms_median"] =
@@ -521,15 +486,10 @@ nlohmann::json EtpNavAgent::EpisodeStats() const {
   }
   j["blocked_waypoints"] = blocked_;
   j["navigation_collisions"] = nav_collisions_;
-  j["dynamic_probability"] = config_.dynamic.enabled ? config_.dynamic.probability : 0.0;
   j["safe_vln"] = SafeVlnModeName(config_.safe_vln);
   j["controller"] = LowLevelControllerName(config_.low_level);
   j["planner"] = planner_->Name();
   j["waypoints"] = predictor_->Name();
-  j["dynamic_mode"] = !config_.dynamic.enabled                        ? "none"
-                      : config_.dynamic.mode == DynamicMode::kLogical ? "logical"
-                      : config_.dynamic.visible                       ? "physical"
-                                                                      : "invisible";
   return j;
 }
 

@@ -52,11 +52,10 @@ std::shared_ptr<const PlannerModel> LoadMatchingPlanner(const std::string& path,
 
 }  // namespace
 
-LearnedAgentModels LoadLearnedAgentModels(const std::string& dir) {
-  for (const char* f : {kPlannerFile, kRgbEncoderFile, kDepthEncoderFile}) {
-    if (!FileExists(dir + "/" + f)) {
-      ThrowInput(dir + "/" + f, "model", "file not found; train with `safevln train agent`");
-    }
+LearnedAgentModels LoadViewEncoders(const std::string& dir, const std::string& how_to_train) {
+  for (const char* f : {kRgbEncoderFile, kDepthEncoderFile}) {
+    if (!FileExists(dir + "/" + f))
+      ThrowInput(dir + "/" + f, "model", "file not found; " + how_to_train);
   }
   LearnedAgentModels m;
   m.depth = std::make_shared<const WaypointPredictor>(
@@ -65,34 +64,50 @@ LearnedAgentModels LoadLearnedAgentModels(const std::string& dir) {
     ThrowInput(dir + "/" + kDepthEncoderFile, "encode", "the depth model has no depth encoder");
   }
   m.rgb = std::make_shared<const RgbEncoder>(RgbEncoder::Load(dir + "/" + kRgbEncoderFile));
-  m.planner = LoadMatchingPlanner(dir + "/" + kPlannerFile, m.view_feature_dim());
-  for (int k = 2; FileExists(dir + "/" + EnsemblePlannerFile(k)); ++k) {
-    m.ensemble.push_back(
-        LoadMatchingPlanner(dir + "/" + EnsemblePlannerFile(k), m.view_feature_dim()));
-  }
   if (FileExists(dir + "/manifest.json")) m.manifest = ReadJsonFile(dir + "/manifest.json");
   if (FileExists(dir + "/" + kVocabFile)) m.vocab = ReadEpisodes(dir + "/" + kVocabFile).vocab;
   return m;
 }
 
-std::string DefaultAgentModelDir() {
+LearnedAgentModels LoadLearnedAgentModels(const std::string& dir) {
+  const std::string how = "train with `safevln train agent`";
+  if (!FileExists(dir + "/" + kPlannerFile)) {
+    ThrowInput(dir + "/" + kPlannerFile, "model", "file not found; " + how);
+  }
+  LearnedAgentModels m = LoadViewEncoders(dir, how);
+  m.planner = LoadMatchingPlanner(dir + "/" + kPlannerFile, m.view_feature_dim());
+  for (int k = 2; FileExists(dir + "/" + EnsemblePlannerFile(k)); ++k) {
+    m.ensemble.push_back(
+        LoadMatchingPlanner(dir + "/" + EnsemblePlannerFile(k), m.view_feature_dim()));
+  }
+  return m;
+}
+
+std::string DefaultModelDir(const std::string& name, const std::vector<std::string>& files) {
   std::vector<std::string> candidates;
   if (const char* env = std::getenv("SAFEVLN_MODELS"); env && *env) {
-    candidates.push_back(std::string(env) + "/agent");
+    candidates.push_back(std::string(env) + "/" + name);
   }
   char buf[4096];
   const ssize_t n = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
   if (n > 0) {
     const std::string exe(buf, static_cast<size_t>(n));
     const std::string d = exe.substr(0, exe.find_last_of('/'));
-    candidates.push_back(d + "/../../models/agent");
-    candidates.push_back(d + "/../models/agent");
+    candidates.push_back(d + "/../../models/" + name);
+    candidates.push_back(d + "/../models/" + name);
   }
-  candidates.push_back("models/agent");
+  candidates.push_back("models/" + name);
   for (const auto& c : candidates) {
-    if (LearnedAgentModelsExist(c)) return c;
+    if (std::all_of(files.begin(), files.end(),
+                    [&](const std::string& f) { return FileExists(c + "/" + f); })) {
+      return c;
+    }
   }
   return candidates.front();
+}
+
+std::string DefaultAgentModelDir() {
+  return DefaultModelDir("agent", {kPlannerFile, kRgbEncoderFile, kDepthEncoderFile});
 }
 
 void ConfigureSimForLearnedAgent(const LearnedAgentModels& models, SimConfig* sim) {

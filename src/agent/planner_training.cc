@@ -3,14 +3,11 @@
 #include "safevln/agent/planner_training.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <map>
-#include <mutex>
 #include <optional>
-#include <thread>
 
+#include "safevln/agent/scene_rollouts.h"
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
@@ -18,12 +15,9 @@
 #include "safevln/core/rng.h"
 #include "safevln/nn/train_state.h"
 #include "safevln/nn/waypoint_model.h"
-#include "safevln/scene/loader.h"
 
 namespace safevln {
 namespace {
-
-constexpr float kSuccessDistanceM = 3.0f;
 
 // Labels every planning step with the teacher and executes the teacher or the model.
 class RecordingPlanner : public Planner {
@@ -92,15 +86,8 @@ EpisodeOutcome RollOut(Simulator& sim, const Episode& e, const LearnedAgentModel
   agent->Reset(sim, {&e, seed});
   while (!sim.episode_over()) sim.Step(agent->Act(sim));
   out.planning_steps = static_cast<int>(agent->decisions().size());
-  const Vec3f goal = e.goals.front().position;
-  float d = sim.navmesh().GeodesicDistance(sim.state().position, goal);
-  if (!std::isfinite(d)) d = (sim.state().position - goal).norm();
-  out.success = d < kSuccessDistanceM;
+  out.success = RolloutSucceeded(sim, e);
   return out;
-}
-
-std::string NavMeshPathOf(const std::string& mesh) {
-  return mesh.substr(0, mesh.find_last_of('.')) + ".navmesh";
 }
 
 }  // namespace
@@ -114,45 +101,12 @@ std::vector<PlannerSample> CollectPlannerSamples(const std::vector<Episode>& epi
   SAFEVLN_CHECK(models.rgb && models.depth);
   SAFEVLN_CHECK(models.planner || config.teacher_prob >= 1.0);
   Stopwatch watch;
-  std::map<std::string, std::vector<size_t>> by_scene;
-  for (size_t i = 0; i < episodes.size(); ++i) by_scene[episodes[i].scene_id].push_back(i);
-  std::vector<std::pair<std::string, std::vector<size_t>>> items(by_scene.begin(), by_scene.end());
-  for (const auto& [scene, idx] : items) {
-    if (!FileExists(scenes_dir + "/" + scene)) {
-      ThrowInput(scenes_dir + "/" + scene, "scene_id", "scene file not found");
-    }
-  }
   std::vector<EpisodeOutcome> outcomes(episodes.size());
-  std::atomic<size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mu;
-  ProgressBar bar("rollouts", episodes.size(), config.progress);
-  auto worker = [&] {
-    try {
-      for (size_t i = next++; i < items.size() && !error; i = next++) {
-        const std::string mesh_path = scenes_dir + "/" + items[i].first;
-        const Mesh mesh = LoadMesh(mesh_path);
-        // Physical dynamic obstacles are carved into a navmesh built from the mesh.
-        Simulator s(
-            mesh,
-            agent.dynamic.enabled ? NavMesh::Build(mesh) : NavMesh::Load(NavMeshPathOf(mesh_path)),
-            sim);
-        for (size_t k : items[i].second) {
-          outcomes[k] = RollOut(s, episodes[k], models, agent, config);
-          bar.Advance();
-        }
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mu);
-      if (!error) error = std::current_exception();
-    }
-  };
-  std::vector<std::thread> threads;
-  const int n = std::max(1, std::min<int>(config.threads, static_cast<int>(items.size())));
-  for (int t = 0; t < n; ++t) threads.emplace_back(worker);
-  for (auto& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
-  bar.Finish();
+  // Physical dynamic obstacles are carved into a navmesh built from the mesh.
+  ForEachEpisodeByScene(episodes, scenes_dir, agent.dynamic.enabled, sim, config.threads,
+                        config.progress, [&](Simulator& s, size_t k) {
+                          outcomes[k] = RollOut(s, episodes[k], models, agent, config);
+                        });
   std::vector<PlannerSample> all;
   RolloutStats st;
   int steps = 0, teacher = 0;
@@ -220,19 +174,6 @@ nlohmann::json PlannerTrainConfig::ToJson() const {
 }
 
 namespace {
-
-std::vector<Episode> RoundEpisodes(const EpisodeFile& train, int count, uint64_t seed) {
-  std::vector<Episode> eps = train.episodes;
-  std::sort(eps.begin(), eps.end(),
-            [](const Episode& a, const Episode& b) { return a.episode_id < b.episode_id; });
-  if (count <= 0 || count >= static_cast<int>(eps.size())) return eps;
-  Rng rng(seed);
-  for (size_t i = eps.size(); i > 1; --i) std::swap(eps[i - 1], eps[rng.UniformInt(i)]);
-  eps.resize(static_cast<size_t>(count));
-  std::sort(eps.begin(), eps.end(),
-            [](const Episode& a, const Episode& b) { return a.episode_id < b.episode_id; });
-  return eps;
-}
 
 // (SR, SPL) for best-checkpoint selection; higher is better.
 std::pair<double, double> Score(const nlohmann::json& val) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <sstream>
+#include <tuple>
 
 #include "checkpoint.h"
 #include "safevln/core/check.h"
@@ -22,6 +23,47 @@ constexpr uint32_t kCkptVersion = 1;
 constexpr int kUnk = 1;
 
 }  // namespace
+
+nn::TransformerEncoder MakeTextTransformer(int d_model, int heads, int ff_dim, float dropout,
+                                           int layers) {
+  nn::TransformerEncoderLayerOptions layer(d_model, heads);
+  layer.dim_feedforward(ff_dim).dropout(dropout).activation(torch::kGELU);
+  return nn::TransformerEncoder(nn::TransformerEncoderOptions(layer, layers));
+}
+
+torch::Tensor EncodeTokens(nn::Embedding& tok_emb, nn::Embedding& tok_pos, nn::LayerNorm& ln,
+                           nn::TransformerEncoder& encoder, const torch::Tensor& tokens,
+                           const torch::Tensor& valid) {
+  const int64_t l = tokens.size(1);
+  const auto positions = torch::arange(l, torch::kLong).unsqueeze(0);
+  auto x = ln->forward(tok_emb->forward(tokens) + tok_pos->forward(positions));
+  x = encoder->forward(x.transpose(0, 1), {}, valid.logical_not());  // [L, B, D]
+  return x.transpose(0, 1);
+}
+
+std::pair<torch::Tensor, torch::Tensor> TokenBatch(const std::vector<std::vector<int>>& tokens,
+                                                   int vocab_size, int max_tokens) {
+  std::vector<std::vector<int>> toks;
+  int64_t l = 1;
+  for (const auto& t : tokens) {
+    toks.push_back(TrimTokens(t, max_tokens));
+    if (toks.back().empty()) toks.back().push_back(kUnk);
+    l = std::max<int64_t>(l, static_cast<int64_t>(toks.back().size()));
+  }
+  const int64_t bsz = static_cast<int64_t>(toks.size());
+  torch::Tensor ids = torch::zeros({bsz, l}, torch::kLong);
+  torch::Tensor valid = torch::zeros({bsz, l}, torch::kBool);
+  auto id = ids.accessor<int64_t, 2>();
+  auto v = valid.accessor<bool, 2>();
+  for (int64_t i = 0; i < bsz; ++i) {
+    for (size_t k = 0; k < toks[i].size(); ++k) {
+      const int t = toks[i][k];
+      id[i][static_cast<int64_t>(k)] = t >= 0 && t < vocab_size ? t : kUnk;
+      v[i][static_cast<int64_t>(k)] = true;
+    }
+  }
+  return {ids, valid};
+}
 
 AttentionImpl::AttentionImpl(int d_model, int h) : heads(h) {
   wq = register_module("wq", nn::Linear(d_model, d_model));
@@ -76,10 +118,8 @@ PlannerNetImpl::PlannerNetImpl(const PlannerModelConfig& c) : config(c) {
   tok_emb = register_module("tok_emb", nn::Embedding(c.vocab_size, d));
   tok_pos = register_module("tok_pos", nn::Embedding(c.max_tokens, d));
   text_ln = register_module("text_ln", nn::LayerNorm(nn::LayerNormOptions({d})));
-  nn::TransformerEncoderLayerOptions layer(d, c.num_heads);
-  layer.dim_feedforward(c.ff_dim).dropout(c.dropout).activation(torch::kGELU);
-  text = register_module(
-      "text", nn::TransformerEncoder(nn::TransformerEncoderOptions(layer, c.text_layers)));
+  text = register_module("text",
+                         MakeTextTransformer(d, c.num_heads, c.ff_dim, c.dropout, c.text_layers));
   emb_proj = register_module("emb_proj", nn::Linear(c.input_dim(), d));
   emb_ln = register_module("emb_ln", nn::LayerNorm(nn::LayerNormOptions({d})));
   pos_proj = register_module("pos_proj", nn::Linear(kPlannerPositionFeatures, d));
@@ -93,11 +133,7 @@ PlannerNetImpl::PlannerNetImpl(const PlannerModelConfig& c) : config(c) {
 }
 
 torch::Tensor PlannerNetImpl::EncodeText(const torch::Tensor& tokens, const torch::Tensor& valid) {
-  const int64_t l = tokens.size(1);
-  const auto positions = torch::arange(l, torch::kLong).unsqueeze(0);
-  auto x = text_ln->forward(tok_emb->forward(tokens) + tok_pos->forward(positions));
-  x = text->forward(x.transpose(0, 1), {}, valid.logical_not());  // [L, B, D]
-  return x.transpose(0, 1);
+  return EncodeTokens(tok_emb, tok_pos, text_ln, text, tokens, valid);
 }
 
 torch::Tensor PlannerNetImpl::ScoreNodes(const PlannerBatch& b, const torch::Tensor& text_in,
@@ -124,20 +160,20 @@ PlannerBatch MakePlannerBatch(const std::vector<const PlannerSample*>& samples,
                               const PlannerModelConfig& c, bool with_tokens) {
   const int64_t bsz = static_cast<int64_t>(samples.size());
   SAFEVLN_CHECK(bsz > 0);
-  int64_t n = 1, l = 1;
-  std::vector<std::vector<int>> toks(samples.size());
+  int64_t n = 1;
+  std::vector<std::vector<int>> toks;
   for (size_t i = 0; i < samples.size(); ++i) {
     samples[i]->CheckConsistent();
     n = std::max<int64_t>(n, samples[i]->num_nodes());
-    if (with_tokens) {
-      toks[i] = TrimTokens(samples[i]->tokens, c.max_tokens);
-      if (toks[i].empty()) toks[i].push_back(kUnk);
-      l = std::max<int64_t>(l, static_cast<int64_t>(toks[i].size()));
-    }
+    if (with_tokens) toks.push_back(samples[i]->tokens);
   }
   PlannerBatch b;
-  b.tokens = torch::zeros({bsz, l}, torch::kLong);
-  b.text_valid = torch::zeros({bsz, l}, torch::kBool);
+  if (with_tokens) {
+    std::tie(b.tokens, b.text_valid) = TokenBatch(toks, c.vocab_size, c.max_tokens);
+  } else {
+    b.tokens = torch::zeros({bsz, 1}, torch::kLong);
+    b.text_valid = torch::zeros({bsz, 1}, torch::kBool);
+  }
   const int in_dim = c.input_dim();
   b.emb = torch::zeros({bsz, n, in_dim});
   b.pos = torch::zeros({bsz, n, kPlannerPositionFeatures});
@@ -148,19 +184,12 @@ PlannerBatch MakePlannerBatch(const std::vector<const PlannerSample*>& samples,
   b.dist = torch::zeros({bsz, n, n});
   b.best = torch::full({bsz}, -1, torch::kLong);
   b.second = torch::full({bsz}, -1, torch::kLong);
-  auto tok = b.tokens.accessor<int64_t, 2>();
-  auto tv = b.text_valid.accessor<bool, 2>();
   auto step = b.step.accessor<int64_t, 2>();
   auto type = b.type.accessor<int64_t, 2>();
   auto nv = b.node_valid.accessor<bool, 2>();
   auto sel = b.selectable.accessor<bool, 2>();
   for (int64_t i = 0; i < bsz; ++i) {
     const PlannerSample& s = *samples[static_cast<size_t>(i)];
-    for (size_t k = 0; k < toks[i].size(); ++k) {
-      const int id = toks[i][k];
-      tok[i][static_cast<int64_t>(k)] = id >= 0 && id < c.vocab_size ? id : kUnk;
-      tv[i][static_cast<int64_t>(k)] = true;
-    }
     const int m = s.num_nodes();
     float* emb = b.emb[i].data_ptr<float>();
     float* pos = b.pos[i].data_ptr<float>();

@@ -22,6 +22,18 @@ struct AttentionImpl : torch::nn::Module {
 };
 TORCH_MODULE(Attention);
 
+// The instruction encoder shared by the planner and the candidate policy: token + position
+// embeddings, LayerNorm, a transformer encoder; padding keys are masked. [B, L] -> [B, L, D].
+torch::nn::TransformerEncoder MakeTextTransformer(int d_model, int heads, int ff_dim, float dropout,
+                                                  int layers);
+torch::Tensor EncodeTokens(torch::nn::Embedding& tok_emb, torch::nn::Embedding& tok_pos,
+                           torch::nn::LayerNorm& ln, torch::nn::TransformerEncoder& encoder,
+                           const torch::Tensor& tokens, const torch::Tensor& valid);
+// Padded token ids [B, L] (ids outside [0, vocab) become UNK 1; an empty instruction is one
+// UNK) and their validity [B, L], from instructions trimmed to max_tokens.
+std::pair<torch::Tensor, torch::Tensor> TokenBatch(const std::vector<std::vector<int>>& tokens,
+                                                   int vocab_size, int max_tokens);
+
 // Cross-attention to the text, distance-biased self-attention, feed-forward (post-norm).
 struct GraphLayerImpl : torch::nn::Module {
   explicit GraphLayerImpl(const PlannerModelConfig& c);

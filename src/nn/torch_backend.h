@@ -17,6 +17,7 @@
 #include "safevln/core/error.h"
 #include "safevln/core/image.h"
 #include "safevln/core/printable.h"
+#include "safevln/nn/candidate_policy_model.h"
 #include "safevln/nn/planner_model.h"
 #include "safevln/nn/planner_train.h"
 #include "safevln/nn/rgb_encoder.h"
@@ -78,6 +79,29 @@ struct PlannerTrainer::Impl {
   virtual void LoadState(const std::string& path) = 0;
 };
 
+struct CandidatePolicyModel::Impl {
+  virtual ~Impl() = default;
+  virtual void Save(const std::string& path, const nlohmann::json& meta) const = 0;
+  virtual CandidatePolicyState Begin(const std::vector<int>& tokens) const = 0;
+  virtual std::vector<float> Step(const CandidateStepSample& step,
+                                  CandidatePolicyState* state) const = 0;
+  virtual std::vector<std::vector<float>> ScoreEpisode(
+      const CandidateEpisodeSample& episode) const = 0;
+  virtual int64_t NumParameters() const = 0;
+  CandidatePolicyConfig config;
+  nlohmann::json meta;
+};
+
+struct CandidatePolicyTrainer::Impl {
+  virtual ~Impl() = default;
+  virtual CandidatePolicyEpochStats TrainEpoch(const std::vector<CandidateEpisodeSample>& episodes,
+                                               uint64_t seed, bool progress) = 0;
+  virtual CandidatePolicyEpochStats Evaluate(
+      const std::vector<CandidateEpisodeSample>& episodes) const = 0;
+  virtual void SaveState(const std::string& path) const = 0;
+  virtual void LoadState(const std::string& path) = 0;
+};
+
 // The torch half's entry points: the factories of the interfaces above and the functions of
 // the public headers that run torch.
 class TorchBackend {
@@ -98,6 +122,12 @@ class TorchBackend {
   virtual std::unique_ptr<PlannerTrainer::Impl> CreatePlannerTrainer(
       PlannerModel* model, const PlannerOptimConfig& config) const = 0;
 
+  virtual std::unique_ptr<CandidatePolicyModel::Impl> CreateCandidatePolicy(
+      const CandidatePolicyConfig& config, uint64_t seed) const = 0;
+  virtual std::unique_ptr<CandidatePolicyModel::Impl> LoadCandidatePolicy(
+      const std::string& path) const = 0;
+  virtual std::unique_ptr<CandidatePolicyTrainer::Impl> CreateCandidatePolicyTrainer(
+      CandidatePolicyModel* model, const CandidatePolicyOptimConfig& config) const = 0;
   virtual double HeatmapLossOf(const PolarGrid& logits, const PolarGrid& target,
                                WaypointLoss loss) const = 0;
   virtual WaypointTrainResult TrainWaypointPredictor(const WaypointDataset& train,

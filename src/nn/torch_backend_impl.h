@@ -1,6 +1,7 @@
 // The torch half's TorchBackend (libsafevln_nn_torch.so only). Each member is defined in the
 // file of what it makes: waypoint_net.cc, waypoint_train.cc, planner_net.cc, planner_train.cc,
-// rgb_encoder.cc; torch_backend_impl.cc exports it.
+// candidate_policy_net.cc, candidate_policy_train.cc, rgb_encoder.cc; torch_backend_impl.cc exports
+// it.
 #pragma once
 
 #include "torch_backend.h"
@@ -23,6 +24,12 @@ class TorchBackendImpl final : public TorchBackend {
   std::unique_ptr<RgbEncoder::Impl> LoadRgbEncoder(const std::string& path) const override;
   std::unique_ptr<PlannerTrainer::Impl> CreatePlannerTrainer(
       PlannerModel* model, const PlannerOptimConfig& config) const override;
+  std::unique_ptr<CandidatePolicyModel::Impl> CreateCandidatePolicy(
+      const CandidatePolicyConfig& config, uint64_t seed) const override;
+  std::unique_ptr<CandidatePolicyModel::Impl> LoadCandidatePolicy(
+      const std::string& path) const override;
+  std::unique_ptr<CandidatePolicyTrainer::Impl> CreateCandidatePolicyTrainer(
+      CandidatePolicyModel* model, const CandidatePolicyOptimConfig& config) const override;
 
   double HeatmapLossOf(const PolarGrid& logits, const PolarGrid& target,
                        WaypointLoss loss) const override;

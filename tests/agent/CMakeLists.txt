@@ -8,3 +8,4 @@ safevln_test(agent_run_stats_test SOURCES run_stats_test.cc DEPS safevln_eval sa
 safevln_test(waypoint_planner_test SOURCES waypoint_planner_test.cc DEPS safevln_agent)
 safevln_test(learned_planner_test SOURCES learned_planner_test.cc DEPS safevln_agent safevln_scene)
 safevln_test(agent_scan_waypoints_test SOURCES scan_waypoints_test.cc DEPS safevln_agent)
+safevln_test(candidate_agent_test SOURCES candidate_agent_test.cc DEPS safevln_agent safevln_scene)

@@ -1,10 +1,14 @@
 // Inline scenes and episodes for the ETPNav agent tests (floor slab top at y = 0, walls 2.5 m).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "safevln/agent/navigation_agent.h"
+#include "safevln/agent/waypoint_source.h"
 #include "safevln/data/episode.h"
 #include "safevln/scene/mesh.h"
 #include "safevln/sim/simulator.h"
@@ -41,6 +45,37 @@ inline Episode PointGoalEpisode(const Vec3f& start, float yaw, const Vec3f& goal
   e.reference_path = {start, goal};
   return e;
 }
+
+// Test double: proposes fixed world points (those 0.5 .. 3 m from the agent) as one-hot
+// heatmap cells, reading the pose from the simulator.
+class ScriptedPredictor : public HeatmapPredictor {
+ public:
+  ScriptedPredictor(const Simulator* sim, std::vector<Vec3f> points)
+      : sim_(sim), points_(std::move(points)) {}
+  HeatmapPrediction Predict(const Panorama&, const PanoramaConfig& rig) override {
+    HeatmapPrediction out;
+    const AgentState& s = sim_->state();
+    for (const Vec3f& p : points_) {
+      const float d = std::hypot(p.x() - s.position.x(), p.z() - s.position.z());
+      if (d < 0.5f || d > 3.0f) continue;
+      const double rel = WrapAngle(YawTowards(s.position, p) - s.Yaw());
+      const int row = HeadingRowOfClockwiseAngle(-rel);
+      const int col = std::clamp(static_cast<int>(std::lround(d / 0.25f)) - 1, 0, 11);
+      out.heatmap.at(row, col) = 1.0f;
+    }
+    const float sum = out.heatmap.Sum();
+    if (sum > 0) {
+      for (float& v : out.heatmap.data) v /= sum;
+    }
+    out.view_embeddings.assign(rig.num_views, std::vector<float>{1.0f});
+    return out;
+  }
+  std::string Name() const override { return "scripted"; }
+
+ private:
+  const Simulator* sim_;
+  std::vector<Vec3f> points_;
+};
 
 // Runs `act` (returns the next action) until STOP or `limit` actions; returns the actions and
 // counts the colliding steps.

@@ -70,6 +70,12 @@ expect_error "--cspace-mask" "$BIN" demo --cspace-mask 2d,c=5 --data-dir "$TMP/n
 if [ -e "$TMP/lw" ] || [ -e "$TMP/nobench" ] || [ -e "$TMP/demo" ]; then echo "FAIL: a refused --mask left output"; fail=1; fi
 expect_error "--reselections-per-step" "$BIN" eval --agent etpnav --reselections-per-step -1 --data-dir "$TMP"
 expect_error "train/train.json.gz: --train-splits" "$BIN" train agent --data-dir "$TMP" --train-splits train,bogus --out "$TMP/ta"
+expect_error "train/train.json.gz: --train-splits" "$BIN" train cwp --data-dir "$TMP" --train-splits train,bogus --out "$TMP/tc"
+expect_error "--rounds" "$BIN" train cwp --data-dir "$TMP" --rounds 0 --out "$TMP/tc"
+expect_error "--controller: 'jps' is etpnav's" "$BIN" eval --agent cwp --controller jps --data-dir "$TMP"
+expect_error "--detour-beyond: etpnav only" "$BIN" eval --agent cwp --detour-beyond 1 --data-dir "$TMP"
+expect_error "lacks policy.ckpt; train with \`safevln train cwp\`" "$BIN" eval --agent cwp --planner learned --agent-model "$TMP/nocwp" --data-dir "$TMP"
+if [ -e "$TMP/tc" ]; then echo "FAIL: a refused train cwp left output"; fail=1; fi
 expect_error "--houses-train-aug" "$BIN" gen benchmark --houses-train-aug -1 --out "$TMP/gb"
 expect_error "<input>: --waypoint-logit-scale" "$BIN" eval waypoint --data-dir "$TMP" --waypoint-logit-scale -2 --out "$TMP/wp"
 expect_error "<input>: --waypoint-logit-scale" "$BIN" viz heatmap --data-dir "$TMP" --waypoint-logit-scale -1 --out "$TMP/h"

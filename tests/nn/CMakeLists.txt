@@ -9,3 +9,4 @@ safevln_test(planner_model_test SOURCES planner_model_test.cc DEPS safevln_nn)
 # Links safevln_nn only: checks that libtorch is mapped only once a model exists.
 safevln_test(torch_loading_test SOURCES torch_loading_test.cc DEPS safevln_nn)
 safevln_test(rgb_encoder_test SOURCES rgb_encoder_test.cc DEPS safevln_nn ${TORCH_LIBRARIES})
+safevln_test(candidate_policy_test SOURCES candidate_policy_test.cc DEPS safevln_nn)

@@ -92,4 +92,11 @@ class DynamicObstacleInjector {
   int long_route_skips_ = 0;
 };
 
+// The episode's dynamic-obstacle statistics of an agent: dynamic_events,
+// dynamic_unreachable_skips, dynamic_long_route_skips (with a route-increase limit), the route
+// statistics (physical obstacles), dynamic_probability (0 when off) and dynamic_mode (none,
+// logical, physical or invisible).
+void AddDynamicStats(const DynamicObstacleConfig& config, const DynamicObstacleInjector& injector,
+                     nlohmann::json* stats);
+
 }  // namespace safevln

@@ -33,20 +33,12 @@
 #include "safevln/agent/occupancy_sensor.h"
 #include "safevln/agent/planner.h"
 #include "safevln/agent/reselection.h"
+#include "safevln/agent/safe_vln_mode.h"
 #include "safevln/agent/topo_graph.h"
 #include "safevln/agent/waypoint_source.h"
 #include "safevln/safety/waypoint_collision_rate.h"
 
 namespace safevln {
-
-enum class SafeVlnMode { kOff, kMask, kReselect, kFull };
-const char* SafeVlnModeName(SafeVlnMode m);
-// "off", "mask", "reselect", "full"; nullopt otherwise.
-std::optional<SafeVlnMode> ParseSafeVlnMode(const std::string& s);
-inline bool MaskOn(SafeVlnMode m) { return m == SafeVlnMode::kMask || m == SafeVlnMode::kFull; }
-inline bool ReselectOn(SafeVlnMode m) {
-  return m == SafeVlnMode::kReselect || m == SafeVlnMode::kFull;
-}
 
 // Low-level controller that walks the legs: ETPNav's rotate-then-forward (kStraight) or the
 // "ETPNav w/ JPS" baseline (kJps): every few steps the depth panorama is rendered, the 50 x 50
@@ -75,7 +67,6 @@ struct EtpNavConfig {
 };
 
 using PlannerFactory = std::function<std::unique_ptr<Planner>()>;
-using HeatmapPredictorFactory = std::function<std::unique_ptr<HeatmapPredictor>()>;
 
 // What happened in one planning step (for tests, visualisation and debugging).
 struct DecisionRecord {
@@ -196,7 +187,5 @@ class EtpNavAgent : public NavigationAgent {
 std::unique_ptr<EtpNavAgent> MakeEtpNavAgent(const EtpNavConfig& config,
                                              const PlannerFactory& planner = {},
                                              const HeatmapPredictorFactory& predictor = {});
-
-double Median(std::vector<double> values);
 
 }  // namespace safevln

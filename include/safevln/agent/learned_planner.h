@@ -57,10 +57,15 @@ std::string EnsemblePlannerFile(int k);
 // and manifest.json when present. Throws InputError naming a missing or bad file, or a planner
 // whose embedding size does not match the encoders.
 LearnedAgentModels LoadLearnedAgentModels(const std::string& dir);
+// Only the view encoders (rgb_encoder.ckpt, depth_encoder.ckpt) and manifest.json / vocab.json
+// when present; a missing encoder is an InputError whose message ends in `how_to_train`.
+LearnedAgentModels LoadViewEncoders(const std::string& dir, const std::string& how_to_train);
 bool LearnedAgentModelsExist(const std::string& dir);
 // First existing of $SAFEVLN_MODELS/agent, <exe dir>/../../models/agent, <exe dir>/../models/
 // agent, ./models/agent (the first candidate when none exists).
 std::string DefaultAgentModelDir();
+// The same search for models/<name> holding every one of `files`.
+std::string DefaultModelDir(const std::string& name, const std::vector<std::string>& files);
 
 // The renderer settings the encoders expect: RGB on at the RGB encoder's resolution, depth at
 // the depth encoder's resolution.

@@ -16,6 +16,7 @@
 
 #include "safevln/agent/etpnav_agent.h"
 #include "safevln/agent/learned_planner.h"
+#include "safevln/agent/scene_rollouts.h"
 #include "safevln/data/episode.h"
 #include "safevln/nn/planner_sample.h"
 #include "safevln/nn/planner_train.h"
@@ -30,14 +31,6 @@ struct PlannerRolloutConfig {
   uint64_t seed = 1;
   int threads = 2;  // episodes in parallel (torch runs single-threaded per call)
   bool progress = true;
-};
-
-struct RolloutStats {
-  int episodes = 0;
-  int samples = 0;
-  double success_rate = 0;   // final geodesic distance < 3 m
-  double teacher_steps = 0;  // fraction of planning steps that executed the teacher
-  double seconds = 0;
 };
 
 // Rolls the agent over `episodes` (scene files: <scenes_dir>/<scene_id> and the .navmesh beside

@@ -37,6 +37,8 @@ class HeatmapPredictor {
   virtual std::string Name() const = 0;
 };
 
+using HeatmapPredictorFactory = std::function<std::unique_ptr<HeatmapPredictor>()>;
+
 using HeatmapFn = std::function<HeatmapPrediction(const Panorama&, const PanoramaConfig&)>;
 
 // Adapter for any callable (the learned predictor).

@@ -1,0 +1,56 @@
+// The learned CWP-style policy plugged into the candidate agent (nn module behind torch-free
+// headers): the instruction is encoded once in Reset(), every decision turns the observation
+// into a CandidateStepSample (the candidates' view features [depth embedding, RGB features],
+// their geometry, the heading) and advances the recurrent state.
+//
+// Model directory (models/cwp/): policy.ckpt, rgb_encoder.ckpt and depth_encoder.ckpt (the view
+// encoders, the same files as the ETPNav-style agent's), vocab.json and manifest.json.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "safevln/agent/candidate_agent.h"
+#include "safevln/agent/learned_planner.h"
+#include "safevln/nn/candidate_policy_model.h"
+
+namespace safevln {
+
+constexpr const char* kCandidatePolicyFile = "policy.ckpt";
+
+struct CandidateAgentModels {
+  std::shared_ptr<const CandidatePolicyModel> policy;  // null while collecting the first round
+  LearnedAgentModels encoders;                         // rgb, depth, manifest, vocab
+};
+
+// Loads <dir>/{policy,rgb_encoder,depth_encoder}.ckpt (+ manifest.json, vocab.json). Throws
+// InputError naming a missing or bad file, or a policy whose feature size does not match the
+// encoders.
+CandidateAgentModels LoadCandidateAgentModels(const std::string& dir);
+// DefaultModelDir("cwp", ...).
+std::string DefaultCwpModelDir();
+
+// The policy's view of one decision (label unset).
+CandidateStepSample CandidateStepFromObservation(const DecisionObservation& observation);
+
+class LearnedCandidatePolicy : public CandidatePolicy {
+ public:
+  explicit LearnedCandidatePolicy(std::shared_ptr<const CandidatePolicyModel> model);
+  void Reset(const Simulator& sim, const Episode& episode) override;
+  std::vector<float> Score(const DecisionObservation& observation) override;
+  std::string Name() const override { return "learned"; }
+
+ private:
+  std::shared_ptr<const CandidatePolicyModel> model_;
+  std::optional<CandidatePolicyState> state_;
+};
+
+// The candidate agent with `policy` and the encoders' view features around `inner` (default:
+// the geometric waypoint source). Call ConfigureSimForLearnedAgent on the simulator config.
+std::unique_ptr<CandidateAgent> MakeCandidateAgent(const CandidateAgentConfig& config,
+                                                   const LearnedAgentModels& encoders,
+                                                   std::unique_ptr<CandidatePolicy> policy,
+                                                   const HeatmapPredictorFactory& inner = {});
+
+}  // namespace safevln
