@@ -1,0 +1,185 @@
+// `safevln experiments table1`: the paper's Table I. Each agent family with Safe-VLN off and
+// full, statically and with dynamic obstacles (two seeds by default), on the default
+// val_unseen; runs are cached by what changes their results (eval/table1.h), so a second call
+// with the same configuration, models and data reads them back.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "command_registry.h"
+#include "eval_args.h"
+#include "flag_checks.h"
+#include "run_manifest.h"
+#include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
+#include "safevln/core/output_path.h"
+#include "safevln/core/sha256.h"
+#include "safevln/eval/table1.h"
+#include "train_inputs.h"
+
+namespace safevln::cli {
+namespace {
+
+struct Table1Args {
+  EvalArgs eval;
+  std::string agents = "etpnav,cwp";
+  double dynamic = 0.1;
+  int dynamic_seeds = 2;
+  Table1Config table;
+  bool json = false;
+};
+
+// Everything that changes one run's results but is the same for every run of the table.
+nlohmann::json SharedRecord(const LoadedEpisodes& eps, const EvalArgs& a) {
+  nlohmann::json m = {{"git_commit", GitCommit()},
+                      {"split", a.split},
+                      {"episodes_sha256", FileSha256(eps.source)},
+                      {"max_episodes", a.run.max_episodes},
+                      {"sliding", a.run.sim.allow_sliding},
+                      {"success_distance_m", a.run.metrics.success_distance_m}};
+  if (eps.gt) m["gt_sha256"] = FileSha256(eps.gt_source);
+  return m;
+}
+
+Table1Run MakeRun(const Table1Args& d, const LoadedEpisodes& eps, const std::string& agent,
+                  const std::string& mode, double dynamic, int seed_index) {
+  EvalArgs a = d.eval;
+  a.agent = agent;
+  a.etpnav.safe_vln = mode;
+  a.etpnav.dynamic = dynamic > 0 ? dynamic : -1.0;
+  a.run.seed += static_cast<uint64_t>(seed_index);
+  a.run.build_navmesh = dynamic > 0;  // physical obstacles are carved into a built navmesh
+  a.run.progress = d.table.progress;
+  Table1Run r;
+  r.agent = agent;
+  r.safe_vln = mode;
+  r.dynamic = dynamic;
+  r.seed = a.run.seed;
+  r.factory = AgentByName(a);
+  if (a.resolved.planner != "learned") {
+    ThrowInput(a.resolved.planner_dir, "--agents",
+               agent + " has no learned model (" + a.resolved.planner_fallback_reason +
+                   "); Table I compares learned agents only");
+  }
+  CheckVocabFitsPlanner(a.resolved, eps.file.vocab, eps.source);
+  r.run = a.run;
+  r.record = SharedRecord(eps, a);
+  r.record.update({{"agent", agent},
+                   {"safe_vln", mode},
+                   {"dynamic", dynamic},
+                   {"dynamic_mode", a.etpnav.dynamic_mode},
+                   {"seed", a.run.seed},
+                   {"mask", a.etpnav.mask},
+                   {"delta", a.etpnav.delta},
+                   {"reselections_per_step", a.etpnav.reselections_per_step}});
+  r.record.update(
+      EtpNavModelRecord(a.etpnav, agent == "cwp" ? CwpModelLayout() : EtpNavModelLayout()));
+  r.record.update(a.resolved.ToJson());
+  return r;
+}
+
+void PrintJson(const Table1Result& t) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& r : t.rows) {
+    rows.push_back({{"agent", r["agent"]},
+                    {"safe_vln", r["safe_vln"]},
+                    {"sr", r["sr"]},
+                    {"spl", r["spl"]},
+                    {"wc", r["wc"]},
+                    {"nc", r["nc"]},
+                    {"dc_sr", r["dc_sr"]}});
+  }
+  nlohmann::json comparisons = nlohmann::json::array();
+  for (const auto& c : t.comparisons) {
+    comparisons.push_back({{"agent", c["agent"]},
+                           {"metric", c["metric"]},
+                           {"diff", c["diff"]},
+                           {"ci", c["ci"]},
+                           {"p", c["p"]}});
+  }
+  std::printf("%s\n",
+              nlohmann::json({{"rows", rows}, {"comparisons", comparisons}}).dump(2).c_str());
+}
+
+void RunTable1Command(Table1Args& d) {
+  const std::vector<std::string> agents = SplitList(d.agents);
+  for (const std::string& agent : agents) {
+    if (agent != "etpnav" && agent != "cwp") {
+      ThrowInput("", "--agents", "unknown agent '" + agent + "' (expected etpnav or cwp)");
+    }
+  }
+  const LoadedEpisodes eps = LoadEvalEpisodes(d.eval);
+  std::vector<Table1Run> runs;
+  for (const std::string& agent : agents) {
+    for (const char* mode : {"off", "full"}) {
+      runs.push_back(MakeRun(d, eps, agent, mode, 0.0, 0));
+      for (int k = 0; d.dynamic > 0 && k < d.dynamic_seeds; ++k) {
+        runs.push_back(MakeRun(d, eps, agent, mode, d.dynamic, k));
+      }
+    }
+  }
+  const Table1Result t =
+      RunTable1(eps.file, eps.gt ? &*eps.gt : nullptr, eps.scenes, runs, d.table);
+  if (d.json) {
+    PrintJson(t);
+  } else {
+    std::printf("%s\n", ReadFileBytes(d.table.out_dir + "/table1.md").c_str());
+  }
+  std::fprintf(stderr,
+               "%d runs computed, %d reused from %s; wrote %s/{table1.md,table1.csv,"
+               "table1.json}\n",
+               t.runs_computed, t.runs_reused, d.table.cache_dir.c_str(), d.table.out_dir.c_str());
+}
+
+void AddExperiments(CLI::App& app) {
+  auto d = std::make_shared<Table1Args>();
+  d->eval.run.max_episodes = -1;
+  d->eval.run.seed = 1;
+  CLI::App* exp = app.add_subcommand("experiments", "The paper's experiments as commands");
+  exp->require_subcommand(1);
+  CLI::App* c = exp->add_subcommand(
+      "table1",
+      "Table I: every agent family with Safe-VLN off and full, statically and with dynamic "
+      "obstacles, paired differences full - off with bootstrap CIs and p-values; writes "
+      "table1.md, table1.csv and table1.json");
+  c->add_option("--agents", d->agents, "Comma-separated agent families: etpnav, cwp")
+      ->capture_default_str();
+  c->add_option("--split", d->eval.split, "Benchmark split")->capture_default_str();
+  c->add_option("--data-dir", d->eval.data_dir, "Benchmark root")->capture_default_str();
+  c->add_option("--max-episodes", d->eval.run.max_episodes, "First N episodes (by id); -1 = all")
+      ->check(IntAtLeastOrAll(1, -1));
+  c->add_option("--threads", d->eval.run.num_threads, "Worker threads")
+      ->capture_default_str()
+      ->check(IntRange(1, kMaxThreads));
+  c->add_option("--seed", d->eval.run.seed, "Seed of the static runs and of the first dynamic one")
+      ->capture_default_str()
+      ->check(IntRange(0));
+  c->add_option("--dynamic", d->dynamic,
+                "Dynamic-obstacle probability per selected waypoint of the D-C SR runs (0 = none)")
+      ->capture_default_str()
+      ->check(RealRange(0.0, 1.0));
+  c->add_option("--dynamic-seeds", d->dynamic_seeds, "Seeds of the dynamic runs")
+      ->capture_default_str()
+      ->check(IntRange(1, 100));
+  c->add_option("--out", d->table.out_dir,
+                "Output directory (default out/experiments/table1, or table1-2, ... when taken)");
+  c->add_option("--cache", d->table.cache_dir, "Where runs are cached and looked up")
+      ->capture_default_str();
+  c->add_flag("--json", d->json,
+              "Print {\"rows\": [...], \"comparisons\": [...]} instead of the table");
+  c->callback([d, c] {
+    if (c->count("--out") == 0) {
+      d->table.out_dir = FreeOutputPath("out/experiments/table1", OutputKind::kDirectory);
+    }
+    CheckOutputWritable(d->table.out_dir, OutputKind::kDirectory, "--out");
+    CheckOutputWritable(d->table.cache_dir, OutputKind::kDirectory, "--cache");
+    RunTable1Command(*d);
+  });
+}
+
+const CommandRegistrar kExperiments(40, AddExperiments);
+
+}  // namespace
+}  // namespace safevln::cli

@@ -1,0 +1,257 @@
+#include "safevln/eval/table1.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
+#include "safevln/core/number_text.h"
+#include "safevln/core/sha256.h"
+
+namespace safevln {
+namespace {
+
+constexpr const char* kRecordFile = "table1_record.json";
+
+// Table I's columns: name in the tables, per-episode field of results.json.
+struct Column {
+  const char* key;
+  const char* field;
+};
+constexpr Column kStaticColumns[] = {
+    {"sr", "success"}, {"spl", "spl"}, {"wc", "waypoint_collision"}, {"nc", "collision_rate"}};
+
+std::string DynName(double p) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%g", p);
+  return buf;
+}
+
+// Per episode id (in `ids` order) the field's value; NaN where missing or null.
+std::vector<double> Values(const nlohmann::json& results, const std::vector<std::string>& ids,
+                           const char* field) {
+  std::vector<double> v;
+  for (const std::string& id : ids) {
+    const nlohmann::json& e = results.at(id);
+    v.push_back(e.contains(field) && e[field].is_number() ? e[field].get<double>() : NAN);
+  }
+  return v;
+}
+
+double Mean(const std::vector<double>& v) {
+  double s = 0;
+  int n = 0;
+  for (double x : v) {
+    if (std::isnan(x)) continue;
+    s += x;
+    ++n;
+  }
+  return n ? s / n : NAN;
+}
+
+// Per episode the mean over the documents (the dynamic seeds).
+std::vector<double> SeedMean(const std::vector<const nlohmann::json*>& docs,
+                             const std::vector<std::string>& ids, const char* field) {
+  std::vector<double> out(ids.size(), 0.0);
+  for (const nlohmann::json* d : docs) {
+    const std::vector<double> v = Values(*d, ids, field);
+    for (size_t i = 0; i < v.size(); ++i) out[i] += v[i] / docs.size();
+  }
+  return out;
+}
+
+struct AgentRuns {
+  const nlohmann::json* stat = nullptr;
+  std::vector<const nlohmann::json*> dynamic;
+};
+
+nlohmann::json Pct(double v) {
+  return std::isfinite(v) ? nlohmann::json(100.0 * v) : nlohmann::json();
+}
+
+std::string Cell(const nlohmann::json& v, int digits = 1) {
+  if (!v.is_number()) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v.get<double>());
+  return buf;
+}
+
+// Reads the cached run back, or runs and caches it.
+nlohmann::json ResultsOf(const Table1Run& r, const EpisodeFile& episodes, const GroundTruth* gt,
+                         const SceneResolver& scenes, const Table1Config& config, bool* reused) {
+  const std::string dir = config.cache_dir + "/" + r.Name() + "_" + Table1CacheKey(r.record);
+  const std::string record_path = dir + "/" + kRecordFile;
+  if (FileExists(record_path) && FileExists(dir + "/results.json") &&
+      ReadJsonFile(record_path) == r.record) {
+    *reused = true;
+    if (config.progress)
+      std::fprintf(stderr, "[table1] %s: reused %s\n", r.Name().c_str(), dir.c_str());
+    return ReadJsonFile(dir + "/results.json");
+  }
+  *reused = false;
+  if (config.progress) std::fprintf(stderr, "[table1] run %s\n", r.Name().c_str());
+  const RunResult result = RunEpisodes(episodes, gt, scenes, r.factory, r.run);
+  WriteRunOutputs(dir, r.Name(), result, r.record);
+  WriteJsonFile(record_path, r.record);  // last: a killed run is never taken for finished
+  return ReadJsonFile(dir + "/results.json");
+}
+
+}  // namespace
+
+const std::vector<PaperTable1Row>& PaperTable1() {
+  static const std::vector<PaperTable1Row> rows = {{"cwp", "off", 44.0, 38.9, 11.3, 11.5, 40.5},
+                                                   {"cwp", "full", 44.9, 39.2, 10.2, 5.8, 41.9},
+                                                   {"gridmm", "off", 48.5, 40.7, 11.3, 8.2, 46.3},
+                                                   {"gridmm", "full", 49.4, 41.2, 10.2, 4.4, 47.3},
+                                                   {"etpnav", "off", 57.1, 49.0, 23.3, 14.0, 54.1},
+                                                   {"etpnav", "full", 57.9, 47.8, 22.8, 4.3, 54.3}};
+  return rows;
+}
+
+std::string Table1Run::Name() const {
+  std::string n = agent + "_" + safe_vln;
+  if (dynamic > 0) n += "_dyn" + DynName(dynamic) + "_seed" + std::to_string(seed);
+  return n;
+}
+
+std::string Table1CacheKey(const nlohmann::json& record) {
+  return Sha256Hex(record.dump()).substr(0, 16);
+}
+
+Table1Result RunTable1(const EpisodeFile& episodes, const GroundTruth* gt,
+                       const SceneResolver& scenes, const std::vector<Table1Run>& runs,
+                       const Table1Config& config) {
+  config.compare.Validate();
+  Table1Result out;
+  std::vector<nlohmann::json> docs;
+  docs.reserve(runs.size());
+  for (const Table1Run& r : runs) {
+    bool reused = false;
+    docs.push_back(ResultsOf(r, episodes, gt, scenes, config, &reused));
+    (reused ? out.runs_reused : out.runs_computed)++;
+  }
+  std::vector<NamedResults> named;
+  for (size_t i = 0; i < runs.size(); ++i) named.push_back({runs[i].Name(), docs[i]});
+  std::vector<const NamedResults*> all;
+  for (const NamedResults& n : named) all.push_back(&n);
+  const std::vector<std::string> ids = PairedEpisodeIds(all, false);
+
+  std::vector<std::string> agents;
+  std::map<std::pair<std::string, std::string>, AgentRuns> by;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    if (std::find(agents.begin(), agents.end(), runs[i].agent) == agents.end()) {
+      agents.push_back(runs[i].agent);
+    }
+    AgentRuns& a = by[{runs[i].agent, runs[i].safe_vln}];
+    if (runs[i].dynamic > 0) {
+      a.dynamic.push_back(&docs[i]);
+    } else {
+      a.stat = &docs[i];
+    }
+  }
+  for (const std::string& agent : agents) {
+    for (const char* mode : {"off", "full"}) {
+      if (!by.count({agent, mode}) || !by.at({agent, mode}).stat) continue;
+      const AgentRuns& a = by.at({agent, mode});
+      nlohmann::json row = {{"agent", agent}, {"safe_vln", mode}, {"episodes", ids.size()}};
+      for (const Column& c : kStaticColumns) row[c.key] = Pct(Mean(Values(*a.stat, ids, c.field)));
+      row["dc_sr"] =
+          a.dynamic.empty() ? nlohmann::json() : Pct(Mean(SeedMean(a.dynamic, ids, "success")));
+      const double ms = Mean(Values(*a.stat, ids, "decision_ms_median"));
+      row["decision_ms"] = std::isfinite(ms) ? nlohmann::json(ms) : nlohmann::json();
+      out.rows.push_back(row);
+    }
+    if (!by.count({agent, "off"}) || !by.count({agent, "full"})) continue;
+    const AgentRuns& off = by.at({agent, "off"});
+    const AgentRuns& full = by.at({agent, "full"});
+    auto compare = [&](const char* metric, const std::vector<double>& a,
+                       const std::vector<double>& b) {
+      const MetricComparison m = ComparePaired(metric, a, b, config.compare);
+      out.comparisons.push_back({{"agent", agent},
+                                 {"metric", metric},
+                                 {"off", Pct(m.mean_a)},
+                                 {"full", Pct(m.mean_b)},
+                                 {"diff", Pct(m.diff)},
+                                 {"ci", {Pct(m.ci_low), Pct(m.ci_high)}},
+                                 {"p", m.p_value},
+                                 {"n", m.n}});
+    };
+    if (off.stat && full.stat) {
+      for (const Column& c : kStaticColumns) {
+        compare(c.key, Values(*off.stat, ids, c.field), Values(*full.stat, ids, c.field));
+      }
+    }
+    if (!off.dynamic.empty() && !full.dynamic.empty()) {
+      compare("dc_sr", SeedMean(off.dynamic, ids, "success"),
+              SeedMean(full.dynamic, ids, "success"));
+    }
+  }
+
+  std::ostringstream md, csv;
+  md << "# Table I: Safe-VLN on each agent family\n\n"
+     << ids.size() << " episodes; SR, SPL, W-C, N-C and D-C SR in %; D-C SR = SR with dynamic "
+     << "obstacles, averaged over the dynamic seeds; decision ms = mean of the per-episode "
+        "median.\n\n"
+     << "| agent | Safe-VLN | SR | SPL | W-C | N-C | D-C SR | decision ms | paper SR | paper SPL "
+        "| paper W-C | paper N-C | paper D-C SR |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  csv << "agent,safe_vln,sr,spl,wc,nc,dc_sr,decision_ms,paper_sr,paper_spl,paper_wc,paper_nc,"
+         "paper_dc_sr\n";
+  for (const nlohmann::json& r : out.rows) {
+    const PaperTable1Row* paper = nullptr;
+    for (const PaperTable1Row& p : PaperTable1()) {
+      if (p.agent == r["agent"] && p.safe_vln == r["safe_vln"]) paper = &p;
+    }
+    md << "| " << r["agent"].get<std::string>() << " | " << r["safe_vln"].get<std::string>();
+    csv << r["agent"].get<std::string>() << "," << r["safe_vln"].get<std::string>();
+    for (const char* k : {"sr", "spl", "wc", "nc", "dc_sr", "decision_ms"}) {
+      md << " | " << Cell(r[k]);
+      csv << "," << (r[k].is_number() ? ExactNumber(r[k].get<double>()) : "");
+    }
+    for (double v :
+         paper ? std::vector<double>{paper->sr, paper->spl, paper->wc, paper->nc, paper->dc_sr}
+               : std::vector<double>(5, NAN)) {
+      md << " | " << (std::isnan(v) ? "-" : Cell(v));
+      csv << "," << (std::isnan(v) ? "" : ExactNumber(v));
+    }
+    md << " |\n";
+    csv << "\n";
+  }
+  md << "\n## Safe-VLN full - off, paired over the episodes\n\n"
+     << "| agent | metric | off | full | full - off | 95 % CI | p "
+        "|\n|---|---|---|---|---|---|---|\n";
+  for (const nlohmann::json& c : out.comparisons) {
+    md << "| " << c["agent"].get<std::string>() << " | " << c["metric"].get<std::string>() << " | "
+       << Cell(c["off"]) << " | " << Cell(c["full"]) << " | " << Cell(c["diff"], 2) << " | ["
+       << Cell(c["ci"][0], 2) << ", " << Cell(c["ci"][1], 2) << "] | " << Cell(c["p"], 4) << " |\n";
+  }
+  md << "\nCIs: percentile bootstrap (" << config.compare.bootstrap_samples
+     << " resamples); p: two-sided sign-flip permutation test ("
+     << config.compare.permutation_samples << " permutations).\n";
+  MakeDirs(config.out_dir);
+  WriteFileAtomic(config.out_dir + "/table1.md", md.str());
+  WriteFileAtomic(config.out_dir + "/table1.csv", csv.str());
+  nlohmann::json paper = nlohmann::json::array();
+  for (const PaperTable1Row& p : PaperTable1()) {
+    paper.push_back({{"agent", p.agent},
+                     {"safe_vln", p.safe_vln},
+                     {"sr", p.sr},
+                     {"spl", p.spl},
+                     {"wc", p.wc},
+                     {"nc", p.nc},
+                     {"dc_sr", p.dc_sr}});
+  }
+  nlohmann::json records = nlohmann::json::object();
+  for (const Table1Run& r : runs) records[r.Name()] = r.record;
+  WriteJsonFile(config.out_dir + "/table1.json", {{"rows", out.rows},
+                                                  {"comparisons", out.comparisons},
+                                                  {"paper", paper},
+                                                  {"runs", records},
+                                                  {"episodes", ids.size()}});
+  return out;
+}
+
+}  // namespace safevln
