@@ -40,10 +40,14 @@ AgentModelLayout EtpNavModelLayout() {
           "safevln train agent"};
 }
 
-AgentModelLayout CwpModelLayout() {
-  return {DefaultCwpModelDir(),
+AgentModelLayout CandidateModelLayout(const std::string& agent) {
+  return {DefaultCandidateModelDir(agent),
           {kCandidatePolicyFile, kRgbEncoderFile, kDepthEncoderFile},
-          "safevln train cwp"};
+          "safevln train " + agent};
+}
+
+AgentModelLayout ModelLayoutOf(const std::string& agent) {
+  return agent == "etpnav" ? EtpNavModelLayout() : CandidateModelLayout(agent);
 }
 
 void ResolvePlanner(const EtpNavArgs& e, const AgentModelLayout& layout, ResolvedAgentChoice* out) {

@@ -39,7 +39,10 @@ struct AgentModelLayout {
   std::string train_command;
 };
 AgentModelLayout EtpNavModelLayout();  // models/agent
-AgentModelLayout CwpModelLayout();     // models/cwp
+// models/<agent> of a candidate agent (cwp, gridmm).
+AgentModelLayout CandidateModelLayout(const std::string& agent);
+// The layout of `agent` (etpnav, cwp or gridmm).
+AgentModelLayout ModelLayoutOf(const std::string& agent);
 
 // "learned" or "teacher" for --planner/--agent-model (the directory defaults to
 // layout.default_dir). Throws InputError for an unknown --planner, for --agent-model with

@@ -33,8 +33,9 @@ namespace safevln::cli {
 
 void AddEvalFlags(CLI::App* c, EvalArgs& a) {
   c->add_option("--agent", a.agent,
-                "oracle | random | forward | etpnav (graph) | cwp (CWP-style recurrent); flags "
-                "marked etpnav apply to cwp too unless they say etpnav only")
+                "oracle | random | forward | etpnav (graph) | cwp (CWP-style recurrent) | gridmm "
+                "(GridMM-style grid memory); flags marked etpnav apply to cwp and gridmm too "
+                "unless they say etpnav only")
       ->capture_default_str();
   c->add_option("--safe-vln", a.etpnav.safe_vln,
                 "etpnav: Safe-VLN parts on: off | mask | reselect | full")
@@ -90,7 +91,8 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
                 "etpnav: learned | teacher | auto (learned when the agent model exists)")
       ->capture_default_str();
   c->add_option("--agent-model", a.etpnav.agent_model,
-                "etpnav: learned planner model directory (default models/agent; cwp: models/cwp)");
+                "etpnav: learned planner model directory (default models/agent; cwp, gridmm: "
+                "models/<agent>)");
   c->add_option("--waypoints", a.etpnav.waypoints,
                 "etpnav: waypoint source: learned | geometric | auto (learned when "
                 "models/waypoint exists)")
@@ -330,7 +332,7 @@ HeatmapPredictorFactory ResolvedWaypointSource(EvalArgs& a) {
 CandidateAgentConfig CandidateConfigFromArgs(const EtpNavArgs& e) {
   if (e.controller != "straight") {
     ThrowInput("", "--controller",
-               "'" + e.controller + "' is etpnav's; the cwp agent walks rotate-then-forward");
+               "'" + e.controller + "' is etpnav's; cwp and gridmm walk rotate-then-forward");
   }
   if (e.detour_beyond_m > 0.0f) {
     ThrowInput("", "--detour-beyond", "etpnav only (rule 5 of its graph re-selection)");
@@ -348,16 +350,20 @@ CandidateAgentConfig CandidateConfigFromArgs(const EtpNavArgs& e) {
   return c;
 }
 
-AgentFactory CwpAgentByName(EvalArgs& a) {
+AgentFactory CandidateAgentByName(EvalArgs& a) {
   const CandidateAgentConfig config = CandidateConfigFromArgs(a.etpnav);
-  ResolvePlanner(a.etpnav, CwpModelLayout(), &a.resolved);
+  ResolvePlanner(a.etpnav, CandidateModelLayout(a.agent), &a.resolved);
   const HeatmapPredictorFactory waypoints = ResolvedWaypointSource(a);
   SetTorchThreads(1);  // the runner parallelises over episodes
   AnnounceFallbacks(a.resolved);
   if (a.resolved.planner == "learned") {
     const std::string dir =
-        a.etpnav.agent_model.empty() ? DefaultCwpModelDir() : a.etpnav.agent_model;
+        a.etpnav.agent_model.empty() ? DefaultCandidateModelDir(a.agent) : a.etpnav.agent_model;
     const CandidateAgentModels models = LoadCandidateAgentModels(dir);
+    if (models.policy->config().architecture != a.agent) {
+      ThrowInput(dir + "/" + kCandidatePolicyFile, "--agent-model",
+                 "a " + models.policy->config().architecture + " policy, but --agent " + a.agent);
+    }
     a.resolved.planner_dir = dir;
     a.resolved.planner_vocab_sizes = {models.policy->config().vocab_size};
     a.resolved.planner_vocab = models.encoders.vocab;
@@ -378,7 +384,7 @@ AgentFactory CwpAgentByName(EvalArgs& a) {
 
 AgentFactory AgentByName(EvalArgs& a) {
   a.resolved = {};
-  if (a.agent == "cwp") return CwpAgentByName(a);
+  if (IsCandidateAgent(a.agent)) return CandidateAgentByName(a);
   if (a.agent != "etpnav") {
     if (!MakeBaselineAgent(a.agent)) {
       ThrowInput(
@@ -497,7 +503,7 @@ nlohmann::json EvalRunConfig(const EvalArgs& a, const LoadedEpisodes& eps, const
   }
   m["planner"] = e.planner;
   m["waypoints"] = e.waypoints;
-  m.update(EtpNavModelRecord(e, a.agent == "cwp" ? CwpModelLayout() : EtpNavModelLayout()));
+  m.update(EtpNavModelRecord(e, ModelLayoutOf(a.agent)));
   m["waypoint_logit_scale_override"] = e.waypoint_logit_scale;
   m.update(a.resolved.ToJson());  // what --planner / --waypoints auto chose, and why
   if (!eps.vocab_check.empty()) m["planner_vocab_check"] = eps.vocab_check;

@@ -74,8 +74,7 @@ Table1Run MakeRun(const Table1Args& d, const LoadedEpisodes& eps, const std::str
                    {"mask", a.etpnav.mask},
                    {"delta", a.etpnav.delta},
                    {"reselections_per_step", a.etpnav.reselections_per_step}});
-  r.record.update(
-      EtpNavModelRecord(a.etpnav, agent == "cwp" ? CwpModelLayout() : EtpNavModelLayout()));
+  r.record.update(EtpNavModelRecord(a.etpnav, ModelLayoutOf(agent)));
   r.record.update(a.resolved.ToJson());
   return r;
 }
@@ -106,8 +105,8 @@ void PrintJson(const Table1Result& t) {
 void RunTable1Command(Table1Args& d) {
   const std::vector<std::string> agents = SplitList(d.agents);
   for (const std::string& agent : agents) {
-    if (agent != "etpnav" && agent != "cwp") {
-      ThrowInput("", "--agents", "unknown agent '" + agent + "' (expected etpnav or cwp)");
+    if (!IsWaypointAgent(agent)) {
+      ThrowInput("", "--agents", "unknown agent '" + agent + "' (expected etpnav, cwp or gridmm)");
     }
   }
   const LoadedEpisodes eps = LoadEvalEpisodes(d.eval);
@@ -144,7 +143,7 @@ void AddExperiments(CLI::App& app) {
       "Table I: every agent family with Safe-VLN off and full, statically and with dynamic "
       "obstacles, paired differences full - off with bootstrap CIs and p-values; writes "
       "table1.md, table1.csv and table1.json");
-  c->add_option("--agents", d->agents, "Comma-separated agent families: etpnav, cwp")
+  c->add_option("--agents", d->agents, "Comma-separated agent families: etpnav, cwp, gridmm")
       ->capture_default_str();
   c->add_option("--split", d->eval.split, "Benchmark split")->capture_default_str();
   c->add_option("--data-dir", d->eval.data_dir, "Benchmark root")->capture_default_str();

@@ -42,9 +42,13 @@ struct EtpNavArgs {
   float waypoint_logit_scale = 0;  // > 0 replaces the model's logit scale (TorchScript modules)
 };
 
-// The agents that propose waypoints and take the Safe-VLN flags: etpnav and cwp.
+// The agents that choose among candidates without a graph: cwp and gridmm.
+inline bool IsCandidateAgent(const std::string& agent) {
+  return agent == "cwp" || agent == "gridmm";
+}
+// The agents that propose waypoints and take the Safe-VLN flags: etpnav, cwp, gridmm.
 inline bool IsWaypointAgent(const std::string& agent) {
-  return agent == "etpnav" || agent == "cwp";
+  return agent == "etpnav" || IsCandidateAgent(agent);
 }
 
 inline RunConfig WithSeed(uint64_t seed) {

@@ -22,9 +22,11 @@ namespace {
 // sees every step (its recurrent state follows the executed trajectory either way).
 class RecordingCandidatePolicy : public CandidatePolicy {
  public:
-  RecordingCandidatePolicy(std::shared_ptr<const CandidatePolicyModel> model, double teacher_prob,
-                           uint64_t seed, CandidateEpisodeSample* out, int* teacher_steps)
+  RecordingCandidatePolicy(std::shared_ptr<const CandidatePolicyModel> model,
+                           const RgbEncoder* patches, double teacher_prob, uint64_t seed,
+                           CandidateEpisodeSample* out, int* teacher_steps)
       : model_(std::move(model)),
+        patches_(patches),
         p_(teacher_prob),
         rng_(seed),
         out_(out),
@@ -38,7 +40,7 @@ class RecordingCandidatePolicy : public CandidatePolicy {
   }
 
   std::vector<float> Score(const DecisionObservation& obs) override {
-    CandidateStepSample s = CandidateStepFromObservation(obs);
+    CandidateStepSample s = CandidateStepFromObservation(obs, patches_);
     s.label = CandidateTeacherLabel(*sim_, goal_, obs);
     std::vector<float> logits = model_ ? model_->Step(s, &*state_) : std::vector<float>();
     const bool teacher = !model_ || rng_.Uniform() < p_;
@@ -54,6 +56,7 @@ class RecordingCandidatePolicy : public CandidatePolicy {
 
  private:
   std::shared_ptr<const CandidatePolicyModel> model_;
+  const RgbEncoder* patches_;  // null: no grid-memory inputs
   double p_;
   Rng rng_;
   CandidateEpisodeSample* out_;
@@ -96,11 +99,12 @@ std::vector<CandidateEpisodeSample> CollectCandidateEpisodes(
         const Episode& e = episodes[k];
         EpisodeOutcome& out = outcomes[k];
         const uint64_t seed = DeriveSeed(config.seed, static_cast<uint64_t>(e.episode_id));
-        auto agent = MakeCandidateAgent(agent_cfg, models.encoders,
-                                        std::make_unique<RecordingCandidatePolicy>(
-                                            models.policy, config.teacher_prob, DeriveSeed(seed, 3),
-                                            &out.sample, &out.teacher_steps),
-                                        config.waypoints);
+        auto agent = MakeCandidateAgent(
+            agent_cfg, models.encoders,
+            std::make_unique<RecordingCandidatePolicy>(
+                models.policy, config.grid_memory ? models.encoders.rgb.get() : nullptr,
+                config.teacher_prob, DeriveSeed(seed, 3), &out.sample, &out.teacher_steps),
+            config.waypoints);
         s.Reset(e.start_position, e.start_rotation);
         agent->Reset(s, {&e, seed});
         while (!s.episode_over()) s.Step(agent->Act(s));
@@ -219,6 +223,7 @@ CandidateTrainResult TrainCandidatePolicy(const EpisodeFile& train, const std::s
     rc.threads = config.threads;
     rc.progress = config.progress;
     rc.waypoints = config.waypoints;
+    rc.grid_memory = config.model.architecture == "gridmm";
     const auto eps = RoundEpisodes(train, config.episodes_per_round,
                                    DeriveSeed(config.seed, 200 + static_cast<uint64_t>(round)));
     SetTorchThreads(1);
@@ -269,7 +274,10 @@ CandidateTrainResult TrainCandidatePolicy(const EpisodeFile& train, const std::s
     }
     entry["seconds"] = round_watch.Seconds();
     log.push_back(entry);
-    if (config.progress) std::fprintf(stderr, "cwp round %s\n", entry.dump().c_str());
+    if (config.progress) {
+      std::fprintf(stderr, "%s round %s\n", config.model.architecture.c_str(),
+                   entry.dump().c_str());
+    }
     WriteJsonFile(dir + "/train_log.json", log);
     store.Commit(round + 1,
                  {{"log", log}, {"best_success", best.first}, {"best_spl", best.second}});

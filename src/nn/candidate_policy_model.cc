@@ -29,28 +29,49 @@ void CandidatePolicyConfig::Validate() const {
   if (!(feature_dropout >= 0 && feature_dropout < 1)) {
     throw ConfigError("cwp.feature_dropout", "[0, 1)");
   }
+  if (architecture != "cwp" && architecture != "gridmm") {
+    throw ConfigError("cwp.architecture", "cwp or gridmm");
+  }
+  if (patch_dim < 1) throw ConfigError("gridmm.patch_dim", ">= 1");
+  if (grid_size < 1 || grid_size > 64) throw ConfigError("gridmm.grid_size", "[1, 64]");
+  if (max_patches < 1) throw ConfigError("gridmm.max_patches", ">= 1");
+  if (grid_layers < 1) throw ConfigError("gridmm.grid_layers", ">= 1");
 }
 
 nlohmann::json CandidatePolicyConfig::ToJson() const {
-  return {{"architecture", "cwp"},
-          {"vocab_size", vocab_size},
-          {"max_tokens", max_tokens},
-          {"feature_dim", feature_dim},
-          {"d_model", d_model},
-          {"num_heads", num_heads},
-          {"text_layers", text_layers},
-          {"cross_layers", cross_layers},
-          {"ff_dim", ff_dim},
-          {"dropout", dropout},
-          {"feature_dropout", feature_dropout}};
+  nlohmann::json j = {{"architecture", architecture},
+                      {"vocab_size", vocab_size},
+                      {"max_tokens", max_tokens},
+                      {"feature_dim", feature_dim},
+                      {"d_model", d_model},
+                      {"num_heads", num_heads},
+                      {"text_layers", text_layers},
+                      {"cross_layers", cross_layers},
+                      {"ff_dim", ff_dim},
+                      {"dropout", dropout},
+                      {"feature_dropout", feature_dropout}};
+  if (architecture == "gridmm") {
+    j.update({{"patch_dim", patch_dim},
+              {"grid_size", grid_size},
+              {"max_patches", max_patches},
+              {"grid_layers", grid_layers}});
+  }
+  return j;
 }
 
 CandidatePolicyConfig CandidatePolicyConfig::FromJson(const nlohmann::json& j,
                                                       const std::string& file) {
-  if (j.value("architecture", std::string()) != "cwp") {
-    ThrowInput(file, "config.architecture", "expected \"cwp\"");
-  }
   CandidatePolicyConfig c;
+  c.architecture = j.value("architecture", std::string());
+  if (c.architecture != "cwp" && c.architecture != "gridmm") {
+    ThrowInput(file, "config.architecture", "expected \"cwp\" or \"gridmm\"");
+  }
+  if (c.architecture == "gridmm") {
+    c.patch_dim = GetInt(j, "patch_dim", file);
+    c.grid_size = GetInt(j, "grid_size", file);
+    c.max_patches = GetInt(j, "max_patches", file);
+    c.grid_layers = GetInt(j, "grid_layers", file);
+  }
   c.vocab_size = GetInt(j, "vocab_size", file);
   c.max_tokens = GetInt(j, "max_tokens", file);
   c.feature_dim = GetInt(j, "feature_dim", file);

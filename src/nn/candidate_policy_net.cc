@@ -34,6 +34,20 @@ std::vector<float> Row(const torch::Tensor& logits, int64_t i, int n) {
   return std::vector<float>(p, p + n);
 }
 
+// Step t's labels [B] (-1 = unlabelled or ended) and which episodes have a step t [B].
+std::pair<torch::Tensor, torch::Tensor> StepLabels(
+    const std::vector<const CandidateEpisodeSample*>& eps, size_t t) {
+  const int64_t bsz = static_cast<int64_t>(eps.size());
+  torch::Tensor label = torch::full({bsz}, -1, torch::kLong);
+  torch::Tensor active = torch::zeros({bsz}, torch::kBool);
+  for (int64_t i = 0; i < bsz; ++i) {
+    if (t >= eps[i]->steps.size()) continue;
+    label[i] = eps[i]->steps[t].label;
+    active[i] = true;
+  }
+  return {label, active};
+}
+
 }  // namespace
 
 CandidateStepBatch MakeCandidateStepBatch(const std::vector<const CandidateEpisodeSample*>& eps,
@@ -75,7 +89,12 @@ CandidateStepBatch MakeCandidateStepBatch(const std::vector<const CandidateEpiso
   return b;
 }
 
-CwpNetImpl::CwpNetImpl(const CandidatePolicyConfig& c) : config(c) {
+std::shared_ptr<CandidateNetImpl> MakeCandidateNet(const CandidatePolicyConfig& c) {
+  if (c.architecture == "gridmm") return MakeGridmmNet(c);
+  return std::make_shared<CwpNetImpl>(c);
+}
+
+CwpNetImpl::CwpNetImpl(const CandidatePolicyConfig& c) : CandidateNetImpl(c) {
   const int d = c.d_model;
   tok_emb = register_module("tok_emb", nn::Embedding(c.vocab_size, d));
   tok_pos = register_module("tok_pos", nn::Embedding(c.max_tokens, d));
@@ -107,10 +126,16 @@ std::pair<torch::Tensor, torch::Tensor> CwpNetImpl::Begin(const torch::Tensor& t
   return {t, torch::tanh(pool->forward(mean))};
 }
 
-std::pair<torch::Tensor, torch::Tensor> CwpNetImpl::Step(const torch::Tensor& h,
-                                                         const CandidateStepBatch& b,
-                                                         const torch::Tensor& text_in,
-                                                         const torch::Tensor& text_valid_in) {
+std::pair<torch::Tensor, torch::Tensor> CwpNetImpl::Step(
+    const torch::Tensor& h, const std::vector<const CandidateEpisodeSample*>& eps, size_t t,
+    const torch::Tensor& text, const torch::Tensor& text_valid) {
+  return StepBatch(h, MakeCandidateStepBatch(eps, t, config), text, text_valid);
+}
+
+std::pair<torch::Tensor, torch::Tensor> CwpNetImpl::StepBatch(const torch::Tensor& h,
+                                                              const CandidateStepBatch& b,
+                                                              const torch::Tensor& text_in,
+                                                              const torch::Tensor& text_valid_in) {
   const int64_t bsz = b.features.size(0), k = b.features.size(1);
   auto text_t = text_in;
   auto text_v = text_valid_in;
@@ -146,7 +171,7 @@ std::pair<torch::Tensor, torch::Tensor> CwpNetImpl::Step(const torch::Tensor& h,
 }
 
 CandidateSequenceLoss CandidateSequenceForward(
-    CwpNetImpl& net, const std::vector<const CandidateEpisodeSample*>& eps) {
+    CandidateNetImpl& net, const std::vector<const CandidateEpisodeSample*>& eps) {
   std::vector<std::vector<int>> tokens;
   size_t steps = 0;
   for (const auto* e : eps) {
@@ -158,16 +183,15 @@ CandidateSequenceLoss CandidateSequenceForward(
   CandidateSequenceLoss out;
   out.loss_sum = torch::zeros({});
   for (size_t t = 0; t < steps; ++t) {
-    const CandidateStepBatch b = MakeCandidateStepBatch(eps, t, net.config);
-    auto [logits, next] = net.Step(h, b, text, valid);
-    const auto labelled = b.label.ge(0).logical_and(b.active);
+    auto [logits, next] = net.Step(h, eps, t, text, valid);
+    const auto [label, active] = StepLabels(eps, t);
+    const auto labelled = label.ge(0).logical_and(active);
     const auto logp = torch::log_softmax(logits, 1);
-    const auto lp = logp.gather(1, b.label.clamp_min(0).unsqueeze(1)).squeeze(1);
+    const auto lp = logp.gather(1, label.clamp_min(0).unsqueeze(1)).squeeze(1);
     out.loss_sum = out.loss_sum - torch::where(labelled, lp, torch::zeros_like(lp)).sum();
     out.steps += labelled.sum().item<int64_t>();
-    out.correct +=
-        logits.detach().argmax(1).eq(b.label).logical_and(labelled).sum().item<int64_t>();
-    h = torch::where(b.active.unsqueeze(1), next, h);
+    out.correct += logits.detach().argmax(1).eq(label).logical_and(labelled).sum().item<int64_t>();
+    h = torch::where(active.unsqueeze(1), next, h);
   }
   return out;
 }
@@ -177,7 +201,7 @@ std::unique_ptr<CandidatePolicyModel::Impl> TorchBackendImpl::CreateCandidatePol
   torch::manual_seed(seed);
   auto impl = std::make_unique<TorchCandidatePolicy>();
   impl->config = config;
-  impl->net = CwpNet(config);
+  impl->net = MakeCandidateNet(config);
   impl->net->eval();
   return impl;
 }
@@ -190,7 +214,7 @@ std::unique_ptr<CandidatePolicyModel::Impl> TorchBackendImpl::LoadCandidatePolic
   auto impl = std::make_unique<TorchCandidatePolicy>();
   impl->config = CandidatePolicyConfig::FromJson(ckpt.config, path);
   impl->meta = ckpt.meta;
-  impl->net = CwpNet(impl->config);
+  impl->net = MakeCandidateNet(impl->config);
   nn_internal::LoadWeights(path, ckpt.weights, *impl->net);
   impl->net->eval();
   return impl;
@@ -212,11 +236,9 @@ CandidatePolicyState TorchCandidatePolicy::Begin(const std::vector<int>& tokens)
 std::vector<float> TorchCandidatePolicy::Step(const CandidateStepSample& step,
                                               CandidatePolicyState* state) const {
   c10::InferenceMode guard;
-  CandidateEpisodeSample one;
-  one.steps.push_back(step);
-  const CandidateStepBatch b = MakeCandidateStepBatch({&one}, 0, config);
   CandidatePolicyState::Impl& s = state->impl();
-  auto [logits, next] = net->Step(s.h, b, s.text, s.valid);
+  s.history.steps.push_back(step);
+  auto [logits, next] = net->Step(s.h, {&s.history}, s.history.steps.size() - 1, s.text, s.valid);
   s.h = next;
   return Row(logits, 0, 1 + step.num_candidates());
 }

@@ -26,17 +26,38 @@ struct CandidateStepBatch {
 CandidateStepBatch MakeCandidateStepBatch(const std::vector<const CandidateEpisodeSample*>& eps,
                                           size_t t, const CandidatePolicyConfig& c);
 
-struct CwpNetImpl : torch::nn::Module {
-  explicit CwpNetImpl(const CandidatePolicyConfig& c);
-  // tokens [B, L], valid [B, L] -> text [B, L, D] and h_0 [B, D].
-  std::pair<torch::Tensor, torch::Tensor> Begin(const torch::Tensor& tokens,
-                                                const torch::Tensor& valid);
-  // Logits [B, 1 + K] over [STOP; candidates] (kMaskedLogit on padding) and h_{t+1} [B, D].
-  std::pair<torch::Tensor, torch::Tensor> Step(const torch::Tensor& h, const CandidateStepBatch& b,
-                                               const torch::Tensor& text,
-                                               const torch::Tensor& text_valid);
-
+// What every candidate policy network does: encode the instruction once, then score step t of
+// a batch of episodes from what the episodes hold up to t.
+struct CandidateNetImpl : torch::nn::Module {
+  explicit CandidateNetImpl(const CandidatePolicyConfig& c) : config(c) {}
+  // tokens [B, L], valid [B, L] -> text [B, L, D] and the initial state [B, D].
+  virtual std::pair<torch::Tensor, torch::Tensor> Begin(const torch::Tensor& tokens,
+                                                        const torch::Tensor& valid) = 0;
+  // Logits [B, 1 + K] over [STOP; candidates] of step t (kMaskedLogit on padding) and the next
+  // state [B, D]. Episodes without a step t give inactive rows.
+  virtual std::pair<torch::Tensor, torch::Tensor> Step(
+      const torch::Tensor& h, const std::vector<const CandidateEpisodeSample*>& eps, size_t t,
+      const torch::Tensor& text, const torch::Tensor& text_valid) = 0;
   CandidatePolicyConfig config;
+};
+
+// The network of config.architecture, freshly initialised from torch's current seed.
+std::shared_ptr<CandidateNetImpl> MakeCandidateNet(const CandidatePolicyConfig& c);
+std::shared_ptr<CandidateNetImpl> MakeGridmmNet(const CandidatePolicyConfig& c);  // gridmm_net.cc
+
+struct CwpNetImpl : CandidateNetImpl {
+  explicit CwpNetImpl(const CandidatePolicyConfig& c);
+  std::pair<torch::Tensor, torch::Tensor> Begin(const torch::Tensor& tokens,
+                                                const torch::Tensor& valid) override;
+  std::pair<torch::Tensor, torch::Tensor> Step(
+      const torch::Tensor& h, const std::vector<const CandidateEpisodeSample*>& eps, size_t t,
+      const torch::Tensor& text, const torch::Tensor& text_valid) override;
+  // The step from its batch.
+  std::pair<torch::Tensor, torch::Tensor> StepBatch(const torch::Tensor& h,
+                                                    const CandidateStepBatch& b,
+                                                    const torch::Tensor& text,
+                                                    const torch::Tensor& text_valid);
+
   torch::nn::Embedding tok_emb{nullptr}, tok_pos{nullptr};
   torch::nn::LayerNorm text_ln{nullptr};
   torch::nn::TransformerEncoder text{nullptr};
@@ -48,10 +69,9 @@ struct CwpNetImpl : torch::nn::Module {
   torch::nn::ModuleList layers{nullptr};   // GraphLayer without a distance bias
   torch::nn::Linear score_q{nullptr}, score_k{nullptr};
 };
-TORCH_MODULE(CwpNet);
 
 struct TorchCandidatePolicy final : CandidatePolicyModel::Impl {
-  mutable CwpNet net{nullptr};
+  std::shared_ptr<CandidateNetImpl> net;
   void Save(const std::string& path, const nlohmann::json& meta) const override;
   CandidatePolicyState Begin(const std::vector<int>& tokens) const override;
   std::vector<float> Step(const CandidateStepSample& step,
@@ -66,9 +86,10 @@ inline TorchCandidatePolicy& TorchImpl(CandidatePolicyModel& model) {
 }
 
 struct CandidatePolicyState::Impl {
-  torch::Tensor text;   // [1, L, D]
-  torch::Tensor valid;  // [1, L]
-  torch::Tensor h;      // [1, D]
+  torch::Tensor text;              // [1, L, D]
+  torch::Tensor valid;             // [1, L]
+  torch::Tensor h;                 // [1, D]
+  CandidateEpisodeSample history;  // the steps so far (the grid memory reads them)
 };
 
 // Per-episode sum of the cross-entropy over labelled active steps, the number of such steps
@@ -79,6 +100,6 @@ struct CandidateSequenceLoss {
   int64_t correct = 0;
 };
 CandidateSequenceLoss CandidateSequenceForward(
-    CwpNetImpl& net, const std::vector<const CandidateEpisodeSample*>& eps);
+    CandidateNetImpl& net, const std::vector<const CandidateEpisodeSample*>& eps);
 
 }  // namespace safevln

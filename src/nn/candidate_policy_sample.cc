@@ -12,11 +12,13 @@
 namespace safevln {
 namespace {
 
-constexpr char kMagic[8] = {'S', 'V', 'C', 'P', 'E', 'P', 'S', '1'};
+constexpr char kMagicV1[8] = {'S', 'V', 'C', 'P', 'E', 'P', 'S', '1'};
+constexpr char kMagic[8] = {'S', 'V', 'C', 'P', 'E', 'P', 'S', '2'};
 
 bool Consistent(const CandidateStepSample& s) {
   const size_t k = s.candidate_features.size();
-  if (s.candidate_geometry.size() != k || s.label < -1 || s.label > static_cast<int>(k)) {
+  if (s.candidate_geometry.size() != k || s.label < -1 || s.label > static_cast<int>(k) ||
+      s.patch_xz.size() != s.patch_features.size()) {
     return false;
   }
   for (const auto& f : s.candidate_features) {
@@ -49,6 +51,11 @@ void SaveCandidateEpisodes(const std::string& path,
       for (const auto& g : s.candidate_geometry) w.Put(g);
       w.Put(s.heading);
       w.Put(static_cast<int32_t>(s.label));
+      w.Put(static_cast<uint32_t>(s.patch_features.size()));
+      for (const auto& f : s.patch_features) w.Vec(f);
+      for (const auto& p : s.patch_xz) w.Put(p);
+      w.Put(s.pose);
+      w.Vec(s.view_mean);
     }
   }
   WriteFileAtomic(path, w.bytes());
@@ -56,7 +63,8 @@ void SaveCandidateEpisodes(const std::string& path,
 
 std::vector<CandidateEpisodeSample> LoadCandidateEpisodes(const std::string& path) {
   const std::string bytes = ReadFileBytes(path);
-  if (bytes.size() < 16 || std::memcmp(bytes.data(), kMagic, 8) != 0) {
+  const bool v1 = bytes.size() >= 16 && std::memcmp(bytes.data(), kMagicV1, 8) == 0;
+  if (bytes.size() < 16 || (!v1 && std::memcmp(bytes.data(), kMagic, 8) != 0)) {
     ThrowInput(path, "magic", "not a safevln candidate-policy episode file");
   }
   ByteReader r(bytes, path, "episodes");
@@ -80,6 +88,17 @@ std::vector<CandidateEpisodeSample> LoadCandidateEpisodes(const std::string& pat
       for (auto& g : s.candidate_geometry) g = r.Get<std::array<float, kCandidateGeometry>>();
       s.heading = r.Get<std::array<float, 2>>();
       s.label = r.Get<int32_t>();
+      if (!v1) {
+        const uint32_t p = r.Get<uint32_t>();
+        if (p > 100000)
+          ThrowInput(path, "episodes", "episode " + std::to_string(e) + ": > 1e5 patches");
+        s.patch_features.resize(p);
+        for (auto& f : s.patch_features) f = r.Vec<float>();
+        s.patch_xz.resize(p);
+        for (auto& x : s.patch_xz) x = r.Get<std::array<float, 2>>();
+        s.pose = r.Get<std::array<float, 3>>();
+        s.view_mean = r.Vec<float>();
+      }
       if (!Consistent(s)) {
         ThrowInput(path, "episodes",
                    "inconsistent step " + std::to_string(t) + " of episode " + std::to_string(e));

@@ -109,6 +109,8 @@ struct TorchRgbEncoder final : RgbEncoder::Impl {
   void Save(const std::string& path, const nlohmann::json& meta) const override;
   std::vector<std::vector<float>> Encode(const std::vector<ImageU8>& views) const override;
   std::vector<RgbLabelPrediction> PredictLabels(const std::vector<ImageU8>& views) const override;
+  std::vector<std::vector<std::vector<float>>> EncodePatches(
+      const std::vector<ImageU8>& views) const override;
 };
 
 // The torch half of an encoder (every RgbEncoder is one).
@@ -180,6 +182,22 @@ std::vector<std::vector<float>> TorchRgbEncoder::Encode(const std::vector<ImageU
   if (views.empty()) return {};
   c10::InferenceMode guard;
   return Rows(Forward(ViewsToTensor(views, config.input_resolution)));
+}
+
+std::vector<std::vector<std::vector<float>>> TorchRgbEncoder::EncodePatches(
+    const std::vector<ImageU8>& views) const {
+  if (script) {
+    ThrowInput("", "rgb_encoder",
+               "image-patch features need a safevln RGB encoder checkpoint, not TorchScript");
+  }
+  if (views.empty()) return {};
+  c10::InferenceMode guard;
+  // [N, C, H, W] -> mean over the rows -> [N, W, C]
+  const auto map = net->convs->forward(ViewsToTensor(views, config.input_resolution));
+  const auto cols = map.mean(2).transpose(1, 2).contiguous();
+  std::vector<std::vector<std::vector<float>>> out(views.size());
+  for (size_t v = 0; v < views.size(); ++v) out[v] = Rows(cols[static_cast<int64_t>(v)]);
+  return out;
 }
 
 std::vector<RgbLabelPrediction> TorchRgbEncoder::PredictLabels(

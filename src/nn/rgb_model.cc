@@ -74,6 +74,21 @@ void RgbEncoder::Save(const std::string& path, const nlohmann::json& meta) const
   impl_->Save(path, meta);
 }
 
+std::vector<std::vector<std::vector<float>>> RgbEncoder::EncodePatches(
+    const std::vector<ImageU8>& views) const {
+  return impl_->EncodePatches(views);
+}
+
+int RgbEncoder::patch_columns() const {
+  int size = impl_->config.input_resolution;
+  for (size_t i = 0; i < impl_->config.channels.size(); ++i) size = (size + 1) / 2;
+  return size;
+}
+
+int RgbEncoder::patch_dim() const {
+  return impl_->config.channels.empty() ? 3 : impl_->config.channels.back();
+}
+
 std::vector<std::vector<float>> RgbEncoder::Encode(const std::vector<ImageU8>& views) const {
   return impl_->Encode(views);
 }

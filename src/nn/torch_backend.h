@@ -64,6 +64,8 @@ struct RgbEncoder::Impl {
   virtual std::vector<std::vector<float>> Encode(const std::vector<ImageU8>& views) const = 0;
   virtual std::vector<RgbLabelPrediction> PredictLabels(
       const std::vector<ImageU8>& views) const = 0;
+  virtual std::vector<std::vector<std::vector<float>>> EncodePatches(
+      const std::vector<ImageU8>& views) const = 0;
 
   RgbEncoderConfig config;
   nlohmann::json meta;

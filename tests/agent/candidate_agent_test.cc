@@ -4,6 +4,7 @@
 
 #include "agent_fixtures.h"
 #include "safevln/agent/candidate_teacher.h"
+#include "safevln/agent/learned_candidate_policy.h"
 #include "safevln/core/error.h"
 
 namespace safevln {
@@ -132,6 +133,49 @@ TEST(CandidateAgentConfig, RejectsBadSettings) {
   c = CandidateAgentConfig();
   c.safety.max_reselections_per_step = -1;
   EXPECT_THROW(c.Validate(), ConfigError);
+}
+
+}  // namespace
+}  // namespace safevln
+
+namespace safevln {
+namespace {
+
+// A panorama whose every depth pixel is 2 m (normalised 0.2), one no-hit column band in view 5.
+DecisionObservation FlatDepthObservation(Panorama* pano, PanoramaConfig* rig) {
+  rig->num_views = 12;
+  pano->depth.assign(12, ImageF(8, 8, 1));
+  for (ImageF& v : pano->depth) std::fill(v.data.begin(), v.data.end(), 0.2f);
+  for (int y = 0; y < 8; ++y) {
+    for (int x = 0; x < 2; ++x) pano->depth[5].at(x, y) = 0.0f;
+  }
+  DecisionObservation obs;
+  obs.position = Vec3f(1.0f, 0.0f, 1.0f);
+  obs.yaw_rad = 0.0f;
+  obs.panorama = pano;
+  obs.rig = rig;
+  return obs;
+}
+
+TEST(GridMemory, PatchesSitWhereTheDepthPutsThem) {
+  Panorama pano;
+  PanoramaConfig rig;
+  const DecisionObservation obs = FlatDepthObservation(&pano, &rig);
+  // View 0 looks along -z; HFOV 90 deg, so column centres at x_ndc -0.75 .. 0.75 lie
+  // x_ndc * 2 m to the side at 2 m depth.
+  const auto left = PatchPosition(obs, 0, 0, 4);
+  ASSERT_TRUE(left.has_value());
+  EXPECT_NEAR((*left)[0], 1.0f - 1.5f, 1e-5f);
+  EXPECT_NEAR((*left)[1], 1.0f - 2.0f, 1e-5f);
+  const auto right = PatchPosition(obs, 0, 3, 4);
+  EXPECT_NEAR((*right)[0], 1.0f + 1.5f, 1e-5f);
+  // View 3 looks 90 deg clockwise, along +x; its right is +z.
+  const auto v3 = PatchPosition(obs, 3, 3, 4);
+  EXPECT_NEAR((*v3)[0], 1.0f + 2.0f, 1e-5f);
+  EXPECT_NEAR((*v3)[1], 1.0f + 1.5f, 1e-5f);
+  // A column without hits gives no patch.
+  EXPECT_FALSE(PatchPosition(obs, 5, 0, 4).has_value());
+  EXPECT_TRUE(PatchPosition(obs, 5, 1, 4).has_value());
 }
 
 }  // namespace

@@ -140,12 +140,86 @@ TEST(CandidatePolicyTrainer, LearnsARuleOfTheCandidatesAndResumesItsOptimiser) {
   EXPECT_THROW(other.LoadState(path), InputError);
 }
 
+CandidatePolicyConfig SmallGrid() {
+  CandidatePolicyConfig c = Small();
+  c.architecture = "gridmm";
+  c.patch_dim = 4;
+  c.grid_size = 6;
+  c.max_patches = 40;
+  return c;
+}
+
+// RuleEpisodes with grid-memory inputs: patches around a walking pose, the view mean.
+std::vector<CandidateEpisodeSample> WithMemory(std::vector<CandidateEpisodeSample> eps,
+                                               uint64_t seed) {
+  Rng rng(seed);
+  for (auto& e : eps) {
+    for (size_t t = 0; t < e.steps.size(); ++t) {
+      CandidateStepSample& s = e.steps[t];
+      s.pose = {0.5f * t, -1.0f * t, 0.3f * t};
+      for (int p = 0; p < 8; ++p) {
+        s.patch_features.push_back({static_cast<float>(rng.Uniform()), 0.5f, -0.5f, 1.0f});
+        s.patch_xz.push_back({s.pose[0] + static_cast<float>(rng.Uniform() * 6 - 3),
+                              s.pose[1] + static_cast<float>(rng.Uniform() * 6 - 3)});
+      }
+      s.view_mean.assign(6, 0.1f * t);
+    }
+  }
+  return eps;
+}
+
+TEST(CandidatePolicyModel, GridmmStepwiseEqualsTheSequenceAndLearnsTheRule) {
+  CandidatePolicyModel m = CandidatePolicyModel::Create(SmallGrid(), 4);
+  const auto eps = WithMemory(RuleEpisodes(3, 5), 6);
+  for (const auto& ep : eps) {
+    CandidatePolicyState state = m.Begin(ep.tokens);
+    const auto seq = m.ScoreEpisode(ep);
+    for (size_t t = 0; t < ep.steps.size(); ++t) {
+      const auto logits = m.Step(ep.steps[t], &state);
+      ASSERT_EQ(logits.size(), seq[t].size());
+      for (size_t j = 0; j < logits.size(); ++j) EXPECT_NEAR(logits[j], seq[t][j], 1e-4f);
+    }
+  }
+  const std::string path = TempPath("gridmm.ckpt");
+  m.Save(path);
+  EXPECT_EQ(CandidatePolicyModel::Load(path).ScoreEpisode(eps[0]), m.ScoreEpisode(eps[0]));
+  CandidatePolicyOptimConfig oc;
+  oc.lr = 3e-3f;
+  CandidatePolicyTrainer trainer(&m, oc);
+  const auto train = WithMemory(RuleEpisodes(300, 21), 22);
+  const auto val = WithMemory(RuleEpisodes(100, 23), 24);
+  for (int e = 0; e < 20; ++e) trainer.TrainEpoch(train, static_cast<uint64_t>(e));
+  const double acc = trainer.Evaluate(val).accuracy;
+  std::printf("gridmm rule accuracy %.3f\n", acc);
+  EXPECT_GT(acc, 0.8);
+}
+
+TEST(CandidatePolicySamples, MemoryInputsSurviveTheFile) {
+  const auto eps = WithMemory(RuleEpisodes(4, 8), 9);
+  const std::string path = TempPath("gridmm_eps.bin");
+  SaveCandidateEpisodes(path, eps);
+  const auto back = LoadCandidateEpisodes(path);
+  for (size_t e = 0; e < eps.size(); ++e) {
+    for (size_t t = 0; t < eps[e].steps.size(); ++t) {
+      EXPECT_EQ(back[e].steps[t].patch_features, eps[e].steps[t].patch_features);
+      EXPECT_EQ(back[e].steps[t].patch_xz, eps[e].steps[t].patch_xz);
+      EXPECT_EQ(back[e].steps[t].pose, eps[e].steps[t].pose);
+      EXPECT_EQ(back[e].steps[t].view_mean, eps[e].steps[t].view_mean);
+    }
+  }
+}
+
 TEST(CandidatePolicyConfig, FromJsonChecksTheArchitectureAndFields) {
   nlohmann::json j = Small().ToJson();
   EXPECT_EQ(CandidatePolicyConfig::FromJson(j, "f").ToJson(), j);
   nlohmann::json other = j;
-  other["architecture"] = "gridmm";
+  other["architecture"] = "rnn";
   EXPECT_THROW(CandidatePolicyConfig::FromJson(other, "f"), InputError);
+  other["architecture"] = "gridmm";  // without its grid fields
+  EXPECT_THROW(CandidatePolicyConfig::FromJson(other, "f"), InputError);
+  CandidatePolicyConfig grid = Small();
+  grid.architecture = "gridmm";
+  EXPECT_EQ(CandidatePolicyConfig::FromJson(grid.ToJson(), "f").ToJson(), grid.ToJson());
   other = j;
   other.erase("d_model");
   EXPECT_THROW(CandidatePolicyConfig::FromJson(other, "f"), InputError);

@@ -1,4 +1,5 @@
-// Imitation learning of the CWP-style policy (`safevln train cwp`), as the reference trains it
+// Imitation learning of the candidate policies (`safevln train cwp`, `train gridmm`), as the
+// references train them
 // but in DAgger-style rounds: each round rolls the candidate agent over training episodes with
 // a mixed policy (at every decision the teacher's choice with probability p, else the
 // model's; p = start * decay^round, the reference's 0.5^(k + 1) schedule for the default start
@@ -23,6 +24,7 @@ namespace safevln {
 
 struct CandidateRolloutConfig {
   double teacher_prob = 1.0;          // per decision: execute the teacher's choice
+  bool grid_memory = false;           // record the GridMM-style policy\'s memory inputs
   HeatmapPredictorFactory waypoints;  // inner waypoint source (empty = geometric)
   uint64_t seed = 1;
   int threads = 2;

@@ -7,6 +7,7 @@
 // encoders, the same files as the ETPNav-style agent's), vocab.json and manifest.json.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -28,21 +29,36 @@ struct CandidateAgentModels {
 // InputError naming a missing or bad file, or a policy whose feature size does not match the
 // encoders.
 CandidateAgentModels LoadCandidateAgentModels(const std::string& dir);
-// DefaultModelDir("cwp", ...).
-std::string DefaultCwpModelDir();
+// DefaultModelDir(agent, ...) for agent cwp or gridmm (the same files).
+std::string DefaultCandidateModelDir(const std::string& agent);
+// Whether the policy reads the grid memory (architecture gridmm).
+bool UsesGridMemory(const CandidatePolicyModel& policy);
 
-// The policy's view of one decision (label unset).
-CandidateStepSample CandidateStepFromObservation(const DecisionObservation& observation);
+// The policy's view of one decision (label unset). With `patches` (the GridMM-style policy)
+// also the grid-memory inputs: the RGB encoder's patch features of every view, each placed in
+// the world at the median depth of its image column's middle third (no-hit pixels ignored; a
+// column without hits gives no patch), the pose and the mean view feature.
+CandidateStepSample CandidateStepFromObservation(const DecisionObservation& observation,
+                                                 const RgbEncoder* patches = nullptr);
+
+// World (x, z) of the patch at column `column` of `columns` of depth view `view`: the median
+// depth of the column's middle third of rows, laterally offset by x_ndc * z * tan(hfov / 2);
+// nullopt when the column has no hit.
+std::optional<std::array<float, 2>> PatchPosition(const DecisionObservation& observation, int view,
+                                                  int column, int columns);
 
 class LearnedCandidatePolicy : public CandidatePolicy {
  public:
-  explicit LearnedCandidatePolicy(std::shared_ptr<const CandidatePolicyModel> model);
+  // `rgb`: the encoder whose patch features a gridmm policy reads (unused by cwp).
+  explicit LearnedCandidatePolicy(std::shared_ptr<const CandidatePolicyModel> model,
+                                  std::shared_ptr<const RgbEncoder> rgb = nullptr);
   void Reset(const Simulator& sim, const Episode& episode) override;
   std::vector<float> Score(const DecisionObservation& observation) override;
   std::string Name() const override { return "learned"; }
 
  private:
   std::shared_ptr<const CandidatePolicyModel> model_;
+  std::shared_ptr<const RgbEncoder> rgb_;
   std::optional<CandidatePolicyState> state_;
 };
 

@@ -1,4 +1,6 @@
-// The CWP-style recurrent cross-modal policy behind a torch-free interface (references.md
+// The candidate policies (the CWP- and GridMM-style agents) behind a torch-free interface.
+//
+// architecture "cwp": the CWP-style recurrent cross-modal policy (references.md
 // section 10, our CPU-sized version): an instruction encoder run once per episode (token +
 // position embeddings, a small transformer) whose pooled output is the initial state h_0; per
 // decision step a state token LayerNorm(tanh(Linear([h_t; heading]))), one token for STOP and
@@ -6,6 +8,16 @@
 // to the words, then among the state and candidate tokens, then feed-forward), logits = the
 // state's scaled dot-product attention scores over [STOP; candidates] averaged over heads, and
 // h_{t+1} = tanh(Linear(state output)). No graph, no backtracking.
+//
+// architecture "gridmm" (references.md section 11, our CPU-sized version): the image patches of
+// every step so far (the most recent max_patches) binned into a grid_size^2 egocentric grid
+// rotated to the heading, whose half width is 2/3 of the largest extent of the stored points;
+// a patch's weight is its largest scaled dot product with the words, a cell's feature the
+// softmax-weighted sum of its projected patches plus its projected centre (sin, cos of its
+// heading, distance / 25 m); empty cells are dropped. A global branch runs over [cells; STOP;
+// candidates; earlier steps (mean view feature, pose relative to now, step)], a local one over
+// [STOP; candidates], each a cross-modal layer; logits = g global + (1 - g) local with
+// g = sigmoid(Linear([global STOP; local STOP])).
 //
 // Checkpoints: magic "SVCPCKPT" + version + JSON header {config, meta} + LibTorch archive.
 #pragma once
@@ -21,6 +33,8 @@
 namespace safevln {
 
 struct CandidatePolicyConfig {
+  // cwp: the recurrent policy above; gridmm: the grid-memory policy (gridmm_net.cc).
+  std::string architecture = "cwp";
   int vocab_size = 100;  // the episode file's instruction_vocab
   int max_tokens = 200;  // longer instructions are truncated
   int feature_dim = 64;  // candidate view feature size (depth + RGB view features)
@@ -31,7 +45,13 @@ struct CandidatePolicyConfig {
   int ff_dim = 256;
   float dropout = 0.0f;
   float feature_dropout = 0.0f;  // on the candidate features while training
-  void Validate() const;         // throws ConfigError
+  // gridmm only: patch feature size, grid cells per side, patches kept (the most recent),
+  // global-branch layers.
+  int patch_dim = 64;
+  int grid_size = 14;
+  int max_patches = 480;
+  int grid_layers = 1;
+  void Validate() const;  // throws ConfigError
   nlohmann::json ToJson() const;
   static CandidatePolicyConfig FromJson(const nlohmann::json& j, const std::string& file);
 };

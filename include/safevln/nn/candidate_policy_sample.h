@@ -22,6 +22,14 @@ struct CandidateStepSample {
   std::array<float, 2> heading{0.0f, 1.0f};
   int label = -1;  // teacher: 0 = STOP, k + 1 = candidate k; -1 = unlabelled
 
+  // The GridMM-style policy's memory inputs (empty for the CWP-style one): this step's image
+  // patches (feature and world x, z of the patch centre from the depth), the agent pose
+  // (world x, z, yaw) and the mean of this step's view features.
+  std::vector<std::vector<float>> patch_features;
+  std::vector<std::array<float, 2>> patch_xz;
+  std::array<float, 3> pose{0.0f, 0.0f, 0.0f};
+  std::vector<float> view_mean;
+
   int num_candidates() const { return static_cast<int>(candidate_features.size()); }
   // Aborts (SAFEVLN_CHECK) when the per-candidate arrays disagree or the label is out of range.
   void CheckConsistent() const;
@@ -35,8 +43,9 @@ struct CandidateEpisodeSample {
 // The geometry entry of a candidate at relative heading `rel_heading_rad` (CCW) and distance.
 std::array<float, kCandidateGeometry> CandidateGeometry(float rel_heading_rad, float distance_m);
 
-// Compact binary file (magic "SVCPEPS1"), written atomically; Load throws InputError on a
-// wrong magic, an inconsistent episode or a truncated file.
+// Compact binary file (magic "SVCPEPS2"; "SVCPEPS1" files, without the memory inputs, are
+// read too), written atomically; Load throws InputError on a wrong magic, an inconsistent
+// episode or a truncated file.
 void SaveCandidateEpisodes(const std::string& path,
                            const std::vector<CandidateEpisodeSample>& episodes);
 std::vector<CandidateEpisodeSample> LoadCandidateEpisodes(const std::string& path);

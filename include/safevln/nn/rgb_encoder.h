@@ -64,6 +64,13 @@ class RgbEncoder {
 
   // Per view feature_dim() floats; views are 3-channel, any square size (nearest-sampled).
   std::vector<std::vector<float>> Encode(const std::vector<ImageU8>& views) const;
+  // Image-patch features (our checkpoints only; InputError for TorchScript): per view, per
+  // column of its last convolution map (left to right), the channels averaged over the rows,
+  // so view v gives patch_columns() vectors of patch_dim() floats.
+  std::vector<std::vector<std::vector<float>>> EncodePatches(
+      const std::vector<ImageU8>& views) const;
+  int patch_columns() const;
+  int patch_dim() const;
   // Label probabilities (our checkpoints only).
   std::vector<RgbLabelPrediction> PredictLabels(const std::vector<ImageU8>& views) const;
 

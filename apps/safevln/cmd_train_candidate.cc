@@ -1,7 +1,8 @@
-// `safevln train cwp`: imitation learning of the CWP-style recurrent policy on the view encoders
-// of an existing agent model (models/agent by default), validation SR/SPL on a validation
-// split (default val_seen, so that val_unseen stays untouched by checkpoint selection), export
-// to models/cwp/ with a manifest.
+// `safevln train cwp` / `train gridmm`: imitation learning of the CWP-style recurrent policy or
+// the GridMM-style grid-memory policy on the view encoders of an existing agent model
+// (models/agent by default), validation SR/SPL on a validation split (default val_seen, so that
+// val_unseen stays untouched by checkpoint selection), export to models/<agent>/ with a
+// manifest.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -28,10 +29,15 @@ namespace safevln::cli {
 namespace {
 
 struct TrainCwpArgs {
+  explicit TrainCwpArgs(const std::string& name) : agent(name) {
+    train.out_dir = "out/train/" + name;
+    train.model.architecture = name;
+  }
+  std::string agent;  // cwp | gridmm
   std::string data_dir = "data/benchmark";
   std::string encoders;  // default: DefaultAgentModelDir()
   std::string export_dir;
-  CandidateTrainConfig train = Defaults();
+  CandidateTrainConfig train;
   std::string train_splits = "train";
   std::string val_split = "val_seen";
   std::string waypoints = "learned";
@@ -39,12 +45,6 @@ struct TrainCwpArgs {
   int val_episodes = 90;
   int max_train_episodes = 0;
   bool no_progress = false;
-
-  static CandidateTrainConfig Defaults() {
-    CandidateTrainConfig c;
-    c.out_dir = "out/train/cwp";
-    return c;
-  }
 };
 
 std::string EncoderDir(const TrainCwpArgs& a) {
@@ -67,8 +67,9 @@ CandidateValidator MakeValidator(const TrainCwpArgs& a, const CandidateAgentConf
     const RunResult run = RunEpisodes(
         *eps, nullptr, SceneResolver{dir},
         [agent, m, waypoints] {
-          return MakeCandidateAgent(agent, m.encoders,
-                                    std::make_unique<LearnedCandidatePolicy>(m.policy), waypoints);
+          return MakeCandidateAgent(
+              agent, m.encoders, std::make_unique<LearnedCandidatePolicy>(m.policy, m.encoders.rgb),
+              waypoints);
         },
         rc);
     nlohmann::json j;
@@ -119,7 +120,7 @@ void Export(const TrainCwpArgs& a, const CandidateTrainResult& r, const std::str
   }
   WriteJsonFile(d + "/manifest.json",
                 {{"command", command},
-                 {"agent", "cwp"},
+                 {"agent", a.agent},
                  {"data_sha256", data_sha256},
                  {"start_models_sha256", start_models},
                  {"kernel_dispatch", kernels},
@@ -187,18 +188,18 @@ void CheckTrainCwpArgs(const TrainCwpArgs& a) {
   if (!a.export_dir.empty()) CheckOutputWritable(a.export_dir, OutputKind::kDirectory, "--export");
 }
 
-void AddTrainCwp(CLI::App& app) {
-  auto a = std::make_shared<TrainCwpArgs>();
+void AddTrainCandidate(CLI::App& app, const std::string& name, const std::string& what) {
+  auto a = std::make_shared<TrainCwpArgs>(name);
   CLI::App* train = GetOrAddSubcommand(app, "train", "Train learned components");
   CLI::App* c = train->add_subcommand(
-      "cwp",
-      "Train the CWP-style recurrent policy by imitation (DAgger rounds of scheduled "
-      "sampling) on an agent model's view encoders");
+      name, "Train the " + what +
+                " by imitation (DAgger rounds of scheduled sampling) on an agent model's view "
+                "encoders");
   c->add_option("--data-dir", a->data_dir, "Benchmark root")->capture_default_str();
   c->add_option("--out", a->train.out_dir, "Output directory")->capture_default_str();
   c->add_option("--export", a->export_dir,
-                "Copy the best policy and the encoders to DIR with a "
-                "manifest.json (e.g. models/cwp)");
+                "Copy the best policy and the encoders to DIR with a manifest.json (e.g. models/" +
+                    name + ")");
   c->add_option("--encoders", a->encoders,
                 "Agent model directory whose rgb_encoder.ckpt and depth_encoder.ckpt give the "
                 "view features (default models/agent)");
@@ -272,15 +273,20 @@ void AddTrainCwp(CLI::App& app) {
         a->val_episodes > 0 ? MakeValidator(*a, agent, a->train.waypoints) : nullptr;
     const CandidateTrainResult r =
         TrainCandidatePolicy(train_eps, a->data_dir, enc, agent, SimConfig(), a->train, validate);
-    std::printf("cwp training: %zu rounds logged, %.0f s, peak memory %.0f MiB; best %s\n",
-                r.log.size(), r.seconds, PeakMemoryMiB(), r.best_path.c_str());
+    std::printf("%s training: %zu rounds logged, %.0f s, peak memory %.0f MiB; best %s\n",
+                a->agent.c_str(), r.log.size(), r.seconds, PeakMemoryMiB(), r.best_path.c_str());
     if (!a->export_dir.empty() && FileExists(r.best_path)) {
-      Export(*a, r, CommandLine(c, "safevln train cwp"), watch.Seconds(), kernels);
+      Export(*a, r, CommandLine(c, "safevln train " + a->agent), watch.Seconds(), kernels);
     }
   });
 }
 
-const CommandRegistrar kTrainCwp(62, AddTrainCwp);
+const CommandRegistrar kTrainCwp(62, [](CLI::App& app) {
+  AddTrainCandidate(app, "cwp", "CWP-style recurrent policy");
+});
+const CommandRegistrar kTrainGridmm(62, [](CLI::App& app) {
+  AddTrainCandidate(app, "gridmm", "GridMM-style grid-memory policy");
+});
 
 }  // namespace
 }  // namespace safevln::cli
