@@ -113,14 +113,7 @@ PlannerValidator MakeValidator(const TrainAgentArgs& a, const EtpNavConfig& agen
     const RunResult run = RunEpisodes(
         *eps, nullptr, SceneResolver{dir},
         [agent, m, waypoints] { return MakeLearnedEtpNavAgent(agent, m, waypoints); }, rc);
-    nlohmann::json j;
-    for (const std::string& name : MetricNames()) j[name] = MetricValue(run.mean, name);
-    j["episodes"] = run.episodes.size();
-    j["seconds"] = run.seconds;
-    if (run.agent_means.count("decision_ms_median")) {
-      j["decision_ms"] = run.agent_means.at("decision_ms_median");
-    }
-    return j;
+    return ValidationMetrics(run);
   };
 }
 
@@ -134,31 +127,12 @@ void Export(const TrainAgentArgs& a, const PlannerTrainResult& r, const std::str
   WriteFileAtomic(d + "/" + kDepthEncoderFile, ReadFileBytes(depth_path));
   // The words the planner's token ids stand for, so that eval can refuse episodes that
   // number them differently.
-  const std::string train_file =
-      BenchmarkSplitFile(a.data_dir, SplitList(a.train_splits).front(), ".json.gz");
-  WriteEpisodes(d + "/" + kVocabFile, EpisodeFile{{}, ReadEpisodes(train_file).vocab});
+  WriteTrainingVocab(d, a.data_dir, a.train_splits);
   nlohmann::json best_val;
   for (const auto& e : r.log) {
     if (e.value("best", false)) best_val = e.value("val", nlohmann::json());
   }
-  nlohmann::json data = {{"benchmark", a.data_dir}};
-  if (FileExists(a.data_dir + "/manifest.json")) {
-    const auto m = ReadJsonFile(a.data_dir + "/manifest.json");
-    if (m.contains("seed")) data["benchmark_seed"] = m["seed"];
-    // What `safevln gen benchmark` needs to rebuild the training houses.
-    for (const char* key : {"houses_train", "paths_per_house_train", "houses_train_aug",
-                            "paths_per_house_train_aug"}) {
-      if (m.contains("config") && m["config"].contains(key)) data[key] = m["config"][key];
-    }
-  }
-  nlohmann::json data_sha256 = nlohmann::json::object();
-  for (const std::string& split : SplitList(a.train_splits)) {
-    data_sha256[split] = FileRecord(BenchmarkSplitFile(a.data_dir, split, ".json.gz"));
-  }
-  data_sha256[a.val_split] = FileRecord(BenchmarkSplitFile(a.data_dir, a.val_split, ".json.gz"));
-  if (FileExists(a.data_dir + "/manifest.json")) {
-    data_sha256["benchmark_manifest"] = FileRecord(a.data_dir + "/manifest.json");
-  }
+  const nlohmann::json data = TrainingDataRecord(a.data_dir, a.train_splits, a.val_split);
   nlohmann::json start_models = {{"depth_encoder", FileRecord(depth_path)}};
   if (!a.rgb_encoder.empty()) start_models["rgb_encoder"] = FileRecord(a.rgb_encoder);
   if (a.waypoints == "learned") {
@@ -167,11 +141,11 @@ void Export(const TrainAgentArgs& a, const PlannerTrainResult& r, const std::str
   }
   WriteJsonFile(d + "/manifest.json",
                 {{"command", command},
-                 {"data_sha256", data_sha256},
+                 {"data_sha256", data["data_sha256"]},
                  {"start_models_sha256", start_models},
                  {"kernel_dispatch", kernels},
                  {"seed", a.train.seed},
-                 {"data", data},
+                 {"data", data["data"]},
                  {"git_commit", GitCommit()},
                  {"train", a.train.ToJson()},
                  {"depth_encoder_source", RecordedPath(depth_path)},

@@ -72,14 +72,7 @@ CandidateValidator MakeValidator(const TrainCwpArgs& a, const CandidateAgentConf
               waypoints);
         },
         rc);
-    nlohmann::json j;
-    for (const std::string& name : MetricNames()) j[name] = MetricValue(run.mean, name);
-    j["episodes"] = run.episodes.size();
-    j["seconds"] = run.seconds;
-    if (run.agent_means.count("decision_ms_median")) {
-      j["decision_ms"] = run.agent_means.at("decision_ms_median");
-    }
-    return j;
+    return ValidationMetrics(run);
   };
 }
 
@@ -91,27 +84,12 @@ void Export(const TrainCwpArgs& a, const CandidateTrainResult& r, const std::str
   WriteFileAtomic(d + "/" + kCandidatePolicyFile, ReadFileBytes(r.best_path));
   WriteFileAtomic(d + "/" + kRgbEncoderFile, ReadFileBytes(enc + "/" + kRgbEncoderFile));
   WriteFileAtomic(d + "/" + kDepthEncoderFile, ReadFileBytes(enc + "/" + kDepthEncoderFile));
-  const std::string train_file =
-      BenchmarkSplitFile(a.data_dir, SplitList(a.train_splits).front(), ".json.gz");
-  WriteEpisodes(d + "/" + kVocabFile, EpisodeFile{{}, ReadEpisodes(train_file).vocab});
+  WriteTrainingVocab(d, a.data_dir, a.train_splits);
   nlohmann::json best_val;
   for (const auto& e : r.log) {
     if (e.value("best", false)) best_val = e.value("val", nlohmann::json());
   }
-  nlohmann::json data = {{"benchmark", a.data_dir}};
-  if (FileExists(a.data_dir + "/manifest.json")) {
-    const auto m = ReadJsonFile(a.data_dir + "/manifest.json");
-    if (m.contains("seed")) data["benchmark_seed"] = m["seed"];
-    for (const char* key : {"houses_train", "paths_per_house_train", "houses_train_aug",
-                            "paths_per_house_train_aug"}) {
-      if (m.contains("config") && m["config"].contains(key)) data[key] = m["config"][key];
-    }
-  }
-  nlohmann::json data_sha256 = nlohmann::json::object();
-  for (const std::string& split : SplitList(a.train_splits)) {
-    data_sha256[split] = FileRecord(BenchmarkSplitFile(a.data_dir, split, ".json.gz"));
-  }
-  data_sha256[a.val_split] = FileRecord(BenchmarkSplitFile(a.data_dir, a.val_split, ".json.gz"));
+  const nlohmann::json data = TrainingDataRecord(a.data_dir, a.train_splits, a.val_split);
   nlohmann::json start_models = {{"rgb_encoder", FileRecord(enc + "/" + kRgbEncoderFile)},
                                  {"depth_encoder", FileRecord(enc + "/" + kDepthEncoderFile)}};
   if (a.waypoints == "learned") {
@@ -121,11 +99,11 @@ void Export(const TrainCwpArgs& a, const CandidateTrainResult& r, const std::str
   WriteJsonFile(d + "/manifest.json",
                 {{"command", command},
                  {"agent", a.agent},
-                 {"data_sha256", data_sha256},
+                 {"data_sha256", data["data_sha256"]},
                  {"start_models_sha256", start_models},
                  {"kernel_dispatch", kernels},
                  {"seed", a.train.seed},
-                 {"data", data},
+                 {"data", data["data"]},
                  {"git_commit", GitCommit()},
                  {"train", a.train.ToJson()},
                  {"validation",

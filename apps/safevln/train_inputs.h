@@ -2,11 +2,13 @@
 // of a benchmark and the waypoint source of their rollouts.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "safevln/agent/waypoint_source.h"
 #include "safevln/data/episode.h"
+#include "safevln/eval/episode_runner.h"
 
 namespace safevln::cli {
 
@@ -22,5 +24,21 @@ EpisodeFile ReadTrainSplits(const std::string& data_dir, const std::string& spli
 // models/waypoint/waypoint.ckpt, as `safevln eval` uses by default) or "geometric" (empty
 // factory). Throws InputError (field --waypoints) for another name.
 HeatmapPredictorFactory RolloutWaypoints(const std::string& waypoints, const std::string& model);
+
+// What a trained model's manifest records of its data: "data" (the benchmark root, its seed
+// and the house counts `safevln gen benchmark` needs to rebuild the training houses) and
+// "data_sha256" (a FileRecord of every training split, the validation split and the
+// benchmark manifest).
+nlohmann::json TrainingDataRecord(const std::string& data_dir, const std::string& train_splits,
+                                  const std::string& val_split);
+
+// The validation entry of a training round: every metric of the run's mean, the episode count,
+// seconds and the mean per-episode median decision time.
+nlohmann::json ValidationMetrics(const RunResult& run);
+
+// The words a learned model's token ids stand for, from the first training split:
+// <dir>/vocab.json (an R2R-CE episode file with no episodes).
+void WriteTrainingVocab(const std::string& dir, const std::string& data_dir,
+                        const std::string& train_splits);
 
 }  // namespace safevln::cli

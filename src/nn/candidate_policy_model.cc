@@ -2,18 +2,12 @@
 // torch half (candidate_policy_net.cc, candidate_policy_train.cc) through Torch().
 #include "safevln/nn/candidate_policy_model.h"
 
+#include "config_fields.h"
 #include "safevln/core/error.h"
 #include "torch_backend.h"
 
 namespace safevln {
-namespace {
-
-int GetInt(const nlohmann::json& j, const char* key, const std::string& file) {
-  if (!j.contains(key) || !j[key].is_number_integer()) ThrowInput(file, key, "expected integer");
-  return j[key].get<int>();
-}
-
-}  // namespace
+using nn_internal::GetInt;
 
 void CandidatePolicyConfig::Validate() const {
   if (vocab_size < 2) throw ConfigError("cwp.vocab_size", ">= 2");

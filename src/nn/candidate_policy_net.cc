@@ -28,12 +28,6 @@ PlannerModelConfig LayerConfig(const CandidatePolicyConfig& c) {
   return p;
 }
 
-std::vector<float> Row(const torch::Tensor& logits, int64_t i, int n) {
-  const auto r = logits[i].contiguous();
-  const float* p = r.data_ptr<float>();
-  return std::vector<float>(p, p + n);
-}
-
 // Step t's labels [B] (-1 = unlabelled or ended) and which episodes have a step t [B].
 std::pair<torch::Tensor, torch::Tensor> StepLabels(
     const std::vector<const CandidateEpisodeSample*>& eps, size_t t) {
@@ -240,7 +234,7 @@ std::vector<float> TorchCandidatePolicy::Step(const CandidateStepSample& step,
   s.history.steps.push_back(step);
   auto [logits, next] = net->Step(s.h, {&s.history}, s.history.steps.size() - 1, s.text, s.valid);
   s.h = next;
-  return Row(logits, 0, 1 + step.num_candidates());
+  return nn_internal::TensorRow(logits, 0, 1 + step.num_candidates());
 }
 
 std::vector<std::vector<float>> TorchCandidatePolicy::ScoreEpisode(
@@ -251,10 +245,6 @@ std::vector<std::vector<float>> TorchCandidatePolicy::ScoreEpisode(
   return out;
 }
 
-int64_t TorchCandidatePolicy::NumParameters() const {
-  int64_t n = 0;
-  for (const auto& p : net->parameters()) n += p.numel();
-  return n;
-}
+int64_t TorchCandidatePolicy::NumParameters() const { return nn_internal::CountParameters(*net); }
 
 }  // namespace safevln

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "candidate_policy_net.h"
+#include "checkpoint.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/progress.h"
@@ -133,22 +134,11 @@ CandidatePolicyEpochStats TorchCandidatePolicyTrainer::Evaluate(
 }
 
 void TorchCandidatePolicyTrainer::SaveState(const std::string& path) const {
-  torch::serialize::OutputArchive archive;
-  opt->save(archive);
-  std::ostringstream blob;
-  archive.save_to(blob);
-  WriteFileAtomic(path, blob.str());
+  nn_internal::SaveOptimizerState(*opt, path);
 }
 
 void TorchCandidatePolicyTrainer::LoadState(const std::string& path) {
-  try {
-    torch::serialize::InputArchive archive;
-    std::istringstream in(ReadFileBytes(path));
-    archive.load_from(in);
-    opt->load(archive);
-  } catch (const c10::Error& e) {
-    ThrowInput(path, "optimizer", std::string("cannot load: ") + e.what_without_backtrace());
-  }
+  nn_internal::LoadOptimizerState(*opt, path);
 }
 
 }  // namespace safevln

@@ -63,4 +63,35 @@ torch::jit::Module LoadScriptModule(const std::string& path, const std::string& 
   }
 }
 
+void SaveOptimizerState(torch::optim::Optimizer& optimizer, const std::string& path) {
+  torch::serialize::OutputArchive archive;
+  optimizer.save(archive);
+  std::ostringstream blob;
+  archive.save_to(blob);
+  WriteFileAtomic(path, blob.str());
+}
+
+void LoadOptimizerState(torch::optim::Optimizer& optimizer, const std::string& path) {
+  try {
+    torch::serialize::InputArchive archive;
+    std::istringstream in(ReadFileBytes(path));
+    archive.load_from(in);
+    optimizer.load(archive);
+  } catch (const c10::Error& e) {
+    ThrowInput(path, "optimizer", std::string("cannot load: ") + e.what_without_backtrace());
+  }
+}
+
+int64_t CountParameters(const torch::nn::Module& net) {
+  int64_t n = 0;
+  for (const auto& p : net.parameters()) n += p.numel();
+  return n;
+}
+
+std::vector<float> TensorRow(const torch::Tensor& t, int64_t i, int n) {
+  const auto r = t[i].contiguous();
+  const float* p = r.data_ptr<float>();
+  return std::vector<float>(p, p + n);
+}
+
 }  // namespace safevln::nn_internal

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 namespace safevln::nn_internal {
 
@@ -35,5 +36,16 @@ void LoadWeights(const std::string& path, const std::string& weights, torch::nn:
 // InputError naming `path` (the model loaders' LoadModelFile maps every other exception, such
 // as torch::jit::ErrorReport for an archive whose code names unknown types).
 torch::jit::Module LoadScriptModule(const std::string& path, const std::string& bytes);
+
+// An optimiser's state written atomically to `path` / read back (InputError(path, "optimizer")
+// when the file is not a matching state).
+void SaveOptimizerState(torch::optim::Optimizer& optimizer, const std::string& path);
+void LoadOptimizerState(torch::optim::Optimizer& optimizer, const std::string& path);
+
+// Number of parameter values of `net`.
+int64_t CountParameters(const torch::nn::Module& net);
+
+// The first n values of row i of a [B, N] tensor.
+std::vector<float> TensorRow(const torch::Tensor& t, int64_t i, int n);
 
 }  // namespace safevln::nn_internal

@@ -2,18 +2,12 @@
 // torch half (planner_net.cc) through Torch().
 #include "safevln/nn/planner_model.h"
 
+#include "config_fields.h"
 #include "safevln/core/error.h"
 #include "torch_backend.h"
 
 namespace safevln {
-namespace {
-
-int GetInt(const nlohmann::json& j, const char* key, const std::string& file) {
-  if (!j.contains(key) || !j[key].is_number_integer()) ThrowInput(file, key, "expected integer");
-  return j[key].get<int>();
-}
-
-}  // namespace
+using nn_internal::GetInt;
 
 void PlannerModelConfig::Validate() const {
   if (vocab_size < 2) throw ConfigError("planner.vocab_size", ">= 2");

@@ -273,20 +273,12 @@ EncodedInstruction TorchPlannerModel::EncodeInstruction(const std::vector<int>& 
   return EncodedInstruction(std::move(enc));
 }
 
-namespace {
-std::vector<float> Row(const torch::Tensor& logits, int64_t i, int n) {
-  const auto r = logits[i].contiguous();
-  const float* p = r.data_ptr<float>();
-  return std::vector<float>(p, p + n);
-}
-}  // namespace
-
 std::vector<float> TorchPlannerModel::Score(const PlannerSample& sample,
                                             const EncodedInstruction& text) const {
   c10::InferenceMode guard;
   const PlannerBatch b = MakePlannerBatch({&sample}, config, false);
   const auto logits = net->ScoreNodes(b, text.impl().text, text.impl().valid);
-  return Row(logits, 0, sample.num_nodes());
+  return nn_internal::TensorRow(logits, 0, sample.num_nodes());
 }
 
 std::vector<std::vector<float>> TorchPlannerModel::ScoreBatch(
@@ -297,15 +289,11 @@ std::vector<std::vector<float>> TorchPlannerModel::ScoreBatch(
   const PlannerBatch b = MakePlannerBatch(samples, config);
   const auto logits = net->forward(b);
   for (size_t i = 0; i < samples.size(); ++i) {
-    out.push_back(Row(logits, static_cast<int64_t>(i), samples[i]->num_nodes()));
+    out.push_back(nn_internal::TensorRow(logits, static_cast<int64_t>(i), samples[i]->num_nodes()));
   }
   return out;
 }
 
-int64_t TorchPlannerModel::NumParameters() const {
-  int64_t n = 0;
-  for (const auto& p : net->parameters()) n += p.numel();
-  return n;
-}
+int64_t TorchPlannerModel::NumParameters() const { return nn_internal::CountParameters(*net); }
 
 }  // namespace safevln

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "checkpoint.h"
 #include "planner_net.h"
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
@@ -145,22 +146,11 @@ PlannerEpochStats TorchPlannerTrainer::Evaluate(const std::vector<PlannerSample>
 }
 
 void TorchPlannerTrainer::SaveState(const std::string& path) const {
-  torch::serialize::OutputArchive archive;
-  opt->save(archive);
-  std::ostringstream blob;
-  archive.save_to(blob);
-  WriteFileAtomic(path, blob.str());
+  nn_internal::SaveOptimizerState(*opt, path);
 }
 
 void TorchPlannerTrainer::LoadState(const std::string& path) {
-  try {
-    torch::serialize::InputArchive archive;
-    std::istringstream in(ReadFileBytes(path));
-    archive.load_from(in);
-    opt->load(archive);
-  } catch (const c10::Error& e) {
-    ThrowInput(path, "optimizer", std::string("cannot load: ") + e.what_without_backtrace());
-  }
+  nn_internal::LoadOptimizerState(*opt, path);
 }
 
 }  // namespace safevln

@@ -1,5 +1,6 @@
 // RgbEncoder's torch-free half: the configurations and the encoder calls, forwarded to the
 // torch half (rgb_encoder.cc) through Torch().
+#include "config_fields.h"
 #include "safevln/core/error.h"
 #include "safevln/nn/rgb_encoder.h"
 #include "torch_backend.h"
@@ -7,10 +8,7 @@
 namespace safevln {
 namespace {
 
-int GetInt(const nlohmann::json& j, const char* key, const std::string& file) {
-  if (!j.contains(key) || !j[key].is_number_integer()) ThrowInput(file, key, "expected integer");
-  return j[key].get<int>();
-}
+using nn_internal::GetInt;
 
 // 3-channel views -> float [N, 3, R, R] in [0, 1] (nearest-sampled).
 }  // namespace

@@ -6,19 +6,13 @@
 #include <cstdlib>
 #include <limits>
 
+#include "config_fields.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "torch_backend.h"
 
 namespace safevln {
-namespace {
-
-int GetInt(const nlohmann::json& j, const char* key, const std::string& file) {
-  if (!j.contains(key) || !j[key].is_number_integer()) ThrowInput(file, key, "expected integer");
-  return j[key].get<int>();
-}
-
-}  // namespace
+using nn_internal::GetInt;
 
 void WaypointModelConfig::Validate() const {
   if (input_resolution < 16 || input_resolution > 512) {

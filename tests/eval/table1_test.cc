@@ -1,9 +1,11 @@
 #include "safevln/eval/table1.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
+#include <string>
 
 #include "safevln/core/file_io.h"
 #include "safevln/scene/house_generator.h"
@@ -18,8 +20,10 @@ namespace {
 class Table1Test : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new std::string(::testing::TempDir() + "/table1_test");
-    std::filesystem::remove_all(*dir_);  // a cache of an earlier invocation would be reused
+    // One directory per process: ctest runs the tests of this suite in parallel processes, and
+    // a cache of another process (or an earlier invocation) would be reused.
+    dir_ = new std::string(::testing::TempDir() + "/table1_test_" + std::to_string(getpid()));
+    std::filesystem::remove_all(*dir_);
     MakeDirs(*dir_ + "/scenes");
     Rng rng(7);
     const Mesh house = GenerateHouse(HouseConfig(), rng);
