@@ -10,17 +10,7 @@
 #include "safevln/nn/waypoint_model.h"
 
 namespace safevln::cli {
-namespace {
-
-// The first of the layout's files that `dir` lacks; "" when all are there.
-std::string MissingAgentModelFile(const std::string& dir, const AgentModelLayout& layout) {
-  for (const std::string& f : layout.files) {
-    if (!FileExists(dir + "/" + f)) return f;
-  }
-  return "";
-}
-
-}  // namespace
+namespace {}  // namespace
 
 nlohmann::json ResolvedAgentChoice::ToJson() const {
   nlohmann::json j = nlohmann::json::object();
@@ -32,6 +22,13 @@ nlohmann::json ResolvedAgentChoice::ToJson() const {
     j["waypoints_fallback_reason"] = waypoints_fallback_reason;
   }
   return j;
+}
+
+std::string MissingAgentModelFile(const std::string& dir, const AgentModelLayout& layout) {
+  for (const std::string& f : layout.files) {
+    if (!FileExists(dir + "/" + f)) return f;
+  }
+  return "";
 }
 
 AgentModelLayout EtpNavModelLayout() {

@@ -44,6 +44,9 @@ AgentModelLayout CandidateModelLayout(const std::string& agent);
 // The layout of `agent` (etpnav, cwp or gridmm).
 AgentModelLayout ModelLayoutOf(const std::string& agent);
 
+// The first of the layout's files that `dir` lacks; "" when all are there.
+std::string MissingAgentModelFile(const std::string& dir, const AgentModelLayout& layout);
+
 // "learned" or "teacher" for --planner/--agent-model (the directory defaults to
 // layout.default_dir). Throws InputError for an unknown --planner, for --agent-model with
 // --planner teacher, and naming the missing file when --planner learned or a named

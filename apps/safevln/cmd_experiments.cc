@@ -12,6 +12,7 @@
 #include "eval_args.h"
 #include "flag_checks.h"
 #include "run_manifest.h"
+#include "safevln/core/check.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/output_path.h"
@@ -58,11 +59,7 @@ Table1Run MakeRun(const Table1Args& d, const LoadedEpisodes& eps, const std::str
   r.dynamic = dynamic;
   r.seed = a.run.seed;
   r.factory = AgentByName(a);
-  if (a.resolved.planner != "learned") {
-    ThrowInput(a.resolved.planner_dir, "--agents",
-               agent + " has no learned model (" + a.resolved.planner_fallback_reason +
-                   "); Table I compares learned agents only");
-  }
+  SAFEVLN_CHECK(a.resolved.planner == "learned");  // RunTable1Command checked the models
   CheckVocabFitsPlanner(a.resolved, eps.file.vocab, eps.source);
   r.run = a.run;
   r.record = SharedRecord(eps, a);
@@ -107,6 +104,14 @@ void RunTable1Command(Table1Args& d) {
   for (const std::string& agent : agents) {
     if (!IsWaypointAgent(agent)) {
       ThrowInput("", "--agents", "unknown agent '" + agent + "' (expected etpnav, cwp or gridmm)");
+    }
+    // Table I compares learned agents: no fallback to the teacher.
+    const AgentModelLayout layout = ModelLayoutOf(agent);
+    const std::string missing = MissingAgentModelFile(layout.default_dir, layout);
+    if (!missing.empty()) {
+      ThrowInput(layout.default_dir + "/" + missing, "--agents",
+                 agent + " has no learned model; train it with `" + layout.train_command +
+                     "` (Table I compares learned agents only)");
     }
   }
   const LoadedEpisodes eps = LoadEvalEpisodes(d.eval);

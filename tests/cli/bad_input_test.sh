@@ -76,6 +76,8 @@ expect_error "--controller: 'jps' is etpnav's" "$BIN" eval --agent cwp --control
 expect_error "--detour-beyond: etpnav only" "$BIN" eval --agent cwp --detour-beyond 1 --data-dir "$TMP"
 expect_error "lacks policy.ckpt; train with \`safevln train cwp\`" "$BIN" eval --agent cwp --planner learned --agent-model "$TMP/nocwp" --data-dir "$TMP"
 if [ -e "$TMP/tc" ]; then echo "FAIL: a refused train cwp left output"; fail=1; fi
+expect_error "--agents: unknown agent 'bogus'" "$BIN" experiments table1 --agents etpnav,bogus --data-dir "$TMP" --out "$TMP/t1" --cache "$TMP/t1c"
+if [ -e "$TMP/t1" ] || [ -e "$TMP/t1c" ]; then echo "FAIL: a refused table1 left output"; fail=1; fi
 expect_error "--houses-train-aug" "$BIN" gen benchmark --houses-train-aug -1 --out "$TMP/gb"
 expect_error "<input>: --waypoint-logit-scale" "$BIN" eval waypoint --data-dir "$TMP" --waypoint-logit-scale -2 --out "$TMP/wp"
 expect_error "<input>: --waypoint-logit-scale" "$BIN" viz heatmap --data-dir "$TMP" --waypoint-logit-scale -1 --out "$TMP/h"
