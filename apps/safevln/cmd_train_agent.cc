@@ -213,16 +213,7 @@ void CheckTrainAgentArgs(const TrainAgentArgs& a) {
         if (a.rgb_encoder.empty()) a.rgb_train.Validate();
       },
       flags);
-  for (const std::string& split : SplitList(a.train_splits)) {
-    const std::string file = BenchmarkSplitFile(a.data_dir, split, ".json.gz");
-    if (split.empty() || !FileExists(file)) {
-      ThrowInput(file, "--train-splits", "split '" + split + "' not found under --data-dir");
-    }
-  }
-  if (a.val_episodes > 0) {
-    const std::string file = BenchmarkSplitFile(a.data_dir, a.val_split, ".json.gz");
-    if (!FileExists(file)) ThrowInput(file, "--val-split", "split not found under --data-dir");
-  }
+  CheckTrainingSplits(a.data_dir, a.train_splits, a.val_episodes > 0 ? a.val_split : "");
   const std::string depth = a.depth_encoder.empty() ? DefaultWaypointModelPath() : a.depth_encoder;
   if (!FileExists(depth)) {
     ThrowInput(depth, "--depth-encoder", "not found; run `safevln train waypoint` first");

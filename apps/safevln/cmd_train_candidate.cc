@@ -140,16 +140,7 @@ void CheckTrainCwpArgs(const TrainCwpArgs& a) {
       {"cwp.cross_layers", "--cross-layers"},
       {"cwp.feature_dropout", "--feature-dropout"}};
   ValidateAsFlags([&] { t.Validate(); }, flags);
-  for (const std::string& split : SplitList(a.train_splits)) {
-    const std::string file = BenchmarkSplitFile(a.data_dir, split, ".json.gz");
-    if (split.empty() || !FileExists(file)) {
-      ThrowInput(file, "--train-splits", "split '" + split + "' not found under --data-dir");
-    }
-  }
-  if (a.val_episodes > 0) {
-    const std::string file = BenchmarkSplitFile(a.data_dir, a.val_split, ".json.gz");
-    if (!FileExists(file)) ThrowInput(file, "--val-split", "split not found under --data-dir");
-  }
+  CheckTrainingSplits(a.data_dir, a.train_splits, a.val_episodes > 0 ? a.val_split : "");
   for (const char* f : {kRgbEncoderFile, kDepthEncoderFile}) {
     const std::string path = EncoderDir(a) + "/" + f;
     if (!FileExists(path)) ThrowInput(path, "--encoders", "not found (an agent model directory)");

@@ -24,15 +24,25 @@ std::vector<std::string> SplitList(const std::string& splits) {
   }
 }
 
-EpisodeFile ReadTrainSplits(const std::string& data_dir, const std::string& splits) {
-  EpisodeFile all;
-  bool first = true;
-  for (const std::string& split : SplitList(splits)) {
+void CheckTrainingSplits(const std::string& data_dir, const std::string& train_splits,
+                         const std::string& val_split) {
+  for (const std::string& split : SplitList(train_splits)) {
     const std::string file = BenchmarkSplitFile(data_dir, split, ".json.gz");
     if (split.empty() || !FileExists(file)) {
       ThrowInput(file, "--train-splits", "split '" + split + "' not found under --data-dir");
     }
-    EpisodeFile f = ReadEpisodes(file);
+  }
+  if (val_split.empty()) return;
+  const std::string file = BenchmarkSplitFile(data_dir, val_split, ".json.gz");
+  if (!FileExists(file)) ThrowInput(file, "--val-split", "split not found under --data-dir");
+}
+
+EpisodeFile ReadTrainSplits(const std::string& data_dir, const std::string& splits) {
+  CheckTrainingSplits(data_dir, splits, "");
+  EpisodeFile all;
+  bool first = true;
+  for (const std::string& split : SplitList(splits)) {
+    EpisodeFile f = ReadEpisodes(BenchmarkSplitFile(data_dir, split, ".json.gz"));
     if (first) all.vocab = f.vocab;
     first = false;
     for (Episode& e : f.episodes) all.episodes.push_back(std::move(e));

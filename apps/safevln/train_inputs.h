@@ -15,6 +15,11 @@ namespace safevln::cli {
 // "train,train_aug" -> {"train", "train_aug"}; empty names are kept so callers can reject them.
 std::vector<std::string> SplitList(const std::string& splits);
 
+// Throws InputError naming the file when a split of `train_splits` (comma-separated; field
+// --train-splits) or `val_split` (unless empty; field --val-split) is missing under `data_dir`.
+void CheckTrainingSplits(const std::string& data_dir, const std::string& train_splits,
+                         const std::string& val_split);
+
 // The episodes of every split in `splits` (comma-separated) under `data_dir`; the vocab is the
 // first split's. Throws InputError (field --train-splits) for a missing split and for an
 // episode id that two splits share.

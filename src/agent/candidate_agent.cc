@@ -64,7 +64,7 @@ void CandidateAgent::Reset(Simulator& sim, const EpisodeContext& ctx) {
   mode_ = Mode::kDecide;
   candidates_.clear();
   logical_block_ = false;
-  decisions_ = nav_collisions_ = dynamic_reselections_ = 0;
+  decisions_ = nav_collisions_ = 0;
   wc_ = WaypointCollisionRateMeter();
   decision_ms_.clear();
   sensor_ms_.clear();
@@ -75,16 +75,11 @@ Action CandidateAgent::Act(Simulator& sim) {
   const int stalls = safety_.stalls(), reselections = safety_.reselections(),
             decisions = decisions_, events = static_cast<int>(dynamic_.events().size());
   const Action a = ChooseAction(sim);
-  last_event_.clear();
-  auto note = [this](bool happened, const char* name) {
-    if (!happened) return;
-    if (!last_event_.empty()) last_event_ += "+";
-    last_event_ += name;
-  };
-  note(safety_.stalls() > stalls, "stall");
-  note(safety_.reselections() > reselections, "reselection");
-  note(decisions_ > decisions, "decision");
-  note(static_cast<int>(dynamic_.events().size()) > events, "dynamic_obstacle");
+  last_event_ =
+      JoinActEvents({{safety_.stalls() > stalls, "stall"},
+                     {safety_.reselections() > reselections, "reselection"},
+                     {decisions_ > decisions, "decision"},
+                     {static_cast<int>(dynamic_.events().size()) > events, "dynamic_obstacle"}});
   return a;
 }
 

@@ -126,17 +126,11 @@ Action EtpNavAgent::Act(Simulator& sim) {
   const EventCounts before = CountEvents();
   const Action a = ChooseAction(sim);
   const EventCounts after = CountEvents();
-  last_event_.clear();
-  auto note = [this](bool happened, const char* name) {
-    if (!happened) return;
-    if (!last_event_.empty()) last_event_ += "+";
-    last_event_ += name;
-  };
-  note(after.stalls > before.stalls, "stall");
-  note(after.reselections > before.reselections, "reselection");
-  note(after.planning_steps > before.planning_steps, "decision");
-  note(after.dynamic_events > before.dynamic_events, "dynamic_obstacle");
-  note(after.tryouts > before.tryouts, "tryout");
+  last_event_ = JoinActEvents({{after.stalls > before.stalls, "stall"},
+                               {after.reselections > before.reselections, "reselection"},
+                               {after.planning_steps > before.planning_steps, "decision"},
+                               {after.dynamic_events > before.dynamic_events, "dynamic_obstacle"},
+                               {after.tryouts > before.tryouts, "tryout"}});
   return a;
 }
 

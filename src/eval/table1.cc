@@ -96,6 +96,8 @@ nlohmann::json ResultsOf(const Table1Run& r, const EpisodeFile& episodes, const 
   const RunResult result = RunEpisodes(episodes, gt, scenes, r.factory, r.run);
   WriteRunOutputs(dir, r.Name(), result, r.record);
   WriteJsonFile(record_path, r.record);  // last: a killed run is never taken for finished
+  // Read back rather than built from `result`: a fresh and a cached run then give the table the
+  // same numbers, bit for bit (the file's number text is what both see).
   return ReadJsonFile(dir + "/results.json");
 }
 

@@ -203,7 +203,6 @@ struct GridmmNetImpl : CandidateNetImpl {
     const auto visited = feat_proj->forward(gb.visited) +
                          visited_pos_proj->forward(gb.visited_pos) +
                          step_emb->forward(gb.visited_step);
-    const int64_t v = gb.visited.size(1);
     auto typed = [&](const torch::Tensor& x, int type) {
       return x + type_emb->forward(torch::full({1}, type, torch::kLong)).view({1, 1, -1});
     };
@@ -229,7 +228,6 @@ struct GridmmNetImpl : CandidateNetImpl {
         torch::sigmoid(gate->forward(torch::cat({g_out.select(1, 0), xl.select(1, 0)}, 1)));
     auto logits = g * gl + (1 - g) * ll;
     logits = logits.masked_fill(vl.logical_not(), kMaskedLogit);
-    (void)v;
     return {logits, h};
   }
 

@@ -12,7 +12,6 @@
 // the ETPNav agent's protocol (dynamic_obstacles.h).
 #pragma once
 
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -70,8 +69,6 @@ class CandidatePolicy {
   virtual std::string Name() const = 0;
 };
 
-using CandidatePolicyFactory = std::function<std::unique_ptr<CandidatePolicy>()>;
-
 class CandidateAgent : public NavigationAgent {
  public:
   CandidateAgent(const CandidateAgentConfig& config, std::unique_ptr<CandidatePolicy> policy,
@@ -112,7 +109,7 @@ class CandidateAgent : public NavigationAgent {
   std::vector<WaypointCandidate> candidates_;  // of the current decision
   bool logical_block_ = false;                 // the current target fails logically on its last leg
 
-  int decisions_ = 0, nav_collisions_ = 0, dynamic_reselections_ = 0;
+  int decisions_ = 0, nav_collisions_ = 0;
   WaypointCollisionRateMeter wc_;
   std::vector<double> decision_ms_, sensor_ms_;
   std::string last_event_;

@@ -3,9 +3,11 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 
 #include "safevln/data/episode.h"
 #include "safevln/sim/simulator.h"
@@ -32,6 +34,17 @@ class NavigationAgent {
   // decision, dynamic_obstacle, tryout, in that order). Recording it changes no behaviour.
   virtual std::string LastActEvent() const { return ""; }
 };
+
+// LastActEvent()'s text: the names whose flag is set, joined by '+', in the given order.
+inline std::string JoinActEvents(std::initializer_list<std::pair<bool, const char*>> events) {
+  std::string out;
+  for (const auto& [happened, name] : events) {
+    if (!happened) continue;
+    if (!out.empty()) out += "+";
+    out += name;
+  }
+  return out;
+}
 
 struct BaselineAgentConfig {
   int forward_steps = 40;          // forward-only: steps before STOP (~R2R-CE train mean)
