@@ -127,6 +127,13 @@ if(SAFEVLN_BUILD_TESTS)
   add_subdirectory(tests/cli)
 endif()
 
+# The Python package needs the whole stack; a sanitizer tree leaves it out (an instrumented
+# extension would need the sanitizer runtime preloaded into the interpreter).
+option(SAFEVLN_BUILD_PYTHON "Build the Python package (pybind11) in build/python" ON)
+if(SAFEVLN_BUILD_PYTHON AND NOT SAFEVLN_SANITIZE AND TARGET safevln_eval AND TARGET safevln_nn)
+  add_subdirectory(python)
+endif()
+
 if(SAFEVLN_FUZZ)
   add_subdirectory(fuzz)
 endif()

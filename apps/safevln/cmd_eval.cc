@@ -22,6 +22,7 @@
 #include "safevln/core/output_path.h"
 #include "safevln/core/peak_memory.h"
 #include "safevln/core/sha256.h"
+#include "safevln/eval/episode_source.h"
 #include "safevln/eval/episode_validation.h"
 #include "safevln/eval/episode_video.h"
 #include "safevln/eval/episode_viz.h"
@@ -134,25 +135,11 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
 
 LoadedEpisodes LoadEvalEpisodes(const EvalArgs& a) {
   LoadedEpisodes out;
-  std::string gt_path = a.gt;
-  if (!a.episodes.empty()) {
-    out.source = a.episodes;
-    out.scenes.scenes_dir = a.scenes_dir;
-    if (gt_path.empty()) {
-      const std::string stem = a.episodes.substr(0, a.episodes.find(".json"));
-      if (FileExists(stem + "_gt.json.gz")) gt_path = stem + "_gt.json.gz";
-    }
-  } else {
-    out.source = a.data_dir + "/" + a.split + "/" + a.split + ".json.gz";
-    out.scenes.scenes_dir = a.data_dir;
-    if (!FileExists(out.source)) {
-      ThrowInput(out.source, "--split",
-                 "episode file not found; run `safevln gen benchmark --out " + a.data_dir +
-                     "` first or pass --episodes FILE --scenes-dir DIR");
-    }
-    const std::string auto_gt = a.data_dir + "/" + a.split + "/" + a.split + "_gt.json.gz";
-    if (gt_path.empty() && FileExists(auto_gt)) gt_path = auto_gt;
-  }
+  const EpisodeSourcePaths paths =
+      ResolveEpisodeSource({a.data_dir, a.split, a.episodes, a.scenes_dir, a.gt});
+  out.source = paths.episodes;
+  out.scenes = paths.scenes;
+  const std::string& gt_path = paths.gt;
   out.file = ReadEpisodes(out.source);
   out.instruction_swap = ApplyInstructionSource(*ParseInstructionSource(a.instructions), &out.file);
   if (a.instructions == "shuffled") {

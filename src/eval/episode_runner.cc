@@ -17,6 +17,7 @@
 #include "safevln/core/peak_memory.h"
 #include "safevln/core/progress.h"
 #include "safevln/core/rng.h"
+#include "safevln/eval/episode_recorder.h"
 #include "safevln/scene/loader.h"
 
 namespace safevln {
@@ -46,43 +47,18 @@ class MeshCache {
   std::map<std::string, std::shared_ptr<const Mesh>> meshes_;
 };
 
-std::vector<Vec3f> ReferenceFor(const Episode& e, const GroundTruth* gt) {
-  if (gt) {
-    auto it = gt->find(e.episode_id);
-    if (it != gt->end()) return it->second.locations;
-  }
-  return Densify(e.reference_path, 0.25f);
-}
-
 EpisodeResult RunOne(Simulator& sim, NavigationAgent& agent, const Episode& e,
                      const GroundTruth* gt, const RunConfig& cfg) {
-  EpisodeResult r;
-  r.episode_id = e.episode_id;
-  r.scene_id = e.scene_id;
-  r.instruction_text = e.instruction.instruction_text;
-  if (e.goals.empty()) ThrowInput(e.scene_id, "goals", "episode has no goal");
+  EpisodeRecorder::CheckEpisode(e);
   sim.Reset(e.start_position, e.start_rotation);
   agent.Reset(sim, {&e, DeriveSeed(cfg.seed, static_cast<uint64_t>(e.episode_id))});
-  r.trace.positions.push_back(sim.state().position);
-  r.steps.headings_rad.push_back(sim.state().Yaw());
-  // After the agent's Reset, which removes the previous episode's dynamic obstacles.
-  r.trace.initial_geodesic_m =
-      sim.navmesh().GeodesicDistance(e.start_position, e.goals.front().position);
+  EpisodeRecorder recorder;
+  recorder.Begin(sim, e);  // after the agent's Reset, which removes the last dynamic obstacles
   while (!sim.episode_over()) {
     const Action a = agent.Act(sim);
-    const StepResult s = sim.Step(a);
-    r.trace.positions.push_back(s.state.position);
-    r.trace.collided.push_back(s.collided);
-    r.trace.called_stop = a == Action::kStop;
-    r.steps.headings_rad.push_back(s.state.Yaw());
-    r.steps.actions.push_back(a);
-    r.steps.events.push_back(agent.LastActEvent());
+    recorder.Record(a, sim.Step(a), agent.LastActEvent());
   }
-  r.trace.obstacles = sim.Obstacles();
-  r.metrics = ComputeEpisodeMetrics(r.trace, sim.navmesh(), e.goals.front().position,
-                                    ReferenceFor(e, gt), cfg.metrics);
-  r.agent_stats = agent.EpisodeStats();
-  return r;
+  return recorder.Finish(sim, gt, cfg.metrics, agent.EpisodeStats());
 }
 
 const EpisodeResult* FindDone(const std::map<int, EpisodeResult>* done, int episode_id) {
@@ -100,6 +76,12 @@ std::string SceneResolver::MeshPath(const std::string& scene_id) const {
 std::string SceneResolver::NavMeshPath(const std::string& scene_id) const {
   const std::string mesh = MeshPath(scene_id);
   return mesh.substr(0, mesh.find_last_of('.')) + ".navmesh";
+}
+
+NavMesh SceneNavMesh(const SceneResolver& scenes, const std::string& scene_id, const Mesh& mesh,
+                     bool build) {
+  const std::string path = scenes.NavMeshPath(scene_id);
+  return !build && FileExists(path) ? NavMesh::Load(path) : NavMesh::Build(mesh);
 }
 
 void RunConfig::Validate() const {
@@ -182,10 +164,8 @@ RunResult RunEpisodes(const EpisodeFile& file, const GroundTruth* gt, const Scen
         const WorkItem& item = items[i];
         if (item.scene_id != current_scene) {
           const auto mesh = meshes.Get(item.scene_id);
-          const std::string nav_path = scenes.NavMeshPath(item.scene_id);
-          NavMesh nav = !cfg.build_navmesh && FileExists(nav_path) ? NavMesh::Load(nav_path)
-                                                                   : NavMesh::Build(*mesh);
-          sim = std::make_unique<Simulator>(*mesh, std::move(nav), cfg.sim);
+          sim = std::make_unique<Simulator>(
+              *mesh, SceneNavMesh(scenes, item.scene_id, *mesh, cfg.build_navmesh), cfg.sim);
           current_scene = item.scene_id;
         }
         for (size_t idx : item.episodes) {

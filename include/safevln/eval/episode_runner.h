@@ -25,6 +25,11 @@ struct SceneResolver {
   std::string NavMeshPath(const std::string& scene_id) const;
 };
 
+// The navmesh of a scene: its .navmesh file (SceneResolver::NavMeshPath) unless `build` or the
+// file is missing, else built from `mesh`.
+NavMesh SceneNavMesh(const SceneResolver& scenes, const std::string& scene_id, const Mesh& mesh,
+                     bool build);
+
 // Per step what the trajectory file records beside the trace's positions and collisions.
 struct StepLog {
   std::vector<float> headings_rad;  // as trace.positions: the start first, then one per action
