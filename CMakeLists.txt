@@ -57,7 +57,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 # Each module is one target `safevln_<module>`; dependencies point down this list.
-set(SAFEVLN_MODULES core scene render navmesh sim sensors safety grid data nn agent eval)
+set(SAFEVLN_MODULES core cluster scene render navmesh sim sensors safety grid data nn agent eval)
 
 function(safevln_module name)
   cmake_parse_arguments(M "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})

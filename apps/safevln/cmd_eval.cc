@@ -16,12 +16,14 @@
 #include "safevln/agent/etpnav_agent.h"
 #include "safevln/agent/learned_candidate_policy.h"
 #include "safevln/agent/learned_planner.h"
+#include "safevln/cluster/cluster.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/number_text.h"
 #include "safevln/core/output_path.h"
 #include "safevln/core/peak_memory.h"
 #include "safevln/core/sha256.h"
+#include "safevln/eval/cluster_run.h"
 #include "safevln/eval/episode_source.h"
 #include "safevln/eval/episode_validation.h"
 #include "safevln/eval/episode_video.h"
@@ -533,7 +535,8 @@ void WriteRunVideos(const EvalArgs& a, const AgentFactory& factory, const Loaded
 
 // Configuration keys a resumed run may change: they do not change results.
 const std::set<std::string> kResumeIgnored = {"threads", "--threads",     "--resume",  "--json",
-                                              "--out",   "--no-progress", "git_commit"};
+                                              "--out",   "--no-progress", "git_commit",
+                                              "ranks"};
 
 void AddEval(CLI::App& app) {
   auto a = std::make_shared<EvalArgs>();
@@ -568,21 +571,30 @@ void AddEval(CLI::App& app) {
     const AgentFactory factory = AgentByName(*a);
     const LoadedEpisodes eps = LoadEvalEpisodes(*a);
     CheckSceneFiles(eps.file, eps.scenes, a->run.max_episodes);  // before anything is written
-    const nlohmann::json meta = EvalRunConfig(*a, eps, c);
-    const std::string dir =
-        !out->empty() || *resume ? base : FreeOutputPath(base, OutputKind::kDirectory);
+    const Cluster& cluster = Cluster::Get();
+    nlohmann::json meta = EvalRunConfig(*a, eps, c);
+    meta["ranks"] = cluster.size();
+    // Rank 0 chooses the directory and prepares it; every rank then journals into it.
+    const std::string dir = cluster.Broadcast(
+        !out->empty() || *resume || !cluster.is_root()
+            ? base
+            : FreeOutputPath(base, OutputKind::kDirectory));
     CheckOutputWritable(dir, OutputKind::kDirectory, "--out");
-    const std::map<int, EpisodeResult> done = BeginRun(dir, meta, *resume, kResumeIgnored);
-    if (*resume) {
+    std::map<int, EpisodeResult> done;
+    if (cluster.is_root()) done = BeginRun(dir, meta, *resume, kResumeIgnored);
+    done = BroadcastEpisodes(cluster, done);
+    if (*resume && cluster.is_root()) {
       std::fprintf(stderr, "resuming %s: %zu episodes already finished\n", dir.c_str(),
                    done.size());
     }
-    EpisodeJournal journal(dir);
+    EpisodeJournal journal(dir, cluster.rank());
     a->run.progress = !*json;
     a->run.done = &done;
     a->run.on_finished = [&journal](const EpisodeResult& r) { journal.Append(r); };
-    const RunResult run =
-        RunEpisodes(eps.file, eps.gt ? &*eps.gt : nullptr, eps.scenes, factory, a->run);
+    const RunResult run = RunEpisodesOnCluster(cluster, eps.file, eps.gt ? &*eps.gt : nullptr,
+                                               eps.scenes, factory, a->run);
+    if (!cluster.is_root()) return;
+    MergeRankJournals(dir);
     const std::string name = EpisodeSetName(*a);
     WriteRunOutputs(dir, a->agent, run, meta);
     WriteRunVideos(*a, factory, eps, run, *videos, dir + "/videos");

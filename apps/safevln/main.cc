@@ -10,6 +10,7 @@
 
 #include "command_registry.h"
 #include "help_formatter.h"
+#include "safevln/cluster/cluster.h"
 #include "safevln/core/error.h"
 #include "safevln/core/printable.h"
 
@@ -45,6 +46,13 @@ std::string CommandPath(const CLI::App& app) {
 
 int PrintError(const std::string& message, int code) {
   std::fprintf(stderr, "error: %s\n", safevln::PrintableExcerpt(message, 2000).c_str());
+  // Under mpirun the other ranks may be waiting for this one in a collective call: end the
+  // whole job with the same code rather than leave them hanging.
+  const safevln::Cluster& cluster = safevln::Cluster::Get();
+  if (cluster.distributed()) {
+    std::fflush(stderr);
+    cluster.Abort(code);
+  }
   return code;
 }
 
@@ -65,6 +73,7 @@ int main(int argc, char** argv) {
   // on each training step (3-5x slower, toolchain.md); these are GLIBC_TUNABLES' values.
   mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
   mallopt(M_TRIM_THRESHOLD, static_cast<int>(2147483647));
+  safevln::Cluster::Get();  // MPI_Init under mpirun, before any thread starts
   CLI::App app{
       "safevln: collision-safe vision-and-language navigation (Safe-VLN) in continuous 3-D "
       "indoor scenes"};

@@ -190,11 +190,19 @@ RunResult RunEpisodes(const EpisodeFile& file, const GroundTruth* gt, const Scen
   bar.Finish();
   run.seconds = watch.Seconds();
   run.episodes_run = sorted.size() - reused;
-  std::vector<EpisodeMetrics> all;
-  for (const auto& e : run.episodes) all.push_back(e.metrics);
-  run.mean = MeanMetrics(all);
-  run.agent_means = MeanAgentStats(run.episodes);
+  SummariseRun(&run);
   return run;
+}
+
+void SummariseRun(RunResult* run) {
+  std::sort(run->episodes.begin(), run->episodes.end(),
+            [](const EpisodeResult& a, const EpisodeResult& b) {
+              return a.episode_id < b.episode_id;
+            });
+  std::vector<EpisodeMetrics> all;
+  for (const auto& e : run->episodes) all.push_back(e.metrics);
+  run->mean = MeanMetrics(all);
+  run->agent_means = MeanAgentStats(run->episodes);
 }
 
 double RunResult::EpisodesPerSecond() const {

@@ -146,13 +146,8 @@ void InteractiveEnv::WriteResults(const std::string& dir, const std::string& nam
                                   nlohmann::json meta) const {
   if (finished_.empty()) throw ConfigError("env", "write_results() before any episode ended");
   RunResult run;
-  std::vector<EpisodeMetrics> all;
-  for (const auto& [id, r] : finished_) {
-    run.episodes.push_back(r);
-    all.push_back(r.metrics);
-  }
-  run.mean = MeanMetrics(all);
-  run.agent_means = MeanAgentStats(run.episodes);
+  for (const auto& [id, r] : finished_) run.episodes.push_back(r);
+  SummariseRun(&run);
   run.num_threads = 1;
   run.episodes_run = run.episodes.size();
   run.seconds = std::numeric_limits<double>::quiet_NaN();

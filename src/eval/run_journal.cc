@@ -2,8 +2,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <sstream>
 
@@ -26,6 +28,27 @@ double NumberOrNan(const nlohmann::json& v) {
 
 void RemoveFinalFiles(const std::string& dir) {
   for (const char* f : kFinalFiles) std::remove((dir + f).c_str());
+}
+
+// episodes.rank<k>.jsonl of an MPI run's ranks k > 0, by name.
+std::vector<std::string> RankJournals(const std::string& dir) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (const auto& f : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = f.path().filename().string();
+    if (name.rfind("episodes.rank", 0) == 0 && name.size() > 19 &&
+        name.compare(name.size() - 6, 6, ".jsonl") == 0) {
+      out.push_back(f.path().string());
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void AppendRecords(const std::string& path, const std::vector<EpisodeResult>& records) {
+  std::string lines;
+  for (const EpisodeResult& r : records) lines += EpisodeRecordJson(r).dump() + "\n";
+  WriteFileAtomic(path, (FileExists(path) ? ReadFileBytes(path) : std::string()) + lines);
 }
 
 // The journal's complete records; a line that does not parse is acceptable only as the last
@@ -115,15 +138,31 @@ std::map<int, EpisodeResult> BeginRun(const std::string& dir, const nlohmann::js
                      " (resume with the same settings, or start a new run)");
     }
     RemoveFinalFiles(dir);
+    MergeRankJournals(dir);
     return RecoverJournal(journal);
   }
   RemoveFinalFiles(dir);
   std::remove(journal.c_str());
+  for (const std::string& other : RankJournals(dir)) std::remove(other.c_str());
   WriteJsonFile(config_path, config);
   return {};
 }
 
-EpisodeJournal::EpisodeJournal(const std::string& dir) : path_(dir + kJournalFile) {
+void MergeRankJournals(const std::string& dir) {
+  for (const std::string& other : RankJournals(dir)) {
+    std::vector<EpisodeResult> records;
+    for (auto& [id, r] : RecoverJournal(other)) records.push_back(std::move(r));
+    AppendRecords(dir + kJournalFile, records);
+    std::remove(other.c_str());
+  }
+}
+
+std::string JournalPath(const std::string& dir, int rank) {
+  return rank == 0 ? dir + kJournalFile
+                   : dir + "/episodes.rank" + std::to_string(rank) + ".jsonl";
+}
+
+EpisodeJournal::EpisodeJournal(const std::string& dir, int rank) : path_(JournalPath(dir, rank)) {
   file_ = std::fopen(path_.c_str(), "a");
   if (!file_) ThrowInput(path_, "", std::string("cannot append: ") + std::strerror(errno));
 }

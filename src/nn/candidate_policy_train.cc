@@ -90,7 +90,7 @@ CandidatePolicyEpochStats TorchCandidatePolicyTrainer::TrainEpoch(
   double loss_sum = 0;
   int64_t steps = 0, correct = 0;
   int done = 0;
-  ProgressBar bar("cwp epoch", NonEmpty(episodes).size(), progress);
+  ProgressBar bar(model->config().architecture + " epoch", NonEmpty(episodes).size(), progress);
   for (const auto& batch : batches) {
     const CandidateSequenceLoss f = CandidateSequenceForward(*net, batch);
     if (f.steps > 0) {

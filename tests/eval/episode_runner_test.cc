@@ -1,9 +1,11 @@
 #include "safevln/eval/episode_runner.h"
+#include "safevln/eval/interactive_env.h"
 
 #include <gtest/gtest.h>
 
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/data/vocab.h"
 #include "safevln/scene/house_generator.h"
 #include "safevln/scene/loader.h"
 #include "safevln/sim/point_episode.h"
@@ -141,6 +143,59 @@ TEST_F(RunnerTest, DynamicObstaclesStandingAtTheEndAreRecorded) {
   }
   // Agents without obstacles add no field.
   EXPECT_FALSE(EpisodeResultJson(Run("oracle", 1).episodes[0]).contains("dynamic_obstacles"));
+}
+
+}  // namespace
+}  // namespace safevln
+
+namespace safevln {
+namespace {
+
+// The fixture's episodes as a file (with the vocab an R2R-CE file must have).
+std::string WriteFixtureEpisodes(const EpisodeFile& episodes, const std::string& path) {
+  EpisodeFile f = episodes;
+  f.vocab = BuildVocab({"walk to the goal"});
+  WriteEpisodes(path, f);
+  return path;
+}
+
+// The step-by-step environment driven with the oracle's actions gives the runner's episodes:
+// the same results and trajectories, field for field.
+TEST_F(RunnerTest, InteractiveEnvWithOracleActionsEqualsTheRunner) {
+  const std::string path = WriteFixtureEpisodes(file_, *dir_ + "/episodes.json.gz");
+  InteractiveEnvConfig config;
+  config.source.episodes = path;
+  config.source.scenes_dir = *dir_;
+  InteractiveEnv env(config);
+  ASSERT_EQ(env.episodes().size(), file_.episodes.size());
+  for (size_t i = 0; i < env.episodes().size(); ++i) {
+    env.Reset();
+    while (!env.episode_over()) env.Step(env.OracleAction());
+  }
+  const RunResult runner = Run("oracle", 1);
+  ASSERT_EQ(env.finished().size(), runner.episodes.size());
+  for (const EpisodeResult& r : runner.episodes) {
+    const EpisodeResult& e = env.finished().at(r.episode_id);
+    EXPECT_EQ(EpisodeResultJson(e), EpisodeResultJson(r)) << r.episode_id;
+    EXPECT_EQ(TrajectoryJson(e), TrajectoryJson(r)) << r.episode_id;
+  }
+}
+
+TEST_F(RunnerTest, InteractiveEnvRefusesStepsOutOfOrder) {
+  const std::string path = WriteFixtureEpisodes(file_, *dir_ + "/episodes_order.json.gz");
+  InteractiveEnvConfig config;
+  config.source.episodes = path;
+  config.source.scenes_dir = *dir_;
+  InteractiveEnv env(config);
+  EXPECT_THROW(env.Step(Action::kMoveForward), ConfigError);
+  EXPECT_THROW(env.ResetTo(12345), InputError);
+  env.ResetTo(file_.episodes[3].episode_id);
+  const WaypointStepResult w = env.StepWaypoint(0.0f, 0.6f);  // straight on: two steps
+  EXPECT_EQ(w.actions, std::vector<Action>(2, Action::kMoveForward));
+  env.Step(Action::kStop);
+  EXPECT_TRUE(env.episode_over());
+  EXPECT_THROW(env.Step(Action::kMoveForward), ConfigError);
+  EXPECT_EQ(env.finished().size(), 1u);
 }
 
 }  // namespace

@@ -89,6 +89,9 @@ RunResult RunEpisodes(const EpisodeFile& episodes, const GroundTruth* gt,
                       const SceneResolver& scenes, const AgentFactory& make_agent,
                       const RunConfig& config);
 
+// Sorts run->episodes by id and sets the aggregates (mean, agent_means) from them.
+void SummariseRun(RunResult* run);
+
 // Mean of every numeric (non-boolean) agent_stats field, over the episodes reporting it.
 std::map<std::string, double> MeanAgentStats(const std::vector<EpisodeResult>& episodes);
 

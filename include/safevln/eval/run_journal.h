@@ -39,11 +39,19 @@ bool HoldsRun(const std::string& dir);
 std::map<int, EpisodeResult> BeginRun(const std::string& dir, const nlohmann::json& config,
                                       bool resume, const std::set<std::string>& ignored);
 
-// Appends finished episodes to <dir>/episodes.jsonl (thread-safe; each line is flushed and
+// The journal file of `rank`: <dir>/episodes.jsonl for rank 0 (and a single process),
+// <dir>/episodes.rank<k>.jsonl for the other ranks of an MPI run. BeginRun with `resume` merges
+// every rank's journal into rank 0's, so a run resumes with any number of ranks.
+std::string JournalPath(const std::string& dir, int rank);
+// Appends the other ranks' journals to rank 0's and removes them (rank 0, once every rank has
+// finished, or before a resume).
+void MergeRankJournals(const std::string& dir);
+
+// Appends finished episodes to JournalPath(dir, rank) (thread-safe; each line is flushed and
 // fsync'ed before Append returns).
 class EpisodeJournal {
  public:
-  explicit EpisodeJournal(const std::string& dir);
+  explicit EpisodeJournal(const std::string& dir, int rank = 0);
   ~EpisodeJournal();
   EpisodeJournal(const EpisodeJournal&) = delete;
   EpisodeJournal& operator=(const EpisodeJournal&) = delete;

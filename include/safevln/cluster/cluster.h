@@ -1,0 +1,46 @@
+// The processes of one run: a single process, or the ranks of an MPI job when the process was
+// started by an MPI launcher (mpirun, or Slurm's srun with PMI/PMIx). Only this module sees MPI;
+// without a launcher it never initialises MPI, so a plain run behaves as if MPI did not exist.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace safevln {
+
+class Cluster {
+ public:
+  // The process's cluster, initialised on first use (MPI_Init when launched by MPI).
+  static Cluster& Get();
+  // True when an MPI launcher started this process (its environment variables are set).
+  static bool LaunchedByMpi();
+
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  bool is_root() const { return rank_ == 0; }
+  bool distributed() const { return size_ > 1; }
+
+  // Every rank's `payload` on rank 0, in rank order; empty on the other ranks. Collective.
+  std::vector<std::string> GatherToRoot(const std::string& payload) const;
+  // Rank 0's `payload` on every rank. Collective.
+  std::string Broadcast(const std::string& payload) const;
+  // Element-wise sum over the ranks, in place on every rank. Collective.
+  void AllreduceSum(std::vector<float>* values) const;
+  void AllreduceSum(std::vector<double>* values) const;
+  void Barrier() const;
+  // Ends the whole job with `code`: one rank's failure must not leave the others waiting in a
+  // collective call. A single process just exits.
+  [[noreturn]] void Abort(int code) const;
+
+  ~Cluster();
+  Cluster(const Cluster&) = delete;
+  Cluster& operator=(const Cluster&) = delete;
+
+ private:
+  Cluster();
+  bool mpi_ = false;
+  int rank_ = 0;
+  int size_ = 1;
+};
+
+}  // namespace safevln
