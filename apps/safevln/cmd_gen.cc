@@ -8,6 +8,7 @@
 
 #include "command_registry.h"
 #include "flag_checks.h"
+#include "safevln/cluster/cluster.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/image.h"
@@ -44,7 +45,15 @@ void RunBenchmark(GenArgs& a) {
     c.tiny = true;
   }
   CheckOutputWritable(c.out_dir, OutputKind::kDirectory, "--out");
+  // Under mpirun the ranks build a share of the houses each; rank 0 writes the splits.
+  const Cluster& cluster = Cluster::Get();
+  c.shard = cluster.rank();
+  c.num_shards = cluster.size();
+  c.gather_to_root = [&cluster](const std::string& payload) {
+    return cluster.GatherToRoot(payload);
+  };
   const BenchmarkSummary s = GenerateBenchmark(c);
+  if (!cluster.is_root()) return;
   std::printf("%-11s %7s %13s %9s %10s %8s %7s\n", "split", "scenes", "trajectories", "episodes",
               "oracle SR", "geo (m)", "words");
   for (const SplitSummary& sp : s.splits) {

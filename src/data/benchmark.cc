@@ -116,32 +116,72 @@ HouseResult RunHouse(const HouseJob& job, const BenchmarkConfig& cfg) {
   return r;
 }
 
+// The houses of this shard (index % num_shards == shard); the others' results stay empty.
 std::vector<HouseResult> RunHouses(const std::vector<HouseJob>& jobs, const BenchmarkConfig& cfg) {
   std::vector<HouseResult> results(jobs.size());
-  ProgressBar bar("houses", jobs.size(), cfg.progress);
+  std::vector<size_t> mine;
+  for (size_t i = static_cast<size_t>(cfg.shard); i < jobs.size();
+       i += static_cast<size_t>(cfg.num_shards)) {
+    mine.push_back(i);
+  }
+  ProgressBar bar("houses", mine.size(), cfg.progress && cfg.shard == 0);
   std::atomic<size_t> next{0};
   std::exception_ptr error;
   std::mutex error_mu;
   auto worker = [&] {
-    for (size_t i = next++; i < jobs.size(); i = next++) {
+    for (size_t k = next++; k < mine.size(); k = next++) {
+      const size_t i = mine[k];
       try {
         results[i] = RunHouse(jobs[i], cfg);
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mu);
         if (!error) error = std::current_exception();
-        next = jobs.size();
+        next = mine.size();
       }
       bar.Advance(1, jobs[i].name);
     }
   };
   std::vector<std::thread> pool;
-  const int n = std::max(1, std::min<int>(cfg.threads, static_cast<int>(jobs.size())));
+  const int n = std::max(1, std::min<int>(cfg.threads, static_cast<int>(mine.size())));
   for (int k = 1; k < n; ++k) pool.emplace_back(worker);
   worker();
   for (std::thread& t : pool) t.join();
   bar.Finish();
   if (error) std::rethrow_exception(error);
   return results;
+}
+
+// Shards > 0 send their houses' trajectories to shard 0 and return false; shard 0 receives
+// every shard's and returns true.
+bool GatherHouses(const BenchmarkConfig& cfg, std::vector<HouseResult>* results) {
+  ordered_json mine = ordered_json::object();
+  for (size_t i = 0; i < results->size(); ++i) {
+    if (static_cast<int>(i % static_cast<size_t>(cfg.num_shards)) != cfg.shard) continue;
+    ordered_json splits = ordered_json::array();
+    for (const auto& [split, trajectories] : (*results)[i].splits) {
+      ordered_json list = ordered_json::array();
+      for (const Trajectory& t : trajectories) list.push_back(benchmark_internal::TrajectoryRecord(t));
+      splits.push_back({{"split", split}, {"trajectories", list}});
+    }
+    mine[std::to_string(i)] = splits;
+  }
+  const std::vector<std::string> all = cfg.gather_to_root(mine.dump());
+  if (cfg.shard != 0) return false;
+  for (const std::string& payload : all) {
+    const ordered_json houses = ordered_json::parse(payload);
+    for (const auto& [index, splits] : houses.items()) {
+      HouseResult& r = (*results)[std::stoul(index)];
+      r.splits.clear();
+      for (const ordered_json& s : splits) {
+        std::vector<Trajectory> trajectories;
+        for (const ordered_json& t : s.at("trajectories")) {
+          trajectories.push_back(benchmark_internal::TrajectoryFromRecord(t));
+        }
+        r.splits.push_back({s.at("split").get<int>(), std::move(trajectories)});
+      }
+    }
+  }
+  return true;
 }
 
 struct SplitOutput {
@@ -156,6 +196,12 @@ struct SplitOutput {
 
 void BenchmarkConfig::Validate() const {
   if (out_dir.empty()) throw ConfigError("benchmark.out_dir", "must not be empty");
+  if (num_shards < 1 || shard < 0 || shard >= num_shards) {
+    throw ConfigError("benchmark.shard", "expected 0 <= shard < num_shards");
+  }
+  if (num_shards > 1 && !gather_to_root) {
+    throw ConfigError("benchmark.gather_to_root", "needed with num_shards > 1");
+  }
   if (houses_train < 0 || houses_val_unseen < 0 || houses_test < 0 || houses_train_aug < 0 ||
       houses_val_select < 0) {
     throw ConfigError("benchmark.houses", "counts must be >= 0");
@@ -255,7 +301,8 @@ BenchmarkSummary GenerateBenchmark(const BenchmarkConfig& cfg) {
   const Stopwatch watch;
   MakeDirs(cfg.out_dir + "/scenes");
   const std::vector<HouseJob> jobs = PlanHouses(cfg);
-  const std::vector<HouseResult> results = RunHouses(jobs, cfg);
+  std::vector<HouseResult> results = RunHouses(jobs, cfg);
+  if (cfg.num_shards > 1 && !GatherHouses(cfg, &results)) return {};
 
   std::vector<SplitOutput> out(kNumSplits);
   std::vector<std::vector<const Trajectory*>> by_split(kNumSplits);

@@ -61,4 +61,10 @@ struct Trajectory {
 Trajectory MakeTrajectory(SceneBundle& scene, const GraphPath& path, const BenchmarkConfig& config,
                           Rng& rng);
 
+// What the split files take from a trajectory (scene, texts, reference, start yaw, geodesic,
+// ground truth, meta, oracle success) as JSON and back, exactly (floats round-trip), for
+// sending a shard's houses to shard 0. Other fields come back empty.
+nlohmann::ordered_json TrajectoryRecord(const Trajectory& t);
+Trajectory TrajectoryFromRecord(const nlohmann::ordered_json& j);
+
 }  // namespace safevln::benchmark_internal

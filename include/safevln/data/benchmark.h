@@ -71,6 +71,13 @@ struct BenchmarkConfig {
   float cross_room_fraction = 0.85f;  // share of paths whose start and goal rooms differ
   int threads = 2;                    // houses in parallel; output does not depend on it
   bool progress = true;
+  // One process of several (the ranks of an MPI job): this one builds the houses whose index
+  // modulo num_shards is `shard`, and gather_to_root (required when num_shards > 1) brings
+  // every shard's trajectories to shard 0, which alone writes the split files and the manifest.
+  // The output does not depend on num_shards; neither field is part of the manifest.
+  int shard = 0;
+  int num_shards = 1;
+  std::function<std::vector<std::string>(const std::string&)> gather_to_root;
   HouseConfig house;
   NavMeshSettings navmesh;
   NavGraphBuildConfig graph;
