@@ -534,9 +534,8 @@ void WriteRunVideos(const EvalArgs& a, const AgentFactory& factory, const Loaded
 }
 
 // Configuration keys a resumed run may change: they do not change results.
-const std::set<std::string> kResumeIgnored = {"threads", "--threads",     "--resume",  "--json",
-                                              "--out",   "--no-progress", "git_commit",
-                                              "ranks"};
+const std::set<std::string> kResumeIgnored = {"threads", "--threads",     "--resume",   "--json",
+                                              "--out",   "--no-progress", "git_commit", "ranks"};
 
 void AddEval(CLI::App& app) {
   auto a = std::make_shared<EvalArgs>();
@@ -575,10 +574,9 @@ void AddEval(CLI::App& app) {
     nlohmann::json meta = EvalRunConfig(*a, eps, c);
     meta["ranks"] = cluster.size();
     // Rank 0 chooses the directory and prepares it; every rank then journals into it.
-    const std::string dir = cluster.Broadcast(
-        !out->empty() || *resume || !cluster.is_root()
-            ? base
-            : FreeOutputPath(base, OutputKind::kDirectory));
+    const std::string dir = cluster.Broadcast(!out->empty() || *resume || !cluster.is_root()
+                                                  ? base
+                                                  : FreeOutputPath(base, OutputKind::kDirectory));
     CheckOutputWritable(dir, OutputKind::kDirectory, "--out");
     std::map<int, EpisodeResult> done;
     if (cluster.is_root()) done = BeginRun(dir, meta, *resume, kResumeIgnored);

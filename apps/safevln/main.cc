@@ -56,6 +56,16 @@ int PrintError(const std::string& message, int code) {
   return code;
 }
 
+// The commands that split their work among MPI ranks; any other would run whole on every rank
+// and write the same files from each.
+bool RunsOnCluster(int argc, char** argv) {
+  const std::string command = argc > 1 ? argv[1] : "";
+  const std::string sub = argc > 2 ? argv[2] : "";
+  if (command == "eval") return sub != "waypoint";
+  if (command == "gen") return sub == "benchmark";
+  return command.empty() || command[0] == '-';  // --help, --version
+}
+
 }  // namespace
 
 // Exit codes, the same for every command:
@@ -73,7 +83,13 @@ int main(int argc, char** argv) {
   // on each training step (3-5x slower, toolchain.md); these are GLIBC_TUNABLES' values.
   mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
   mallopt(M_TRIM_THRESHOLD, static_cast<int>(2147483647));
-  safevln::Cluster::Get();  // MPI_Init under mpirun, before any thread starts
+  // MPI_Init under mpirun, before any thread starts.
+  if (safevln::Cluster::Get().distributed() && !RunsOnCluster(argc, argv)) {
+    return PrintError(std::string("safevln ") + (argc > 1 ? argv[1] : "") +
+                          ": runs as one process; start it without mpirun (under mpirun: eval, "
+                          "gen benchmark)",
+                      2);
+  }
   CLI::App app{
       "safevln: collision-safe vision-and-language navigation (Safe-VLN) in continuous 3-D "
       "indoor scenes"};

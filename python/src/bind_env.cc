@@ -113,8 +113,8 @@ void BindEnv(py::module_& m) {
       "the evaluator of `safevln eval`; write_results() writes its files.")
       .def(py::init([](const std::string& data_dir, const std::string& split,
                        const std::string& episodes, const std::string& scenes_dir,
-                       const std::string& gt, int max_episodes, bool observe, bool rgb,
-                       bool depth, int rgb_resolution, int depth_resolution, bool allow_sliding,
+                       const std::string& gt, int max_episodes, bool observe, bool rgb, bool depth,
+                       int rgb_resolution, int depth_resolution, bool allow_sliding,
                        int max_actions) {
              InteractiveEnvConfig c;
              c.source = {data_dir, split, episodes, scenes_dir, gt};

@@ -111,9 +111,9 @@ void BindFunctions(py::module_& m) {
       "occupancy_mask",
       [](const py::handle& scan_or_views, const py::object& config, float hfov_deg) {
         if (py::isinstance<py::dict>(scan_or_views)) {
-          return GridToArray(OccupancyMask(
-              ScanFromDict(py::reinterpret_borrow<py::dict>(scan_or_views)),
-              config.is_none() ? MaskConfig() : config.cast<MaskConfig>()));
+          return GridToArray(
+              OccupancyMask(ScanFromDict(py::reinterpret_borrow<py::dict>(scan_or_views)),
+                            config.is_none() ? MaskConfig() : config.cast<MaskConfig>()));
         }
         return GridToArray(MaskFromViews(
             scan_or_views, config.is_none() ? DepthMaskConfig() : config.cast<DepthMaskConfig>(),

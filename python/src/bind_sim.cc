@@ -95,9 +95,9 @@ void BindSim(py::module_& m) {
       "A scene (glb, gltf, obj, ply, ifc) with its navmesh (the .navmesh beside it, or built "
       "with Recast), one agent with Habitat's actions and collision rule, and a 12-view "
       "panorama (view i looks i * 30 deg clockwise of the heading, HFOV 90, camera 1.25 m).")
-      .def(py::init([](const std::string& scene, const std::string& navmesh, bool rgb,
-                       bool depth, bool semantic, int rgb_resolution, int depth_resolution,
-                       bool allow_sliding, int max_actions) {
+      .def(py::init([](const std::string& scene, const std::string& navmesh, bool rgb, bool depth,
+                       bool semantic, int rgb_resolution, int depth_resolution, bool allow_sliding,
+                       int max_actions) {
              return LoadSimulator(scene, navmesh,
                                   SimConfigFromArgs(rgb, depth, semantic, rgb_resolution,
                                                     depth_resolution, allow_sliding, max_actions));

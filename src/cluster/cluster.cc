@@ -59,8 +59,8 @@ std::vector<std::string> Cluster::GatherToRoot(const std::string& payload) const
     total += sizes[r];
   }
   std::string all(is_root() ? total : 0, '\0');
-  Check(MPI_Gatherv(payload.data(), n, MPI_CHAR, all.data(), sizes.data(), offsets.data(),
-                    MPI_CHAR, 0, MPI_COMM_WORLD),
+  Check(MPI_Gatherv(payload.data(), n, MPI_CHAR, all.data(), sizes.data(), offsets.data(), MPI_CHAR,
+                    0, MPI_COMM_WORLD),
         "gatherv");
   std::vector<std::string> out;
   if (!is_root()) return out;

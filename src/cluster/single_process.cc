@@ -11,8 +11,9 @@ Cluster& Cluster::Get() {
   // Ranks of a build without MPI would each run the whole job into the same files.
   const char* n = std::getenv("OMPI_COMM_WORLD_SIZE");
   if (n && std::atoi(n) > 1) {
-    std::fprintf(stderr, "error: safevln was built without MPI; install libopenmpi-dev and "
-                         "rebuild to run under mpirun\n");
+    std::fprintf(stderr,
+                 "error: safevln was built without MPI; install libopenmpi-dev and "
+                 "rebuild to run under mpirun\n");
     std::exit(2);
   }
   static Cluster cluster;

@@ -160,7 +160,8 @@ bool GatherHouses(const BenchmarkConfig& cfg, std::vector<HouseResult>* results)
     ordered_json splits = ordered_json::array();
     for (const auto& [split, trajectories] : (*results)[i].splits) {
       ordered_json list = ordered_json::array();
-      for (const Trajectory& t : trajectories) list.push_back(benchmark_internal::TrajectoryRecord(t));
+      for (const Trajectory& t : trajectories)
+        list.push_back(benchmark_internal::TrajectoryRecord(t));
       splits.push_back({{"split", split}, {"trajectories", list}});
     }
     mine[std::to_string(i)] = splits;

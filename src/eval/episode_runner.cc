@@ -195,10 +195,9 @@ RunResult RunEpisodes(const EpisodeFile& file, const GroundTruth* gt, const Scen
 }
 
 void SummariseRun(RunResult* run) {
-  std::sort(run->episodes.begin(), run->episodes.end(),
-            [](const EpisodeResult& a, const EpisodeResult& b) {
-              return a.episode_id < b.episode_id;
-            });
+  std::sort(
+      run->episodes.begin(), run->episodes.end(),
+      [](const EpisodeResult& a, const EpisodeResult& b) { return a.episode_id < b.episode_id; });
   std::vector<EpisodeMetrics> all;
   for (const auto& e : run->episodes) all.push_back(e.metrics);
   run->mean = MeanMetrics(all);

@@ -29,8 +29,7 @@ std::map<std::string, int> AssignScenesToShards(const std::vector<const Episode*
   return out;
 }
 
-EpisodeFile ShardOfEpisodes(const EpisodeFile& file, int max_episodes, int shard,
-                            int num_shards) {
+EpisodeFile ShardOfEpisodes(const EpisodeFile& file, int max_episodes, int shard, int num_shards) {
   const std::vector<const Episode*> selected = SelectEpisodes(file, max_episodes);
   const std::map<std::string, int> owner = AssignScenesToShards(selected, num_shards);
   EpisodeFile out;

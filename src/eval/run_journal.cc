@@ -158,8 +158,7 @@ void MergeRankJournals(const std::string& dir) {
 }
 
 std::string JournalPath(const std::string& dir, int rank) {
-  return rank == 0 ? dir + kJournalFile
-                   : dir + "/episodes.rank" + std::to_string(rank) + ".jsonl";
+  return rank == 0 ? dir + kJournalFile : dir + "/episodes.rank" + std::to_string(rank) + ".jsonl";
 }
 
 EpisodeJournal::EpisodeJournal(const std::string& dir, int rank) : path_(JournalPath(dir, rank)) {

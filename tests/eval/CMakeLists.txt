@@ -7,3 +7,4 @@ safevln_test(eval_scan_figures_test SOURCES scan_figures_test.cc DEPS safevln_ev
 safevln_test(eval_waypoint_figures_test SOURCES waypoint_figures_test.cc DEPS safevln_eval)
 safevln_test(eval_output_numbers_test SOURCES output_numbers_test.cc DEPS safevln_eval)
 safevln_test(eval_table1_test SOURCES table1_test.cc DEPS safevln_eval)
+safevln_test(eval_shards_test SOURCES episode_shards_test.cc DEPS safevln_eval)

@@ -1,11 +1,11 @@
 #include "safevln/eval/episode_runner.h"
-#include "safevln/eval/interactive_env.h"
 
 #include <gtest/gtest.h>
 
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/data/vocab.h"
+#include "safevln/eval/interactive_env.h"
 #include "safevln/scene/house_generator.h"
 #include "safevln/scene/loader.h"
 #include "safevln/sim/point_episode.h"
@@ -151,22 +151,23 @@ TEST_F(RunnerTest, DynamicObstaclesStandingAtTheEndAreRecorded) {
 namespace safevln {
 namespace {
 
-// The fixture's episodes as a file (with the vocab an R2R-CE file must have).
-std::string WriteFixtureEpisodes(const EpisodeFile& episodes, const std::string& path) {
+// An environment over the fixture's episodes, written to `file` in `dir` (with the vocab an
+// R2R-CE file must have).
+InteractiveEnvConfig FixtureEnv(const EpisodeFile& episodes, const std::string& dir,
+                                const std::string& file) {
   EpisodeFile f = episodes;
   f.vocab = BuildVocab({"walk to the goal"});
-  WriteEpisodes(path, f);
-  return path;
+  WriteEpisodes(dir + "/" + file, f);
+  InteractiveEnvConfig config;
+  config.source.episodes = dir + "/" + file;
+  config.source.scenes_dir = dir;
+  return config;
 }
 
 // The step-by-step environment driven with the oracle's actions gives the runner's episodes:
 // the same results and trajectories, field for field.
 TEST_F(RunnerTest, InteractiveEnvWithOracleActionsEqualsTheRunner) {
-  const std::string path = WriteFixtureEpisodes(file_, *dir_ + "/episodes.json.gz");
-  InteractiveEnvConfig config;
-  config.source.episodes = path;
-  config.source.scenes_dir = *dir_;
-  InteractiveEnv env(config);
+  InteractiveEnv env(FixtureEnv(file_, *dir_, "episodes.json.gz"));
   ASSERT_EQ(env.episodes().size(), file_.episodes.size());
   for (size_t i = 0; i < env.episodes().size(); ++i) {
     env.Reset();
@@ -182,11 +183,7 @@ TEST_F(RunnerTest, InteractiveEnvWithOracleActionsEqualsTheRunner) {
 }
 
 TEST_F(RunnerTest, InteractiveEnvRefusesStepsOutOfOrder) {
-  const std::string path = WriteFixtureEpisodes(file_, *dir_ + "/episodes_order.json.gz");
-  InteractiveEnvConfig config;
-  config.source.episodes = path;
-  config.source.scenes_dir = *dir_;
-  InteractiveEnv env(config);
+  InteractiveEnv env(FixtureEnv(file_, *dir_, "episodes_order.json.gz"));
   EXPECT_THROW(env.Step(Action::kMoveForward), ConfigError);
   EXPECT_THROW(env.ResetTo(12345), InputError);
   env.ResetTo(file_.episodes[3].episode_id);

@@ -22,7 +22,6 @@ std::map<std::string, int> AssignScenesToShards(const std::vector<const Episode*
 
 // The episodes a run of `file` would use (SelectEpisodes with `max_episodes`) that fall into
 // shard `shard` of `num_shards`, as an episode file with the same vocab.
-EpisodeFile ShardOfEpisodes(const EpisodeFile& file, int max_episodes, int shard,
-                            int num_shards);
+EpisodeFile ShardOfEpisodes(const EpisodeFile& file, int max_episodes, int shard, int num_shards);
 
 }  // namespace safevln
