@@ -25,7 +25,7 @@ namespace {
 
 struct Table1Args {
   EvalArgs eval;
-  std::string agents = "etpnav,cwp";
+  std::string agents = "etpnav,cwp,gridmm";
   double dynamic = 0.1;
   int dynamic_seeds = 2;
   Table1Config table;
