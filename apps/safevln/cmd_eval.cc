@@ -358,8 +358,9 @@ AgentFactory CandidateAgentByName(EvalArgs& a) {
     a.resolved.planner_vocab = models.encoders.vocab;
     ConfigureSimForLearnedAgent(models.encoders, &a.run.sim);
     return [config, models, waypoints]() -> std::unique_ptr<NavigationAgent> {
-      return MakeCandidateAgent(config, models.encoders,
-                                std::make_unique<LearnedCandidatePolicy>(models.policy), waypoints);
+      return MakeCandidateAgent(
+          config, models.encoders,
+          std::make_unique<LearnedCandidatePolicy>(models.policy, models.encoders.rgb), waypoints);
     };
   }
   return [config, waypoints]() -> std::unique_ptr<NavigationAgent> {

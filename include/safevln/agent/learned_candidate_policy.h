@@ -49,9 +49,10 @@ std::optional<std::array<float, 2>> PatchPosition(const DecisionObservation& obs
 
 class LearnedCandidatePolicy : public CandidatePolicy {
  public:
-  // `rgb`: the encoder whose patch features a gridmm policy reads (unused by cwp).
-  explicit LearnedCandidatePolicy(std::shared_ptr<const CandidatePolicyModel> model,
-                                  std::shared_ptr<const RgbEncoder> rgb = nullptr);
+  // `rgb`: the encoder whose patch features a gridmm policy reads (unused by cwp, and then
+  // may be null); always the agent's own encoder, so no caller can forget it.
+  LearnedCandidatePolicy(std::shared_ptr<const CandidatePolicyModel> model,
+                         std::shared_ptr<const RgbEncoder> rgb);
   void Reset(const Simulator& sim, const Episode& episode) override;
   std::vector<float> Score(const DecisionObservation& observation) override;
   std::string Name() const override { return "learned"; }
