@@ -136,13 +136,15 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
 }
 
 LoadedEpisodes LoadEvalEpisodes(const EvalArgs& a) {
+  LoadedEpisodeSource source =
+      LoadEpisodeSource(ResolveEpisodeSource({a.data_dir, a.split, a.episodes, a.scenes_dir, a.gt}),
+                        a.run.max_episodes);
   LoadedEpisodes out;
-  const EpisodeSourcePaths paths =
-      ResolveEpisodeSource({a.data_dir, a.split, a.episodes, a.scenes_dir, a.gt});
-  out.source = paths.episodes;
-  out.scenes = paths.scenes;
-  const std::string& gt_path = paths.gt;
-  out.file = ReadEpisodes(out.source);
+  out.source = source.paths.episodes;
+  out.scenes = source.paths.scenes;
+  out.gt_source = source.paths.gt;
+  out.file = std::move(source.file);
+  out.gt = std::move(source.gt);
   out.instruction_swap = ApplyInstructionSource(*ParseInstructionSource(a.instructions), &out.file);
   if (a.instructions == "shuffled") {
     std::fprintf(stderr,
@@ -151,12 +153,6 @@ LoadedEpisodes LoadEvalEpisodes(const EvalArgs& a) {
                  out.instruction_swap.changed, out.instruction_swap.unchanged);
   }
   out.vocab_check = CheckVocabFitsPlanner(a.resolved, out.file.vocab, out.source);
-  if (!gt_path.empty()) {
-    out.gt = ReadGroundTruth(gt_path);
-    CheckGroundTruthMatches(out.file, out.source, *out.gt, gt_path);
-  }
-  out.gt_source = gt_path;
-  CheckEpisodesPlaceable(out.file, out.source, out.scenes, a.run.max_episodes);
   return out;
 }
 

@@ -33,6 +33,10 @@ bool ForwardCollided(const Vec3f& before, const Vec3f& after, float step_m) {
   return (after - before).squaredNorm() + 1e-5f < step_m * step_m;
 }
 
+bool TryoutEnabled(TryoutMode mode, bool allow_sliding) {
+  return mode == TryoutMode::kOn || (mode == TryoutMode::kAuto && !allow_sliding);
+}
+
 PathController::PathController(const ControllerConfig& config, bool tryout_enabled)
     : config_(config), tryout_enabled_(tryout_enabled) {
   config_.Validate();

@@ -29,10 +29,6 @@ std::vector<float> MeanEmbedding(const std::vector<std::vector<float>>& views) {
   return mean;
 }
 
-bool TryoutEnabled(TryoutMode m, const Simulator& sim) {
-  return m == TryoutMode::kOn || (m == TryoutMode::kAuto && !sim.config().allow_sliding);
-}
-
 }  // namespace
 
 const char* LowLevelControllerName(LowLevelController c) {
@@ -82,7 +78,8 @@ void EtpNavAgent::Reset(Simulator& sim, const EpisodeContext& ctx) {
     occupancy_.reset();
   }
   graph_.Clear();
-  controller_ = PathController(config_.controller, TryoutEnabled(config_.controller.tryout, sim));
+  controller_ = PathController(
+      config_.controller, TryoutEnabled(config_.controller.tryout, sim.config().allow_sliding));
   jps_sim_ = &sim;
   if (config_.low_level == LowLevelController::kJps || DetourOn()) {
     PanoramaConfig depth_rig = sim.config().panorama;

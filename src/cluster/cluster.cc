@@ -77,24 +77,6 @@ std::string Cluster::Broadcast(const std::string& payload) const {
   return out;
 }
 
-void Cluster::AllreduceSum(std::vector<float>* values) const {
-  if (!mpi_) return;
-  Check(MPI_Allreduce(MPI_IN_PLACE, values->data(), CountOf(values->size()), MPI_FLOAT, MPI_SUM,
-                      MPI_COMM_WORLD),
-        "allreduce");
-}
-
-void Cluster::AllreduceSum(std::vector<double>* values) const {
-  if (!mpi_) return;
-  Check(MPI_Allreduce(MPI_IN_PLACE, values->data(), CountOf(values->size()), MPI_DOUBLE, MPI_SUM,
-                      MPI_COMM_WORLD),
-        "allreduce");
-}
-
-void Cluster::Barrier() const {
-  if (mpi_) Check(MPI_Barrier(MPI_COMM_WORLD), "barrier");
-}
-
 void Cluster::Abort(int code) const {
   if (mpi_) MPI_Abort(MPI_COMM_WORLD, code);
   std::exit(code);

@@ -25,9 +25,6 @@ std::vector<std::string> Cluster::GatherToRoot(const std::string& payload) const
   return {payload};
 }
 std::string Cluster::Broadcast(const std::string& payload) const { return payload; }
-void Cluster::AllreduceSum(std::vector<float>*) const {}
-void Cluster::AllreduceSum(std::vector<double>*) const {}
-void Cluster::Barrier() const {}
 void Cluster::Abort(int code) const { std::exit(code); }
 
 }  // namespace safevln

@@ -90,10 +90,8 @@ WaypointStepResult InteractiveEnv::StepWaypoint(float heading_rad, float distanc
   }
   const AgentState start = sim_->state();
   const Vec3f target = CandidatePosition(start.position, start.Yaw(), heading_rad, distance_m);
-  PathController controller(
-      config_.controller,
-      config_.controller.tryout == TryoutMode::kOn ||
-          (config_.controller.tryout == TryoutMode::kAuto && !config_.sim.allow_sliding));
+  PathController controller(config_.controller,
+                            TryoutEnabled(config_.controller.tryout, config_.sim.allow_sliding));
   controller.Start({target});
   Rng rng(DeriveSeed(static_cast<uint64_t>(episode().episode_id),
                      static_cast<uint64_t>(sim_->num_actions())));

@@ -43,6 +43,9 @@ struct ControllerConfig {
   void Validate() const;  // throws ConfigError
 };
 
+// Whether `mode` turns Tryout on for a simulator that does (not) slide along walls.
+bool TryoutEnabled(TryoutMode mode, bool allow_sliding);
+
 // What the previously returned action did, known once the pose after it is observed.
 struct StepFeedback {
   Action action = Action::kStop;

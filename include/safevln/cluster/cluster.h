@@ -24,10 +24,6 @@ class Cluster {
   std::vector<std::string> GatherToRoot(const std::string& payload) const;
   // Rank 0's `payload` on every rank. Collective.
   std::string Broadcast(const std::string& payload) const;
-  // Element-wise sum over the ranks, in place on every rank. Collective.
-  void AllreduceSum(std::vector<float>* values) const;
-  void AllreduceSum(std::vector<double>* values) const;
-  void Barrier() const;
   // Ends the whole job with `code`: one rank's failure must not leave the others waiting in a
   // collective call. A single process just exits.
   [[noreturn]] void Abort(int code) const;
