@@ -11,8 +11,10 @@
 #include "command_registry.h"
 #include "eval_args.h"
 #include "flag_checks.h"
+#include "rank_output_path.h"
 #include "run_manifest.h"
 #include "safevln/agent/learned_planner.h"
+#include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/output_path.h"
 #include "safevln/core/sha256.h"
@@ -36,13 +38,17 @@ struct DemoArgs {
   DemoConfig quick_cfg;
 };
 
+// Under mpirun rank 0 generates it alone; the others wait for it.
 void EnsureBenchmark(const std::string& data_dir) {
-  if (FileExists(data_dir + "/val_unseen/val_unseen.json.gz")) return;
-  std::fprintf(stderr, "[demo] no benchmark in %s: generating the default set (seed 1)\n",
-               data_dir.c_str());
-  BenchmarkConfig cfg;
-  cfg.out_dir = data_dir;
-  GenerateBenchmark(cfg);
+  const Cluster& cluster = Cluster::Get();
+  if (cluster.is_root() && !FileExists(data_dir + "/val_unseen/val_unseen.json.gz")) {
+    std::fprintf(stderr, "[demo] no benchmark in %s: generating the default set (seed 1)\n",
+                 data_dir.c_str());
+    BenchmarkConfig cfg;
+    cfg.out_dir = data_dir;
+    GenerateBenchmark(cfg);
+  }
+  cluster.Broadcast("");
 }
 
 // The name of a dynamic run: the first seed keeps the plain name.
@@ -114,6 +120,7 @@ void RunMain(const DemoArgs& d, const CLI::App* c) {
   for (DemoRun& r : runs) r.meta.update(shared);
   std::string report;
   RunSafeVlnDemo(eps.file, eps.gt ? &*eps.gt : nullptr, eps.scenes, runs, demo, &report);
+  if (!Cluster::Get().is_root()) return;
   std::printf("%s\nwrote %s/{table.md,summary.json,<run>/,episode_*.png}\n", report.c_str(),
               d.demo.out_dir.c_str());
 }
@@ -183,10 +190,13 @@ void AddDemo(CLI::App& app) {
   c->add_flag("--quick", d->quick, "Only the simulator demo: panorama PNG + oracle episodes");
   c->callback([d, c] {
     if (c->count("--out") == 0)
-      d->demo.out_dir = FreeOutputPath("out/demo", OutputKind::kDirectory);
+      d->demo.out_dir = FreeOutputPathOnRanks("out/demo", OutputKind::kDirectory);
     CheckOutputWritable(d->demo.out_dir, OutputKind::kDirectory, "--out");
     d->quick_cfg.out_dir = d->demo.out_dir;
     if (d->quick) {
+      if (Cluster::Get().distributed()) {
+        ThrowInput("", "--quick", "runs as one process; start it without mpirun");
+      }
       RunQuick(*d, c);
     } else {
       RunMain(*d, c);

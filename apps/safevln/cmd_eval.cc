@@ -11,6 +11,7 @@
 #include "eval_args.h"
 #include "figure_path.h"
 #include "flag_checks.h"
+#include "rank_output_path.h"
 #include "run_manifest.h"
 #include "safevln/agent/candidate_teacher.h"
 #include "safevln/agent/etpnav_agent.h"
@@ -571,9 +572,9 @@ void AddEval(CLI::App& app) {
     nlohmann::json meta = EvalRunConfig(*a, eps, c);
     meta["ranks"] = cluster.size();
     // Rank 0 chooses the directory and prepares it; every rank then journals into it.
-    const std::string dir = cluster.Broadcast(!out->empty() || *resume || !cluster.is_root()
-                                                  ? base
-                                                  : FreeOutputPath(base, OutputKind::kDirectory));
+    const std::string dir = !out->empty() || *resume
+                                ? base
+                                : FreeOutputPathOnRanks(base, OutputKind::kDirectory);
     CheckOutputWritable(dir, OutputKind::kDirectory, "--out");
     std::map<int, EpisodeResult> done;
     if (cluster.is_root()) done = BeginRun(dir, meta, *resume, kResumeIgnored);

@@ -11,6 +11,7 @@
 #include "command_registry.h"
 #include "eval_args.h"
 #include "flag_checks.h"
+#include "rank_output_path.h"
 #include "run_manifest.h"
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
@@ -126,6 +127,7 @@ void RunTable1Command(Table1Args& d) {
   }
   const Table1Result t =
       RunTable1(eps.file, eps.gt ? &*eps.gt : nullptr, eps.scenes, runs, d.table);
+  if (!Cluster::Get().is_root()) return;
   if (d.json) {
     PrintJson(t);
   } else {
@@ -175,7 +177,7 @@ void AddExperiments(CLI::App& app) {
               "Print {\"rows\": [...], \"comparisons\": [...]} instead of the table");
   c->callback([d, c] {
     if (c->count("--out") == 0) {
-      d->table.out_dir = FreeOutputPath("out/experiments/table1", OutputKind::kDirectory);
+      d->table.out_dir = FreeOutputPathOnRanks("out/experiments/table1", OutputKind::kDirectory);
     }
     CheckOutputWritable(d->table.out_dir, OutputKind::kDirectory, "--out");
     CheckOutputWritable(d->table.cache_dir, OutputKind::kDirectory, "--cache");

@@ -12,6 +12,7 @@
 #include "flag_checks.h"
 #include "run_manifest.h"
 #include "safevln/agent/planner_training.h"
+#include "safevln/cluster/cluster.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/output_path.h"
@@ -154,6 +155,7 @@ void Export(const TrainAgentArgs& a, const PlannerTrainResult& r, const std::str
                  {"train_splits", a.train_splits},
                  {"waypoints", a.waypoints},
                  {"train_seconds", seconds},
+                 {"ranks", Cluster::Get().size()},
                  {"peak_memory_mib", PeakMemoryMiB()},
                  {"log", r.log}});
   std::printf("exported %s/{%s,%s,%s,%s,manifest.json}\n", d.c_str(), kPlannerFile, kRgbEncoderFile,
@@ -350,9 +352,15 @@ void AddTrainAgent(CLI::App& app) {
     LearnedAgentModels enc;
     enc.depth = std::make_shared<const WaypointPredictor>(WaypointPredictor::Load(depth_path));
     std::string rgb_path = a->rgb_encoder;
+    // Under mpirun the planner trains data-parallel (rollouts by scene, batches split); rank 0
+    // pretrains the RGB encoder alone (the others wait, then read it), validates and writes.
+    const Cluster& cluster = Cluster::Get();
+    a->train.ranks = &cluster;
     if (rgb_path.empty()) {
-      enc.rgb = PretrainRgb(*a);
       rgb_path = a->train.out_dir + "/rgb_encoder.ckpt";
+      if (cluster.is_root()) enc.rgb = PretrainRgb(*a);
+      cluster.Broadcast("");  // rgb_encoder.ckpt is written from here on
+      if (!cluster.is_root()) enc.rgb = std::make_shared<const RgbEncoder>(RgbEncoder::Load(rgb_path));
     } else {
       enc.rgb = std::make_shared<const RgbEncoder>(RgbEncoder::Load(rgb_path));
     }
@@ -364,6 +372,7 @@ void AddTrainAgent(CLI::App& app) {
         a->val_episodes > 0 ? MakeValidator(*a, agent, a->train.waypoints) : nullptr;
     const PlannerTrainResult r =
         TrainLearnedPlanner(train_eps, a->data_dir, enc, agent, SimConfig(), a->train, validate);
+    if (!cluster.is_root()) return;
     std::printf("planner training: %zu rounds logged, %.0f s, peak memory %.0f MiB; best %s\n",
                 r.log.size(), r.seconds, PeakMemoryMiB(), r.best_path.c_str());
     if (!a->export_dir.empty() && FileExists(r.best_path)) {

@@ -22,6 +22,7 @@
 #include "safevln/core/number_text.h"
 #include "safevln/core/output_path.h"
 #include "safevln/core/peak_memory.h"
+#include "safevln/cluster/cluster.h"
 #include "safevln/core/progress.h"
 #include "safevln/core/rng.h"
 #include "safevln/core/sha256.h"
@@ -244,15 +245,25 @@ void AddTrainWaypoint(CLI::App& app) {
   c->add_option("--beyond-floor", t.beyond_floor, "Probability the hinge pushes below")
       ->capture_default_str();
   c->add_flag("--resume", t.resume, "Continue from <out>/state.json");
+  c->add_option("--stop-after-epochs", t.stop_after_epochs,
+                "Stop after N epochs in this call (0 = run to the end; continue with --resume)")
+      ->capture_default_str()
+      ->check(IntRange(0));
   c->add_flag(
       "--no-progress", [a](int64_t) { a->train.progress = false; }, "No progress bar");
   c->add_option("--export", a->export_dir,
                 "Copy best.ckpt to DIR/waypoint.ckpt and write DIR/manifest.json");
   c->callback([a, c] {
     const nlohmann::json kernels = PinTrainingKernels();  // before any tensor operation
-    const WaypointTrainConfig cfg = CheckTrainWaypointArgs(*a);
+    WaypointTrainConfig cfg = CheckTrainWaypointArgs(*a);
+    // Under mpirun the ranks train data-parallel; rank 0 renders the sample caches (the
+    // others wait, then read them), validates and writes.
+    const Cluster& cluster = Cluster::Get();
+    cfg.ranks = &cluster;
     auto cache = [&](const std::string& split, const WaypointSampleConfig& dc) {
-      return SampleCache(a->houses, a->cache_dir, split, dc, cfg.progress);
+      if (cluster.is_root()) SampleCache(a->houses, a->cache_dir, split, dc, cfg.progress);
+      cluster.Broadcast("");  // the cache file exists from here on
+      return SampleCache(a->houses, a->cache_dir, split, dc, cfg.progress && cluster.is_root());
     };
     const WaypointDataset train_data = cache("train", a->data);
     WaypointSampleConfig vc = a->data;
@@ -261,13 +272,19 @@ void AddTrainWaypoint(CLI::App& app) {
     const std::string val_split = "val_unseen";
     const WaypointDataset val_data = cache(val_split, vc);
     const auto val_houses = LoadHouses(a->houses, val_split);
-    std::fprintf(stderr, "train samples %zu (%zu houses), val samples %zu (%zu houses)\n",
-                 train_data.samples.size(), train_data.house_names.size(), val_data.samples.size(),
-                 val_data.house_names.size());
+    if (cluster.is_root()) {
+      std::fprintf(stderr, "train samples %zu (%zu houses), val samples %zu (%zu houses)%s\n",
+                   train_data.samples.size(), train_data.house_names.size(),
+                   val_data.samples.size(), val_data.house_names.size(),
+                   cluster.distributed()
+                       ? (", " + std::to_string(cluster.size()) + " data-parallel ranks").c_str()
+                       : "");
+    }
     const WaypointValidator validate = [&](const WaypointPredictor& m) {
       return ValidateOnDataset(m, val_data, val_houses).ToJson();
     };
     const WaypointTrainResult r = TrainWaypointPredictor(train_data, val_data, cfg, validate);
+    if (!cluster.is_root()) return;
     std::printf(
         "trained in %.0f s, peak memory %.0f MiB; best %s, last %s, log %s/train_log.json\n",
         r.seconds, PeakMemoryMiB(), r.best_path.c_str(), r.last_path.c_str(), cfg.out_dir.c_str());
@@ -290,6 +307,7 @@ void AddTrainWaypoint(CLI::App& app) {
           {"git_commit", GitCommit()},
           {"best", best.meta()},
           {"train_seconds", r.seconds},
+          {"ranks", cluster.size()},
           {"epoch_seconds_total", r.epoch_seconds},
           {"peak_memory_mib", PeakMemoryMiB()},
           {"flags", FlagValues(c)}};

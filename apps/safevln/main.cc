@@ -63,6 +63,8 @@ bool RunsOnCluster(int argc, char** argv) {
   const std::string sub = argc > 2 ? argv[2] : "";
   if (command == "eval") return sub != "waypoint";
   if (command == "gen") return sub == "benchmark";
+  if (command == "train") return sub == "waypoint" || sub == "agent";
+  if (command == "demo" || command == "experiments") return true;
   return command.empty() || command[0] == '-';  // --help, --version
 }
 
@@ -87,7 +89,7 @@ int main(int argc, char** argv) {
   if (safevln::Cluster::Get().distributed() && !RunsOnCluster(argc, argv)) {
     return PrintError(std::string("safevln ") + (argc > 1 ? argv[1] : "") +
                           ": runs as one process; start it without mpirun (under mpirun: eval, "
-                          "gen benchmark)",
+                          "gen benchmark, train waypoint, train agent, demo, experiments)",
                       2);
   }
   CLI::App app{

@@ -5,9 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <optional>
 
 #include "safevln/agent/scene_rollouts.h"
+#include "safevln/data/scene_shards.h"
+#include "safevln/core/byte_io.h"
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
@@ -90,6 +93,48 @@ EpisodeOutcome RollOut(Simulator& sim, const Episode& e, const LearnedAgentModel
   return out;
 }
 
+// The indices of the episodes this rank rolls out: all of them in one process, else the
+// episodes of its scenes.
+std::vector<size_t> EpisodesOfRank(const std::vector<Episode>& episodes, const RankGroup& ranks) {
+  std::vector<size_t> out;
+  std::vector<const Episode*> all;
+  for (const Episode& e : episodes) all.push_back(&e);
+  const std::map<std::string, int> owner = AssignScenesToShards(all, ranks.size());
+  for (size_t k = 0; k < episodes.size(); ++k) {
+    if (owner.at(episodes[k].scene_id) == ranks.rank()) out.push_back(k);
+  }
+  return out;
+}
+
+// Every rank's outcomes, placed at their episodes' indices. Collective.
+std::vector<EpisodeOutcome> GatherOutcomes(const std::vector<size_t>& mine,
+                                           const std::vector<EpisodeOutcome>& outcomes,
+                                           size_t num_episodes, const RankGroup& ranks) {
+  ByteWriter w;
+  for (size_t i = 0; i < mine.size(); ++i) {
+    const EpisodeOutcome& o = outcomes[i];
+    w.Put(static_cast<uint64_t>(mine[i]));
+    w.Put(static_cast<int32_t>(o.planning_steps));
+    w.Put(static_cast<int32_t>(o.teacher_steps));
+    w.Put(static_cast<uint8_t>(o.success));
+    w.Str(EncodePlannerSamples(o.samples));
+  }
+  std::vector<EpisodeOutcome> all(num_episodes);
+  for (const std::string& part : ranks.AllGather(w.bytes())) {
+    ByteReader r(part, "rank rollouts", "outcomes");
+    while (!r.AtEnd()) {
+      const uint64_t k = r.Get<uint64_t>();
+      SAFEVLN_CHECK(k < num_episodes);
+      EpisodeOutcome& o = all[k];
+      o.planning_steps = r.Get<int32_t>();
+      o.teacher_steps = r.Get<int32_t>();
+      o.success = r.Get<uint8_t>() != 0;
+      o.samples = DecodePlannerSamples(r.Str(), "rank rollouts");
+    }
+  }
+  return all;
+}
+
 }  // namespace
 
 std::vector<PlannerSample> CollectPlannerSamples(const std::vector<Episode>& episodes,
@@ -101,12 +146,17 @@ std::vector<PlannerSample> CollectPlannerSamples(const std::vector<Episode>& epi
   SAFEVLN_CHECK(models.rgb && models.depth);
   SAFEVLN_CHECK(models.planner || config.teacher_prob >= 1.0);
   Stopwatch watch;
-  std::vector<EpisodeOutcome> outcomes(episodes.size());
+  const RankGroup& ranks = config.ranks ? *config.ranks : OneProcess();
+  const std::vector<size_t> mine = EpisodesOfRank(episodes, ranks);
+  std::vector<Episode> shard;
+  for (size_t k : mine) shard.push_back(episodes[k]);
+  std::vector<EpisodeOutcome> outcomes(shard.size());
   // Physical dynamic obstacles are carved into a navmesh built from the mesh.
-  ForEachEpisodeByScene(episodes, scenes_dir, agent.dynamic.enabled, sim, config.threads,
-                        config.progress, [&](Simulator& s, size_t k) {
-                          outcomes[k] = RollOut(s, episodes[k], models, agent, config);
+  ForEachEpisodeByScene(shard, scenes_dir, agent.dynamic.enabled, sim, config.threads,
+                        config.progress && ranks.is_root(), [&](Simulator& s, size_t k) {
+                          outcomes[k] = RollOut(s, shard[k], models, agent, config);
                         });
+  if (ranks.distributed()) outcomes = GatherOutcomes(mine, outcomes, episodes.size(), ranks);
   std::vector<PlannerSample> all;
   RolloutStats st;
   int steps = 0, teacher = 0;
@@ -213,8 +263,10 @@ PlannerTrainResult TrainLearnedPlanner(const EpisodeFile& train, const std::stri
   // A resume with fewer or more rounds is allowed (a finished round does not depend on the
   // total); everything else must match, thread counts too (training threads change the bits).
   const TrainStateStore store(dir, config.ToJson(), {"rounds"});
-  if (!config.resume) std::remove(store.state_path().c_str());  // an old run is replaced
-  WriteJsonFile(dir + "/config.json", config.ToJson());
+  const RankGroup& ranks = config.ranks ? *config.ranks : OneProcess();
+  const bool root = ranks.is_root();  // rank 0 validates and writes
+  if (root && !config.resume) std::remove(store.state_path().c_str());  // an old run is replaced
+  if (root) WriteJsonFile(dir + "/config.json", config.ToJson());
 
   int start_round = 0;
   nlohmann::json log = nlohmann::json::array();
@@ -236,7 +288,9 @@ PlannerTrainResult TrainLearnedPlanner(const EpisodeFile& train, const std::stri
   } else {
     model = std::make_shared<PlannerModel>(PlannerModel::Create(config.model, config.seed));
   }
-  PlannerTrainer trainer(model.get(), config.optim);
+  PlannerOptimConfig optim = config.optim;
+  optim.ranks = &ranks;
+  PlannerTrainer trainer(model.get(), optim);
   if (saved && start_round > 0) trainer.LoadState(store.PathFor(start_round, "optim.pt"));
 
   int rounds_this_call = 0;
@@ -252,6 +306,7 @@ PlannerTrainResult TrainLearnedPlanner(const EpisodeFile& train, const std::stri
     rc.threads = config.threads;
     rc.progress = config.progress;
     rc.waypoints = config.waypoints;
+    rc.ranks = &ranks;
     const auto eps = RoundEpisodes(train, round == 0 ? 0 : config.episodes_per_round,
                                    DeriveSeed(config.seed, 200 + static_cast<uint64_t>(round)));
     SetTorchThreads(1);
@@ -263,7 +318,7 @@ PlannerTrainResult TrainLearnedPlanner(const EpisodeFile& train, const std::stri
             ? LoadPlannerSamples(reuse)
             : CollectPlannerSamples(eps, scenes_dir, m, agent, sim, rc, &rs);
     if (rs.episodes == 0) rs.samples = static_cast<int>(fresh.size());
-    SavePlannerSamples(BufferPath(dir, round), fresh);
+    if (root) SavePlannerSamples(BufferPath(dir, round), fresh);
     for (PlannerSample& s : fresh) buffer.push_back(std::move(s));
 
     SetTorchThreads(config.torch_threads > 0 ? config.torch_threads : config.threads);
@@ -275,6 +330,8 @@ PlannerTrainResult TrainLearnedPlanner(const EpisodeFile& train, const std::stri
       const PlannerEpochStats es = trainer.TrainEpoch(buffer, seed, config.progress);
       epochs.push_back({{"loss", es.loss}, {"accuracy", es.accuracy}, {"samples", es.samples}});
     }
+    ++rounds_this_call;
+    if (!root) continue;
     nlohmann::json entry = {{"round", round + 1},
                             {"teacher_prob", rc.teacher_prob},
                             {"rollout_episodes", rs.episodes},
@@ -315,7 +372,6 @@ PlannerTrainResult TrainLearnedPlanner(const EpisodeFile& train, const std::stri
     WriteJsonFile(dir + "/train_log.json", log);
     store.Commit(round + 1,
                  {{"log", log}, {"best_success", best.first}, {"best_spl", best.second}});
-    ++rounds_this_call;
   }
   SetTorchThreads(config.threads);
   result.log = log;

@@ -3,9 +3,9 @@
 # as one process.
 find_package(MPI COMPONENTS CXX QUIET)
 if(MPI_CXX_FOUND)
-  safevln_module(cluster SOURCES cluster.cc PRIVATE_DEPS MPI::MPI_CXX)
+  safevln_module(cluster SOURCES cluster.cc DEPS safevln_core PRIVATE_DEPS MPI::MPI_CXX)
   target_compile_definitions(safevln_cluster PUBLIC SAFEVLN_WITH_MPI=1)
 else()
   message(STATUS "safevln_cluster: MPI not found, every run is one process")
-  safevln_module(cluster SOURCES single_process.cc)
+  safevln_module(cluster SOURCES single_process.cc DEPS safevln_core)
 endif()

@@ -77,6 +77,49 @@ std::string Cluster::Broadcast(const std::string& payload) const {
   return out;
 }
 
+namespace {
+
+template <typename T>
+void ReduceAndBroadcast(std::vector<T>* values, MPI_Datatype type) {
+  const int n = CountOf(values->size());
+  int rank = 0;
+  Check(MPI_Comm_rank(MPI_COMM_WORLD, &rank), "rank");
+  std::vector<T> sum(rank == 0 ? values->size() : 0);
+  Check(MPI_Reduce(values->data(), sum.data(), n, type, MPI_SUM, 0, MPI_COMM_WORLD), "reduce");
+  if (rank == 0) values->swap(sum);
+  Check(MPI_Bcast(values->data(), n, type, 0, MPI_COMM_WORLD), "bcast");
+}
+
+}  // namespace
+
+void Cluster::SumInPlace(std::vector<float>* values) const {
+  if (mpi_ && size_ > 1) ReduceAndBroadcast(values, MPI_FLOAT);
+}
+
+void Cluster::SumInPlace(std::vector<double>* values) const {
+  if (mpi_ && size_ > 1) ReduceAndBroadcast(values, MPI_DOUBLE);
+}
+
+std::vector<std::string> Cluster::AllGather(const std::string& payload) const {
+  if (!mpi_) return {payload};
+  int n = CountOf(payload.size());
+  std::vector<int> sizes(size_), offsets(size_);
+  Check(MPI_Allgather(&n, 1, MPI_INT, sizes.data(), 1, MPI_INT, MPI_COMM_WORLD), "allgather");
+  size_t total = 0;
+  for (int r = 0; r < size_; ++r) {
+    offsets[r] = CountOf(total);
+    total += sizes[r];
+  }
+  CountOf(total);
+  std::string all(total, '\0');
+  Check(MPI_Allgatherv(payload.data(), n, MPI_CHAR, all.data(), sizes.data(), offsets.data(),
+                       MPI_CHAR, MPI_COMM_WORLD),
+        "allgatherv");
+  std::vector<std::string> out;
+  for (int r = 0; r < size_; ++r) out.push_back(all.substr(offsets[r], sizes[r]));
+  return out;
+}
+
 void Cluster::Abort(int code) const {
   if (mpi_) MPI_Abort(MPI_COMM_WORLD, code);
   std::exit(code);

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "safevln/core/file_io.h"
+#include "safevln/eval/cluster_run.h"
 #include "safevln/eval/compare.h"
 #include "safevln/eval/episode_viz.h"
 
@@ -122,20 +123,24 @@ std::vector<PicturedEpisode> ChooseDemoEpisodes(const RunResult& baseline, const
 nlohmann::json RunSafeVlnDemo(const EpisodeFile& episodes, const GroundTruth* gt,
                               const SceneResolver& scenes, const std::vector<DemoRun>& runs,
                               const SafeVlnDemoConfig& config, std::string* report) {
-  MakeDirs(config.out_dir);
+  // Under mpirun every run is spread over the ranks; rank 0 writes, compares and draws.
+  const Cluster& cluster = Cluster::Get();
+  if (cluster.is_root()) MakeDirs(config.out_dir);
   std::map<std::string, RunResult> results;
   std::vector<SafetyRow> rows;
   std::vector<std::pair<std::string, EpisodeMetrics>> metric_rows;
   nlohmann::json summary = {{"runs", nlohmann::json::object()}};
   for (const DemoRun& r : runs) {
-    std::fprintf(stderr, "[demo] run %s\n", r.name.c_str());
-    RunResult result = RunEpisodes(episodes, gt, scenes, r.factory, r.run);
+    if (cluster.is_root()) std::fprintf(stderr, "[demo] run %s\n", r.name.c_str());
+    RunResult result = RunEpisodesOnCluster(cluster, episodes, gt, scenes, r.factory, r.run);
+    if (!cluster.is_root()) continue;
     WriteRunOutputs(config.out_dir + "/" + r.name, r.name, result, r.meta);
     summary["runs"][r.name] = ReadJsonFile(config.out_dir + "/" + r.name + "/metrics.json");
     rows.push_back({r.name, result.mean, result.agent_means});
     metric_rows.emplace_back(r.name, result.mean);
     results.emplace(r.name, std::move(result));
   }
+  if (!cluster.is_root()) return nlohmann::json();
   std::ostringstream md;
   md << SafetyTable(rows) << "\n" << MetricsTable(metric_rows);
   for (const auto& [a, b] : config.comparisons) Compare(results, a, b, md, summary);

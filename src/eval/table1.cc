@@ -10,6 +10,7 @@
 #include "safevln/core/file_io.h"
 #include "safevln/core/number_text.h"
 #include "safevln/core/sha256.h"
+#include "safevln/eval/cluster_run.h"
 
 namespace safevln {
 namespace {
@@ -84,16 +85,22 @@ nlohmann::json ResultsOf(const Table1Run& r, const EpisodeFile& episodes, const 
                          const SceneResolver& scenes, const Table1Config& config, bool* reused) {
   const std::string dir = config.cache_dir + "/" + r.Name() + "_" + Table1CacheKey(r.record);
   const std::string record_path = dir + "/" + kRecordFile;
-  if (FileExists(record_path) && FileExists(dir + "/results.json") &&
-      ReadJsonFile(record_path) == r.record) {
+  // Under mpirun rank 0 decides (and tells the others) whether the run is cached; a run is
+  // spread over the ranks and rank 0 writes it.
+  const Cluster& cluster = Cluster::Get();
+  const bool cached_here = FileExists(record_path) && FileExists(dir + "/results.json") &&
+                           ReadJsonFile(record_path) == r.record;
+  const bool cached = cluster.Broadcast(cached_here ? "1" : "0") == "1";
+  const bool talk = config.progress && cluster.is_root();
+  if (cached) {
     *reused = true;
-    if (config.progress)
-      std::fprintf(stderr, "[table1] %s: reused %s\n", r.Name().c_str(), dir.c_str());
-    return ReadJsonFile(dir + "/results.json");
+    if (talk) std::fprintf(stderr, "[table1] %s: reused %s\n", r.Name().c_str(), dir.c_str());
+    return cluster.is_root() ? ReadJsonFile(dir + "/results.json") : nlohmann::json();
   }
   *reused = false;
-  if (config.progress) std::fprintf(stderr, "[table1] run %s\n", r.Name().c_str());
-  const RunResult result = RunEpisodes(episodes, gt, scenes, r.factory, r.run);
+  if (talk) std::fprintf(stderr, "[table1] run %s\n", r.Name().c_str());
+  const RunResult result = RunEpisodesOnCluster(cluster, episodes, gt, scenes, r.factory, r.run);
+  if (!cluster.is_root()) return nlohmann::json();
   WriteRunOutputs(dir, r.Name(), result, r.record);
   WriteJsonFile(record_path, r.record);  // last: a killed run is never taken for finished
   // Read back rather than built from `result`: a fresh and a cached run then give the table the
@@ -135,6 +142,7 @@ Table1Result RunTable1(const EpisodeFile& episodes, const GroundTruth* gt,
     docs.push_back(ResultsOf(r, episodes, gt, scenes, config, &reused));
     (reused ? out.runs_reused : out.runs_computed)++;
   }
+  if (!Cluster::Get().is_root()) return out;  // rank 0 makes the table
   std::vector<NamedResults> named;
   for (size_t i = 0; i < runs.size(); ++i) named.push_back({runs[i].Name(), docs[i]});
   std::vector<const NamedResults*> all;

@@ -14,7 +14,7 @@ find_package(Torch REQUIRED)
 
 set(NN_TORCH_SOURCES checkpoint.cc planner_net.cc planner_train.cc rgb_encoder.cc waypoint_net.cc
                      waypoint_train.cc candidate_policy_net.cc candidate_policy_train.cc gridmm_net.cc
-                     torch_backend_impl.cc)
+                     data_parallel.cc torch_backend_impl.cc)
 list(TRANSFORM NN_TORCH_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 file(GLOB NN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 list(REMOVE_ITEM NN_SOURCES ${NN_TORCH_SOURCES})

@@ -31,7 +31,7 @@ std::vector<int> TrimTokens(const std::vector<int>& tokens, int max_tokens) {
   return std::vector<int>(tokens.begin(), tokens.begin() + static_cast<long>(end));
 }
 
-void SavePlannerSamples(const std::string& path, const std::vector<PlannerSample>& samples) {
+std::string EncodePlannerSamples(const std::vector<PlannerSample>& samples) {
   ByteWriter w;
   w.Raw(kMagic, sizeof(kMagic));
   w.Put(static_cast<uint64_t>(samples.size()));
@@ -47,11 +47,19 @@ void SavePlannerSamples(const std::string& path, const std::vector<PlannerSample
     w.Put(static_cast<int32_t>(s.best));
     w.Put(static_cast<int32_t>(s.second));
   }
-  WriteFileAtomic(path, w.bytes());
+  return w.bytes();
+}
+
+void SavePlannerSamples(const std::string& path, const std::vector<PlannerSample>& samples) {
+  WriteFileAtomic(path, EncodePlannerSamples(samples));
 }
 
 std::vector<PlannerSample> LoadPlannerSamples(const std::string& path) {
-  const std::string bytes = ReadFileBytes(path);
+  return DecodePlannerSamples(ReadFileBytes(path), path);
+}
+
+std::vector<PlannerSample> DecodePlannerSamples(const std::string& bytes,
+                                                const std::string& path) {
   if (bytes.size() < 16 || std::memcmp(bytes.data(), kMagic, 8) != 0) {
     ThrowInput(path, "magic", "not a safevln planner sample file");
   }

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "checkpoint.h"
+#include "data_parallel.h"
 #include "planner_net.h"
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
@@ -89,36 +90,46 @@ PlannerEpochStats TorchPlannerTrainer::TrainEpoch(const std::vector<PlannerSampl
       BucketedOrder(Labelled(samples), config.batch_size, seed);
   torch::manual_seed(DeriveSeed(seed, 7));
   net->train();
-  PlannerEpochStats st;
-  double loss_sum = 0;
-  int64_t correct = 0;
+  const RankGroup& ranks = config.ranks ? *config.ranks : OneProcess();
+  const std::vector<torch::Tensor> params = net->parameters();
+  // Loss sum, correct choices, samples: this rank's, summed over the ranks at the end.
+  std::vector<double> totals = {0.0, 0.0, 0.0};
   const size_t bs = static_cast<size_t>(config.batch_size);
-  ProgressBar bar("planner epoch", order.size(), progress);
+  ProgressBar bar("planner epoch", order.size(), progress && ranks.is_root());
   for (size_t k = 0; k < order.size(); k += bs) {
-    const std::vector<const PlannerSample*> batch(
-        order.begin() + static_cast<long>(k),
-        order.begin() + static_cast<long>(std::min(order.size(), k + bs)));
-    const PlannerBatch b = MakePlannerBatch(batch, mc);
-    const auto logits = net->forward(b);
-    const auto per = PlannerLossTensor(logits, b, config.loss);
-    const auto loss = per.mean();
+    const size_t n = std::min(order.size(), k + bs) - k;
+    const auto [first, last] = RankShare(n, ranks.rank(), ranks.size());
     opt->zero_grad();
-    loss.backward();
+    nn_internal::LossTerm term;
+    if (first < last) {
+      const std::vector<const PlannerSample*> batch(
+          order.begin() + static_cast<long>(k + first), order.begin() + static_cast<long>(k + last));
+      const PlannerBatch b = MakePlannerBatch(batch, mc);
+      const auto logits = net->forward(b);
+      const auto per = PlannerLossTensor(logits, b, config.loss);
+      term = {per.mean(), static_cast<double>(batch.size())};
+      totals[0] += per.sum().item<double>();
+      totals[1] += static_cast<double>(Correct(logits.detach(), b));
+      totals[2] += static_cast<double>(batch.size());
+    }
+    const torch::Tensor loss = nn_internal::BatchLossShare({term}, ranks);
+    if (loss.defined()) loss.backward();
+    nn_internal::SumGradients(params, ranks);
     if (config.grad_clip > 0) {
-      torch::nn::utils::clip_grad_norm_(net->parameters(), config.grad_clip);
+      torch::nn::utils::clip_grad_norm_(params, config.grad_clip);
     }
     opt->step();
-    loss_sum += per.sum().item<double>();
-    correct += Correct(logits.detach(), b);
-    st.samples += static_cast<int>(batch.size());
     char note[64];
-    std::snprintf(note, sizeof(note), "loss %.3f", loss_sum / std::max(1, st.samples));
-    bar.Advance(batch.size(), note);
+    std::snprintf(note, sizeof(note), "loss %.3f", totals[0] / std::max(1.0, totals[2]));
+    bar.Advance(n, ranks.distributed() ? "" : note);
   }
   bar.Finish();
   net->eval();
-  st.loss = st.samples ? loss_sum / st.samples : 0.0;
-  st.accuracy = st.samples ? static_cast<double>(correct) / st.samples : 0.0;
+  totals = nn_internal::SumOverRanks(totals, ranks);
+  PlannerEpochStats st;
+  st.samples = static_cast<int>(totals[2]);
+  st.loss = st.samples ? totals[0] / st.samples : 0.0;
+  st.accuracy = st.samples ? totals[1] / st.samples : 0.0;
   return st;
 }
 

@@ -15,6 +15,7 @@
 #include "safevln/core/progress.h"
 #include "safevln/core/rng.h"
 #include "torch_backend_impl.h"
+#include "data_parallel.h"
 #include "waypoint_net.h"
 
 namespace safevln {
@@ -80,32 +81,51 @@ Batch MakeBatch(const Tensors& t, const std::vector<int64_t>& idx, const std::ve
           o.empty() ? torch::Tensor() : torch::stack(o)};
 }
 
-torch::Tensor HeatmapLoss(const torch::Tensor& logits, const torch::Tensor& target,
-                          WaypointLoss loss) {
-  if (loss == WaypointLoss::kMse) return torch::mse_loss(logits, target);
+using nn_internal::LossTerm;
+
+// The loss as a mean over the batch's samples, or over its samples with target mass
+// (kSoftCrossEntropy), with that count.
+LossTerm HeatmapLoss(const torch::Tensor& logits, const torch::Tensor& target, WaypointLoss loss) {
+  const double n = static_cast<double>(logits.size(0));
+  if (loss == WaypointLoss::kMse) return {torch::mse_loss(logits, target), n};
   if (loss == WaypointLoss::kSoftmaxCrossEntropy) {
     const auto p = torch::softmax(target.flatten(1), 1);
-    return -(p * torch::log_softmax(logits.flatten(1), 1)).sum(1).mean();
+    return {-(p * torch::log_softmax(logits.flatten(1), 1)).sum(1).mean(), n};
   }
   const auto flat_t = target.flatten(1);
   const auto sum = flat_t.sum(1, true);
   const auto has = (sum.squeeze(1) > 0).to(torch::kFloat32);
   const auto p = flat_t / sum.clamp_min(1e-6);
   const auto ce = -(p * torch::log_softmax(logits.flatten(1), 1)).sum(1);
-  return (ce * has).sum() / has.sum().clamp_min(1.0);
+  const auto count = has.sum();
+  return {(ce * has).sum() / count.clamp_min(1.0), count.item<double>()};
 }
 
-// The heatmap loss plus the optional hinge on the cells beyond the free range.
-torch::Tensor PredictorLoss(const torch::Tensor& logits, const Batch& batch,
-                            const WaypointTrainConfig& config) {
-  torch::Tensor loss = HeatmapLoss(logits, batch.target, config.loss);
+// The heatmap loss plus the optional hinge on the cells beyond the free range (a mean over
+// those cells).
+std::vector<LossTerm> PredictorLoss(const torch::Tensor& logits, const Batch& batch,
+                                    const WaypointTrainConfig& config) {
+  std::vector<LossTerm> terms = {HeatmapLoss(logits, batch.target, config.loss)};
   if (config.beyond_weight > 0.0f) {
     const auto logp = torch::log_softmax(logits.flatten(1), 1);
     const auto beyond = batch.beyond.flatten(1);
     const auto hinge = torch::relu(logp - std::log(config.beyond_floor)) * beyond;
-    loss = loss + config.beyond_weight * hinge.sum() / beyond.sum().clamp_min(1.0);
+    const auto cells = beyond.sum();
+    terms.push_back(
+        {config.beyond_weight * hinge.sum() / cells.clamp_min(1.0), cells.item<double>()});
   }
-  return loss;
+  return terms;
+}
+
+// The loss terms of one batch: the encoder's range-profile regression while pretraining, the
+// predictor's loss after.
+std::vector<LossTerm> BatchLoss(WaypointNet& net, const Batch& batch, bool pretrain,
+                                const WaypointTrainConfig& config) {
+  if (!pretrain) return PredictorLoss(net->forward(batch.depth), batch, config);
+  const auto n = batch.depth.size(0);
+  const auto emb = net->Embed(batch.depth).reshape({n * kViews, -1});
+  return {{torch::mse_loss(net->Pretrain(emb), batch.profile.reshape({n * kViews, -1})),
+           static_cast<double>(n)}};
 }
 
 void SetLr(torch::optim::Optimizer& opt, double lr) {
@@ -142,7 +162,7 @@ double TorchBackendImpl::HeatmapLossOf(const PolarGrid& logits, const PolarGrid&
                             {1, PolarGrid::kNumHeadings, PolarGrid::kNumRanges})
         .to(torch::kFloat64);
   };
-  return HeatmapLoss(tensor(logits), tensor(target), loss).item<double>();
+  return HeatmapLoss(tensor(logits), tensor(target), loss).mean.item<double>();
 }
 
 WaypointTrainResult TorchBackendImpl::TrainWaypointPredictor(
@@ -156,15 +176,19 @@ WaypointTrainResult TorchBackendImpl::TrainWaypointPredictor(
   }
   Stopwatch total;
   torch::set_num_threads(config.threads);
-  MakeDirs(config.out_dir);
+  const RankGroup& ranks = config.ranks ? *config.ranks : OneProcess();
+  const bool root = ranks.is_root();
   const std::string dir = config.out_dir;
   WaypointTrainResult result;
   result.best_path = dir + "/best.ckpt";
   result.last_path = dir + "/last.ckpt";
   const std::string log_path = dir + "/train_log.json";
   const TrainStateStore store = WaypointTrainState(config);
-  if (!config.resume) std::remove(store.state_path().c_str());  // an old run is replaced
-  WriteJsonFile(dir + "/config.json", config.ToJson());
+  if (root) {
+    MakeDirs(dir);
+    if (!config.resume) std::remove(store.state_path().c_str());  // an old run is replaced
+    WriteJsonFile(dir + "/config.json", config.ToJson());
+  }
 
   WaypointPredictor model = WaypointPredictor::Create(config.model, config.seed);
   nlohmann::json log = {{"config", config.ToJson()}, {"epochs", nlohmann::json::array()}};
@@ -179,7 +203,9 @@ WaypointTrainResult TorchBackendImpl::TrainWaypointPredictor(
     best = saved->data.at("best").is_null() ? best : saved->data.at("best").get<double>();
     saved_phase = saved->data.at("phase").get<std::string>();
     log = saved->data.at("log");
-    std::fprintf(stderr, "resuming after epoch %d from %s\n", start, store.state_path().c_str());
+    if (root) {
+      std::fprintf(stderr, "resuming after epoch %d from %s\n", start, store.state_path().c_str());
+    }
   }
   WaypointNet& live = TorchImpl(model).net;
 
@@ -188,6 +214,7 @@ WaypointTrainResult TorchBackendImpl::TrainWaypointPredictor(
   const Tensors va = MakeTensors(val, config.target, hinge);
   const int total_epochs = config.pretrain_epochs + config.epochs;
   std::unique_ptr<torch::optim::AdamW> opt;
+  std::vector<torch::Tensor> params;
   std::string opt_phase;
   for (int epoch = start; epoch < total_epochs; ++epoch) {
     if (config.stop_after_epochs > 0 && epoch - start >= config.stop_after_epochs) break;
@@ -195,9 +222,9 @@ WaypointTrainResult TorchBackendImpl::TrainWaypointPredictor(
     const bool pretrain = epoch < config.pretrain_epochs;
     const std::string phase = pretrain ? "pretrain" : "predictor";
     if (opt_phase != phase) {
+      params = Params(live, pretrain, config.freeze_encoder);
       opt = std::make_unique<torch::optim::AdamW>(
-          Params(live, pretrain, config.freeze_encoder),
-          torch::optim::AdamWOptions(config.lr).weight_decay(config.weight_decay));
+          params, torch::optim::AdamWOptions(config.lr).weight_decay(config.weight_decay));
       if (saved && epoch == start && saved_phase == phase) {
         std::istringstream in(ReadFileBytes(store.PathFor(start, "optim.pt")));
         torch::serialize::InputArchive a;
@@ -212,6 +239,7 @@ WaypointTrainResult TorchBackendImpl::TrainWaypointPredictor(
     const double lr = config.lr * 0.5 * (1.0 + std::cos(kPi * (epoch - e0) / std::max(1, ne)));
     SetLr(*opt, lr);
     torch::manual_seed(DeriveSeed(config.seed, 1000 + static_cast<uint64_t>(epoch)));
+    // The whole epoch's order and rolls, the same on every rank.
     Rng rng(DeriveSeed(config.seed, static_cast<uint64_t>(epoch)));
     std::vector<int64_t> order(train.samples.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int64_t>(i);
@@ -225,53 +253,49 @@ WaypointTrainResult TorchBackendImpl::TrainWaypointPredictor(
     const size_t nb = (order.size() + config.batch_size - 1) / config.batch_size;
     ProgressBar bar(
         "epoch " + std::to_string(epoch + 1) + "/" + std::to_string(total_epochs) + " " + phase, nb,
-        config.progress);
+        config.progress && root);
     double loss_sum = 0;
     for (size_t b = 0; b < nb; ++b) {
       const size_t lo = b * config.batch_size, hi = std::min(order.size(), lo + config.batch_size);
-      const std::vector<int64_t> idx(order.begin() + lo, order.begin() + hi);
-      const std::vector<int> rl(rolls.begin() + lo, rolls.begin() + hi);
-      const Batch batch = MakeBatch(tr, idx, rl);
+      const auto [first, last] = RankShare(hi - lo, ranks.rank(), ranks.size());
       opt->zero_grad();
-      torch::Tensor loss;
-      if (pretrain) {
-        const auto n = batch.depth.size(0);
-        const auto emb = live->Embed(batch.depth).reshape({n * kViews, -1});
-        loss = torch::mse_loss(live->Pretrain(emb), batch.profile.reshape({n * kViews, -1}));
+      std::vector<LossTerm> terms;
+      if (first < last) {
+        const std::vector<int64_t> idx(order.begin() + lo + first, order.begin() + lo + last);
+        const std::vector<int> rl(rolls.begin() + lo + first, rolls.begin() + lo + last);
+        terms = BatchLoss(live, MakeBatch(tr, idx, rl), pretrain, config);
       } else {
-        loss = PredictorLoss(live->forward(batch.depth), batch, config);
+        terms.resize(pretrain ? 1 : (hinge ? 2 : 1));  // this rank's share is empty
       }
-      loss.backward();
+      const torch::Tensor loss = nn_internal::BatchLossShare(terms, ranks);
+      if (loss.defined()) loss.backward();
+      nn_internal::SumGradients(params, ranks);
       opt->step();
-      loss_sum += loss.item<double>();
+      if (loss.defined()) loss_sum += loss.item<double>();
       char note[64];
       std::snprintf(note, sizeof(note), "loss %.4f", loss_sum / (b + 1));
-      bar.Advance(1, note);
+      bar.Advance(1, ranks.distributed() ? "" : note);
     }
     bar.Finish();
+    loss_sum = nn_internal::SumOverRanks({loss_sum}, ranks)[0];
     live->eval();
     double val_loss = 0;
     if (!val.samples.empty()) {
+      // Batches of 32 in file order; batch k on rank k % size.
       torch::NoGradGuard ng;
-      double sum = 0;
-      size_t count = 0;
-      for (size_t lo = 0; lo < val.samples.size(); lo += 32) {
+      std::vector<double> sum_count = {0.0, 0.0};
+      for (size_t lo = 0, k = 0; lo < val.samples.size(); lo += 32, ++k) {
+        if (static_cast<int>(k % static_cast<size_t>(ranks.size())) != ranks.rank()) continue;
         std::vector<int64_t> idx;
         for (size_t i = lo; i < std::min(val.samples.size(), lo + 32); ++i) idx.push_back(i);
-        const Batch batch = MakeBatch(va, idx, {});
-        torch::Tensor l;
-        if (pretrain) {
-          const auto n = batch.depth.size(0);
-          const auto emb = live->Embed(batch.depth).reshape({n * kViews, -1});
-          l = torch::mse_loss(live->Pretrain(emb), batch.profile.reshape({n * kViews, -1}));
-        } else {
-          l = PredictorLoss(live->forward(batch.depth), batch, config);
-        }
-        sum += l.item<double>() * idx.size();
-        count += idx.size();
+        const auto terms = BatchLoss(live, MakeBatch(va, idx, {}), pretrain, config);
+        sum_count[0] += nn_internal::BatchLossShare(terms, OneProcess()).item<double>() * idx.size();
+        sum_count[1] += static_cast<double>(idx.size());
       }
-      val_loss = sum / std::max<size_t>(1, count);
+      sum_count = nn_internal::SumOverRanks(sum_count, ranks);
+      val_loss = sum_count[0] / std::max(1.0, sum_count[1]);
     }
+    if (!root) continue;  // rank 0 validates, logs and writes
     nlohmann::json entry = {{"epoch", epoch + 1},
                             {"phase", phase},
                             {"train_loss", loss_sum / std::max<size_t>(1, nb)},
@@ -310,7 +334,7 @@ WaypointTrainResult TorchBackendImpl::TrainWaypointPredictor(
                  entry.contains("metrics") ? (" " + entry["metrics"].dump()).c_str() : "",
                  sw.Seconds());
   }
-  if (!FileExists(result.best_path) && FileExists(result.last_path)) {
+  if (root && !FileExists(result.best_path) && FileExists(result.last_path)) {
     WriteFileAtomic(result.best_path, ReadFileBytes(result.last_path));
   }
   result.log = log;

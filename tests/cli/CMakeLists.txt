@@ -24,6 +24,6 @@ safevln_cli_test(shipped_models slow)
 if(TARGET safevln_cluster AND NOT SAFEVLN_SANITIZE)  # OpenMPI is not instrumented
   find_program(SAFEVLN_MPIRUN mpirun)
   if(SAFEVLN_MPIRUN)
-    safevln_cli_test(mpi fast)
+    safevln_cli_test(mpi slow)
   endif()
 endif()

@@ -17,6 +17,7 @@
 #include "safevln/agent/etpnav_agent.h"
 #include "safevln/agent/learned_planner.h"
 #include "safevln/agent/scene_rollouts.h"
+#include "safevln/core/rank_group.h"
 #include "safevln/data/episode.h"
 #include "safevln/nn/planner_sample.h"
 #include "safevln/nn/planner_train.h"
@@ -31,11 +32,14 @@ struct PlannerRolloutConfig {
   uint64_t seed = 1;
   int threads = 2;  // episodes in parallel (torch runs single-threaded per call)
   bool progress = true;
+  // Ranks that share the rollouts (rank_group.h; nullptr = this process alone): each rolls
+  // out whole scenes (scene_shards.h) and every rank receives every sample. Collective.
+  const RankGroup* ranks = nullptr;
 };
 
 // Rolls the agent over `episodes` (scene files: <scenes_dir>/<scene_id> and the .navmesh beside
-// it) and returns the samples in episode order (deterministic for the seed, any thread count).
-// models.planner may be null only when teacher_prob == 1.
+// it) and returns the samples in episode order (deterministic for the seed, any thread or rank
+// count). models.planner may be null only when teacher_prob == 1.
 std::vector<PlannerSample> CollectPlannerSamples(const std::vector<Episode>& episodes,
                                                  const std::string& scenes_dir,
                                                  const LearnedAgentModels& models,
@@ -69,6 +73,10 @@ struct PlannerTrainConfig {
   std::string reuse_buffers_dir;
   int stop_after_rounds = 0;  // > 0: stop after this many rounds in this call (time boxing)
   bool progress = true;
+  // Data-parallel ranks (rank_group.h; nullptr = this process alone): rollouts split by scene,
+  // every batch split among the ranks with summed gradients; rank 0 validates and writes every
+  // file. Not part of the configuration: a run may resume with another number of ranks.
+  const RankGroup* ranks = nullptr;
   void Validate() const;  // throws ConfigError
   nlohmann::json ToJson() const;
 };

@@ -6,19 +6,25 @@
 #include <string>
 #include <vector>
 
+#include "safevln/core/rank_group.h"
+
 namespace safevln {
 
-class Cluster {
+class Cluster final : public RankGroup {
  public:
   // The process's cluster, initialised on first use (MPI_Init when launched by MPI).
   static Cluster& Get();
   // True when an MPI launcher started this process (its environment variables are set).
   static bool LaunchedByMpi();
 
-  int rank() const { return rank_; }
-  int size() const { return size_; }
-  bool is_root() const { return rank_ == 0; }
-  bool distributed() const { return size_ > 1; }
+  int rank() const override { return rank_; }
+  int size() const override { return size_; }
+
+  // RankGroup: MPI_Reduce to rank 0 and MPI_Bcast, so every rank holds rank 0's bits (an
+  // MPI_Allreduce may round differently on different ranks).
+  void SumInPlace(std::vector<float>* values) const override;
+  void SumInPlace(std::vector<double>* values) const override;
+  std::vector<std::string> AllGather(const std::string& payload) const override;
 
   // Every rank's `payload` on rank 0, in rank order; empty on the other ranks. Collective.
   std::vector<std::string> GatherToRoot(const std::string& payload) const;
@@ -28,7 +34,7 @@ class Cluster {
   // collective call. A single process just exits.
   [[noreturn]] void Abort(int code) const;
 
-  ~Cluster();
+  ~Cluster() override;
   Cluster(const Cluster&) = delete;
   Cluster& operator=(const Cluster&) = delete;
 

@@ -1,5 +1,4 @@
-// Splitting a run's episodes among the processes of a cluster: whole scenes per shard (so each
-// process loads few meshes and navmeshes), balanced by the episodes' expected cost.
+// The shard of an evaluation's episodes that one process of a cluster runs (scene_shards.h).
 #pragma once
 
 #include <map>
@@ -7,18 +6,9 @@
 #include <vector>
 
 #include "safevln/data/episode.h"
+#include "safevln/data/scene_shards.h"
 
 namespace safevln {
-
-// Expected cost of an episode, in forward-step units: the actions a shortest path needs
-// (geodesic / 0.25 m) plus a fixed 40 for the turns, decisions and the scene's share of loading.
-double ExpectedEpisodeCost(const Episode& episode);
-
-// The shard of every scene of `episodes`: scenes by decreasing total cost (ties by scene id)
-// each go to the shard with the least cost so far (ties: the lower index), so the result
-// depends only on the episodes and `num_shards`.
-std::map<std::string, int> AssignScenesToShards(const std::vector<const Episode*>& episodes,
-                                                int num_shards);
 
 // The episodes a run of `file` would use (SelectEpisodes with `max_episodes`) that fall into
 // shard `shard` of `num_shards`, as an episode file with the same vocab.

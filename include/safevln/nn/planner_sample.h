@@ -38,5 +38,9 @@ std::vector<int> TrimTokens(const std::vector<int>& tokens, int max_tokens);
 // as float32; Load throws InputError on a wrong magic or a truncated file.
 void SavePlannerSamples(const std::string& path, const std::vector<PlannerSample>& samples);
 std::vector<PlannerSample> LoadPlannerSamples(const std::string& path);
+// The same bytes in memory (e.g. to send samples between processes); `path` names the source
+// in errors.
+std::string EncodePlannerSamples(const std::vector<PlannerSample>& samples);
+std::vector<PlannerSample> DecodePlannerSamples(const std::string& bytes, const std::string& path);
 
 }  // namespace safevln

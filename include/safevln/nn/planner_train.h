@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "safevln/core/rank_group.h"
 #include "safevln/nn/planner_model.h"
 #include "safevln/nn/planner_sample.h"
 
@@ -26,6 +27,10 @@ struct PlannerOptimConfig {
   float lr = 5e-4f;
   float weight_decay = 1e-4f;
   float grad_clip = 2.0f;  // global norm; <= 0 disables
+  // Data-parallel ranks (rank_group.h; nullptr = this process alone): each rank takes a share
+  // of every batch and the gradients are summed over the ranks before clipping. Every rank
+  // must hold the same samples.
+  const RankGroup* ranks = nullptr;
   void Validate() const;   // throws ConfigError
 };
 

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "safevln/core/rank_group.h"
 #include "safevln/nn/train_state.h"
 #include "safevln/nn/waypoint_data.h"
 #include "safevln/nn/waypoint_model.h"
@@ -46,6 +47,11 @@ struct WaypointTrainConfig {
   bool resume = false;
   int stop_after_epochs = 0;  // > 0: stop after this many epochs in this call (time boxing)
   bool progress = true;
+  // Data-parallel ranks (rank_group.h; nullptr = this process alone). Each rank takes a share
+  // of every batch and of the validation batches; the gradients are summed over the ranks;
+  // only rank 0 validates with `validate` and writes files. Not part of the configuration: a
+  // run may resume with another number of ranks.
+  const RankGroup* ranks = nullptr;
   void Validate() const;  // throws ConfigError
   nlohmann::json ToJson() const;
 };
