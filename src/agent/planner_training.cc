@@ -328,7 +328,10 @@ PlannerTrainResult TrainLearnedPlanner(const EpisodeFile& train, const std::stri
     for (int e = 0; e < num_epochs; ++e) {
       const uint64_t seed = DeriveSeed(config.seed, 1000 + 100 * static_cast<uint64_t>(round) + e);
       const PlannerEpochStats es = trainer.TrainEpoch(buffer, seed, config.progress);
-      epochs.push_back({{"loss", es.loss}, {"accuracy", es.accuracy}, {"samples", es.samples}});
+      epochs.push_back({{"loss", es.loss},
+                        {"accuracy", es.accuracy},
+                        {"samples", es.samples},
+                        {"seconds", es.seconds}});
     }
     ++rounds_this_call;
     if (!root) continue;

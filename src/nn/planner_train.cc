@@ -88,9 +88,13 @@ PlannerEpochStats TorchPlannerTrainer::TrainEpoch(const std::vector<PlannerSampl
   const auto& mc = model->config();
   const std::vector<const PlannerSample*> order =
       BucketedOrder(Labelled(samples), config.batch_size, seed);
-  torch::manual_seed(DeriveSeed(seed, 7));
-  net->train();
   const RankGroup& ranks = config.ranks ? *config.ranks : OneProcess();
+  // Dropout draws: rank 0 keeps one process's stream, the other ranks draw their own (the same
+  // stream on every rank would give the k-th sample of each share the same masks).
+  const uint64_t draws = DeriveSeed(seed, 7);
+  torch::manual_seed(ranks.rank() == 0 ? draws : DeriveSeed(draws, ranks.rank()));
+  net->train();
+  Stopwatch watch;
   const std::vector<torch::Tensor> params = net->parameters();
   // Loss sum, correct choices, samples: this rank's, summed over the ranks at the end.
   std::vector<double> totals = {0.0, 0.0, 0.0};
@@ -130,6 +134,7 @@ PlannerEpochStats TorchPlannerTrainer::TrainEpoch(const std::vector<PlannerSampl
   st.samples = static_cast<int>(totals[2]);
   st.loss = st.samples ? totals[0] / st.samples : 0.0;
   st.accuracy = st.samples ? totals[1] / st.samples : 0.0;
+  st.seconds = watch.Seconds();
   return st;
 }
 

@@ -277,6 +277,7 @@ WaypointTrainResult TorchBackendImpl::TrainWaypointPredictor(
       bar.Advance(1, ranks.distributed() ? "" : note);
     }
     bar.Finish();
+    const double step_seconds = sw.Seconds();
     loss_sum = nn_internal::SumOverRanks({loss_sum}, ranks)[0];
     live->eval();
     double val_loss = 0;
@@ -300,7 +301,8 @@ WaypointTrainResult TorchBackendImpl::TrainWaypointPredictor(
                             {"phase", phase},
                             {"train_loss", loss_sum / std::max<size_t>(1, nb)},
                             {"val_loss", val_loss},
-                            {"lr", lr}};
+                            {"lr", lr},
+                            {"train_seconds", step_seconds}};
     double score = val_loss;
     if (!pretrain && validate) {
       entry["metrics"] = validate(model);

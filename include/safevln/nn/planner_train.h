@@ -43,6 +43,7 @@ struct PlannerEpochStats {
   double loss = 0;      // mean per sample
   double accuracy = 0;  // argmax == best
   int samples = 0;
+  double seconds = 0;  // wall time of the epoch
 };
 
 class PlannerTrainer {
