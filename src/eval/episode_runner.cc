@@ -306,23 +306,29 @@ nlohmann::json EpisodeResultJson(const EpisodeResult& r) {
 std::string MetricsTable(const std::vector<std::pair<std::string, EpisodeMetrics>>& rows) {
   std::ostringstream s;
   s << "| run | TL (m) | NE (m) | OSR (%) | SR (%) | SPL (%) | nDTW* (%) | sDTW* (%) | N-C (%) "
-       "| steps |\n"
-    << "|---|---|---|---|---|---|---|---|---|---|\n";
+       "| clean SR (%) | stuck (%) | coll./m | steps |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [name, m] : rows) {
     s << "| " << name << " | " << TableCell(m.path_length, 2) << " | "
       << TableCell(m.distance_to_goal, 2) << " | " << PercentTableCell(m.oracle_success, 1) << " | "
       << PercentTableCell(m.success, 1) << " | " << PercentTableCell(m.spl, 1) << " | "
       << PercentTableCell(m.ndtw, 1) << " | " << PercentTableCell(m.sdtw, 1) << " | "
-      << PercentTableCell(m.collision_rate, 1) << " | " << TableCell(m.steps, 1) << " |\n";
+      << PercentTableCell(m.collision_rate, 1) << " | " << PercentTableCell(m.clean_success, 1)
+      << " | " << PercentTableCell(m.stuck, 1) << " | " << TableCell(m.collisions_per_m, 2) << " | "
+      << TableCell(m.steps, 1) << " |\n";
   }
-  s << "\nOSR, SR, SPL, nDTW, sDTW and N-C in %. *DTW is exact (the reference uses fastdtw).\n";
+  s << "\nOSR, SR, SPL, nDTW, sDTW, N-C, clean SR and stuck in %. *DTW is exact (the reference "
+       "uses fastdtw). Clean SR: success without any colliding step; stuck: the episode ended "
+       "with less than 0.25 m of progress in its last 20 actions, at least one of them "
+       "colliding; coll./m: colliding steps per metre travelled (docs/metrics.md).\n";
   return s.str();
 }
 
 std::string SafetyTable(const std::vector<SafetyRow>& rows) {
   std::ostringstream s;
-  s << "| run | SR (%) | W-C (%) | N-C (%) | D-C SR (%) | p_o (%) | re-sel. | decision ms |\n"
-    << "|---|---|---|---|---|---|---|---|\n";
+  s << "| run | SR (%) | W-C (%) | N-C (%) | coll./m | clean SR (%) | stuck (%) | D-C SR (%) "
+       "| p_o (%) | re-sel. | decision ms |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   auto stat = [](const SafetyRow& r, const char* key, double scale, int decimals) {
     const auto it = r.agent_means.find(key);
     if (it == r.agent_means.end()) return std::string(kUndefinedCell);
@@ -334,11 +340,15 @@ std::string SafetyTable(const std::vector<SafetyRow>& rows) {
     const std::string sr = PercentTableCell(r.metrics.success, 1);
     s << "| " << r.name << " | " << (dynamic ? kUndefinedCell : sr) << " | "
       << stat(r, "waypoint_collision", 100, 1) << " | "
-      << PercentTableCell(r.metrics.collision_rate, 1) << " | " << (dynamic ? sr : kUndefinedCell)
+      << PercentTableCell(r.metrics.collision_rate, 1) << " | "
+      << TableCell(r.metrics.collisions_per_m, 2) << " | "
+      << PercentTableCell(r.metrics.clean_success, 1) << " | "
+      << PercentTableCell(r.metrics.stuck, 1) << " | " << (dynamic ? sr : kUndefinedCell)
       << " | " << stat(r, "occupied_proportion", 100, 1) << " | " << stat(r, "reselections", 1, 2)
       << " | " << stat(r, "decision_ms_median", 1, 1) << " |\n";
   }
-  s << "\nSR, W-C, N-C, D-C SR and p_o in %. D-C SR is the SR of a run with dynamic obstacles "
+  s << "\nSR, W-C, N-C, clean SR, stuck, D-C SR and p_o in %; coll./m = colliding steps per "
+       "metre travelled. D-C SR is the SR of a run with dynamic obstacles "
        "(its SR column is then \"-\"). Re-selections per episode; decision ms = per-episode "
        "median, averaged. \"-\" = undefined or not reported.\n";
   return s.str();

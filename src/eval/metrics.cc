@@ -47,6 +47,21 @@ double DtwDistance(const std::vector<Vec3f>& a, const std::vector<Vec3f>& b) {
   return prev[m];
 }
 
+namespace {
+
+bool EndedStuck(const EpisodeTrace& trace, const MetricsConfig& config) {
+  const size_t actions = trace.collided.size();
+  if (actions == 0 || trace.positions.size() != actions + 1) return false;
+  const size_t window = std::min(actions, static_cast<size_t>(config.stuck_window_actions));
+  const bool collided =
+      std::any_of(trace.collided.end() - static_cast<long>(window), trace.collided.end(),
+                  [](bool c) { return c; });
+  const Vec3f& from = trace.positions[actions - window];
+  return collided && (trace.positions.back() - from).norm() < config.stuck_progress_m;
+}
+
+}  // namespace
+
 EpisodeMetrics ComputeEpisodeMetrics(const EpisodeTrace& trace, const NavMesh& navmesh,
                                      const Vec3f& goal, const std::vector<Vec3f>& reference,
                                      const MetricsConfig& config) {
@@ -79,13 +94,17 @@ EpisodeMetrics ComputeEpisodeMetrics(const EpisodeTrace& trace, const NavMesh& n
   m.collisions =
       static_cast<double>(std::count(trace.collided.begin(), trace.collided.end(), true));
   m.collision_rate = m.steps > 0 ? m.collisions / m.steps : 0;
+  m.clean_success = m.success > 0 && m.collisions == 0 ? 1 : 0;
+  m.stuck = EndedStuck(trace, config) ? 1 : 0;
+  m.collisions_per_m = m.collisions / std::max(m.path_length, kMinPathForCollisionsPerMetre);
   return m;
 }
 
 const std::vector<std::string>& MetricNames() {
   static const std::vector<std::string> kNames = {
       "path_length", "distance_to_goal", "oracle_success", "success",    "spl", "ndtw",
-      "sdtw",        "collisions",       "collision_rate", "steps_taken"};
+      "sdtw",        "collisions",       "collision_rate", "steps_taken", "clean_success",
+      "stuck",       "collisions_per_m"};
   return kNames;
 }
 
@@ -96,6 +115,8 @@ bool IsRateMetric(const std::string& name) {
                                        "ndtw",
                                        "sdtw",
                                        "collision_rate",
+                                       "clean_success",
+                                       "stuck",
                                        "waypoint_collision",
                                        "occupied_proportion"};
   for (const char* r : kRates) {
@@ -115,6 +136,9 @@ double& MetricRef(EpisodeMetrics& m, const std::string& name) {
   if (name == "collisions") return m.collisions;
   if (name == "collision_rate") return m.collision_rate;
   if (name == "steps_taken") return m.steps;
+  if (name == "clean_success") return m.clean_success;
+  if (name == "stuck") return m.stuck;
+  if (name == "collisions_per_m") return m.collisions_per_m;
   throw ConfigError("metrics." + name, "unknown metric");
 }
 
@@ -138,7 +162,15 @@ EpisodeMetrics MeanMetrics(const std::vector<EpisodeMetrics>& episodes) {
     mean.collisions += e.collisions / n;
     mean.collision_rate += e.collision_rate / n;
     mean.steps += e.steps / n;
+    mean.clean_success += e.clean_success / n;
+    mean.stuck += e.stuck / n;
   }
+  double collisions = 0, metres = 0;
+  for (const EpisodeMetrics& e : episodes) {
+    collisions += e.collisions;
+    metres += std::max(e.path_length, kMinPathForCollisionsPerMetre);
+  }
+  mean.collisions_per_m = collisions / metres;
   return mean;
 }
 

@@ -8,9 +8,11 @@
 
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
+#include "safevln/core/json_number.h"
 #include "safevln/core/number_text.h"
 #include "safevln/core/sha256.h"
 #include "safevln/eval/cluster_run.h"
+#include "safevln/eval/metrics.h"
 
 namespace safevln {
 namespace {
@@ -22,14 +24,12 @@ struct Column {
   const char* key;
   const char* field;
 };
-constexpr Column kStaticColumns[] = {
-    {"sr", "success"}, {"spl", "spl"}, {"wc", "waypoint_collision"}, {"nc", "collision_rate"}};
-
-std::string DynName(double p) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%g", p);
-  return buf;
-}
+constexpr Column kStaticColumns[] = {{"sr", "success"},
+                                     {"spl", "spl"},
+                                     {"wc", "waypoint_collision"},
+                                     {"nc", "collision_rate"},
+                                     {"clean_sr", "clean_success"},
+                                     {"stuck", "stuck"}};
 
 // Per episode id (in `ids` order) the field's value; NaN where missing or null.
 std::vector<double> Values(const nlohmann::json& results, const std::vector<std::string>& ids,
@@ -40,6 +40,25 @@ std::vector<double> Values(const nlohmann::json& results, const std::vector<std:
     v.push_back(e.contains(field) && e[field].is_number() ? e[field].get<double>() : NAN);
   }
   return v;
+}
+
+// Colliding steps per metre over all the episodes together (metrics.h).
+double CollisionsPerMetre(const nlohmann::json& results, const std::vector<std::string>& ids) {
+  const std::vector<double> c = Values(results, ids, "collisions");
+  const std::vector<double> m = Values(results, ids, "path_length");
+  double collisions = 0, metres = 0;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    if (std::isnan(c[i]) || std::isnan(m[i])) continue;
+    collisions += c[i];
+    metres += std::max(m[i], kMinPathForCollisionsPerMetre);
+  }
+  return metres > 0 ? collisions / metres : NAN;
+}
+
+std::string DynName(double p) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%g", p);
+  return buf;
 }
 
 double Mean(const std::vector<double>& v) {
@@ -170,6 +189,7 @@ Table1Result RunTable1(const EpisodeFile& episodes, const GroundTruth* gt,
       for (const Column& c : kStaticColumns) row[c.key] = Pct(Mean(Values(*a.stat, ids, c.field)));
       row["dc_sr"] =
           a.dynamic.empty() ? nlohmann::json() : Pct(Mean(SeedMean(a.dynamic, ids, "success")));
+      row["coll_per_m"] = FiniteOrNull(CollisionsPerMetre(*a.stat, ids));
       const double ms = Mean(Values(*a.stat, ids, "decision_ms_median"));
       row["decision_ms"] = std::isfinite(ms) ? nlohmann::json(ms) : nlohmann::json();
       out.rows.push_back(row);
@@ -177,15 +197,18 @@ Table1Result RunTable1(const EpisodeFile& episodes, const GroundTruth* gt,
     if (!by.count({agent, "off"}) || !by.count({agent, "full"})) continue;
     const AgentRuns& off = by.at({agent, "off"});
     const AgentRuns& full = by.at({agent, "full"});
+    // Rates in percent; coll_per_m (per-episode values, paired) as it is.
     auto compare = [&](const char* metric, const std::vector<double>& a,
                        const std::vector<double>& b) {
       const MetricComparison m = ComparePaired(metric, a, b, config.compare);
+      const bool rate = std::string(metric) != "coll_per_m";
+      auto scaled = [rate](double v) { return rate ? Pct(v) : nlohmann::json(FiniteOrNull(v)); };
       out.comparisons.push_back({{"agent", agent},
                                  {"metric", metric},
-                                 {"off", Pct(m.mean_a)},
-                                 {"full", Pct(m.mean_b)},
-                                 {"diff", Pct(m.diff)},
-                                 {"ci", {Pct(m.ci_low), Pct(m.ci_high)}},
+                                 {"off", scaled(m.mean_a)},
+                                 {"full", scaled(m.mean_b)},
+                                 {"diff", scaled(m.diff)},
+                                 {"ci", {scaled(m.ci_low), scaled(m.ci_high)}},
                                  {"p", m.p_value},
                                  {"n", m.n}});
     };
@@ -193,6 +216,8 @@ Table1Result RunTable1(const EpisodeFile& episodes, const GroundTruth* gt,
       for (const Column& c : kStaticColumns) {
         compare(c.key, Values(*off.stat, ids, c.field), Values(*full.stat, ids, c.field));
       }
+      compare("coll_per_m", Values(*off.stat, ids, "collisions_per_m"),
+              Values(*full.stat, ids, "collisions_per_m"));
     }
     if (!off.dynamic.empty() && !full.dynamic.empty()) {
       compare("dc_sr", SeedMean(off.dynamic, ids, "success"),
@@ -202,14 +227,17 @@ Table1Result RunTable1(const EpisodeFile& episodes, const GroundTruth* gt,
 
   std::ostringstream md, csv;
   md << "# Table I: Safe-VLN on each agent family\n\n"
-     << ids.size() << " episodes; SR, SPL, W-C, N-C and D-C SR in %; D-C SR = SR with dynamic "
+     << ids.size() << " episodes; SR, SPL, W-C, N-C, clean SR, stuck and D-C SR in %; coll./m = "
+     << "colliding steps per metre travelled (all episodes together); clean SR = success "
+     << "without any colliding step; stuck = ended with < 0.25 m of progress in its last 20 "
+     << "actions, one of them colliding; D-C SR = SR with dynamic "
      << "obstacles, averaged over the dynamic seeds; decision ms = mean of the per-episode "
         "median.\n\n"
-     << "| agent | Safe-VLN | SR | SPL | W-C | N-C | D-C SR | decision ms | paper SR | paper SPL "
-        "| paper W-C | paper N-C | paper D-C SR |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  csv << "agent,safe_vln,sr,spl,wc,nc,dc_sr,decision_ms,paper_sr,paper_spl,paper_wc,paper_nc,"
-         "paper_dc_sr\n";
+     << "| agent | Safe-VLN | SR | SPL | W-C | N-C | coll./m | clean SR | stuck | D-C SR "
+        "| decision ms | paper SR | paper SPL | paper W-C | paper N-C | paper D-C SR |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  csv << "agent,safe_vln,sr,spl,wc,nc,coll_per_m,clean_sr,stuck,dc_sr,decision_ms,paper_sr,"
+         "paper_spl,paper_wc,paper_nc,paper_dc_sr\n";
   for (const nlohmann::json& r : out.rows) {
     const PaperTable1Row* paper = nullptr;
     for (const PaperTable1Row& p : PaperTable1()) {
@@ -217,8 +245,9 @@ Table1Result RunTable1(const EpisodeFile& episodes, const GroundTruth* gt,
     }
     md << "| " << r["agent"].get<std::string>() << " | " << r["safe_vln"].get<std::string>();
     csv << r["agent"].get<std::string>() << "," << r["safe_vln"].get<std::string>();
-    for (const char* k : {"sr", "spl", "wc", "nc", "dc_sr", "decision_ms"}) {
-      md << " | " << Cell(r[k]);
+    for (const char* k :
+         {"sr", "spl", "wc", "nc", "coll_per_m", "clean_sr", "stuck", "dc_sr", "decision_ms"}) {
+      md << " | " << Cell(r[k], std::string(k) == "coll_per_m" ? 2 : 1);
       csv << "," << (r[k].is_number() ? ExactNumber(r[k].get<double>()) : "");
     }
     for (double v :

@@ -58,13 +58,18 @@ TEST(RunStats, AggregateHoldsTheMeanOfEveryNumericAgentStat) {
   const nlohmann::json results = ReadJsonFile(dir + "/out/results.json");
   EXPECT_EQ(results["2"]["only_even"].get<int>(), 20);
   const std::string table = ReadFileBytes(dir + "/out/table.md");
-  EXPECT_NE(table.find("| run | SR (%) | W-C (%) | N-C (%) | D-C SR (%)"), std::string::npos);
+  EXPECT_NE(table.find("| run | SR (%) | W-C (%) | N-C (%) | coll./m | clean SR (%) | stuck (%) "
+                       "| D-C SR (%)"),
+            std::string::npos);
 }
 
 TEST(SafetyTable, DynamicRunsReportTheirSrAsDcSr) {
   EpisodeMetrics m;
   m.success = 0.5;
   m.collision_rate = 0.1;
+  m.collisions_per_m = 0.375;
+  m.clean_success = 0.25;
+  m.stuck = 0.125;
   const std::string t = SafetyTable({{"static",
                                       m,
                                       {{"waypoint_collision", 0.2},
@@ -72,9 +77,12 @@ TEST(SafetyTable, DynamicRunsReportTheirSrAsDcSr) {
                                        {"reselections", 1.25},
                                        {"decision_ms_median", 4.0}}},
                                      {"dynamic", m, {{"dynamic_probability", 0.1}}}});
-  EXPECT_NE(t.find("| static | 50.0 | 20.0 | 10.0 | - | 30.0 | 1.25 | 4.0 |"), std::string::npos)
+  EXPECT_NE(t.find("| static | 50.0 | 20.0 | 10.0 | 0.38 | 25.0 | 12.5 | - | 30.0 | 1.25 | 4.0 |"),
+            std::string::npos)
       << t;
-  EXPECT_NE(t.find("| dynamic | - | - | 10.0 | 50.0 | - | - | - |"), std::string::npos) << t;
+  EXPECT_NE(t.find("| dynamic | - | - | 10.0 | 0.38 | 25.0 | 12.5 | 50.0 | - | - | - |"),
+            std::string::npos)
+      << t;
 }
 
 // The agent's per-step W-C uses the definition of eval/waypoint_collision.h (the agent module

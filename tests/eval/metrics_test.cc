@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace safevln {
@@ -53,6 +54,81 @@ TEST(Metrics, StraightSuccessfulEpisode) {
   EXPECT_NEAR(m.collision_rate, 1.0 / 17, 1e-9);
   EXPECT_NEAR(m.ndtw, std::exp(-2.5 / 63.0), 1e-5);
   EXPECT_DOUBLE_EQ(m.sdtw, m.ndtw);
+}
+
+// Clean SR, stuck and collisions per metre on hand-made traces (MetricsConfig's defaults:
+// 20-action window, 0.25 m).
+TEST(Metrics, CollisionAwareMetrics) {
+  const NavMesh nav = NavMesh::Build(OpenFloor());
+  const Vec3f start = *nav.Snap({0, 0, 0});
+  const Vec3f goal = start + Vec3f(0, 0, -2);
+  // 8 forward steps (2 m) to the goal without contact, then STOP: a clean success.
+  EpisodeTrace clean;
+  for (int i = 0; i <= 8; ++i) clean.positions.push_back(start + Vec3f(0, 0, -0.25f * i));
+  clean.collided.assign(8, false);
+  clean.called_stop = true;
+  EpisodeMetrics m = ComputeEpisodeMetrics(clean, nav, goal, {});
+  EXPECT_EQ(m.success, 1);
+  EXPECT_EQ(m.clean_success, 1);
+  EXPECT_EQ(m.stuck, 0);
+  EXPECT_DOUBLE_EQ(m.collisions_per_m, 0.0);
+  // The same with one contact (a step cut short to 0.1 m): success, but not clean; 1 / 1.85 m.
+  EpisodeTrace bumped = clean;
+  for (int i = 3; i <= 8; ++i) bumped.positions[i].z() += 0.15f;
+  bumped.collided[2] = true;
+  m = ComputeEpisodeMetrics(bumped, nav, goal, {});
+  EXPECT_EQ(m.success, 1);
+  EXPECT_EQ(m.clean_success, 0);
+  EXPECT_NEAR(m.collisions_per_m, 1.0 / 1.85, 1e-5);
+  EXPECT_EQ(m.stuck, 0);
+  // 2 m forward, then 20 actions against a wall: 0.05 m of progress, 10 contacts: stuck.
+  EpisodeTrace wall;
+  for (int i = 0; i <= 8; ++i) wall.positions.push_back(start + Vec3f(0, 0, -0.25f * i));
+  wall.collided.assign(8, false);
+  for (int k = 0; k < 20; ++k) {
+    wall.positions.push_back(wall.positions.back() + Vec3f(0, 0, k % 2 ? -0.005f : 0.0f));
+    wall.collided.push_back(k % 2 == 1);
+  }
+  m = ComputeEpisodeMetrics(wall, nav, goal + Vec3f(0, 0, -4), {});
+  EXPECT_EQ(m.stuck, 1);
+  EXPECT_NEAR(m.collisions_per_m, 10.0 / 2.05, 1e-4);
+  // Not stuck: the same 20 actions without contact (turning in place), or with contact but
+  // 0.3 m of progress in the window.
+  EpisodeTrace turning = wall;
+  std::fill(turning.collided.begin(), turning.collided.end(), false);
+  EXPECT_EQ(ComputeEpisodeMetrics(turning, nav, goal, {}).stuck, 0);
+  EpisodeTrace sliding = wall;
+  for (int k = 0; k < 20; ++k) sliding.positions[9 + k].x() += 0.015f * (k + 1);
+  EXPECT_EQ(ComputeEpisodeMetrics(sliding, nav, goal, {}).stuck, 0);
+  // A short episode uses all of its actions: two bumps in place from the start are stuck; an
+  // agent that collides without moving divides by one step (0.25 m).
+  EpisodeTrace short_bumps;
+  short_bumps.positions.assign(3, start);
+  short_bumps.collided = {true, true};
+  m = ComputeEpisodeMetrics(short_bumps, nav, goal, {});
+  EXPECT_EQ(m.stuck, 1);
+  EXPECT_DOUBLE_EQ(m.collisions_per_m, 2 / 0.25);
+}
+
+TEST(Metrics, MeanCollisionsPerMetreIsTheRatioOfTheSums) {
+  EpisodeMetrics a, b;
+  a.collisions = 1;
+  a.path_length = 10;
+  a.collisions_per_m = 0.1;
+  b.collisions = 3;
+  b.path_length = 2;
+  b.collisions_per_m = 1.5;
+  a.clean_success = 1;
+  b.stuck = 1;
+  const EpisodeMetrics mean = MeanMetrics({a, b});
+  EXPECT_DOUBLE_EQ(mean.collisions_per_m, 4.0 / 12.0);  // not (0.1 + 1.5) / 2
+  EXPECT_DOUBLE_EQ(mean.clean_success, 0.5);
+  EXPECT_DOUBLE_EQ(mean.stuck, 0.5);
+  for (const char* name : {"clean_success", "stuck", "collisions_per_m"}) {
+    EXPECT_NE(std::find(MetricNames().begin(), MetricNames().end(), name), MetricNames().end());
+  }
+  EXPECT_TRUE(IsRateMetric("clean_success"));
+  EXPECT_FALSE(IsRateMetric("collisions_per_m"));
 }
 
 TEST(Densify, SpacingAndEndpoints) {

@@ -10,9 +10,17 @@
 
 namespace safevln {
 
+// The travelled distance collisions_per_m divides by at least: one forward step.
+constexpr double kMinPathForCollisionsPerMetre = 0.25;
+
 struct MetricsConfig {
   float success_distance_m = 3.0f;  // strict: success when distance < 3.0
   float dtw_threshold_m = 3.0f;
+  // Stuck: in its last `stuck_window_actions` actions (all of them in a shorter episode) the
+  // agent collided at least once and ended less than `stuck_progress_m` (straight line) from
+  // where the window began.
+  int stuck_window_actions = 20;
+  float stuck_progress_m = 0.25f;
 };
 
 // What an agent did in one episode.
@@ -37,6 +45,13 @@ struct EpisodeMetrics {
   double collisions = 0;      // number of colliding steps
   double collision_rate = 0;  // N-C: colliding steps / steps
   double steps = 0;
+  // Collision-aware metrics (references.md section 13):
+  double clean_success = 0;  // success without a single colliding step
+  double stuck = 0;          // the episode ended stuck (MetricsConfig)
+  // Colliding steps per metre travelled, over max(TL, 0.25 m) (one forward step) so that an
+  // agent that collides without moving stays finite. The mean over episodes is the ratio of
+  // the sums (collisions per metre of all episodes together), not the mean of the ratios.
+  double collisions_per_m = 0;
 };
 
 // `reference` is the ground-truth path (the _gt file's locations, or the reference path);
@@ -53,7 +68,7 @@ std::vector<Vec3f> Deduplicate(const std::vector<Vec3f>& points);
 // Points every `spacing_m` along a polyline (its vertices kept), e.g. a dense reference path.
 std::vector<Vec3f> Densify(const std::vector<Vec3f>& polyline, float spacing_m);
 
-// Mean of every field over episodes.
+// Mean of every field over episodes (collisions_per_m: the ratio of the sums).
 EpisodeMetrics MeanMetrics(const std::vector<EpisodeMetrics>& episodes);
 
 // Field names in ETPNav-style result files, in print order, and value access by name.
