@@ -572,9 +572,8 @@ void AddEval(CLI::App& app) {
     nlohmann::json meta = EvalRunConfig(*a, eps, c);
     meta["ranks"] = cluster.size();
     // Rank 0 chooses the directory and prepares it; every rank then journals into it.
-    const std::string dir = !out->empty() || *resume
-                                ? base
-                                : FreeOutputPathOnRanks(base, OutputKind::kDirectory);
+    const std::string dir =
+        !out->empty() || *resume ? base : FreeOutputPathOnRanks(base, OutputKind::kDirectory);
     CheckOutputWritable(dir, OutputKind::kDirectory, "--out");
     std::map<int, EpisodeResult> done;
     if (cluster.is_root()) done = BeginRun(dir, meta, *resume, kResumeIgnored);

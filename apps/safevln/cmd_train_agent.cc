@@ -360,7 +360,8 @@ void AddTrainAgent(CLI::App& app) {
       rgb_path = a->train.out_dir + "/rgb_encoder.ckpt";
       if (cluster.is_root()) enc.rgb = PretrainRgb(*a);
       cluster.Broadcast("");  // rgb_encoder.ckpt is written from here on
-      if (!cluster.is_root()) enc.rgb = std::make_shared<const RgbEncoder>(RgbEncoder::Load(rgb_path));
+      if (!cluster.is_root())
+        enc.rgb = std::make_shared<const RgbEncoder>(RgbEncoder::Load(rgb_path));
     } else {
       enc.rgb = std::make_shared<const RgbEncoder>(RgbEncoder::Load(rgb_path));
     }

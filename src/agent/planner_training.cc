@@ -9,13 +9,13 @@
 #include <optional>
 
 #include "safevln/agent/scene_rollouts.h"
-#include "safevln/data/scene_shards.h"
 #include "safevln/core/byte_io.h"
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/progress.h"
 #include "safevln/core/rng.h"
+#include "safevln/data/scene_shards.h"
 #include "safevln/nn/train_state.h"
 #include "safevln/nn/waypoint_model.h"
 

@@ -27,9 +27,7 @@ std::vector<std::string> Cluster::GatherToRoot(const std::string& payload) const
 std::string Cluster::Broadcast(const std::string& payload) const { return payload; }
 void Cluster::SumInPlace(std::vector<float>*) const {}
 void Cluster::SumInPlace(std::vector<double>*) const {}
-std::vector<std::string> Cluster::AllGather(const std::string& payload) const {
-  return {payload};
-}
+std::vector<std::string> Cluster::AllGather(const std::string& payload) const { return {payload}; }
 void Cluster::Abort(int code) const { std::exit(code); }
 
 }  // namespace safevln

@@ -53,9 +53,8 @@ bool EndedStuck(const EpisodeTrace& trace, const MetricsConfig& config) {
   const size_t actions = trace.collided.size();
   if (actions == 0 || trace.positions.size() != actions + 1) return false;
   const size_t window = std::min(actions, static_cast<size_t>(config.stuck_window_actions));
-  const bool collided =
-      std::any_of(trace.collided.end() - static_cast<long>(window), trace.collided.end(),
-                  [](bool c) { return c; });
+  const bool collided = std::any_of(trace.collided.end() - static_cast<long>(window),
+                                    trace.collided.end(), [](bool c) { return c; });
   const Vec3f& from = trace.positions[actions - window];
   return collided && (trace.positions.back() - from).norm() < config.stuck_progress_m;
 }
@@ -101,10 +100,19 @@ EpisodeMetrics ComputeEpisodeMetrics(const EpisodeTrace& trace, const NavMesh& n
 }
 
 const std::vector<std::string>& MetricNames() {
-  static const std::vector<std::string> kNames = {
-      "path_length", "distance_to_goal", "oracle_success", "success",    "spl", "ndtw",
-      "sdtw",        "collisions",       "collision_rate", "steps_taken", "clean_success",
-      "stuck",       "collisions_per_m"};
+  static const std::vector<std::string> kNames = {"path_length",
+                                                  "distance_to_goal",
+                                                  "oracle_success",
+                                                  "success",
+                                                  "spl",
+                                                  "ndtw",
+                                                  "sdtw",
+                                                  "collisions",
+                                                  "collision_rate",
+                                                  "steps_taken",
+                                                  "clean_success",
+                                                  "stuck",
+                                                  "collisions_per_m"};
   return kNames;
 }
 

@@ -6,18 +6,15 @@
 #include <map>
 #include <sstream>
 
+#include "safevln/cluster/cluster.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/core/json_number.h"
 #include "safevln/core/number_text.h"
-#include "safevln/core/sha256.h"
-#include "safevln/eval/cluster_run.h"
-#include "safevln/eval/metrics.h"
+#include "safevln/eval/experiment_runs.h"
 
 namespace safevln {
 namespace {
-
-constexpr const char* kRecordFile = "table1_record.json";
 
 // Table I's columns: name in the tables, per-episode field of results.json.
 struct Column {
@@ -31,56 +28,10 @@ constexpr Column kStaticColumns[] = {{"sr", "success"},
                                      {"clean_sr", "clean_success"},
                                      {"stuck", "stuck"}};
 
-// Per episode id (in `ids` order) the field's value; NaN where missing or null.
-std::vector<double> Values(const nlohmann::json& results, const std::vector<std::string>& ids,
-                           const char* field) {
-  std::vector<double> v;
-  for (const std::string& id : ids) {
-    const nlohmann::json& e = results.at(id);
-    v.push_back(e.contains(field) && e[field].is_number() ? e[field].get<double>() : NAN);
-  }
-  return v;
-}
-
-// Colliding steps per metre over all the episodes together (metrics.h).
-double CollisionsPerMetre(const nlohmann::json& results, const std::vector<std::string>& ids) {
-  const std::vector<double> c = Values(results, ids, "collisions");
-  const std::vector<double> m = Values(results, ids, "path_length");
-  double collisions = 0, metres = 0;
-  for (size_t i = 0; i < ids.size(); ++i) {
-    if (std::isnan(c[i]) || std::isnan(m[i])) continue;
-    collisions += c[i];
-    metres += std::max(m[i], kMinPathForCollisionsPerMetre);
-  }
-  return metres > 0 ? collisions / metres : NAN;
-}
-
 std::string DynName(double p) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%g", p);
   return buf;
-}
-
-double Mean(const std::vector<double>& v) {
-  double s = 0;
-  int n = 0;
-  for (double x : v) {
-    if (std::isnan(x)) continue;
-    s += x;
-    ++n;
-  }
-  return n ? s / n : NAN;
-}
-
-// Per episode the mean over the documents (the dynamic seeds).
-std::vector<double> SeedMean(const std::vector<const nlohmann::json*>& docs,
-                             const std::vector<std::string>& ids, const char* field) {
-  std::vector<double> out(ids.size(), 0.0);
-  for (const nlohmann::json* d : docs) {
-    const std::vector<double> v = Values(*d, ids, field);
-    for (size_t i = 0; i < v.size(); ++i) out[i] += v[i] / docs.size();
-  }
-  return out;
 }
 
 struct AgentRuns {
@@ -97,34 +48,6 @@ std::string Cell(const nlohmann::json& v, int digits = 1) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%.*f", digits, v.get<double>());
   return buf;
-}
-
-// Reads the cached run back, or runs and caches it.
-nlohmann::json ResultsOf(const Table1Run& r, const EpisodeFile& episodes, const GroundTruth* gt,
-                         const SceneResolver& scenes, const Table1Config& config, bool* reused) {
-  const std::string dir = config.cache_dir + "/" + r.Name() + "_" + Table1CacheKey(r.record);
-  const std::string record_path = dir + "/" + kRecordFile;
-  // Under mpirun rank 0 decides (and tells the others) whether the run is cached; a run is
-  // spread over the ranks and rank 0 writes it.
-  const Cluster& cluster = Cluster::Get();
-  const bool cached_here = FileExists(record_path) && FileExists(dir + "/results.json") &&
-                           ReadJsonFile(record_path) == r.record;
-  const bool cached = cluster.Broadcast(cached_here ? "1" : "0") == "1";
-  const bool talk = config.progress && cluster.is_root();
-  if (cached) {
-    *reused = true;
-    if (talk) std::fprintf(stderr, "[table1] %s: reused %s\n", r.Name().c_str(), dir.c_str());
-    return cluster.is_root() ? ReadJsonFile(dir + "/results.json") : nlohmann::json();
-  }
-  *reused = false;
-  if (talk) std::fprintf(stderr, "[table1] run %s\n", r.Name().c_str());
-  const RunResult result = RunEpisodesOnCluster(cluster, episodes, gt, scenes, r.factory, r.run);
-  if (!cluster.is_root()) return nlohmann::json();
-  WriteRunOutputs(dir, r.Name(), result, r.record);
-  WriteJsonFile(record_path, r.record);  // last: a killed run is never taken for finished
-  // Read back rather than built from `result`: a fresh and a cached run then give the table the
-  // same numbers, bit for bit (the file's number text is what both see).
-  return ReadJsonFile(dir + "/results.json");
 }
 
 }  // namespace
@@ -145,9 +68,7 @@ std::string Table1Run::Name() const {
   return n;
 }
 
-std::string Table1CacheKey(const nlohmann::json& record) {
-  return Sha256Hex(record.dump()).substr(0, 16);
-}
+ExperimentRun Table1Run::AsExperimentRun() const { return {Name(), factory, run, record}; }
 
 Table1Result RunTable1(const EpisodeFile& episodes, const GroundTruth* gt,
                        const SceneResolver& scenes, const std::vector<Table1Run>& runs,
@@ -158,7 +79,8 @@ Table1Result RunTable1(const EpisodeFile& episodes, const GroundTruth* gt,
   docs.reserve(runs.size());
   for (const Table1Run& r : runs) {
     bool reused = false;
-    docs.push_back(ResultsOf(r, episodes, gt, scenes, config, &reused));
+    docs.push_back(CachedRunResults(r.AsExperimentRun(), episodes, gt, scenes, config.cache_dir,
+                                    "[table1]", config.progress, &reused));
     (reused ? out.runs_reused : out.runs_computed)++;
   }
   if (!Cluster::Get().is_root()) return out;  // rank 0 makes the table
@@ -186,11 +108,13 @@ Table1Result RunTable1(const EpisodeFile& episodes, const GroundTruth* gt,
       if (!by.count({agent, mode}) || !by.at({agent, mode}).stat) continue;
       const AgentRuns& a = by.at({agent, mode});
       nlohmann::json row = {{"agent", agent}, {"safe_vln", mode}, {"episodes", ids.size()}};
-      for (const Column& c : kStaticColumns) row[c.key] = Pct(Mean(Values(*a.stat, ids, c.field)));
-      row["dc_sr"] =
-          a.dynamic.empty() ? nlohmann::json() : Pct(Mean(SeedMean(a.dynamic, ids, "success")));
-      row["coll_per_m"] = FiniteOrNull(CollisionsPerMetre(*a.stat, ids));
-      const double ms = Mean(Values(*a.stat, ids, "decision_ms_median"));
+      for (const Column& c : kStaticColumns)
+        row[c.key] = Pct(MeanIgnoringNan(EpisodeValues(*a.stat, ids, c.field)));
+      row["dc_sr"] = a.dynamic.empty()
+                         ? nlohmann::json()
+                         : Pct(MeanIgnoringNan(MeanOverRuns(a.dynamic, ids, "success")));
+      row["coll_per_m"] = FiniteOrNull(CollisionsPerMetreOf(*a.stat, ids));
+      const double ms = MeanIgnoringNan(EpisodeValues(*a.stat, ids, "decision_ms_median"));
       row["decision_ms"] = std::isfinite(ms) ? nlohmann::json(ms) : nlohmann::json();
       out.rows.push_back(row);
     }
@@ -214,14 +138,15 @@ Table1Result RunTable1(const EpisodeFile& episodes, const GroundTruth* gt,
     };
     if (off.stat && full.stat) {
       for (const Column& c : kStaticColumns) {
-        compare(c.key, Values(*off.stat, ids, c.field), Values(*full.stat, ids, c.field));
+        compare(c.key, EpisodeValues(*off.stat, ids, c.field),
+                EpisodeValues(*full.stat, ids, c.field));
       }
-      compare("coll_per_m", Values(*off.stat, ids, "collisions_per_m"),
-              Values(*full.stat, ids, "collisions_per_m"));
+      compare("coll_per_m", EpisodeValues(*off.stat, ids, "collisions_per_m"),
+              EpisodeValues(*full.stat, ids, "collisions_per_m"));
     }
     if (!off.dynamic.empty() && !full.dynamic.empty()) {
-      compare("dc_sr", SeedMean(off.dynamic, ids, "success"),
-              SeedMean(full.dynamic, ids, "success"));
+      compare("dc_sr", MeanOverRuns(off.dynamic, ids, "success"),
+              MeanOverRuns(full.dynamic, ids, "success"));
     }
   }
 

@@ -58,8 +58,7 @@ std::vector<PlannerSample> LoadPlannerSamples(const std::string& path) {
   return DecodePlannerSamples(ReadFileBytes(path), path);
 }
 
-std::vector<PlannerSample> DecodePlannerSamples(const std::string& bytes,
-                                                const std::string& path) {
+std::vector<PlannerSample> DecodePlannerSamples(const std::string& bytes, const std::string& path) {
   if (bytes.size() < 16 || std::memcmp(bytes.data(), kMagic, 8) != 0) {
     ThrowInput(path, "magic", "not a safevln planner sample file");
   }

@@ -106,8 +106,8 @@ PlannerEpochStats TorchPlannerTrainer::TrainEpoch(const std::vector<PlannerSampl
     opt->zero_grad();
     nn_internal::LossTerm term;
     if (first < last) {
-      const std::vector<const PlannerSample*> batch(
-          order.begin() + static_cast<long>(k + first), order.begin() + static_cast<long>(k + last));
+      const std::vector<const PlannerSample*> batch(order.begin() + static_cast<long>(k + first),
+                                                    order.begin() + static_cast<long>(k + last));
       const PlannerBatch b = MakePlannerBatch(batch, mc);
       const auto logits = net->forward(b);
       const auto per = PlannerLossTensor(logits, b, config.loss);

@@ -8,6 +8,7 @@
 #include <optional>
 #include <sstream>
 
+#include "data_parallel.h"
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
@@ -15,7 +16,6 @@
 #include "safevln/core/progress.h"
 #include "safevln/core/rng.h"
 #include "torch_backend_impl.h"
-#include "data_parallel.h"
 #include "waypoint_net.h"
 
 namespace safevln {
@@ -290,7 +290,8 @@ WaypointTrainResult TorchBackendImpl::TrainWaypointPredictor(
         std::vector<int64_t> idx;
         for (size_t i = lo; i < std::min(val.samples.size(), lo + 32); ++i) idx.push_back(i);
         const auto terms = BatchLoss(live, MakeBatch(va, idx, {}), pretrain, config);
-        sum_count[0] += nn_internal::BatchLossShare(terms, OneProcess()).item<double>() * idx.size();
+        sum_count[0] +=
+            nn_internal::BatchLossShare(terms, OneProcess()).item<double>() * idx.size();
         sum_count[1] += static_cast<double>(idx.size());
       }
       sum_count = nn_internal::SumOverRanks(sum_count, ranks);

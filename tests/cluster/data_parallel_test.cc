@@ -106,8 +106,8 @@ std::pair<double, double> WaypointTwoRanksVsOne(const std::string& name, int bat
   two.ranks = &Ranks();
   const auto r2 = TrainWaypointPredictor(train, val, two);
   if (!Ranks().is_root()) return {0, 0};
-  const auto r1 = TrainWaypointPredictor(train, val, WaypointConfig(dir + "_one", batch, pretrain,
-                                                                    epochs));
+  const auto r1 =
+      TrainWaypointPredictor(train, val, WaypointConfig(dir + "_one", batch, pretrain, epochs));
   const WaypointPredictor a = WaypointPredictor::Load(r2.last_path);
   const WaypointPredictor b = WaypointPredictor::Load(r1.last_path);
   const WaypointPredictor init = WaypointPredictor::Create(two.model, two.seed);

@@ -85,7 +85,7 @@ TEST_F(Table1Test, RowsAndPairedDifferencesComeFromThePerEpisodeResults) {
   EXPECT_DOUBLE_EQ(full["dc_sr"].get<double>(), 100.0);
   // The table's SR is the mean of the run's per-episode success.
   const nlohmann::json results =
-      ReadJsonFile(*dir_ + "/cache/x_off_" + Table1CacheKey(Runs()[0].record) + "/results.json");
+      ReadJsonFile(*dir_ + "/cache/x_off_" + RunCacheKey(Runs()[0].record) + "/results.json");
   double sr = 0;
   for (const auto& [id, e] : results.items()) sr += e["success"].get<double>();
   EXPECT_NEAR(off["sr"].get<double>(), 100.0 * sr / results.size(), 1e-9);
@@ -118,7 +118,7 @@ TEST_F(Table1Test, ASecondCallReusesEveryRunAndAChangedRecordRunsAgain) {
   EXPECT_EQ(changed.runs_computed, 1);
   // A run without its record file (killed before the end) is not taken for finished.
   const std::string killed =
-      *dir_ + "/cache/x_full_" + Table1CacheKey(Runs()[2].record) + "/table1_record.json";
+      *dir_ + "/cache/x_full_" + RunCacheKey(Runs()[2].record) + "/run_record.json";
   ASSERT_TRUE(FileExists(killed));
   std::remove(killed.c_str());
   EXPECT_EQ(RunTable1(file_, nullptr, {*dir_}, Runs(), Config("b4")).runs_computed, 1);

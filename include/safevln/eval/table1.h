@@ -3,11 +3,8 @@
 // (percent) beside the paper's values, and per agent the paired differences full - off with
 // bootstrap 95 % CIs and sign-flip permutation p-values.
 //
-// Every run is cached under <cache_dir>/<run name>_<key>/ (the usual run outputs plus
-// table1_record.json, written last): key = the first 16 hex digits of the sha256 of the run's
-// record (everything that changes its results: agent, Safe-VLN mode, dynamic obstacles, seed,
-// episodes, models, settings, source commit). A run whose directory holds the same record is
-// read back instead of run again.
+// Every run is cached under <cache_dir>/<run name>_<key>/ (experiment_runs.h), so a repeated
+// call reads its runs back.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -16,6 +13,7 @@
 
 #include "safevln/eval/compare.h"
 #include "safevln/eval/episode_runner.h"
+#include "safevln/eval/experiment_runs.h"
 
 namespace safevln {
 
@@ -36,6 +34,7 @@ struct Table1Run {
   RunConfig run;
   nlohmann::json record;     // what the cache key is computed from (recorded beside the outputs)
   std::string Name() const;  // e.g. cwp_full, cwp_full_dyn0.1_seed2
+  ExperimentRun AsExperimentRun() const;
 };
 
 struct Table1Config {
@@ -52,9 +51,6 @@ struct Table1Result {
   nlohmann::json comparisons = nlohmann::json::array();
   int runs_reused = 0, runs_computed = 0;
 };
-
-// The cache directory name of a run.
-std::string Table1CacheKey(const nlohmann::json& record);
 
 // Runs (or reads back) every run, writes <out>/table1.md, table1.csv and table1.json.
 Table1Result RunTable1(const EpisodeFile& episodes, const GroundTruth* gt,
