@@ -8,3 +8,4 @@ safevln_test(eval_waypoint_figures_test SOURCES waypoint_figures_test.cc DEPS sa
 safevln_test(eval_output_numbers_test SOURCES output_numbers_test.cc DEPS safevln_eval)
 safevln_test(eval_table1_test SOURCES table1_test.cc DEPS safevln_eval)
 safevln_test(eval_shards_test SOURCES episode_shards_test.cc DEPS safevln_eval)
+safevln_test(eval_experiment_test SOURCES experiment_test.cc DEPS safevln_eval)
