@@ -10,6 +10,7 @@
 
 #include "command_registry.h"
 #include "eval_args.h"
+#include "experiment_run.h"
 #include "flag_checks.h"
 #include "rank_output_path.h"
 #include "run_manifest.h"
@@ -33,18 +34,6 @@ struct Table1Args {
   bool json = false;
 };
 
-// Everything that changes one run's results but is the same for every run of the table.
-nlohmann::json SharedRecord(const LoadedEpisodes& eps, const EvalArgs& a) {
-  nlohmann::json m = {{"git_commit", GitCommit()},
-                      {"split", a.split},
-                      {"episodes_sha256", FileSha256(eps.source)},
-                      {"max_episodes", a.run.max_episodes},
-                      {"sliding", a.run.sim.allow_sliding},
-                      {"success_distance_m", a.run.metrics.success_distance_m}};
-  if (eps.gt) m["gt_sha256"] = FileSha256(eps.gt_source);
-  return m;
-}
-
 Table1Run MakeRun(const Table1Args& d, const LoadedEpisodes& eps, const std::string& agent,
                   const std::string& mode, double dynamic, int seed_index) {
   EvalArgs a = d.eval;
@@ -52,28 +41,16 @@ Table1Run MakeRun(const Table1Args& d, const LoadedEpisodes& eps, const std::str
   a.etpnav.safe_vln = mode;
   a.etpnav.dynamic = dynamic > 0 ? dynamic : -1.0;
   a.run.seed += static_cast<uint64_t>(seed_index);
-  a.run.build_navmesh = dynamic > 0;  // physical obstacles are carved into a built navmesh
   a.run.progress = d.table.progress;
   Table1Run r;
   r.agent = agent;
   r.safe_vln = mode;
   r.dynamic = dynamic;
   r.seed = a.run.seed;
-  r.factory = AgentByName(a);
-  SAFEVLN_CHECK(a.resolved.planner == "learned");  // RunTable1Command checked the models
-  CheckVocabFitsPlanner(a.resolved, eps.file.vocab, eps.source);
-  r.run = a.run;
-  r.record = SharedRecord(eps, a);
-  r.record.update({{"agent", agent},
-                   {"safe_vln", mode},
-                   {"dynamic", dynamic},
-                   {"dynamic_mode", a.etpnav.dynamic_mode},
-                   {"seed", a.run.seed},
-                   {"mask", a.etpnav.mask},
-                   {"delta", a.etpnav.delta},
-                   {"reselections_per_step", a.etpnav.reselections_per_step}});
-  r.record.update(EtpNavModelRecord(a.etpnav, ModelLayoutOf(agent)));
-  r.record.update(a.resolved.ToJson());
+  ExperimentRun run = EvalExperimentRun(r.Name(), a, eps);
+  r.factory = std::move(run.factory);
+  r.run = run.run;
+  r.record = std::move(run.record);
   return r;
 }
 
@@ -86,6 +63,9 @@ void PrintJson(const Table1Result& t) {
                     {"spl", r["spl"]},
                     {"wc", r["wc"]},
                     {"nc", r["nc"]},
+                    {"coll_per_m", r["coll_per_m"]},
+                    {"clean_sr", r["clean_sr"]},
+                    {"stuck", r["stuck"]},
                     {"dc_sr", r["dc_sr"]}});
   }
   nlohmann::json comparisons = nlohmann::json::array();
@@ -96,25 +76,16 @@ void PrintJson(const Table1Result& t) {
                            {"ci", c["ci"]},
                            {"p", c["p"]}});
   }
-  std::printf("%s\n",
-              nlohmann::json({{"rows", rows}, {"comparisons", comparisons}}).dump(2).c_str());
+  nlohmann::json claims = nlohmann::json::array();
+  for (const Claim& c : t.claims) claims.push_back(c.ToJson());
+  std::printf("%s\n", nlohmann::json({{"rows", rows}, {"comparisons", comparisons}, {"claims", claims}})
+                          .dump(2)
+                          .c_str());
 }
 
-void RunTable1Command(Table1Args& d) {
+Table1Result RunTable1Runs(const Table1Args& d) {
   const std::vector<std::string> agents = SplitList(d.agents);
-  for (const std::string& agent : agents) {
-    if (!IsWaypointAgent(agent)) {
-      ThrowInput("", "--agents", "unknown agent '" + agent + "' (expected etpnav, cwp or gridmm)");
-    }
-    // Table I compares learned agents: no fallback to the teacher.
-    const AgentModelLayout layout = ModelLayoutOf(agent);
-    const std::string missing = MissingAgentModelFile(layout.default_dir, layout);
-    if (!missing.empty()) {
-      ThrowInput(layout.default_dir + "/" + missing, "--agents",
-                 agent + " has no learned model; train it with `" + layout.train_command +
-                     "` (Table I compares learned agents only)");
-    }
-  }
+  CheckLearnedAgentModels(agents, "--agents");
   const LoadedEpisodes eps = LoadEvalEpisodes(d.eval);
   std::vector<Table1Run> runs;
   for (const std::string& agent : agents) {
@@ -125,8 +96,11 @@ void RunTable1Command(Table1Args& d) {
       }
     }
   }
-  const Table1Result t =
-      RunTable1(eps.file, eps.gt ? &*eps.gt : nullptr, eps.scenes, runs, d.table);
+  return RunTable1(eps.file, eps.gt ? &*eps.gt : nullptr, eps.scenes, runs, d.table);
+}
+
+void RunTable1Command(Table1Args& d) {
+  const Table1Result t = RunTable1Runs(d);
   if (!Cluster::Get().is_root()) return;
   if (d.json) {
     PrintJson(t);
@@ -143,7 +117,7 @@ void AddExperiments(CLI::App& app) {
   auto d = std::make_shared<Table1Args>();
   d->eval.run.max_episodes = -1;
   d->eval.run.seed = 1;
-  CLI::App* exp = app.add_subcommand("experiments", "The paper's experiments as commands");
+  CLI::App* exp = GetOrAddSubcommand(app, "experiments", "The paper's experiments as commands");
   exp->require_subcommand(1);
   CLI::App* c = exp->add_subcommand(
       "table1",
@@ -188,4 +162,14 @@ void AddExperiments(CLI::App& app) {
 const CommandRegistrar kExperiments(40, AddExperiments);
 
 }  // namespace
+
+std::vector<Claim> RunTable1Experiment(const EvalArgs& eval, const ExperimentConfig& config) {
+  Table1Args d;
+  d.eval = eval;
+  d.table.out_dir = config.out_dir;
+  d.table.cache_dir = config.cache_dir;
+  d.table.compare = config.compare;
+  d.table.progress = config.progress;
+  return RunTable1Runs(d).claims;
+}
 }  // namespace safevln::cli

@@ -1,6 +1,7 @@
 #include "safevln/agent/candidate_agent.h"
 
 #include <algorithm>
+#include <numeric>
 
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
@@ -201,6 +202,7 @@ nlohmann::json CandidateAgent::EpisodeStats() const {
       decision_ms_.empty() ? nlohmann::json() : nlohmann::json(Median(decision_ms_));
   j["sensor_ms_median"] =
       sensor_ms_.empty() ? nlohmann::json() : nlohmann::json(Median(sensor_ms_));
+  j["decision_ms_total"] = std::accumulate(decision_ms_.begin(), decision_ms_.end(), 0.0);
   j["navigation_collisions"] = nav_collisions_;
   AddDynamicStats(config_.dynamic, dynamic_, &j);
   j["safe_vln"] = SafeVlnModeName(config_.safe_vln);

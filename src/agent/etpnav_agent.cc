@@ -1,6 +1,7 @@
 #include "safevln/agent/etpnav_agent.h"
 
 #include <algorithm>
+#include <numeric>
 #include <cmath>
 
 #include "safevln/core/check.h"
@@ -469,6 +470,7 @@ nlohmann::json EtpNavAgent::EpisodeStats() const {
       decision_ms_.empty() ? nlohmann::json() : nlohmann::json(Median(decision_ms_));
   j["sensor_ms_median"] =
       sensor_ms_.empty() ? nlohmann::json() : nlohmann::json(Median(sensor_ms_));
+  j["decision_ms_total"] = std::accumulate(decision_ms_.begin(), decision_ms_.end(), 0.0);
   j["tryouts"] = controller_.tryouts();
   j["stalls"] = stalls_;
   if (DetourOn()) {

@@ -138,7 +138,7 @@ std::string Markdown(const ExperimentSpec& spec, const ExperimentResult& out,
   }
   if (!out.comparisons.empty()) {
     md << "\n## Paired differences (b - a) over the episodes\n\n"
-       << "| a | b | metric | a | b | b - a | 95 % CI | p |\n|---|---|---|---|---|---|---|---|\n";
+       << "| a | b | metric | a value | b value | b - a | 95 % CI | p |\n|---|---|---|---|---|---|---|---|\n";
     for (const nlohmann::json& c : out.comparisons) {
       const int d = ColumnByKey(spec, c["metric"].get<std::string>()).digits + 1;
       md << "| " << c["a"].get<std::string>() << " | " << c["b"].get<std::string>() << " | "
@@ -151,6 +151,10 @@ std::string Markdown(const ExperimentSpec& spec, const ExperimentResult& out,
   if (!out.claims.empty()) {
     md << "\n## The paper's claims on this benchmark\n\n";
     for (const Claim& c : out.claims) md << "- " << c.Line() << "\n";
+  }
+  if (!out.findings.empty()) {
+    md << "\n## Findings\n\n";
+    for (const std::string& f : out.findings) md << "- " << f << "\n";
   }
   md << "\nCIs: percentile bootstrap (" << compare.bootstrap_samples
      << " resamples) of the paired per-episode differences; p: two-sided sign-flip permutation "
@@ -187,7 +191,7 @@ std::string Csv(const ExperimentSpec& spec, const ExperimentResult& out) {
 nlohmann::json ExperimentResult::ToJson() const {
   nlohmann::json c = nlohmann::json::array();
   for (const Claim& claim : claims) c.push_back(claim.ToJson());
-  return {{"rows", rows}, {"comparisons", comparisons}, {"claims", c}};
+  return {{"rows", rows}, {"comparisons", comparisons}, {"claims", c}, {"findings", findings}};
 }
 
 std::vector<ExperimentColumn> StandardColumns() {
@@ -264,6 +268,7 @@ ExperimentResult RunExperiment(const ExperimentSpec& spec, const ExperimentConfi
                                       ids_of(cl.run_a), config.compare);
     out.claims.push_back(ClaimFromComparison(cl.claim, cl.expect, m, Scale(c), Unit(c)));
   }
+  if (spec.findings) out.findings = spec.findings(out);
   MakeDirs(config.out_dir);
   WriteFileAtomic(config.out_dir + "/table.md", Markdown(spec, out, episodes, config.compare));
   WriteFileAtomic(config.out_dir + "/table.csv", Csv(spec, out));

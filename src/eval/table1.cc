@@ -135,6 +135,18 @@ Table1Result RunTable1(const EpisodeFile& episodes, const GroundTruth* gt,
                                  {"ci", {scaled(m.ci_low), scaled(m.ci_high)}},
                                  {"p", m.p_value},
                                  {"n", m.n}});
+      const std::string key = metric;
+      const char* what = key == "nc"      ? "N-C falls"
+                         : key == "wc"    ? "W-C falls"
+                         : key == "sr"    ? "SR is not lower"
+                         : key == "dc_sr" ? "D-C SR is not lower"
+                                          : nullptr;
+      if (what) {
+        const bool falls = key == "nc" || key == "wc";
+        out.claims.push_back(ClaimFromComparison(
+            std::string(what) + " with Safe-VLN (" + agent + ")",
+            falls ? ClaimExpect::kLower : ClaimExpect::kNotLower, m, 100.0, "points"));
+      }
     };
     if (off.stat && full.stat) {
       for (const Column& c : kStaticColumns) {
@@ -192,6 +204,8 @@ Table1Result RunTable1(const EpisodeFile& episodes, const GroundTruth* gt,
        << Cell(c["off"]) << " | " << Cell(c["full"]) << " | " << Cell(c["diff"], 2) << " | ["
        << Cell(c["ci"][0], 2) << ", " << Cell(c["ci"][1], 2) << "] | " << Cell(c["p"], 4) << " |\n";
   }
+  md << "\n## The paper's claims on this benchmark\n\n";
+  for (const Claim& c : out.claims) md << "- " << c.Line() << "\n";
   md << "\nCIs: percentile bootstrap (" << config.compare.bootstrap_samples
      << " resamples); p: two-sided sign-flip permutation test ("
      << config.compare.permutation_samples << " permutations).\n";
@@ -210,8 +224,11 @@ Table1Result RunTable1(const EpisodeFile& episodes, const GroundTruth* gt,
   }
   nlohmann::json records = nlohmann::json::object();
   for (const Table1Run& r : runs) records[r.Name()] = r.record;
+  nlohmann::json claims = nlohmann::json::array();
+  for (const Claim& c : out.claims) claims.push_back(c.ToJson());
   WriteJsonFile(config.out_dir + "/table1.json", {{"rows", out.rows},
                                                   {"comparisons", out.comparisons},
+                                                  {"claims", claims},
                                                   {"paper", paper},
                                                   {"runs", records},
                                                   {"episodes", ids.size()}});

@@ -4,6 +4,7 @@
 // <out_dir>/table.md, table.csv and results.json (rank 0 under MPI).
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -63,6 +64,9 @@ struct ExperimentSpec {
   std::vector<ExperimentColumn> columns;
   std::vector<std::pair<int, int>> comparisons;  // (a, b): every column's paired b - a
   std::vector<ExperimentClaim> claims;
+  // Lines computed from the result (e.g. a ratio of times), shown under the table and kept in
+  // results.json as "findings".
+  std::function<std::vector<std::string>(const struct ExperimentResult&)> findings;
 };
 
 struct ExperimentConfig {
@@ -76,9 +80,10 @@ struct ExperimentResult {
   nlohmann::json rows = nlohmann::json::array();         // labels + column values + paper
   nlohmann::json comparisons = nlohmann::json::array();  // {a, b, metric, diff, ci, p, n}
   std::vector<Claim> claims;
+  std::vector<std::string> findings;
   std::vector<nlohmann::json> docs;  // each run's results.json (rank 0)
   int runs_computed = 0, runs_reused = 0;
-  nlohmann::json ToJson() const;  // {"rows", "comparisons", "claims"}
+  nlohmann::json ToJson() const;  // {"rows", "comparisons", "claims", "findings"}
 };
 
 // The columns every experiment table shows: SR, SPL, W-C, N-C, coll./m, clean SR, stuck.

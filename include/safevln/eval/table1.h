@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "safevln/eval/claims.h"
 #include "safevln/eval/compare.h"
 #include "safevln/eval/episode_runner.h"
 #include "safevln/eval/experiment_runs.h"
@@ -49,6 +50,8 @@ struct Table1Result {
   nlohmann::json rows = nlohmann::json::array();
   // [{"agent", "metric", "off", "full", "diff", "ci": [lo, hi], "p", "n"}]
   nlohmann::json comparisons = nlohmann::json::array();
+  // Per agent the paper's claims: N-C and W-C fall with Safe-VLN, SR and D-C SR are not lower.
+  std::vector<Claim> claims;
   int runs_reused = 0, runs_computed = 0;
 };
 

@@ -1,0 +1,57 @@
+#include "experiment_run.h"
+
+#include "agent_choice.h"
+#include "run_manifest.h"
+#include "safevln/core/check.h"
+#include "safevln/core/error.h"
+#include "safevln/core/sha256.h"
+
+namespace safevln::cli {
+
+void CheckLearnedAgentModels(const std::vector<std::string>& agents, const char* flag) {
+  for (const std::string& agent : agents) {
+    if (!IsWaypointAgent(agent)) {
+      ThrowInput("", flag, "unknown agent '" + agent + "' (expected etpnav, cwp or gridmm)");
+    }
+    const AgentModelLayout layout = ModelLayoutOf(agent);
+    const std::string missing = MissingAgentModelFile(layout.default_dir, layout);
+    if (!missing.empty()) {
+      ThrowInput(layout.default_dir + "/" + missing, flag,
+                 agent + " has no learned model; train it with `" + layout.train_command +
+                     "` (the experiments compare learned agents only)");
+    }
+  }
+}
+
+ExperimentRun EvalExperimentRun(const std::string& name, EvalArgs a, const LoadedEpisodes& eps) {
+  a.run.build_navmesh = a.etpnav.dynamic > 0;  // physical obstacles are carved into a navmesh
+  ExperimentRun r;
+  // Runs on another split than the default carry its name (sota pairs the splits' runs).
+  r.name = a.split == EvalArgs().split ? name : name + "_" + a.split;
+  r.factory = AgentByName(a);
+  SAFEVLN_CHECK(a.resolved.planner == "learned");  // CheckLearnedAgentModels ran before
+  CheckVocabFitsPlanner(a.resolved, eps.file.vocab, eps.source);
+  r.run = a.run;
+  // Everything that changes the run's results.
+  r.record = {{"git_commit", GitCommit()},
+              {"split", a.split},
+              {"episodes_sha256", FileSha256(eps.source)},
+              {"max_episodes", a.run.max_episodes},
+              {"sliding", a.run.sim.allow_sliding},
+              {"success_distance_m", a.run.metrics.success_distance_m},
+              {"agent", a.agent},
+              {"safe_vln", a.etpnav.safe_vln},
+              {"dynamic", a.etpnav.dynamic > 0 ? a.etpnav.dynamic : 0.0},
+              {"dynamic_mode", a.etpnav.dynamic_mode},
+              {"seed", a.run.seed},
+              {"mask", a.etpnav.mask},
+              {"delta", a.etpnav.delta},
+              {"controller", a.etpnav.controller},
+              {"reselections_per_step", a.etpnav.reselections_per_step}};
+  if (eps.gt) r.record["gt_sha256"] = FileSha256(eps.gt_source);
+  r.record.update(EtpNavModelRecord(a.etpnav, ModelLayoutOf(a.agent)));
+  r.record.update(a.resolved.ToJson());
+  return r;
+}
+
+}  // namespace safevln::cli
