@@ -51,6 +51,7 @@ Table1Run MakeRun(const Table1Args& d, const LoadedEpisodes& eps, const std::str
   r.factory = std::move(run.factory);
   r.run = run.run;
   r.record = std::move(run.record);
+  r.meta = std::move(run.meta);
   return r;
 }
 

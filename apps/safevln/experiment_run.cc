@@ -33,7 +33,8 @@ ExperimentRun EvalExperimentRun(const std::string& name, EvalArgs a, const Loade
   CheckVocabFitsPlanner(a.resolved, eps.file.vocab, eps.source);
   r.run = a.run;
   // Everything that changes the run's results.
-  r.record = {{"git_commit", GitCommit()},
+  // The build's hash rather than the commit: an edit to the docs must not invalidate the cache.
+  r.record = {{"build_sha256", BuildSha256()},
               {"split", a.split},
               {"episodes_sha256", FileSha256(eps.source)},
               {"max_episodes", a.run.max_episodes},
@@ -51,6 +52,7 @@ ExperimentRun EvalExperimentRun(const std::string& name, EvalArgs a, const Loade
   if (eps.gt) r.record["gt_sha256"] = FileSha256(eps.gt_source);
   r.record.update(EtpNavModelRecord(a.etpnav, ModelLayoutOf(a.agent)));
   r.record.update(a.resolved.ToJson());
+  r.meta = {{"git_commit", GitCommit()}};
   return r;
 }
 

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "safevln/core/error.h"
+#include "safevln/core/file_io.h"
 #include "safevln/core/sha256.h"
 
 #ifndef SAFEVLN_SOURCE_DIR
@@ -38,6 +39,19 @@ std::string GitCommit() {
   const std::string changes =
       RunCommand(git + "status --porcelain --untracked-files=no 2>/dev/null", &ok);
   return ok && changes.empty() ? head : head + "-dirty";
+}
+
+std::string BuildSha256() {
+  static const std::string hash = [] {
+    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe");
+    std::string bytes = ReadFileBytes(exe.string());
+    for (const char* lib : {"libsafevln_nn.so", "libsafevln_nn_torch.so"}) {
+      const std::filesystem::path p = exe.parent_path().parent_path() / "lib" / lib;
+      if (std::filesystem::exists(p)) bytes += Sha256Hex(ReadFileBytes(p.string()));
+    }
+    return Sha256Hex(bytes);
+  }();
+  return hash;
 }
 
 std::string CommandLine(const CLI::App* c, const std::string& prefix) {

@@ -19,6 +19,10 @@ namespace safevln::cli {
 // when tracked files differ from it. Never empty: "not a git checkout: <dir>" when git or the
 // repository is missing.
 std::string GitCommit();
+// sha256 of the code that computes results: this executable and the nn libraries beside it
+// (<exe dir>/../lib/libsafevln_nn*.so). Unlike GitCommit it ignores edits outside the built
+// code (docs, notes) and changes with every rebuild of changed code; computed once.
+std::string BuildSha256();
 
 // The options given to `c` as one command line, e.g. "safevln train agent --seed 1" for
 // prefix "safevln train agent". Flags appear without their "true".

@@ -46,7 +46,9 @@ nlohmann::json CachedRunResults(const ExperimentRun& r, const EpisodeFile& episo
   if (talk) std::fprintf(stderr, "%s run %s\n", tag.c_str(), r.name.c_str());
   const RunResult result = RunEpisodesOnCluster(cluster, episodes, gt, scenes, r.factory, r.run);
   if (!cluster.is_root()) return nlohmann::json();
-  WriteRunOutputs(dir, r.name, result, r.record);
+  nlohmann::json meta = r.record;
+  meta.update(r.meta);
+  WriteRunOutputs(dir, r.name, result, meta);
   WriteJsonFile(record_path, r.record);  // last: a killed run is never taken for finished
   // Read back rather than built from `result`: a fresh and a cached run then give the tables
   // the same numbers, bit for bit (the file's number text is what both see).

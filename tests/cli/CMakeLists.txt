@@ -21,6 +21,7 @@ safevln_cli_test(figures slow)
 safevln_cli_test(help fast)
 safevln_cli_test(run_files slow)
 safevln_cli_test(shipped_models slow)
+safevln_cli_test(experiments slow)
 if(TARGET safevln_cluster AND NOT SAFEVLN_SANITIZE)  # OpenMPI is not instrumented
   find_program(SAFEVLN_MPIRUN mpirun)
   if(SAFEVLN_MPIRUN)

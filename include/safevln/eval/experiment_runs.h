@@ -1,8 +1,7 @@
 // The evaluation runs behind `safevln experiments`: each run is cached under
 // <cache_dir>/<name>_<key>/ (the usual run outputs plus run_record.json, written last), key =
 // the first 16 hex digits of the sha256 of the run's record (everything that changes its
-// results: agent, Safe-VLN settings, dynamic obstacles, seed, episodes, models, source
-// commit). A run whose directory holds the same record is read back instead of run again, so a
+// results: agent, Safe-VLN settings, dynamic obstacles, seed, episodes, models, the build). A run whose directory holds the same record is read back instead of run again, so a
 // repeated or interrupted experiment resumes where it stopped. Plus the per-episode arithmetic
 // the experiments' tables share.
 #pragma once
@@ -20,6 +19,7 @@ struct ExperimentRun {
   AgentFactory factory;
   RunConfig run;
   nlohmann::json record;  // what the cache key is computed from (recorded beside the outputs)
+  nlohmann::json meta = nlohmann::json::object();  // recorded beside the outputs, not in the key
 };
 
 // The cache directory name's key part of a record.
