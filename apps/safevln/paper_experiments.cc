@@ -175,7 +175,7 @@ ExperimentSpec DeltaSpec(const PaperArgs& d, const LoadedEpisodes& eps) {
   s.claims = {{"N-C falls with Safe-VLN at the paper's delta 1e-4", 0, 3, "nc", ClaimExpect::kLower},
               {"SR is not lower with Safe-VLN at delta 1e-4", 0, 3, "sr", ClaimExpect::kNotLower}};
   s.notes = "Figure: delta.png / delta.svg (SR, SPL, N-C and W-C against delta, log axis; the "
-            "dashed level is the agent without Safe-VLN).";
+            "flat red level is the agent without Safe-VLN).";
   return s;
 }
 

@@ -161,7 +161,9 @@ std::string Markdown(const ExperimentSpec& spec, const ExperimentResult& out,
         "test ("
      << compare.permutation_samples
      << " permutations). A claim is reproduced when its CI lies on its side of 0 (\"lower\", "
-        "\"higher\") or does not lie wholly on the other side (\"not lower\", \"not higher\").\n";
+        "\"higher\") or does not lie wholly on the other side (\"not lower\", \"not higher\"). "
+        "The table's coll./m is the ratio of the sums over the episodes; its paired differences "
+        "compare the per-episode ratios, whose mean differs.\n";
   if (!spec.notes.empty()) md << "\n" << spec.notes << "\n";
   return md.str();
 }

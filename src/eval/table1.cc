@@ -210,7 +210,9 @@ Table1Result RunTable1(const EpisodeFile& episodes, const GroundTruth* gt,
   for (const Claim& c : out.claims) md << "- " << c.Line() << "\n";
   md << "\nCIs: percentile bootstrap (" << config.compare.bootstrap_samples
      << " resamples); p: two-sided sign-flip permutation test ("
-     << config.compare.permutation_samples << " permutations).\n";
+     << config.compare.permutation_samples
+     << " permutations). The table's coll./m is the ratio of the sums over the episodes; its "
+        "paired differences compare the per-episode ratios, whose mean differs.\n";
   MakeDirs(config.out_dir);
   WriteFileAtomic(config.out_dir + "/table1.md", md.str());
   WriteFileAtomic(config.out_dir + "/table1.csv", csv.str());
