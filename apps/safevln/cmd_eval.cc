@@ -64,7 +64,10 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
                 "etpnav: occupancy mask SPEC: 2d@H | 3d@H | 2d+3d | 2d@H+3d@H (H = LiDAR height "
                 "in m, one height for both; M = norm(M2D + M3D) when fused), optionally with "
                 ",c=<m> (also mask cells within this many m of a LiDAR hit: a configuration-space "
-                "mask), or none (no LiDAR, no p_o; not with --safe-vln mask|full). --safe-vln "
+                "mask), ,bin=median (a heading row's range is the median of its beams, not the "
+                "nearest hit) and ,unseen=blocked (rows without a valid beam are occupied): the "
+                "authors' released scan is 2d@0.24,bin=median,unseen=blocked; or none (no LiDAR, "
+                "no p_o; not with --safe-vln mask|full). --safe-vln "
                 "mask|full fuses it into the heatmap; otherwise it is only measured (p_o)");
   c->add_option(
        "--controller", a.etpnav.controller,
@@ -225,7 +228,7 @@ void ApplyAgentMask(const std::string& text, SafeVlnMode mode, EtpNavConfig* c) 
   c->occupancy.use_2d = m.use_2d;
   c->occupancy.use_3d = m.use_3d;
   c->occupancy.lidar_height_m = m.use_2d ? m.height_2d_m : m.height_3d_m;
-  c->occupancy.mask.clearance_m = m.clearance_m;
+  m.ApplyTo(&c->occupancy.mask);
 }
 
 // A name for the mask in a default directory: "" for the default mask.
@@ -233,7 +236,9 @@ std::string MaskDirSuffix(const std::string& text) {
   const MaskSpec m = ParseAgentMask(text);
   const MaskSpec d = ParseMaskSpec(kDefaultAgentMask);
   const bool is_default = m.use_2d == d.use_2d && m.use_3d == d.use_3d &&
-                          m.height_2d_m == d.height_2d_m && m.clearance_m == d.clearance_m;
+                          m.height_2d_m == d.height_2d_m && m.clearance_m == d.clearance_m &&
+                          m.row_range == d.row_range &&
+                          m.block_unseen_rows == d.block_unseen_rows;
   return is_default ? "" : "_" + text;
 }
 

@@ -128,15 +128,7 @@ void AddExperiments(CLI::App& app) {
   c->add_option("--agents", d->agents, "Comma-separated agent families: etpnav, cwp, gridmm")
       ->capture_default_str();
   c->add_option("--split", d->eval.split, "Benchmark split")->capture_default_str();
-  c->add_option("--data-dir", d->eval.data_dir, "Benchmark root")->capture_default_str();
-  c->add_option("--max-episodes", d->eval.run.max_episodes, "First N episodes (by id); -1 = all")
-      ->check(IntAtLeastOrAll(1, -1));
-  c->add_option("--threads", d->eval.run.num_threads, "Worker threads")
-      ->capture_default_str()
-      ->check(IntRange(1, kMaxThreads));
-  c->add_option("--seed", d->eval.run.seed, "Seed of the static runs and of the first dynamic one")
-      ->capture_default_str()
-      ->check(IntRange(0));
+  AddExperimentRunFlags(c, d->eval, "Seed of the static runs and of the first dynamic one");
   c->add_option("--dynamic", d->dynamic,
                 "Dynamic-obstacle probability per selected waypoint of the D-C SR runs (0 = none)")
       ->capture_default_str()

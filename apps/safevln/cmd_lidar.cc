@@ -87,7 +87,7 @@ ScanWaypointConfig MakeConfig(const LidarWaypointOptions& o) {
   ScanWaypointConfig c;
   c.delta = o.delta;
   c.min_score = o.min_score;
-  c.mask.clearance_m = mask.clearance_m;
+  mask.ApplyTo(&c.mask);
   c.geometric.margin_m = o.margin_m;
   c.Validate();
   return c;

@@ -4,6 +4,7 @@
 // full at the defaults) has the same record and is computed once.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,9 @@ void CheckLearnedAgentModels(const std::vector<std::string>& agents, const char*
 
 // `a` as a cached run named `name` (with "_<split>" when not on val_unseen) on `eps`.
 ExperimentRun EvalExperimentRun(const std::string& name, EvalArgs a, const LoadedEpisodes& eps);
+
+// --data-dir, --max-episodes, --threads and --seed (described by `seed_help`) into `eval`.
+void AddExperimentRunFlags(CLI::App* c, EvalArgs& eval, const std::string& seed_help);
 
 // `experiments table1` at its defaults (three agent families, two dynamic seeds) on `eval`'s
 // episodes into config.out_dir; returns its claims (empty on MPI ranks other than 0).

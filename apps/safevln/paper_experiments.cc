@@ -2,6 +2,7 @@
 // (eval/experiment.h) over cached runs (experiment_run.h): our numbers, the paper's where
 // references.md gives them, paired CIs and the paper's claims decided by them.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -121,14 +122,17 @@ ExperimentSpec LidarSpec(const PaperArgs& d, const LoadedEpisodes& eps) {
   } kMasks[] = {{"2d@1.0", "2-D", "1.0 m"},        {"2d@1.5", "2-D", "1.5 m"},
                 {"3d@1.0", "3-D", "1.0 m"},        {"3d@1.5", "3-D", "1.5 m"},
                 {"2d@1.0+3d@1.0", "2-D + 3-D", "1.0 m"}, {"2d@1.5+3d@1.5", "2-D + 3-D", "1.5 m"},
-                {"2d@0.24", "2-D (released code's height)", "0.24 m"}};
+                {"2d@0.24", "2-D (released code's height)", "0.24 m"},
+                {"2d@0.24,bin=median,unseen=blocked", "2-D, released binning", "0.24 m"}};
   for (const auto& m : kMasks) {
     EvalArgs a = Agent(d, "full");
     a.etpnav.mask = m.mask;
     const int run = static_cast<int>(s.runs.size());
-    s.runs.push_back(EvalExperimentRun(
-        m.mask == std::string(kDefaultAgentMask) ? "etpnav_full" : "etpnav_full_mask" + std::string(m.mask),
-        a, eps));
+    std::string name = "etpnav_full_mask" + std::string(m.mask);  // a directory name
+    std::replace(name.begin(), name.end(), ',', '_');
+    std::replace(name.begin(), name.end(), '=', '-');
+    s.runs.push_back(
+        EvalExperimentRun(m.mask == std::string(kDefaultAgentMask) ? "etpnav_full" : name, a, eps));
     s.rows.push_back({{m.kind, m.height}, run, {}});
     s.comparisons.push_back({0, run});
     s.claims.push_back({std::string("N-C falls with Safe-VLN (") + m.mask + " mask)", 0, run, "nc",
@@ -138,10 +142,10 @@ ExperimentSpec LidarSpec(const PaperArgs& d, const LoadedEpisodes& eps) {
       "Every masked row is Safe-VLN full (mask + re-selection) with that mask; the first row is "
       "the agent without Safe-VLN. 2-D + 3-D fuses both masks as norm(M_2D + M_3D) with both "
       "LiDARs at one height; the mixed-height fusions (2-D at 1.0 m with 3-D at 1.5 m and the "
-      "other way round) need a second LiDAR rig in the agent and are not run. The 0.24 m row is "
-      "our 2-D scan at the released code's height; its per-bin median and blocked unknown bins "
-      "(the released preset) are not part of it. The paper gives no per-LiDAR values in the "
-      "references, so no paper column.";
+      "other way round) need a second LiDAR rig in the agent and are not run. The two 0.24 m "
+      "rows are the released code's height with our binning (the nearest hit per 3 deg row) "
+      "and with the released binning (the median of the row's beams, rows without a valid beam "
+      "blocked). The paper gives no per-LiDAR values in the references, so no paper column.";
   return s;
 }
 
@@ -383,15 +387,7 @@ void AddPaperExperiment(CLI::App* exp, const std::string& name, const std::strin
   if (name != "sota") {
     c->add_option("--split", d->eval.split, "Benchmark split")->capture_default_str();
   }
-  c->add_option("--data-dir", d->eval.data_dir, "Benchmark root")->capture_default_str();
-  c->add_option("--max-episodes", d->eval.run.max_episodes, "First N episodes (by id); -1 = all")
-      ->check(IntAtLeastOrAll(1, -1));
-  c->add_option("--threads", d->eval.run.num_threads, "Worker threads")
-      ->capture_default_str()
-      ->check(IntRange(1, kMaxThreads));
-  c->add_option("--seed", d->eval.run.seed, "Seed of the runs")
-      ->capture_default_str()
-      ->check(IntRange(0));
+  AddExperimentRunFlags(c, d->eval, "Seed of the runs");
   c->add_option("--out", d->experiment.out_dir,
                 "Output directory (default out/experiments/" + name + ", or " + name +
                     "-2, ... when taken)");

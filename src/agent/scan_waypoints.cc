@@ -60,7 +60,7 @@ ScanWaypoints ProposeScanWaypoints(const LaserScan& scan, const ScanWaypointConf
   config.Validate();
   ScanWaypoints out;
   const HeadingRanges ranges = BinScanByHeading(scan, config.mask);
-  out.mask = MaskFromHeadingRanges(ranges, config.mask.clearance_m);
+  out.mask = MaskFromHeadingRanges(ranges, config.mask.clearance_m, config.mask.block_unseen_rows);
   out.occupied_proportion = OccupiedProportion(out.mask);
   const std::vector<float> free = FreeRangePerRow(ranges, scan.range_max, &out.covered_rows);
   out.heatmap = GeometricHeatmapPredictor(config.geometric).HeatmapFromRanges(free);

@@ -1,7 +1,11 @@
 #include "safevln/eval/experiment.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <map>
+#include <thread>
+#include <tuple>
 #include <cstdio>
 #include <set>
 #include <sstream>
@@ -248,10 +252,31 @@ ExperimentResult RunExperiment(const ExperimentSpec& spec, const ExperimentConfi
     for (const auto& [key, value] : r.paper.items()) row["paper_" + key] = value;
     out.rows.push_back(row);
   }
+  // Every paired comparison the table and the claims need, each once, on all cores (each is
+  // deterministic on its own, so the order of computing them does not matter).
+  std::map<std::tuple<int, int, std::string>, MetricComparison> paired;
+  for (const auto& [a, b] : spec.comparisons) {
+    for (const ExperimentColumn& c : spec.columns) paired[{a, b, c.key}];
+  }
+  for (const ExperimentClaim& cl : spec.claims) paired[{cl.run_a, cl.run_b, cl.column}];
+  std::vector<std::pair<const std::tuple<int, int, std::string>, MetricComparison>*> jobs;
+  for (auto& entry : paired) jobs.push_back(&entry);
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t j = next++; j < jobs.size(); j = next++) {
+      const auto& [a, b, key] = jobs[j]->first;
+      jobs[j]->second = Paired(ColumnByKey(spec, key), out.docs[size_t(a)], out.docs[size_t(b)],
+                               ids_of(a), config.compare);
+    }
+  };
+  std::vector<std::thread> pool;
+  const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
   for (const auto& [a, b] : spec.comparisons) {
     for (const ExperimentColumn& c : spec.columns) {
-      const MetricComparison m = Paired(c, out.docs[size_t(a)], out.docs[size_t(b)], ids_of(a),
-                                        config.compare);
+      const MetricComparison& m = paired.at({a, b, c.key});
       const double k = Scale(c);
       out.comparisons.push_back({{"a", spec.runs[size_t(a)].name},
                                  {"b", spec.runs[size_t(b)].name},
@@ -266,8 +291,7 @@ ExperimentResult RunExperiment(const ExperimentSpec& spec, const ExperimentConfi
   }
   for (const ExperimentClaim& cl : spec.claims) {
     const ExperimentColumn& c = ColumnByKey(spec, cl.column);
-    const MetricComparison m = Paired(c, out.docs[size_t(cl.run_a)], out.docs[size_t(cl.run_b)],
-                                      ids_of(cl.run_a), config.compare);
+    const MetricComparison& m = paired.at({cl.run_a, cl.run_b, cl.column});
     out.claims.push_back(ClaimFromComparison(cl.claim, cl.expect, m, Scale(c), Unit(c)));
   }
   if (spec.findings) out.findings = spec.findings(out);

@@ -44,19 +44,27 @@ float ParseSpecNumber(const std::string& s, const std::string& text, float lo, f
 MaskSpec ParseMaskSpec(const std::string& text) {
   MaskSpec m;
   m.name = text;
-  std::string sensors = text;
   const auto comma = text.find(',');
-  if (comma != std::string::npos) {
-    const std::string suffix = text.substr(comma + 1);
-    if (suffix.rfind("c=", 0) != 0) {
-      throw ConfigError("mask", "'" + text + "': the only suffix is ,c=<clearance m>");
+  const std::string sensors = text.substr(0, comma);
+  std::stringstream options(comma == std::string::npos ? "" : text.substr(comma + 1));
+  std::string option;
+  while (std::getline(options, option, ',')) {
+    if (option.rfind("c=", 0) == 0) {
+      m.clearance_m = ParseSpecNumber(option.substr(2), text, 0.0f, 3.0f, "clearance");
+    } else if (option == "bin=median" || option == "bin=nearest") {
+      m.row_range = option == "bin=median" ? MaskConfig::RowRange::kMedian
+                                           : MaskConfig::RowRange::kNearest;
+    } else if (option == "unseen=blocked" || option == "unseen=free") {
+      m.block_unseen_rows = option == "unseen=blocked";
+    } else {
+      throw ConfigError("mask", "'" + text + "': unknown option '" + option +
+                                    "' (expected c=<clearance m>, bin=nearest|median, "
+                                    "unseen=free|blocked)");
     }
-    m.clearance_m = ParseSpecNumber(suffix.substr(2), text, 0.0f, 3.0f, "clearance");
-    sensors = text.substr(0, comma);
   }
   if (sensors == "none") {
     if (comma != std::string::npos)
-      throw ConfigError("mask", "'" + text + "': none has no clearance");
+      throw ConfigError("mask", "'" + text + "': none takes no options");
     return m;
   }
   std::string rest = sensors == "2d+3d" ? "2d@1.0+3d@1.0" : sensors;
@@ -264,7 +272,7 @@ std::vector<WaypointEvalRow> EvaluateWaypoints(const std::vector<WaypointHouse>&
       const MaskSpec& spec = config.masks[m];
       OccupancySensorConfig oc;
       oc.resolution = config.lidar_resolution;
-      oc.mask.clearance_m = spec.clearance_m;
+      spec.ApplyTo(&oc.mask);
       if (spec.use_2d) {
         oc.lidar_height_m = spec.height_2d_m;
         oc.use_2d = true;

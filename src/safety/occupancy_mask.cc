@@ -5,6 +5,7 @@
 #include <limits>
 #include <vector>
 
+#include "safevln/core/median.h"
 #include "safevln/core/point_index.h"
 
 namespace safevln {
@@ -13,6 +14,8 @@ HeadingRanges BinScanByHeading(const LaserScan& scan, const MaskConfig& config, 
   HeadingRanges out;
   out.range.fill(std::numeric_limits<float>::infinity());
   out.covered.fill(false);
+  const bool median = config.row_range == MaskConfig::RowRange::kMedian;
+  std::vector<std::vector<double>> row_beams(median ? PolarGrid::kNumHeadings : 0);
   for (size_t i = 0; i < scan.ranges.size(); ++i) {
     const BeamKind kind = ClassifyBeam(scan, i);
     if (kind == BeamKind::kInvalid) continue;
@@ -20,11 +23,18 @@ HeadingRanges BinScanByHeading(const LaserScan& scan, const MaskConfig& config, 
     const double ccw = scan.AngleOf(i) + config.sensor_yaw_offset_rad;
     const int row = HeadingRowOfClockwiseAngle(-ccw);
     out.covered[row] = true;
+    if (median) {
+      row_beams[static_cast<size_t>(row)].push_back(
+          kind == BeamKind::kHit ? scan.ranges[i] : std::numeric_limits<double>::infinity());
+    }
     if (kind != BeamKind::kHit) continue;
-    out.range[row] = std::min(out.range[row], scan.ranges[i]);
+    if (!median) out.range[row] = std::min(out.range[row], scan.ranges[i]);
     if (with_hits)
       out.hits.emplace_back(static_cast<float>(scan.ranges[i] * std::cos(ccw)),
                             static_cast<float>(scan.ranges[i] * std::sin(ccw)));
+  }
+  for (size_t row = 0; row < row_beams.size(); ++row) {
+    if (!row_beams[row].empty()) out.range[row] = static_cast<float>(Median(row_beams[row]));
   }
   return out;
 }
@@ -52,12 +62,15 @@ void InflateByClearance(const std::vector<Vec2f>& hits, float clearance_m, Polar
 
 }  // namespace
 
-PolarGrid MaskFromHeadingRanges(const HeadingRanges& ranges, float clearance_m) {
+PolarGrid MaskFromHeadingRanges(const HeadingRanges& ranges, float clearance_m,
+                                bool block_unseen_rows) {
   PolarGrid mask;
   for (int a = 0; a < PolarGrid::kNumHeadings; ++a) {
-    if (!ranges.covered[a]) continue;
+    if (!ranges.covered[a] && !block_unseen_rows) continue;
     for (int d = 0; d < PolarGrid::kNumRanges; ++d) {
-      if (PolarGrid::RangeOfColumn(d) >= ranges.range[a]) mask.at(a, d) = -1.0f;
+      if (!ranges.covered[a] || PolarGrid::RangeOfColumn(d) >= ranges.range[a]) {
+        mask.at(a, d) = -1.0f;
+      }
     }
   }
   if (clearance_m > 0.0f) InflateByClearance(ranges.hits, clearance_m, &mask);
@@ -66,7 +79,7 @@ PolarGrid MaskFromHeadingRanges(const HeadingRanges& ranges, float clearance_m) 
 
 PolarGrid OccupancyMask(const LaserScan& scan, const MaskConfig& config) {
   return MaskFromHeadingRanges(BinScanByHeading(scan, config, config.clearance_m > 0.0f),
-                               config.clearance_m);
+                               config.clearance_m, config.block_unseen_rows);
 }
 
 PolarGrid FuseMasks(const PolarGrid& a, const PolarGrid& b, MaskNorm norm) {

@@ -9,6 +9,7 @@
 #include "safevln/scene/house_generator.h"
 #include "safevln/scene/loader.h"
 #include "safevln/sim/point_episode.h"
+#include "house_episodes.h"
 
 namespace safevln {
 namespace {
@@ -18,28 +19,10 @@ class RunnerTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new std::string(::testing::TempDir() + "/runner_test");
-    MakeDirs(*dir_ + "/scenes");
-    int id = 0;
     for (int h = 0; h < 2; ++h) {
       Rng rng(100 + h);
-      const Mesh house = GenerateHouse(HouseConfig(), rng);
-      const std::string scene_id = "scenes/h" + std::to_string(h) + ".ply";
-      SavePly(house, *dir_ + "/" + scene_id);
-      const NavMesh nav = NavMesh::Build(house);
-      for (int k = 0; k < 6; ++k) {
-        const auto p = SamplePointEpisode(nav, rng, 4, 15);
-        ASSERT_TRUE(p);
-        Episode e;
-        e.episode_id = id++;
-        e.trajectory_id = e.episode_id;
-        e.scene_id = scene_id;
-        e.start_position = p->start;
-        e.start_rotation = QuatFromYaw(p->start_yaw_rad);
-        e.goals = {{p->goal, 3.0f}};
-        e.reference_path = p->shortest_path;
-        e.geodesic_distance = p->geodesic_m;
-        file_.episodes.push_back(e);
-      }
+      testing_support::AddHouseWithPointGoals(*dir_, "scenes/h" + std::to_string(h) + ".ply", 6,
+                                              4, 15, rng, &file_);
     }
   }
   static RunResult Run(const std::string& agent, int threads) {

@@ -10,9 +10,7 @@
 
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
-#include "safevln/scene/house_generator.h"
-#include "safevln/scene/loader.h"
-#include "safevln/sim/point_episode.h"
+#include "house_episodes.h"
 
 namespace safevln {
 namespace {
@@ -44,25 +42,8 @@ class ExperimentTest : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new std::string(::testing::TempDir() + "/experiment_test_" + std::to_string(getpid()));
     std::filesystem::remove_all(*dir_);
-    MakeDirs(*dir_ + "/scenes");
     Rng rng(11);
-    const Mesh house = GenerateHouse(HouseConfig(), rng);
-    SavePly(house, *dir_ + "/scenes/h.ply");
-    const NavMesh nav = NavMesh::Build(house);
-    for (int k = 0; k < 6; ++k) {
-      const auto p = SamplePointEpisode(nav, rng, 4, 12);
-      ASSERT_TRUE(p);
-      Episode e;
-      e.episode_id = k;
-      e.trajectory_id = k;
-      e.scene_id = "scenes/h.ply";
-      e.start_position = p->start;
-      e.start_rotation = QuatFromYaw(p->start_yaw_rad);
-      e.goals = {{p->goal, 3.0f}};
-      e.reference_path = p->shortest_path;
-      e.geodesic_distance = p->geodesic_m;
-      file_.episodes.push_back(e);
-    }
+    testing_support::AddHouseWithPointGoals(*dir_, "scenes/h.ply", 6, 4, 12, rng, &file_);
   }
   static ExperimentRun Run(const std::string& agent) {
     ExperimentRun r;

@@ -52,6 +52,26 @@ TEST(ParseMaskSpec, ClearanceSuffix) {
   EXPECT_THROW(ParseMaskSpec("none,c=0.1"), ConfigError);
 }
 
+TEST(ParseMaskSpec, ReleasedBinningOptions) {
+  const MaskSpec paper = ParseMaskSpec("2d@1.0");
+  EXPECT_EQ(paper.row_range, MaskConfig::RowRange::kNearest);
+  EXPECT_FALSE(paper.block_unseen_rows);
+  const MaskSpec r = ParseMaskSpec("2d@0.24,bin=median,unseen=blocked");
+  EXPECT_FLOAT_EQ(r.height_2d_m, 0.24f);
+  EXPECT_EQ(r.row_range, MaskConfig::RowRange::kMedian);
+  EXPECT_TRUE(r.block_unseen_rows);
+  const MaskSpec both = ParseMaskSpec("2d@1.0,unseen=blocked,c=0.2");
+  EXPECT_TRUE(both.block_unseen_rows);
+  EXPECT_FLOAT_EQ(both.clearance_m, 0.2f);
+  MaskConfig applied;
+  r.ApplyTo(&applied);
+  EXPECT_EQ(applied.row_range, MaskConfig::RowRange::kMedian);
+  EXPECT_TRUE(applied.block_unseen_rows);
+  EXPECT_THROW(ParseMaskSpec("2d@1.0,bin=mean"), ConfigError);
+  EXPECT_THROW(ParseMaskSpec("2d@1.0,unseen=maybe"), ConfigError);
+  EXPECT_THROW(ParseMaskSpec("none,bin=median"), ConfigError);
+}
+
 TEST(ScoreWaypoints, CollisionOpenSpaceAndDistances) {
   const NavMesh nav = NavMesh::Build(SquareRoom());
   const Vec3f c = *nav.Snap(Vec3f(0, 0, 0));

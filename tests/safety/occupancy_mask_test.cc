@@ -154,6 +154,34 @@ TEST(OccupancyMask, BinTakesNearestOfItsTwelveBeams) {
   EXPECT_FLOAT_EQ(hr.range[9], 2.9f);
 }
 
+// The authors' released binning (references.md section 12): the median of a row's 12 beams,
+// a beam without a return counting as beyond the range, and rows without a valid beam blocked.
+TEST(OccupancyMask, ReleasedBinningTakesTheMedianAndBlocksUnseenRows) {
+  MaskConfig released;
+  released.row_range = MaskConfig::RowRange::kMedian;
+  released.block_unseen_rows = true;
+  LaserScan s = FullScan(kInf);  // no returns: every row free in both binnings
+  EXPECT_FLOAT_EQ(OccupiedProportion(OccupancyMask(s, released)), 0.0f);
+  // Row 0 holds CCW beams -5 .. +6: one stray return at 0.4 m masks it from 0.4 m with the
+  // nearest-hit binning, not with the median of 12 (11 beams see nothing).
+  s.ranges[0] = 0.4f;
+  EXPECT_EQ(FirstOccupied(OccupancyMask(s), 0), 1);
+  EXPECT_EQ(FirstOccupied(OccupancyMask(s, released), 0), 12);
+  // Row 30 (clockwise 90 deg = CCW beams -365 .. -354): 7 beams at 1.0 m, 5 without return;
+  // the median of 12 is the mean of the 6th and 7th: 1.0 m.
+  for (int k = 0; k < 7; ++k) s.ranges[1440 - 365 + k] = 1.0f;
+  EXPECT_FLOAT_EQ(BinScanByHeading(s, released).range[30], 1.0f);
+  EXPECT_EQ(FirstOccupied(OccupancyMask(s, released), 30), 3);  // column 3 ends at 1.0 m
+  // 6 of 12 at 1.0 m: the median's upper middle is "no return", so the row stays free.
+  s.ranges[1440 - 365] = kInf;
+  EXPECT_EQ(FirstOccupied(OccupancyMask(s, released), 30), 12);
+  // A row whose beams are all invalid is blocked from the agent outwards.
+  for (int k = 0; k < 12; ++k) s.ranges[1440 - 125 + k] = -1.0f;  // invalid beams
+  EXPECT_FALSE(BinScanByHeading(s, released).covered[10]);
+  EXPECT_EQ(FirstOccupied(OccupancyMask(s, released), 10), 0);
+  EXPECT_EQ(FirstOccupied(OccupancyMask(s), 10), 12);  // the paper leaves it free
+}
+
 TEST(OccupancyMask, SensorYawOffsetRotatesRows) {
   LaserScan s = FullScan(kInf);
   s.ranges[0] = 1.0f;

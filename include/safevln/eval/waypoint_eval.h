@@ -15,6 +15,7 @@
 #include "safevln/nn/waypoint_data.h"
 #include "safevln/nn/waypoint_model.h"
 #include "safevln/safety/heatmap.h"
+#include "safevln/safety/occupancy_mask.h"
 
 namespace safevln {
 
@@ -23,10 +24,21 @@ struct MaskSpec {
   std::string name = "none";
   bool use_2d = false, use_3d = false;
   float height_2d_m = 1.0f, height_3d_m = 1.0f;
-  float clearance_m = 0.0f;  // suffix ",c=0.15": configuration-space mask (occupancy_mask.h)
+  float clearance_m = 0.0f;  // option ",c=0.15": configuration-space mask (occupancy_mask.h)
+  // Options ",bin=median" and ",unseen=blocked": the authors' released binning (MaskConfig).
+  MaskConfig::RowRange row_range = MaskConfig::RowRange::kNearest;
+  bool block_unseen_rows = false;
   bool none() const { return !use_2d && !use_3d; }
+  // The options into a mask configuration (the sensors and heights stay with the caller).
+  void ApplyTo(MaskConfig* mask) const {
+    mask->clearance_m = clearance_m;
+    mask->row_range = row_range;
+    mask->block_unseen_rows = block_unseen_rows;
+  }
 };
-// "none", "2d@1.0", "3d@1.5", "2d+3d", "2d@1.0+3d@1.5", each optionally with ",c=<metres>".
+// "none", "2d@1.0", "3d@1.5", "2d+3d", "2d@1.0+3d@1.5", each optionally followed by options
+// ",c=<metres>", ",bin=nearest|median", ",unseen=free|blocked" (e.g. the released code's scan:
+// "2d@0.24,bin=median,unseen=blocked").
 MaskSpec ParseMaskSpec(const std::string& text);  // throws ConfigError(field "mask")
 
 struct WaypointMetrics {

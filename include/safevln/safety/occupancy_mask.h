@@ -28,6 +28,14 @@ struct MaskConfig {
   float sensor_yaw_offset_rad = 0.0f;
   // Cells whose centre is closer than this to a hit point are occupied too (0 = paper).
   float clearance_m = 0.0f;
+  // A heading row's range: its nearest hit (the paper), or the median of its valid beams, a
+  // beam without a hit counting as beyond the range (the authors' released code:
+  // references.md section 12).
+  enum class RowRange { kNearest, kMedian };
+  RowRange row_range = RowRange::kNearest;
+  // Rows without a valid beam: free (the paper) or occupied along their whole length (the
+  // released code).
+  bool block_unseen_rows = false;
 };
 
 struct HeadingRanges {
@@ -47,7 +55,8 @@ Vec2f CellCentre(int heading_row, int range_column);
 // every decision step and needs only the per-row ranges.
 HeadingRanges BinScanByHeading(const LaserScan& scan, const MaskConfig& config = {},
                                bool with_hits = true);
-PolarGrid MaskFromHeadingRanges(const HeadingRanges& ranges, float clearance_m = 0.0f);
+PolarGrid MaskFromHeadingRanges(const HeadingRanges& ranges, float clearance_m = 0.0f,
+                                bool block_unseen_rows = false);
 PolarGrid OccupancyMask(const LaserScan& scan, const MaskConfig& config = {});
 
 // M = norm(M_2D + M_3D). Masks are binary occupancy, so norm must keep that meaning:
