@@ -237,8 +237,7 @@ std::string MaskDirSuffix(const std::string& text) {
   const MaskSpec d = ParseMaskSpec(kDefaultAgentMask);
   const bool is_default = m.use_2d == d.use_2d && m.use_3d == d.use_3d &&
                           m.height_2d_m == d.height_2d_m && m.clearance_m == d.clearance_m &&
-                          m.row_range == d.row_range &&
-                          m.block_unseen_rows == d.block_unseen_rows;
+                          m.row_range == d.row_range && m.block_unseen_rows == d.block_unseen_rows;
   return is_default ? "" : "_" + text;
 }
 
@@ -560,8 +559,8 @@ void AddEval(CLI::App& app) {
               "finished episodes (episodes.jsonl) are kept, the rest run; refused when the "
               "recorded configuration differs. Results equal an uninterrupted run's except "
               "the wall-clock fields (metrics.json seconds, threads used, episodes_per_second, "
-              "peak_memory_mib and git_commit, the agent stats decision_ms_median and "
-              "sensor_ms_median); trajectories.jsonl is byte-identical");
+              "peak_memory_mib and git_commit, the agent stats decision_ms_median, "
+              "decision_ms_total and sensor_ms_median); trajectories.jsonl is byte-identical");
   c->add_option("--video", *videos,
                 "After the run, write episode videos (animated PNG, `viz video`) of the N "
                 "episodes with the most collisions to <out>/videos/episode_<id>.png")

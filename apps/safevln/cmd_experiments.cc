@@ -79,9 +79,10 @@ void PrintJson(const Table1Result& t) {
   }
   nlohmann::json claims = nlohmann::json::array();
   for (const Claim& c : t.claims) claims.push_back(c.ToJson());
-  std::printf("%s\n", nlohmann::json({{"rows", rows}, {"comparisons", comparisons}, {"claims", claims}})
-                          .dump(2)
-                          .c_str());
+  std::printf("%s\n",
+              nlohmann::json({{"rows", rows}, {"comparisons", comparisons}, {"claims", claims}})
+                  .dump(2)
+                  .c_str());
 }
 
 Table1Result RunTable1Runs(const Table1Args& d) {

@@ -52,7 +52,8 @@ nlohmann::json CachedModelRecord(const EtpNavArgs& e, const std::string& agent) 
   const std::string key = agent + "\n" + e.agent_model + "\n" + e.waypoint_model + "\n" +
                           e.planner + "\n" + e.waypoints;
   auto it = records.find(key);
-  if (it == records.end()) it = records.emplace(key, EtpNavModelRecord(e, ModelLayoutOf(agent))).first;
+  if (it == records.end())
+    it = records.emplace(key, EtpNavModelRecord(e, ModelLayoutOf(agent))).first;
   return it->second;
 }
 

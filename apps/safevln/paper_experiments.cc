@@ -38,7 +38,9 @@ constexpr int kQuickEpisodes = 90;  // --quick: the first 90 episodes (by id) of
 using Col = ExperimentColumn;
 using Kind = ExperimentColumn::Kind;
 
-Col DecisionMs() { return {"decision_ms", "decision ms", "decision_ms_median", Kind::kValue, 2, "ms"}; }
+Col DecisionMs() {
+  return {"decision_ms", "decision ms", "decision_ms_median", Kind::kValue, 2, "ms"};
+}
 Col EpisodeDecisionMs() {
   return {"episode_ms", "decisions ms / episode", "decision_ms_total", Kind::kValue, 1, "ms"};
 }
@@ -77,8 +79,8 @@ ExperimentSpec JpsSpec(const PaperArgs& d, const LoadedEpisodes& eps) {
               {"Safe-VLN's paths are more efficient than ETPNav w/ JPS's (SPL)", 1, 2, "spl",
                ClaimExpect::kHigher},
               {"Safe-VLN collides less than ETPNav w/ JPS (N-C)", 1, 2, "nc", ClaimExpect::kLower},
-              {"A Safe-VLN decision takes less time than an ETPNav w/ JPS one", 1, 2,
-               "decision_ms", ClaimExpect::kLower},
+              {"A Safe-VLN decision takes less time than an ETPNav w/ JPS one", 1, 2, "decision_ms",
+               ClaimExpect::kLower},
               {"N-C falls with Safe-VLN", 0, 2, "nc", ClaimExpect::kLower}};
   s.findings = [](const ExperimentResult& r) {
     std::vector<std::string> out;
@@ -119,9 +121,12 @@ ExperimentSpec LidarSpec(const PaperArgs& d, const LoadedEpisodes& eps) {
     const char* mask;
     const char* kind;
     const char* height;
-  } kMasks[] = {{"2d@1.0", "2-D", "1.0 m"},        {"2d@1.5", "2-D", "1.5 m"},
-                {"3d@1.0", "3-D", "1.0 m"},        {"3d@1.5", "3-D", "1.5 m"},
-                {"2d@1.0+3d@1.0", "2-D + 3-D", "1.0 m"}, {"2d@1.5+3d@1.5", "2-D + 3-D", "1.5 m"},
+  } kMasks[] = {{"2d@1.0", "2-D", "1.0 m"},
+                {"2d@1.5", "2-D", "1.5 m"},
+                {"3d@1.0", "3-D", "1.0 m"},
+                {"3d@1.5", "3-D", "1.5 m"},
+                {"2d@1.0+3d@1.0", "2-D + 3-D", "1.0 m"},
+                {"2d@1.5+3d@1.5", "2-D + 3-D", "1.5 m"},
                 {"2d@0.24", "2-D (released code's height)", "0.24 m"},
                 {"2d@0.24,bin=median,unseen=blocked", "2-D, released binning", "0.24 m"}};
   for (const auto& m : kMasks) {
@@ -171,15 +176,17 @@ ExperimentSpec DeltaSpec(const PaperArgs& d, const LoadedEpisodes& eps) {
     a.etpnav.delta = static_cast<float>(delta);
     const int run = static_cast<int>(s.runs.size());
     const bool is_default = a.etpnav.delta == EtpNavArgs().delta;
-    s.runs.push_back(
-        EvalExperimentRun(is_default ? "etpnav_full" : "etpnav_full_delta" + DeltaName(delta), a, eps));
+    s.runs.push_back(EvalExperimentRun(
+        is_default ? "etpnav_full" : "etpnav_full_delta" + DeltaName(delta), a, eps));
     s.rows.push_back({{DeltaName(delta)}, run, {}});
     s.comparisons.push_back({0, run});
   }
-  s.claims = {{"N-C falls with Safe-VLN at the paper's delta 1e-4", 0, 3, "nc", ClaimExpect::kLower},
-              {"SR is not lower with Safe-VLN at delta 1e-4", 0, 3, "sr", ClaimExpect::kNotLower}};
-  s.notes = "Figure: delta.png / delta.svg (SR, SPL, N-C and W-C against delta, log axis; the "
-            "flat red level is the agent without Safe-VLN).";
+  s.claims = {
+      {"N-C falls with Safe-VLN at the paper's delta 1e-4", 0, 3, "nc", ClaimExpect::kLower},
+      {"SR is not lower with Safe-VLN at delta 1e-4", 0, 3, "sr", ClaimExpect::kNotLower}};
+  s.notes =
+      "Figure: delta.png / delta.svg (SR, SPL, N-C and W-C against delta, log axis; the "
+      "flat red level is the agent without Safe-VLN).";
   return s;
 }
 
@@ -238,26 +245,30 @@ ExperimentSpec SotaSpec(const PaperArgs& d, const std::vector<LoadedEpisodes>& e
   for (size_t k = 0; k < splits.size(); ++k) {
     EvalArgs off = Agent(d, "off"), full = Agent(d, "full");
     off.split = full.split = splits[k];
-    s.sources.push_back({splits[k], &eps[k].file, eps[k].gt ? &*eps[k].gt : nullptr, eps[k].scenes});
+    s.sources.push_back(
+        {splits[k], &eps[k].file, eps[k].gt ? &*eps[k].gt : nullptr, eps[k].scenes});
     const int a = static_cast<int>(s.runs.size());
     s.runs.push_back(EvalExperimentRun("etpnav_off", off, eps[k]));
     s.runs.push_back(EvalExperimentRun("etpnav_full", full, eps[k]));
     s.run_source.insert(s.run_source.end(), {static_cast<int>(k), static_cast<int>(k)});
     const bool unseen = splits[k] == "val_unseen";
-    s.rows.push_back({{splits[k], "ETPNav"}, a,
+    s.rows.push_back({{splits[k], "ETPNav"},
+                      a,
                       unseen ? nlohmann::json{{"sr", 57.1}, {"spl", 49.0}, {"nc", 14.0}}
                              : nlohmann::json::object()});
-    s.rows.push_back({{splits[k], "+ Safe-VLN"}, a + 1,
+    s.rows.push_back({{splits[k], "+ Safe-VLN"},
+                      a + 1,
                       unseen ? nlohmann::json{{"sr", 57.9}, {"spl", 47.8}, {"nc", 4.3}}
                              : nlohmann::json::object()});
     s.comparisons.push_back({a, a + 1});
-    s.claims.push_back(
-        {"SR is not lower with Safe-VLN (" + splits[k] + ")", a, a + 1, "sr", ClaimExpect::kNotLower});
+    s.claims.push_back({"SR is not lower with Safe-VLN (" + splits[k] + ")", a, a + 1, "sr",
+                        ClaimExpect::kNotLower});
     s.claims.push_back(
         {"N-C falls with Safe-VLN (" + splits[k] + ")", a, a + 1, "nc", ClaimExpect::kLower});
   }
-  s.notes = "The paper's values (R2R-CE val_unseen, references section 9) stand beside our "
-            "val_unseen rows only; it reports no other split in the references.";
+  s.notes =
+      "The paper's values (R2R-CE val_unseen, references section 9) stand beside our "
+      "val_unseen rows only; it reports no other split in the references.";
   return s;
 }
 
@@ -268,16 +279,15 @@ void Finish(const PaperArgs& d, const ExperimentResult& r) {
   } else {
     std::printf("%s\n", ReadFileBytes(d.experiment.out_dir + "/table.md").c_str());
   }
-  std::fprintf(stderr, "%d runs computed, %d reused from %s; wrote %s/{table.md,table.csv,results.json}\n",
-               r.runs_computed, r.runs_reused, d.experiment.cache_dir.c_str(),
-               d.experiment.out_dir.c_str());
+  std::fprintf(
+      stderr, "%d runs computed, %d reused from %s; wrote %s/{table.md,table.csv,results.json}\n",
+      r.runs_computed, r.runs_reused, d.experiment.cache_dir.c_str(), d.experiment.out_dir.c_str());
 }
 
 void Prepare(PaperArgs& d, CLI::App* c, const std::string& name) {
   if (d.quick && c->count("--max-episodes") == 0) d.eval.run.max_episodes = kQuickEpisodes;
   if (c->count("--out") == 0) {
-    d.experiment.out_dir =
-        FreeOutputPathOnRanks("out/experiments/" + name, OutputKind::kDirectory);
+    d.experiment.out_dir = FreeOutputPathOnRanks("out/experiments/" + name, OutputKind::kDirectory);
   }
   CheckOutputWritable(d.experiment.out_dir, OutputKind::kDirectory, "--out");
   CheckOutputWritable(d.experiment.cache_dir, OutputKind::kDirectory, "--cache");
@@ -296,8 +306,9 @@ ExperimentResult RunNamed(const PaperArgs& d, const std::string& name) {
     return RunExperiment(SotaSpec(d, eps, splits), d.experiment);
   }
   const LoadedEpisodes eps = LoadEvalEpisodes(d.eval);
-  const ExperimentSpec spec =
-      name == "jps" ? JpsSpec(d, eps) : name == "lidar" ? LidarSpec(d, eps) : DeltaSpec(d, eps);
+  const ExperimentSpec spec = name == "jps"     ? JpsSpec(d, eps)
+                              : name == "lidar" ? LidarSpec(d, eps)
+                                                : DeltaSpec(d, eps);
   const ExperimentResult r = RunExperiment(spec, d.experiment);
   if (name == "delta" && Cluster::Get().is_root()) WriteDeltaFigure(r, d.experiment.out_dir);
   return r;
@@ -364,9 +375,8 @@ void RunAll(PaperArgs& d) {
     if (name == "delta") md += "\n![delta](delta/delta.png)\n";
   }
   WriteFileAtomic(root + "/report.md", md);
-  WriteJsonFile(root + "/report.json", {{"claims", all_claims},
-                                         {"reproduced", reproduced},
-                                         {"claims_total", total}});
+  WriteJsonFile(root + "/report.json",
+                {{"claims", all_claims}, {"reproduced", reproduced}, {"claims_total", total}});
   if (d.json) {
     std::printf("%s\n", nlohmann::json({{"claims", all_claims}}).dump(2).c_str());
   } else {
@@ -388,9 +398,9 @@ void AddPaperExperiment(CLI::App* exp, const std::string& name, const std::strin
     c->add_option("--split", d->eval.split, "Benchmark split")->capture_default_str();
   }
   AddExperimentRunFlags(c, d->eval, "Seed of the runs");
-  c->add_option("--out", d->experiment.out_dir,
-                "Output directory (default out/experiments/" + name + ", or " + name +
-                    "-2, ... when taken)");
+  c->add_option(
+      "--out", d->experiment.out_dir,
+      "Output directory (default out/experiments/" + name + ", or " + name + "-2, ... when taken)");
   c->add_option("--cache", d->experiment.cache_dir, "Where runs are cached and looked up")
       ->capture_default_str();
   c->add_flag("--quick", d->quick,

@@ -1,8 +1,8 @@
 #include "safevln/agent/etpnav_agent.h"
 
 #include <algorithm>
-#include <numeric>
 #include <cmath>
+#include <numeric>
 
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"

@@ -40,8 +40,8 @@ bool Holds(ClaimExpect expect, double lo, double hi) {
 
 }  // namespace
 
-Claim ClaimFromComparison(const std::string& claim, ClaimExpect expect,
-                          const MetricComparison& m, double scale, const std::string& unit) {
+Claim ClaimFromComparison(const std::string& claim, ClaimExpect expect, const MetricComparison& m,
+                          double scale, const std::string& unit) {
   Claim c;
   c.claim = claim;
   c.expect = ClaimExpectName(expect);
@@ -63,10 +63,15 @@ std::string Claim::Line() const {
 }
 
 nlohmann::json Claim::ToJson() const {
-  return {{"claim", claim},       {"reproduced", reproduced},   {"expect", expect},
-          {"metric", metric},     {"diff", FiniteOrNull(diff)}, {"ci", {FiniteOrNull(ci_low),
-                                                                         FiniteOrNull(ci_high)}},
-          {"p", FiniteOrNull(p)}, {"unit", unit},               {"n", n},
+  return {{"claim", claim},
+          {"reproduced", reproduced},
+          {"expect", expect},
+          {"metric", metric},
+          {"diff", FiniteOrNull(diff)},
+          {"ci", {FiniteOrNull(ci_low), FiniteOrNull(ci_high)}},
+          {"p", FiniteOrNull(p)},
+          {"unit", unit},
+          {"n", n},
           {"line", Line()}};
 }
 

@@ -343,9 +343,9 @@ std::string SafetyTable(const std::vector<SafetyRow>& rows) {
       << PercentTableCell(r.metrics.collision_rate, 1) << " | "
       << TableCell(r.metrics.collisions_per_m, 2) << " | "
       << PercentTableCell(r.metrics.clean_success, 1) << " | "
-      << PercentTableCell(r.metrics.stuck, 1) << " | " << (dynamic ? sr : kUndefinedCell)
-      << " | " << stat(r, "occupied_proportion", 100, 1) << " | " << stat(r, "reselections", 1, 2)
-      << " | " << stat(r, "decision_ms_median", 1, 1) << " |\n";
+      << PercentTableCell(r.metrics.stuck, 1) << " | " << (dynamic ? sr : kUndefinedCell) << " | "
+      << stat(r, "occupied_proportion", 100, 1) << " | " << stat(r, "reselections", 1, 2) << " | "
+      << stat(r, "decision_ms_median", 1, 1) << " |\n";
   }
   s << "\nSR, W-C, N-C, clean SR, stuck, D-C SR and p_o in %; coll./m = colliding steps per "
        "metre travelled. D-C SR is the SR of a run with dynamic obstacles "

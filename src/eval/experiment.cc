@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <map>
-#include <thread>
-#include <tuple>
 #include <cstdio>
+#include <map>
 #include <set>
 #include <sstream>
+#include <thread>
+#include <tuple>
 
 #include "safevln/cluster/cluster.h"
 #include "safevln/core/error.h"
@@ -22,9 +22,7 @@ namespace {
 using Kind = ExperimentColumn::Kind;
 
 double Scale(const ExperimentColumn& c) { return c.kind == Kind::kPercent ? 100.0 : 1.0; }
-std::string Unit(const ExperimentColumn& c) {
-  return c.kind == Kind::kPercent ? "points" : c.unit;
-}
+std::string Unit(const ExperimentColumn& c) { return c.kind == Kind::kPercent ? "points" : c.unit; }
 
 double Aggregate(const ExperimentColumn& c, const nlohmann::json& doc,
                  const std::vector<std::string>& ids) {
@@ -91,9 +89,8 @@ void Validate(const ExperimentSpec& spec) {
   }
 }
 
-MetricComparison Paired(const ExperimentColumn& c, const nlohmann::json& a,
-                        const nlohmann::json& b, const std::vector<std::string>& ids,
-                        const CompareConfig& config) {
+MetricComparison Paired(const ExperimentColumn& c, const nlohmann::json& a, const nlohmann::json& b,
+                        const std::vector<std::string>& ids, const CompareConfig& config) {
   return ComparePaired(c.key, EpisodeValues(a, ids, c.field), EpisodeValues(b, ids, c.field),
                        config);
 }
@@ -142,7 +139,8 @@ std::string Markdown(const ExperimentSpec& spec, const ExperimentResult& out,
   }
   if (!out.comparisons.empty()) {
     md << "\n## Paired differences (b - a) over the episodes\n\n"
-       << "| a | b | metric | a value | b value | b - a | 95 % CI | p |\n|---|---|---|---|---|---|---|---|\n";
+       << "| a | b | metric | a value | b value | b - a | 95 % CI | p "
+          "|\n|---|---|---|---|---|---|---|---|\n";
     for (const nlohmann::json& c : out.comparisons) {
       const int d = ColumnByKey(spec, c["metric"].get<std::string>()).digits + 1;
       md << "| " << c["a"].get<std::string>() << " | " << c["b"].get<std::string>() << " | "

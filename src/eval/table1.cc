@@ -68,9 +68,7 @@ std::string Table1Run::Name() const {
   return n;
 }
 
-ExperimentRun Table1Run::AsExperimentRun() const {
-  return {Name(), factory, run, record, meta};
-}
+ExperimentRun Table1Run::AsExperimentRun() const { return {Name(), factory, run, record, meta}; }
 
 Table1Result RunTable1(const EpisodeFile& episodes, const GroundTruth* gt,
                        const SceneResolver& scenes, const std::vector<Table1Run>& runs,

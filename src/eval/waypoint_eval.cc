@@ -52,8 +52,8 @@ MaskSpec ParseMaskSpec(const std::string& text) {
     if (option.rfind("c=", 0) == 0) {
       m.clearance_m = ParseSpecNumber(option.substr(2), text, 0.0f, 3.0f, "clearance");
     } else if (option == "bin=median" || option == "bin=nearest") {
-      m.row_range = option == "bin=median" ? MaskConfig::RowRange::kMedian
-                                           : MaskConfig::RowRange::kNearest;
+      m.row_range =
+          option == "bin=median" ? MaskConfig::RowRange::kMedian : MaskConfig::RowRange::kNearest;
     } else if (option == "unseen=blocked" || option == "unseen=free") {
       m.block_unseen_rows = option == "unseen=blocked";
     } else {

@@ -69,6 +69,7 @@ TEST_F(HouseTest, SameSeedGivesIdenticalTraces) {
   auto strip = [](nlohmann::json j) {
     j.erase("decision_ms_median");
     j.erase("sensor_ms_median");
+    j.erase("decision_ms_total");
     return j;
   };
   // Each agent's Reset removes its own obstacles; the helper clears them after every run.

@@ -31,7 +31,7 @@ EVAL=(eval --split val_unseen --data-dir one --agent etpnav --planner teacher --
       --threads 1)
 "$BIN" "${EVAL[@]}" --out e1 >/dev/null 2>&1 || exit 1
 "${MPI[@]}" "$BIN" "${EVAL[@]}" --out e2 >e2.out 2>&1 || { cat e2.out; exit 1; }
-strip='with_entries(.value |= del(.decision_ms_median, .sensor_ms_median))'
+strip='with_entries(.value |= del(.decision_ms_median, .sensor_ms_median, .decision_ms_total))'
 if cmp -s <(jq -S "$strip" e1/results.json) <(jq -S "$strip" e2/results.json) &&
    cmp -s e1/trajectories.jsonl e2/trajectories.jsonl &&
    [ "$(jq .meta.ranks e2/metrics.json)" = 2 ] &&

@@ -35,7 +35,7 @@ kill_when() {
 # Same JSON after deleting the wall-clock fields.
 same_json() {
   local filter='walk(if type == "object" then del(.seconds, .threads, .decision_ms_median,
-    .sensor_ms_median, .rollout_seconds, .train_seconds, .decision_ms, .episodes_per_second, .peak_memory_mib,
+    .sensor_ms_median, .decision_ms_total, .rollout_seconds, .train_seconds, .decision_ms, .episodes_per_second, .peak_memory_mib,
     .git_commit, .["--threads"], .["--resume"], .["--out"]) else . end)'
   diff <(jq -S "$filter" "$1") <(jq -S "$filter" "$2") >/dev/null
 }

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "house_episodes.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
 #include "safevln/data/vocab.h"
@@ -9,7 +10,6 @@
 #include "safevln/scene/house_generator.h"
 #include "safevln/scene/loader.h"
 #include "safevln/sim/point_episode.h"
-#include "house_episodes.h"
 
 namespace safevln {
 namespace {
@@ -21,8 +21,8 @@ class RunnerTest : public ::testing::Test {
     dir_ = new std::string(::testing::TempDir() + "/runner_test");
     for (int h = 0; h < 2; ++h) {
       Rng rng(100 + h);
-      testing_support::AddHouseWithPointGoals(*dir_, "scenes/h" + std::to_string(h) + ".ply", 6,
-                                              4, 15, rng, &file_);
+      testing_support::AddHouseWithPointGoals(*dir_, "scenes/h" + std::to_string(h) + ".ply", 6, 4,
+                                              15, rng, &file_);
     }
   }
   static RunResult Run(const std::string& agent, int threads) {

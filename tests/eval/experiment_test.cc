@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <string>
 
+#include "house_episodes.h"
 #include "safevln/core/error.h"
 #include "safevln/core/file_io.h"
-#include "house_episodes.h"
 
 namespace safevln {
 namespace {

@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <string>
 
-#include "safevln/core/file_io.h"
 #include "house_episodes.h"
+#include "safevln/core/file_io.h"
 
 namespace safevln {
 namespace {

@@ -40,8 +40,8 @@ struct ExperimentSource {
 };
 
 struct ExperimentRow {
-  std::vector<std::string> labels;  // one per ExperimentSpec::label_headers
-  int run = 0;                      // index into ExperimentSpec::runs
+  std::vector<std::string> labels;                  // one per ExperimentSpec::label_headers
+  int run = 0;                                      // index into ExperimentSpec::runs
   nlohmann::json paper = nlohmann::json::object();  // column key -> the paper's value
 };
 

@@ -1,9 +1,10 @@
 // The evaluation runs behind `safevln experiments`: each run is cached under
 // <cache_dir>/<name>_<key>/ (the usual run outputs plus run_record.json, written last), key =
 // the first 16 hex digits of the sha256 of the run's record (everything that changes its
-// results: agent, Safe-VLN settings, dynamic obstacles, seed, episodes, models, the build). A run whose directory holds the same record is read back instead of run again, so a
-// repeated or interrupted experiment resumes where it stopped. Plus the per-episode arithmetic
-// the experiments' tables share.
+// results: agent, Safe-VLN settings, dynamic obstacles, seed, episodes, models, the build). A run
+// whose directory holds the same record is read back instead of run again, so a repeated or
+// interrupted experiment resumes where it stopped. Plus the per-episode arithmetic the experiments'
+// tables share.
 #pragma once
 
 #include <nlohmann/json.hpp>

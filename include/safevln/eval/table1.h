@@ -33,9 +33,9 @@ struct Table1Run {
   uint64_t seed = 0;
   AgentFactory factory;
   RunConfig run;
-  nlohmann::json record;     // what the cache key is computed from (recorded beside the outputs)
+  nlohmann::json record;  // what the cache key is computed from (recorded beside the outputs)
   nlohmann::json meta = nlohmann::json::object();  // recorded beside the outputs only
-  std::string Name() const;  // e.g. cwp_full, cwp_full_dyn0.1_seed2
+  std::string Name() const;                        // e.g. cwp_full, cwp_full_dyn0.1_seed2
   ExperimentRun AsExperimentRun() const;
 };
 

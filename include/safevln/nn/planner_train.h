@@ -31,7 +31,7 @@ struct PlannerOptimConfig {
   // of every batch and the gradients are summed over the ranks before clipping. Every rank
   // must hold the same samples.
   const RankGroup* ranks = nullptr;
-  void Validate() const;   // throws ConfigError
+  void Validate() const;  // throws ConfigError
 };
 
 // The loss of one sample for given logits (the formula; for tests and reports). Terms whose
