@@ -407,8 +407,10 @@ void AddPaperExperiment(CLI::App* exp, const std::string& name, const std::strin
               "The first " + std::to_string(kQuickEpisodes) +
                   " episodes (by id) of each split: a few minutes");
   c->add_flag("--json", d->json,
-              "Print {\"rows\": [...], \"comparisons\": [...], \"claims\": [...]} instead of "
-              "the table");
+              name == "all"
+                  ? "Print {\"claims\": [...]} (every table's claims) instead of the report"
+                  : "Print {\"rows\": [...], \"comparisons\": [...], \"claims\": [...]} "
+                    "instead of the table");
   c->add_flag(
       "--no-progress", [d](int64_t) { d->experiment.progress = false; }, "No progress bars");
   c->callback([d, c, name] {
