@@ -133,7 +133,9 @@ std::string Markdown(const ExperimentSpec& spec, const ExperimentResult& out,
     for (const std::string& l : spec.rows[i].labels) md << " " << l << " |";
     for (const ExperimentColumn& c : spec.columns) md << " " << Cell(row[c.key], c.digits) << " |";
     for (const ExperimentColumn& c : spec.columns) {
-      if (AnyPaperValue(spec, c.key)) md << " " << Cell(row["paper_" + c.key], c.digits) << " |";
+      if (!AnyPaperValue(spec, c.key)) continue;
+      const std::string key = "paper_" + c.key;  // rows without the paper's value lack the key
+      md << " " << Cell(row.contains(key) ? row[key] : nlohmann::json(), c.digits) << " |";
     }
     md << "\n";
   }
