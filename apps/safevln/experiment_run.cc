@@ -49,8 +49,7 @@ std::string CachedFileSha256(const std::string& path) {
 
 nlohmann::json CachedModelRecord(const EtpNavArgs& e, const std::string& agent) {
   static std::map<std::string, nlohmann::json> records;
-  const std::string key = agent + "\n" + e.agent_model + "\n" + e.waypoint_model + "\n" +
-                          e.planner + "\n" + e.waypoints;
+  const std::string key = agent + "\n" + e.agent_model + "\n" + e.waypoint_model;
   auto it = records.find(key);
   if (it == records.end())
     it = records.emplace(key, EtpNavModelRecord(e, ModelLayoutOf(agent))).first;

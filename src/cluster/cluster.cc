@@ -20,6 +20,18 @@ int CountOf(size_t n) {
   return static_cast<int>(n);
 }
 
+// Each rank's offset in the concatenation of `sizes` bytes; throws past 2 GiB in all.
+std::vector<int> Displacements(const std::vector<int>& sizes, size_t* total) {
+  std::vector<int> offsets(sizes.size());
+  *total = 0;
+  for (size_t r = 0; r < sizes.size(); ++r) {
+    offsets[r] = CountOf(*total);
+    *total += static_cast<size_t>(sizes[r]);
+  }
+  CountOf(*total);
+  return offsets;
+}
+
 }  // namespace
 
 bool Cluster::LaunchedByMpi() {
@@ -51,13 +63,10 @@ Cluster::~Cluster() {
 std::vector<std::string> Cluster::GatherToRoot(const std::string& payload) const {
   if (!mpi_) return {payload};
   int n = CountOf(payload.size());
-  std::vector<int> sizes(size_), offsets(size_);
+  std::vector<int> sizes(size_);
   Check(MPI_Gather(&n, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "gather");
   size_t total = 0;
-  for (int r = 0; r < size_; ++r) {
-    offsets[r] = CountOf(total);
-    total += sizes[r];
-  }
+  const std::vector<int> offsets = Displacements(sizes, &total);
   std::string all(is_root() ? total : 0, '\0');
   Check(MPI_Gatherv(payload.data(), n, MPI_CHAR, all.data(), sizes.data(), offsets.data(), MPI_CHAR,
                     0, MPI_COMM_WORLD),
@@ -103,14 +112,10 @@ void Cluster::SumInPlace(std::vector<double>* values) const {
 std::vector<std::string> Cluster::AllGather(const std::string& payload) const {
   if (!mpi_) return {payload};
   int n = CountOf(payload.size());
-  std::vector<int> sizes(size_), offsets(size_);
+  std::vector<int> sizes(size_);
   Check(MPI_Allgather(&n, 1, MPI_INT, sizes.data(), 1, MPI_INT, MPI_COMM_WORLD), "allgather");
   size_t total = 0;
-  for (int r = 0; r < size_; ++r) {
-    offsets[r] = CountOf(total);
-    total += sizes[r];
-  }
-  CountOf(total);
+  const std::vector<int> offsets = Displacements(sizes, &total);
   std::string all(total, '\0');
   Check(MPI_Allgatherv(payload.data(), n, MPI_CHAR, all.data(), sizes.data(), offsets.data(),
                        MPI_CHAR, MPI_COMM_WORLD),

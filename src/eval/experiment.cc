@@ -30,13 +30,6 @@ double Aggregate(const ExperimentColumn& c, const nlohmann::json& doc,
   return Scale(c) * MeanIgnoringNan(EpisodeValues(doc, ids, c.field));
 }
 
-std::string Cell(const nlohmann::json& v, int digits) {
-  if (!v.is_number()) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits, v.get<double>());
-  return buf;
-}
-
 std::string CsvCell(const nlohmann::json& v) {
   if (v.is_number()) return ExactNumber(v.get<double>());
   if (v.is_string()) return v.get<std::string>();
@@ -131,11 +124,12 @@ std::string Markdown(const ExperimentSpec& spec, const ExperimentResult& out,
     const nlohmann::json& row = out.rows[i];
     md << "|";
     for (const std::string& l : spec.rows[i].labels) md << " " << l << " |";
-    for (const ExperimentColumn& c : spec.columns) md << " " << Cell(row[c.key], c.digits) << " |";
+    for (const ExperimentColumn& c : spec.columns)
+      md << " " << TableCell(row[c.key], c.digits) << " |";
     for (const ExperimentColumn& c : spec.columns) {
       if (!AnyPaperValue(spec, c.key)) continue;
       const std::string key = "paper_" + c.key;  // rows without the paper's value lack the key
-      md << " " << Cell(row.contains(key) ? row[key] : nlohmann::json(), c.digits) << " |";
+      md << " " << TableCell(row.contains(key) ? row[key] : nlohmann::json(), c.digits) << " |";
     }
     md << "\n";
   }
@@ -146,10 +140,10 @@ std::string Markdown(const ExperimentSpec& spec, const ExperimentResult& out,
     for (const nlohmann::json& c : out.comparisons) {
       const int d = ColumnByKey(spec, c["metric"].get<std::string>()).digits + 1;
       md << "| " << c["a"].get<std::string>() << " | " << c["b"].get<std::string>() << " | "
-         << c["metric"].get<std::string>() << " | " << Cell(c["a_value"], d - 1) << " | "
-         << Cell(c["b_value"], d - 1) << " | " << Cell(c["diff"], d) << " | ["
-         << Cell(c["ci"][0], d) << ", " << Cell(c["ci"][1], d) << "] | " << Cell(c["p"], 4)
-         << " |\n";
+         << c["metric"].get<std::string>() << " | " << TableCell(c["a_value"], d - 1) << " | "
+         << TableCell(c["b_value"], d - 1) << " | " << TableCell(c["diff"], d) << " | ["
+         << TableCell(c["ci"][0], d) << ", " << TableCell(c["ci"][1], d) << "] | "
+         << TableCell(c["p"], 4) << " |\n";
     }
   }
   if (!out.claims.empty()) {

@@ -43,13 +43,6 @@ nlohmann::json Pct(double v) {
   return std::isfinite(v) ? nlohmann::json(100.0 * v) : nlohmann::json();
 }
 
-std::string Cell(const nlohmann::json& v, int digits = 1) {
-  if (!v.is_number()) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits, v.get<double>());
-  return buf;
-}
-
 }  // namespace
 
 const std::vector<PaperTable1Row>& PaperTable1() {
@@ -184,13 +177,13 @@ Table1Result RunTable1(const EpisodeFile& episodes, const GroundTruth* gt,
     csv << r["agent"].get<std::string>() << "," << r["safe_vln"].get<std::string>();
     for (const char* k :
          {"sr", "spl", "wc", "nc", "coll_per_m", "clean_sr", "stuck", "dc_sr", "decision_ms"}) {
-      md << " | " << Cell(r[k], std::string(k) == "coll_per_m" ? 2 : 1);
+      md << " | " << TableCell(r[k], std::string(k) == "coll_per_m" ? 2 : 1);
       csv << "," << (r[k].is_number() ? ExactNumber(r[k].get<double>()) : "");
     }
     for (double v :
          paper ? std::vector<double>{paper->sr, paper->spl, paper->wc, paper->nc, paper->dc_sr}
                : std::vector<double>(5, NAN)) {
-      md << " | " << (std::isnan(v) ? "-" : Cell(v));
+      md << " | " << TableCell(v, 1);
       csv << "," << (std::isnan(v) ? "" : ExactNumber(v));
     }
     md << " |\n";
@@ -201,8 +194,9 @@ Table1Result RunTable1(const EpisodeFile& episodes, const GroundTruth* gt,
         "|\n|---|---|---|---|---|---|---|\n";
   for (const nlohmann::json& c : out.comparisons) {
     md << "| " << c["agent"].get<std::string>() << " | " << c["metric"].get<std::string>() << " | "
-       << Cell(c["off"]) << " | " << Cell(c["full"]) << " | " << Cell(c["diff"], 2) << " | ["
-       << Cell(c["ci"][0], 2) << ", " << Cell(c["ci"][1], 2) << "] | " << Cell(c["p"], 4) << " |\n";
+       << TableCell(c["off"], 1) << " | " << TableCell(c["full"], 1) << " | "
+       << TableCell(c["diff"], 2) << " | [" << TableCell(c["ci"][0], 2) << ", "
+       << TableCell(c["ci"][1], 2) << "] | " << TableCell(c["p"], 4) << " |\n";
   }
   md << "\n## The paper's claims on this benchmark\n\n";
   for (const Claim& c : out.claims) md << "- " << c.Line() << "\n";
