@@ -1,7 +1,7 @@
 find_package(CLI11 REQUIRED)
 file(GLOB SAFEVLN_CMD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
 add_executable(safevln main.cc run_manifest.cc agent_choice.cc flag_checks.cc train_inputs.cc
-                       experiment_run.cc paper_experiments.cc
+                       experiment_run.cc paper_experiments.cc preset.cc
                        ${SAFEVLN_CMD_SOURCES})
 target_compile_options(safevln PRIVATE ${SAFEVLN_WARNINGS})
 target_link_libraries(safevln PRIVATE CLI11::CLI11)

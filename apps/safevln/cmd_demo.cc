@@ -11,6 +11,7 @@
 #include "command_registry.h"
 #include "eval_args.h"
 #include "flag_checks.h"
+#include "preset.h"
 #include "rank_output_path.h"
 #include "run_manifest.h"
 #include "safevln/agent/learned_planner.h"
@@ -84,7 +85,11 @@ DemoRun MakeRun(const DemoArgs& d, const std::string& safe_vln, double dynamic,
             {"seed", a.run.seed},
             {"threads", a.run.num_threads},
             {"delta", a.etpnav.delta},
-            {"mask", a.etpnav.mask}};
+            {"mask", a.etpnav.mask},
+            {"tryout", a.etpnav.tryout},
+            {"reselect_after", a.etpnav.reselect_after},
+            {"reselections_per_step", a.etpnav.reselections_per_step},
+            {"preset", a.etpnav.preset_record}};
   r.meta.update(EtpNavModelRecord(a.etpnav, EtpNavModelLayout()));
   return r;
 }
@@ -187,13 +192,20 @@ void AddDemo(CLI::App& app) {
                 "success gained, a success lost, then further N-C reductions")
       ->capture_default_str()
       ->check(IntRange(0, 1000));
+  AddPresetFlag(c, &d->eval.etpnav);
   c->add_flag("--quick", d->quick, "Only the simulator demo: panorama PNG + oracle episodes");
   c->callback([d, c] {
-    if (c->count("--out") == 0)
-      d->demo.out_dir = FreeOutputPathOnRanks("out/demo", OutputKind::kDirectory);
+    ApplyPreset(c, &d->eval.etpnav);
+    if (c->count("--out") == 0) {
+      d->demo.out_dir = FreeOutputPathOnRanks("out/" + PresetDirName("demo", d->eval.etpnav),
+                                              OutputKind::kDirectory);
+    }
     CheckOutputWritable(d->demo.out_dir, OutputKind::kDirectory, "--out");
     d->quick_cfg.out_dir = d->demo.out_dir;
     if (d->quick) {
+      if (c->count("--preset") > 0) {
+        ThrowInput("", "--preset", "not with --quick (it runs the oracle, not the agent)");
+      }
       if (Cluster::Get().distributed()) {
         ThrowInput("", "--quick", "runs as one process; start it without mpirun");
       }

@@ -11,6 +11,7 @@
 #include "eval_args.h"
 #include "figure_path.h"
 #include "flag_checks.h"
+#include "preset.h"
 #include "rank_output_path.h"
 #include "run_manifest.h"
 #include "safevln/agent/candidate_teacher.h"
@@ -77,6 +78,18 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
   c->add_option("--delta", a.etpnav.delta, "etpnav: mask weight in H* = norm(H + delta M)")
       ->capture_default_str()
       ->check(RealRange(0.0, INFINITY));
+  c->add_option("--tryout", a.etpnav.tryout,
+                "etpnav: Tryout (probe sideways after a blocked step): auto (on without sliding, "
+                "started by a colliding step: ETPNav) | collision (always on, so started by a "
+                "colliding step) | motion (always on, started by a step that moved less than "
+                "half a step: works with sliding, the released code) | off")
+      ->capture_default_str();
+  c->add_option("--reselect-after", a.etpnav.reselect_after,
+                "etpnav only, --safe-vln reselect|full: what gives up the chosen waypoint: stall "
+                "(no progress while colliding; the waypoint is blocked for that route) | trapped "
+                "(a Tryout in which no probe moved; the waypoint is deleted, the released code; "
+                "needs Tryout on)")
+      ->capture_default_str();
   c->add_option("--reselections-per-step", a.etpnav.reselections_per_step,
                 "etpnav, --safe-vln reselect|full: re-selections from the same scores within one "
                 "planning step after a stall or a logical dynamic failure; then (or at once "
@@ -110,6 +123,7 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
                 "etpnav: replace the waypoint predictor's logit scale (0 = the model's own; "
                 "for TorchScript modules use the scale `safevln calibrate waypoint` prints)")
       ->check(RealRange(0.0, INFINITY));
+  AddPresetFlag(c, &a.etpnav);
   c->add_flag("--build-navmesh", a.run.build_navmesh,
               "Build navmeshes from the meshes instead of loading .navmesh files");
   c->add_option("--split", a.split, "Split of the benchmark in --data-dir")->capture_default_str();
@@ -272,6 +286,18 @@ EtpNavConfig EtpNavConfigFromArgs(const EtpNavArgs& e) {
   c.low_level = *controller;
   c.waypoints.delta = e.delta;
   c.reselection.max_per_planning_step = e.reselections_per_step;
+  const auto tryout = ParseTryoutMode(e.tryout);
+  if (!tryout) {
+    ThrowInput("", "--tryout",
+               "unknown value '" + e.tryout + "' (expected auto, collision, motion or off)");
+  }
+  c.controller.tryout = *tryout;
+  const auto trigger = ParseReselectTrigger(e.reselect_after);
+  if (!trigger) {
+    ThrowInput("", "--reselect-after",
+               "unknown value '" + e.reselect_after + "' (expected stall or trapped)");
+  }
+  c.reselection.trigger = *trigger;
   if (e.detour_beyond_m > 0.0f && e.detour_beyond_m < c.reselection.detour_radius_m) {
     ThrowInput("", "--detour-beyond", "must be 0 (off) or >= the arrival radius 0.5 m");
   }
@@ -318,6 +344,21 @@ HeatmapPredictorFactory ResolvedWaypointSource(EvalArgs& a) {
   return WaypointSourceFromArgs(resolved_args);
 }
 
+// Throws InputError unless a trapped re-selection trigger can fire: Tryout on with the straight
+// controller (EtpNavAgent::Reset checks it again).
+void CheckTrappedTrigger(const EtpNavConfig& c, bool allow_sliding) {
+  if (!ReselectOn(c.safe_vln) || c.reselection.trigger != ReselectTrigger::kTrapped) return;
+  if (c.low_level != LowLevelController::kStraight) {
+    ThrowInput("", "--reselect-after", "trapped needs the straight controller (JPS has no Tryout)");
+  }
+  if (!TryoutEnabled(c.controller.tryout, allow_sliding)) {
+    ThrowInput("", "--reselect-after",
+               std::string("trapped needs Tryout on, but --tryout ") +
+                   TryoutModeName(c.controller.tryout) +
+                   (allow_sliding ? " is off with sliding (use --tryout motion)" : " is off"));
+  }
+}
+
 // The CWP-style agent's settings from the flags it shares with etpnav.
 CandidateAgentConfig CandidateConfigFromArgs(const EtpNavArgs& e) {
   if (e.controller != "straight") {
@@ -327,8 +368,21 @@ CandidateAgentConfig CandidateConfigFromArgs(const EtpNavArgs& e) {
   if (e.detour_beyond_m > 0.0f) {
     ThrowInput("", "--detour-beyond", "etpnav only (rule 5 of its graph re-selection)");
   }
+  if (e.reselect_after != "stall") {
+    if (!PresetSet(e, "--reselect-after")) {
+      ThrowInput("", "--reselect-after",
+                 "etpnav only (cwp and gridmm re-select after a stall of their safety layer)");
+    }
+    static bool said = false;  // once per process: table1 builds several such runs
+    if (!said) {
+      std::fprintf(stderr, "--preset %s: cwp and gridmm re-select after a stall (%s is etpnav's)\n",
+                   e.preset.c_str(), e.reselect_after.c_str());
+    }
+    said = true;
+  }
   const EtpNavConfig g = EtpNavConfigFromArgs(e);
   CandidateAgentConfig c;
+  if (e.tryout != "auto") c.controller.tryout = g.controller.tryout;  // auto = their own (off)
   c.safe_vln = g.safe_vln;
   c.occupancy = g.occupancy;
   c.track_occupancy = g.track_occupancy;
@@ -385,6 +439,7 @@ AgentFactory AgentByName(EvalArgs& a) {
     return AgentByName(a.agent);
   }
   const EtpNavConfig config = EtpNavConfigFromArgs(a.etpnav);
+  CheckTrappedTrigger(config, a.run.sim.allow_sliding);
   ResolvePlanner(a.etpnav, EtpNavModelLayout(), &a.resolved);
   const HeatmapPredictorFactory waypoints = ResolvedWaypointSource(a);
   SetTorchThreads(1);  // the runner parallelises over episodes
@@ -436,7 +491,8 @@ std::string DefaultEvalDir(const EvalArgs& a) {
     if (e.dynamic >= 0) {
       name += "_dyn" + NameNumber(e.dynamic) + (e.dynamic_mode == "physical" ? "" : e.dynamic_mode);
     }
-    name += MaskDirSuffix(e.mask);
+    if (e.preset != kDefaultPreset) name += "_" + e.preset;
+    if (!PresetSet(e, "--mask")) name += MaskDirSuffix(e.mask);
     if (e.controller != "straight") name += "_" + e.controller;
     if (e.planner != "auto") name += "_" + e.planner;
     if (e.waypoints != "auto") name += "_" + e.waypoints;
@@ -488,6 +544,9 @@ nlohmann::json EvalRunConfig(const EvalArgs& a, const LoadedEpisodes& eps, const
   m["delta"] = e.delta;
   m["mask_clearance"] = mask.clearance_m;
   m["reselections_per_step"] = e.reselections_per_step;
+  m["tryout"] = e.tryout;
+  m["reselect_after"] = EffectiveReselectAfter(a.agent, e);
+  m["preset"] = e.preset_record;
   if (e.detour_beyond_m > 0.0f) {  // rule 5 on; default runs keep their metadata
     m["detour_beyond_m"] = e.detour_beyond_m;
     m["detour_actions"] = e.detour_actions;
@@ -567,6 +626,7 @@ void AddEval(CLI::App& app) {
       ->capture_default_str()
       ->check(IntRange(0, 1000));
   c->callback([a, out, json, resume, videos, c] {
+    ApplyPreset(c, &a->etpnav);
     const std::string base = out->empty() ? DefaultEvalDir(*a) : *out;
     CheckOutputWritable(base, OutputKind::kDirectory, "--out");
     const AgentFactory factory = AgentByName(*a);
@@ -667,7 +727,8 @@ void AddVizEpisode(CLI::App& app) {
                 "Output directory; the figure is <split>_<id>_<agent>.png (.svg) in it (default "
                 "out/viz/episode/, where a taken name becomes ...-2.png, -3, ...)");
   AddFigureFlags(c, *fig);
-  c->callback([a, id, fig] {
+  c->callback([a, c, id, fig] {
+    ApplyPreset(c, &a->etpnav);
     fig->options.Validate();
     const FigureFormat format = ResolveFigureFormat("", fig->format, "--format");
     fig->options.format = format;
@@ -711,7 +772,8 @@ void AddVizVideo(CLI::App& app) {
   c->add_option("--max-frames", video->max_frames,
                 "longer episodes show every k-th action so that at most this many frames remain")
       ->capture_default_str();
-  c->callback([a, id, out, video] {
+  c->callback([a, c, id, out, video] {
+    ApplyPreset(c, &a->etpnav);
     video->Validate();
     const std::string path = FigurePath(*out, "out/viz/video", EpisodeFigureStem(*a, *id), "png");
     CheckOutputWritable(path, OutputKind::kFile, "--out");

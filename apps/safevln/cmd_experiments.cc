@@ -12,6 +12,7 @@
 #include "eval_args.h"
 #include "experiment_run.h"
 #include "flag_checks.h"
+#include "preset.h"
 #include "rank_output_path.h"
 #include "run_manifest.h"
 #include "safevln/core/check.h"
@@ -143,9 +144,12 @@ void AddExperiments(CLI::App& app) {
       ->capture_default_str();
   c->add_flag("--json", d->json,
               "Print {\"rows\": [...], \"comparisons\": [...]} instead of the table");
+  AddPresetFlag(c, &d->eval.etpnav);
   c->callback([d, c] {
+    ApplyPreset(c, &d->eval.etpnav);
     if (c->count("--out") == 0) {
-      d->table.out_dir = FreeOutputPathOnRanks("out/experiments/table1", OutputKind::kDirectory);
+      d->table.out_dir = FreeOutputPathOnRanks(
+          "out/experiments/" + PresetDirName("table1", d->eval.etpnav), OutputKind::kDirectory);
     }
     CheckOutputWritable(d->table.out_dir, OutputKind::kDirectory, "--out");
     CheckOutputWritable(d->table.cache_dir, OutputKind::kDirectory, "--cache");

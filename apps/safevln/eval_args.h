@@ -30,6 +30,10 @@ struct EtpNavArgs {
   std::string mask = std::string(kDefaultAgentMask);
   std::string controller = "straight";  // straight | jps (the "ETPNav w/ JPS" row)
   float delta = 1e-4f;
+  std::string tryout = "auto";           // auto | collision | motion | off (TryoutModeName)
+  std::string reselect_after = "stall";  // stall | trapped (ReselectTriggerName; etpnav only)
+  std::string preset = "paper";          // preset.h; ApplyPreset fills preset_record
+  nlohmann::json preset_record;
   // Re-selections after stalls within one planning step (0 = plan again where it stalled).
   int reselections_per_step = ReselectionConfig().max_per_planning_step;
   float detour_beyond_m = ReselectionConfig().detour_beyond_m;  // > 0 = rule 5 on

@@ -4,6 +4,7 @@
 
 #include "agent_choice.h"
 #include "flag_checks.h"
+#include "preset.h"
 #include "run_manifest.h"
 #include "safevln/core/check.h"
 #include "safevln/core/error.h"
@@ -83,11 +84,13 @@ ExperimentRun EvalExperimentRun(const std::string& name, EvalArgs a, const Loade
               {"mask", a.etpnav.mask},
               {"delta", a.etpnav.delta},
               {"controller", a.etpnav.controller},
-              {"reselections_per_step", a.etpnav.reselections_per_step}};
+              {"reselections_per_step", a.etpnav.reselections_per_step},
+              {"tryout", a.etpnav.tryout},
+              {"reselect_after", EffectiveReselectAfter(a.agent, a.etpnav)}};
   if (eps.gt) r.record["gt_sha256"] = CachedFileSha256(eps.gt_source);
   r.record.update(CachedModelRecord(a.etpnav, a.agent));
   r.record.update(a.resolved.ToJson());
-  r.meta = {{"git_commit", GitCommit()}};
+  r.meta = {{"git_commit", GitCommit()}, {"preset", a.etpnav.preset_record}};
   return r;
 }
 

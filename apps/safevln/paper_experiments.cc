@@ -13,6 +13,7 @@
 #include "eval_args.h"
 #include "experiment_run.h"
 #include "flag_checks.h"
+#include "preset.h"
 #include "rank_output_path.h"
 #include "safevln/cluster/cluster.h"
 #include "safevln/core/canvas.h"
@@ -137,7 +138,7 @@ ExperimentSpec LidarSpec(const PaperArgs& d, const LoadedEpisodes& eps) {
     std::replace(name.begin(), name.end(), ',', '_');
     std::replace(name.begin(), name.end(), '=', '-');
     s.runs.push_back(
-        EvalExperimentRun(m.mask == std::string(kDefaultAgentMask) ? "etpnav_full" : name, a, eps));
+        EvalExperimentRun(m.mask == d.eval.etpnav.mask ? "etpnav_full" : name, a, eps));
     s.rows.push_back({{m.kind, m.height}, run, {}});
     s.comparisons.push_back({0, run});
     s.claims.push_back({std::string("N-C falls with Safe-VLN (") + m.mask + " mask)", 0, run, "nc",
@@ -175,7 +176,7 @@ ExperimentSpec DeltaSpec(const PaperArgs& d, const LoadedEpisodes& eps) {
     EvalArgs a = Agent(d, "full");
     a.etpnav.delta = static_cast<float>(delta);
     const int run = static_cast<int>(s.runs.size());
-    const bool is_default = a.etpnav.delta == EtpNavArgs().delta;
+    const bool is_default = a.etpnav.delta == d.eval.etpnav.delta;
     s.runs.push_back(EvalExperimentRun(
         is_default ? "etpnav_full" : "etpnav_full_delta" + DeltaName(delta), a, eps));
     s.rows.push_back({{DeltaName(delta)}, run, {}});
@@ -286,8 +287,10 @@ void Finish(const PaperArgs& d, const ExperimentResult& r) {
 
 void Prepare(PaperArgs& d, CLI::App* c, const std::string& name) {
   if (d.quick && c->count("--max-episodes") == 0) d.eval.run.max_episodes = kQuickEpisodes;
+  ApplyPreset(c, &d.eval.etpnav);
   if (c->count("--out") == 0) {
-    d.experiment.out_dir = FreeOutputPathOnRanks("out/experiments/" + name, OutputKind::kDirectory);
+    d.experiment.out_dir = FreeOutputPathOnRanks(
+        "out/experiments/" + PresetDirName(name, d.eval.etpnav), OutputKind::kDirectory);
   }
   CheckOutputWritable(d.experiment.out_dir, OutputKind::kDirectory, "--out");
   CheckOutputWritable(d.experiment.cache_dir, OutputKind::kDirectory, "--cache");
@@ -413,6 +416,7 @@ void AddPaperExperiment(CLI::App* exp, const std::string& name, const std::strin
                     "instead of the table");
   c->add_flag(
       "--no-progress", [d](int64_t) { d->experiment.progress = false; }, "No progress bars");
+  AddPresetFlag(c, &d->eval.etpnav);
   c->callback([d, c, name] {
     Prepare(*d, c, name);
     if (name == "all") {

@@ -59,7 +59,8 @@ void CandidateAgent::Reset(Simulator& sim, const EpisodeContext& ctx) {
     occupancy_.reset();
   }
   safety_.Reset();
-  controller_ = PathController(config_.controller, config_.controller.tryout == TryoutMode::kOn);
+  controller_ = PathController(
+      config_.controller, TryoutEnabled(config_.controller.tryout, sim.config().allow_sliding));
   tryout_rng_ = Rng(DeriveSeed(ctx.seed, 1));
   dynamic_rng_ = Rng(DeriveSeed(ctx.seed, 2));
   mode_ = Mode::kDecide;

@@ -33,8 +33,30 @@ bool ForwardCollided(const Vec3f& before, const Vec3f& after, float step_m) {
   return (after - before).squaredNorm() + 1e-5f < step_m * step_m;
 }
 
+const char* TryoutModeName(TryoutMode mode) {
+  switch (mode) {
+    case TryoutMode::kAuto:
+      return "auto";
+    case TryoutMode::kOn:
+      return "collision";
+    case TryoutMode::kMotion:
+      return "motion";
+    case TryoutMode::kOff:
+      return "off";
+  }
+  return "auto";
+}
+
+std::optional<TryoutMode> ParseTryoutMode(const std::string& name) {
+  for (TryoutMode m : {TryoutMode::kAuto, TryoutMode::kOn, TryoutMode::kMotion, TryoutMode::kOff}) {
+    if (name == TryoutModeName(m)) return m;
+  }
+  return std::nullopt;
+}
+
 bool TryoutEnabled(TryoutMode mode, bool allow_sliding) {
-  return mode == TryoutMode::kOn || (mode == TryoutMode::kAuto && !allow_sliding);
+  return mode == TryoutMode::kOn || mode == TryoutMode::kMotion ||
+         (mode == TryoutMode::kAuto && !allow_sliding);
 }
 
 PathController::PathController(const ControllerConfig& config, bool tryout_enabled)
@@ -48,6 +70,7 @@ void PathController::Start(const std::vector<Vec3f>& targets) {
 
 void PathController::Start(const std::vector<Vec3f>& targets, LocalAimFn aim,
                            const LocalPlannerConfig& config) {
+  check_after_tryout_ = false;
   aim_ = std::move(aim);
   local_ = config;
   targets_ = targets;
@@ -59,6 +82,7 @@ void PathController::Start(const std::vector<Vec3f>& targets, LocalAimFn aim,
 }
 
 void PathController::Abort() {
+  check_after_tryout_ = false;
   targets_.clear();
   leg_ = 0;
   leg_started_ = false;
@@ -126,27 +150,38 @@ void PathController::StartProbe(int index, int from_offset_deg) {
   queue_.push_back(Action::kMoveForward);
 }
 
-void PathController::OnForwardResult(bool collided, float moved_m) {
+bool PathController::OnForwardResult(bool collided, float moved_m) {
+  const bool moved = moved_m >= config_.probe_moved_fraction * config_.step_m;
   if (phase_ == Phase::kMain) {
     if (collided && aim_) forward_left_ = 0;  // replan from the deviated pose
-    if (collided && tryout_enabled_ && !tryout_used_ && forward_left_ > 0) {
+    if (check_after_tryout_) {                // the first step back on the leg after a tryout
+      check_after_tryout_ = false;
+      if (!moved) {
+        ++trapped_;
+        return true;
+      }
+    }
+    const bool trigger = config_.tryout == TryoutMode::kMotion ? !moved : collided;
+    if (trigger && tryout_enabled_ && !tryout_used_ && forward_left_ > 0) {
       tryout_used_ = true;
       ++tryouts_;
       phase_ = Phase::kProbe;
       start_tryout_ = true;  // Next() draws the side and queues the first probe
     }
-    return;
+    return false;
   }
   const int offset = side_ * kProbeOffsetsDeg[probe_];
-  const bool moved = moved_m >= config_.probe_moved_fraction * config_.step_m;
   if (moved || probe_ + 1 == kNumProbes) {
     for (Action a : TurnActions(static_cast<float>(DegToRad(-offset)), config_.turn_deg)) {
       queue_.push_back(a);
     }
     phase_ = Phase::kMain;
-    return;
+    if (!moved) ++trapped_;
+    check_after_tryout_ = moved && forward_left_ > 0;
+    return !moved;
   }
   StartProbe(probe_ + 1, offset);
+  return false;
 }
 
 bool PathController::Observe(const AgentState& now) {
@@ -164,7 +199,7 @@ bool PathController::Observe(const AgentState& now) {
   if (p.action == Action::kMoveForward) {
     f.collided = ForwardCollided(p.before.position, now.position, config_.step_m);
     if (p.leg == leg_ && active()) {
-      OnForwardResult(f.collided, PlanarDistance(p.before.position, now.position));
+      f.trapped = OnForwardResult(f.collided, PlanarDistance(p.before.position, now.position));
     }
   }
   feedback_ = f;

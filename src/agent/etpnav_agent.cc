@@ -81,6 +81,12 @@ void EtpNavAgent::Reset(Simulator& sim, const EpisodeContext& ctx) {
   graph_.Clear();
   controller_ = PathController(
       config_.controller, TryoutEnabled(config_.controller.tryout, sim.config().allow_sliding));
+  if (TrappedTriggerOn() &&
+      (!controller_.tryout_enabled() || config_.low_level != LowLevelController::kStraight)) {
+    throw ConfigError("reselection.trigger",
+                      "trapped needs Tryout: the straight controller with tryout motion, or "
+                      "collision / auto without sliding");
+  }
   jps_sim_ = &sim;
   if (config_.low_level == LowLevelController::kJps || DetourOn()) {
     PanoramaConfig depth_rig = sim.config().panorama;
@@ -110,7 +116,7 @@ void EtpNavAgent::Reset(Simulator& sim, const EpisodeContext& ctx) {
   stop_order_.clear();
   tried_.clear();
   reselections_in_step_ = 0;
-  planning_steps_ = reselections_ = stalls_ = blocked_ = nav_collisions_ = actions_ = 0;
+  planning_steps_ = reselections_ = stalls_ = blocked_ = consumed_ = nav_collisions_ = actions_ = 0;
   detours_ = detours_reached_ = 0;
   wc_ = WaypointCollisionRateMeter();
   po_ = OccupiedProportionMeter();
@@ -175,7 +181,13 @@ bool EtpNavAgent::HandleFeedback(Simulator& sim) {
   const StepFeedback fb = *controller_.last_feedback();
   if (fb.action != Action::kMoveForward) return false;
   if (fb.collided) ++nav_collisions_;
-  if (fb.probe || stop_after_travel_) return false;
+  if (stop_after_travel_) return false;
+  if (fb.trapped && TrappedTriggerOn() && target_ghost_ >= 0) {
+    controller_.Abort();
+    OnWaypointFailed(sim, /*stall=*/true);
+    return true;
+  }
+  if (fb.probe) return false;
   if (fb.leg != stall_leg_) {
     stall_.Reset();
     stall_leg_ = fb.leg;
@@ -183,13 +195,17 @@ bool EtpNavAgent::HandleFeedback(Simulator& sim) {
   if (!stall_.Add(fb.collided, fb.distance_before, fb.distance_after)) return false;
   ++stalls_;
   stall_.Reset();
-  if (!ReselectOn(config_.safe_vln) || target_ghost_ < 0) return false;
+  if (!ReselectOn(config_.safe_vln) || target_ghost_ < 0 || TrappedTriggerOn()) return false;
   const bool last_leg = fb.leg == controller_.num_legs() - 1;
   controller_.Abort();
   if (!detouring_ && last_leg && StartDetour(sim)) return true;
   detouring_ = false;
   OnWaypointFailed(sim, /*stall=*/true);
   return true;
+}
+
+bool EtpNavAgent::TrappedTriggerOn() const {
+  return ReselectOn(config_.safe_vln) && config_.reselection.trigger == ReselectTrigger::kTrapped;
 }
 
 bool EtpNavAgent::DetourOn() const {
@@ -410,7 +426,11 @@ void EtpNavAgent::StartStopReturn() {
 }
 
 void EtpNavAgent::OnWaypointFailed(Simulator& sim, bool stall) {
-  if (target_ghost_ >= 0 && !graph_.node(target_ghost_).removed) {
+  const bool consume = stall && TrappedTriggerOn();
+  if (consume && target_ghost_ >= 0 && !graph_.node(target_ghost_).removed) {
+    graph_.RemoveGhost(target_ghost_);  // a later sighting adds it again
+    ++consumed_;
+  } else if (target_ghost_ >= 0 && !graph_.node(target_ghost_).removed) {
     if (stall && config_.reselection.block_pairs && target_front_ >= 0) {
       graph_.BlockGhostFrom(target_ghost_, target_front_);
     } else {
@@ -425,7 +445,7 @@ void EtpNavAgent::OnWaypointFailed(Simulator& sim, bool stall) {
     if (next >= 0) {
       ++reselections_;
       ++reselections_in_step_;
-      after_stall_ = stall;
+      after_stall_ = stall && !consume;  // rule 4 belongs to the stall trigger
       GoToGhost(sim, input_.nodes[next].graph_id);
       return;
     }
@@ -472,6 +492,8 @@ nlohmann::json EtpNavAgent::EpisodeStats() const {
       sensor_ms_.empty() ? nlohmann::json() : nlohmann::json(Median(sensor_ms_));
   j["decision_ms_total"] = std::accumulate(decision_ms_.begin(), decision_ms_.end(), 0.0);
   j["tryouts"] = controller_.tryouts();
+  j["trapped"] = controller_.trapped();
+  if (TrappedTriggerOn()) j["consumed_waypoints"] = consumed_;
   j["stalls"] = stalls_;
   if (DetourOn()) {
     j["detours"] = detours_;

@@ -7,6 +7,17 @@
 
 namespace safevln {
 
+const char* ReselectTriggerName(ReselectTrigger t) {
+  return t == ReselectTrigger::kTrapped ? "trapped" : "stall";
+}
+
+std::optional<ReselectTrigger> ParseReselectTrigger(const std::string& name) {
+  for (ReselectTrigger t : {ReselectTrigger::kStall, ReselectTrigger::kTrapped}) {
+    if (name == ReselectTriggerName(t)) return t;
+  }
+  return std::nullopt;
+}
+
 void ReselectionConfig::Validate() const {
   stall.Validate();
   if (!(return_after_stall_m >= 0.0f)) {

@@ -212,6 +212,78 @@ TEST_F(TryoutTest, ALocalPlannerForOnePathOnly) {
   EXPECT_EQ(a, straight);
 }
 
+// A wide wall across the way, with sliding on (the reference's default simulator).
+class SlidingWallTest : public ::testing::Test {
+ protected:
+  SlidingWallTest() : room_(Room(-4, -4, 4, 4)) {
+    AddSolid(&room_, Aabb::Of(-2, 0, 0.3f, 2, 2.5f, 0.5f), "wall");
+    sim_ = std::make_unique<Simulator>(room_, NavMesh::Build(room_));
+    start_ = *sim_->navmesh().Snap(Vec3f(0, 0, 2));
+  }
+  // Walks toward `target` from the start facing it; returns how many feedbacks were trapped.
+  int Walk(TryoutMode mode, const Vec3f& target, PathController* c) {
+    sim_->Reset(start_, QuatFromYaw(static_cast<float>(YawTowards(start_, target))));
+    ControllerConfig cfg;
+    cfg.tryout = mode;
+    *c = PathController(cfg, TryoutEnabled(mode, sim_->config().allow_sliding));
+    c->Start({target});
+    Rng rng(3);
+    int trapped = 0;
+    for (int i = 0; i < 200; ++i) {
+      const std::optional<Action> a = c->Next(sim_->state(), rng);
+      trapped += c->last_feedback() && c->last_feedback()->trapped;
+      if (!a) break;
+      sim_->Step(*a);
+    }
+    return trapped;
+  }
+  Mesh room_;
+  std::unique_ptr<Simulator> sim_;
+  Vec3f start_;
+};
+
+TEST_F(SlidingWallTest, MotionTryoutIgnoresASlideButCollisionTryoutDoesNot) {
+  ASSERT_TRUE(sim_->config().allow_sliding);
+  // 45 deg into the wall: each blocked step slides ~0.18 m along it, a collision by the
+  // reference rule but more than half a step of motion.
+  const Vec3f target = start_ + Vec3f(-3.0f, 0, -3.0f);
+  PathController c;
+  Walk(TryoutMode::kMotion, target, &c);
+  EXPECT_EQ(c.tryouts(), 0);
+  Walk(TryoutMode::kOn, target, &c);
+  EXPECT_EQ(c.tryouts(), 1);
+  Walk(TryoutMode::kAuto, target, &c);  // the reference: off with sliding
+  EXPECT_EQ(c.tryouts(), 0);
+}
+
+TEST_F(SlidingWallTest, MotionTryoutHeadOnIntoTheWallConfirmsTheAgentTrapped) {
+  // Straight into the wall: the step does not move, a sideways probe does, and the first
+  // step back on the heading does not: trapped, reported once, and the leg carries on.
+  const Vec3f target = start_ + Vec3f(0, 0, -3.0f);
+  PathController c;
+  const int trapped = Walk(TryoutMode::kMotion, target, &c);
+  EXPECT_EQ(c.tryouts(), 1);
+  EXPECT_EQ(c.trapped(), 1);
+  EXPECT_EQ(trapped, 1);
+  EXPECT_FALSE(c.active());
+  EXPECT_GT(sim_->state().position.z(), 0.3f);  // still on the start side of the wall
+  // Past a pillar (the tryout fixture) the same rule finds a way on and nothing is trapped:
+  // see TryoutTest; here a free path gives no tryout at all.
+  Walk(TryoutMode::kMotion, start_ + Vec3f(0, 0, 1.5f), &c);
+  EXPECT_EQ(c.tryouts(), 0);
+  EXPECT_EQ(c.trapped(), 0);
+}
+
+TEST(TryoutMode, ParsesItsNames) {
+  for (TryoutMode m : {TryoutMode::kAuto, TryoutMode::kOn, TryoutMode::kMotion, TryoutMode::kOff}) {
+    EXPECT_EQ(ParseTryoutMode(TryoutModeName(m)), m);
+  }
+  EXPECT_FALSE(ParseTryoutMode("on"));
+  EXPECT_TRUE(TryoutEnabled(TryoutMode::kMotion, true));
+  EXPECT_FALSE(TryoutEnabled(TryoutMode::kAuto, true));
+  EXPECT_TRUE(TryoutEnabled(TryoutMode::kAuto, false));
+}
+
 TEST(ForwardCollided, MatchesTheReferenceRule) {
   EXPECT_FALSE(ForwardCollided(Vec3f(0, 0, 0), Vec3f(0, 0, -0.25f), 0.25f));
   EXPECT_TRUE(ForwardCollided(Vec3f(0, 0, 0), Vec3f(0, 0, -0.2f), 0.25f));

@@ -130,6 +130,52 @@ TEST_F(ReselectionTest, AfterAStallTheRouteStartsBackAtTheDecisionNode) {
   EXPECT_LT((back.positions.back() - episode_.goals[0].position).norm(), 1.5f);
 }
 
+// The released code's trigger: head-on into the wall (sliding on) the motion Tryout finds the
+// agent trapped; A is deleted, not blocked, and the agent goes to the next ghost, once.
+TEST_F(ReselectionTest, TrappedTriggerConsumesTheGhostAndRetriesOncePerDecision) {
+  EtpNavConfig c = Config(SafeVlnMode::kReselect);
+  c.controller.tryout = TryoutMode::kMotion;
+  c.reselection.trigger = ReselectTrigger::kTrapped;
+  c.reselection.max_per_planning_step = 1;
+  std::unique_ptr<EtpNavAgent> agent;
+  const EpisodeRun r = Run(c, &agent);
+  const auto& d = agent->decisions();
+  ASSERT_FALSE(d.empty());
+  ASSERT_EQ(d[0].targets.size(), 2u);
+  const GraphNode& a = agent->graph().node(d[0].targets[0]);
+  EXPECT_LT((a.position - a_).norm(), 0.3f);
+  EXPECT_TRUE(a.removed);
+  EXPECT_FALSE(a.blocked);
+  EXPECT_TRUE(d[0].blocked.empty());
+  for (const DecisionRecord& rec : d) EXPECT_LE(rec.targets.size(), 2u);
+  EXPECT_GE(r.stats["trapped"].get<int>(), 1);
+  EXPECT_EQ(r.stats["consumed_waypoints"].get<int>(), r.stats["reselections"].get<int>());
+  EXPECT_GE(r.stats["reselections"].get<int>(), 1);
+  EXPECT_TRUE(r.stopped);
+  EXPECT_LT((r.positions.back() - episode_.goals[0].position).norm(), 1.5f);
+
+  // Safe-VLN off with the same Tryout: trapped too, but nothing is re-selected.
+  c.safe_vln = SafeVlnMode::kOff;
+  const EpisodeRun off = Run(c, &agent);
+  EXPECT_GE(off.stats["trapped"].get<int>(), 1);
+  EXPECT_EQ(off.stats["reselections"].get<int>(), 0);
+  EXPECT_FALSE(off.stats.contains("consumed_waypoints"));
+}
+
+TEST_F(ReselectionTest, TrappedTriggerWithoutTryoutIsRefused) {
+  EtpNavConfig c = Config(SafeVlnMode::kReselect);
+  c.reselection.trigger = ReselectTrigger::kTrapped;  // Tryout auto: off with sliding
+  std::unique_ptr<EtpNavAgent> agent;
+  EXPECT_THROW(Run(c, &agent), ConfigError);
+}
+
+TEST(ReselectTrigger, ParsesItsNames) {
+  for (ReselectTrigger t : {ReselectTrigger::kStall, ReselectTrigger::kTrapped}) {
+    EXPECT_EQ(ParseReselectTrigger(ReselectTriggerName(t)), t);
+  }
+  EXPECT_FALSE(ParseReselectTrigger("tryout"));
+}
+
 // The "ETPNav w/ JPS" row: the JPS controller plans around the wall on the egocentric grid
 // instead of walking into it, and its planning time is part of the decision time.
 TEST_F(ReselectionTest, JpsControllerWalksAroundTheWall) {

@@ -55,6 +55,24 @@ else
   echo "ok: fallback announced and recorded"
 fi
 
+# The released preset sets its values and records them; a flag given explicitly wins.
+expect_ok "$BIN" eval --agent etpnav --planner teacher --waypoints geometric --safe-vln full \
+  --preset released --delta 0.001 --split tiny --data-dir bench --max-episodes 3 --out pr
+meta=$(tr -d ' \n' < pr/metrics.json)
+for want in '"preset":{"overridden":["--delta"],"preset":"released","set":{"--mask":"2d@0.24,bin=median,unseen=blocked","--reselect-after":"trapped","--reselections-per-step":"1","--tryout":"motion"}}' \
+            '"delta":0.0010000000474974513' '"mask":"2d@0.24,bin=median,unseen=blocked"' \
+            '"reselect_after":"trapped"' '"tryout":"motion"' '"reselections_per_step":1'; do
+  grep -qF -- "$want" <<<"$meta" || { echo "FAIL: pr/metrics.json lacks $want"; fail=1; }
+done
+grep -qF '"trapped":' pr/episodes.jsonl || { echo "FAIL: no trapped count per episode"; fail=1; }
+# The paper preset is the defaults: the same run as no preset.
+expect_ok "$BIN" eval --agent etpnav --planner teacher --waypoints geometric --safe-vln full \
+  --split tiny --data-dir bench --max-episodes 3 --out pd
+expect_ok "$BIN" eval --agent etpnav --planner teacher --waypoints geometric --safe-vln full \
+  --preset paper --split tiny --data-dir bench --max-episodes 3 --out pp
+cmp -s pd/trajectories.jsonl pp/trajectories.jsonl || { echo "FAIL: --preset paper is not the defaults"; fail=1; }
+cmp -s pd/trajectories.jsonl pr/trajectories.jsonl && { echo "FAIL: --preset released changed nothing"; fail=1; }
+
 # 2. compare pairs runs only on the same episodes.
 expect_ok "$BIN" eval --split tiny --data-dir bench --out a
 expect_ok "$BIN" eval --split tiny --data-dir bench --agent random --out b

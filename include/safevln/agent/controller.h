@@ -9,7 +9,17 @@
 // (s = the side, relative to the leg heading) with one forward step each; the first probe that
 // moves (covers at least `probe_moved_fraction` of a step) ends the search: turn back to the
 // leg heading and continue the remaining forward steps (the colliding step counts as taken).
-// When no probe moves, turn back and continue anyway. At most one tryout per leg.
+// The agent is trapped (StepFeedback::trapped, trapped()) when no probe moves, or when one did
+// but the first forward step back on the leg heading does not move either (the probe got
+// nowhere that helps): it continues anyway; an agent may re-select instead (reselection.h,
+// ReselectTrigger::kTrapped).
+// At most one tryout per leg.
+//
+// What starts a tryout: the reference starts it on a colliding forward step, which with
+// sliding on is every step that grazes a wall. TryoutMode::kMotion (the authors' released
+// code, references.md section 12) starts it on a forward step that moved less than
+// probe_moved_fraction of a step, so it works with sliding on: a slide along a wall moves on,
+// a step into one does not.
 //
 // Local-planner mode (SetLocalPlanner for every path, the "ETPNav w/ JPS" row; or the
 // Start overload for one path, re-selection's detour): each leg is walked in short
@@ -26,6 +36,7 @@
 #include <deque>
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "safevln/core/rng.h"
@@ -33,7 +44,11 @@
 
 namespace safevln {
 
-enum class TryoutMode { kAuto, kOn, kOff };  // kAuto: on exactly when the simulator does not slide
+// kAuto: on exactly when the simulator does not slide; kOn: on, started by a colliding step;
+// kMotion: on, started by a step that did not move; kOff.
+enum class TryoutMode { kAuto, kOn, kMotion, kOff };
+const char* TryoutModeName(TryoutMode mode);  // "auto", "collision", "motion", "off"
+std::optional<TryoutMode> ParseTryoutMode(const std::string& name);
 
 struct ControllerConfig {
   double turn_deg = 15.0;
@@ -51,6 +66,7 @@ struct StepFeedback {
   Action action = Action::kStop;
   bool probe = false;     // a tryout probe (or one of its turns)
   bool collided = false;  // forward steps only
+  bool trapped = false;   // this step confirmed a tryout trapped (see above)
   int leg = 0;
   float distance_before = 0.0f;  // horizontal distance to the leg target
   float distance_after = 0.0f;
@@ -92,12 +108,14 @@ class PathController {
   const Vec3f& leg_target() const { return targets_[leg_]; }
   bool tryout_enabled() const { return tryout_enabled_; }
   int tryouts() const { return tryouts_; }  // tryouts started since construction
+  int trapped() const { return trapped_; }  // tryouts in which no probe moved
 
  private:
   enum class Phase { kMain, kProbe };
   void StartLeg(const AgentState& now);
   void StartProbe(int index, int from_offset_deg);
-  void OnForwardResult(bool collided, float moved_m);
+  // Returns true when it ended a tryout in which no probe moved.
+  bool OnForwardResult(bool collided, float moved_m);
   // Local-planner mode: queues the next replanned piece; false when the leg is done.
   bool PlanLocalPiece(const AgentState& now);
 
@@ -111,9 +129,11 @@ class PathController {
   Phase phase_ = Phase::kMain;
   bool tryout_used_ = false;
   bool start_tryout_ = false;
+  bool check_after_tryout_ = false;  // a probe moved: is the next forward step free?
   int side_ = 1;
   int probe_ = 0;
   int tryouts_ = 0;
+  int trapped_ = 0;
   LocalAimFn aim_;  // of the running path
   LocalPlannerConfig local_;
   LocalAimFn default_aim_;  // SetLocalPlanner's

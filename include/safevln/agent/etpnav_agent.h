@@ -12,12 +12,14 @@
 // to the ghost. After the travel the ghost is deleted (ETPNav). After max_planning_steps the
 // agent stops the same way as for STOP.
 //
-// Re-selection (safe_vln reselect/full): a stall on the way blocks the (ghost, front node)
-// pair (reselection.h rules 1-4), a logical dynamic failure the ghost; either sends the
-// agent to the next best unblocked ghost of the same scores (at most max_per_planning_step
-// times, then a new planning step). Rule 5 (off by default) first tries a JPS detour past a
-// stall on the leg into the ghost. Without re-selection a stall is ignored (the controller
-// keeps going) and a logical failure blocks the ghost and ends the planning step.
+// Re-selection (safe_vln reselect/full), ReselectTrigger::kStall: a stall on the way blocks the
+// (ghost, front node) pair (reselection.h rules 1-4), a logical dynamic failure the ghost; either
+// sends the agent to the next best unblocked ghost of the same scores (at most
+// max_per_planning_step times, then a new planning step). Rule 5 (off by default) first tries a JPS
+// detour past a stall on the leg into the ghost. Without re-selection a stall is ignored (the
+// controller keeps going) and a logical failure blocks the ghost and ends the planning step.
+// ReselectTrigger::kTrapped (the released code): only a Tryout without a moving probe sends
+// the agent on, and the ghost is deleted instead of blocked (reselection.h).
 #pragma once
 
 #include <functional>
@@ -93,9 +95,10 @@ class EtpNavAgent : public NavigationAgent {
   void Reset(Simulator& sim, const EpisodeContext& context) override;
   Action Act(Simulator& sim) override;
   // waypoint_collision, occupied_proportion (when tracked), reselections, dynamic_events,
-  // planning_steps, decision_ms_median, sensor_ms_median, tryouts, stalls, detours and
-  // detours_reached (rule 5 on only), blocked_waypoints, navigation_collisions, dynamic_probability
-  // (0 when off), and the strings safe_vln, planner, waypoints, dynamic_mode.
+  // planning_steps, decision_ms_median, sensor_ms_median, tryouts, trapped (tryouts without a
+  // moving probe), consumed_waypoints (trapped trigger only), stalls, detours and detours_reached
+  // (rule 5 on only), blocked_waypoints, navigation_collisions, dynamic_probability (0 when off),
+  // and the strings safe_vln, planner, waypoints, dynamic_mode.
   nlohmann::json EpisodeStats() const override;
   std::string LastActEvent() const override { return last_event_; }
 
@@ -129,7 +132,8 @@ class EtpNavAgent : public NavigationAgent {
   // Rule 5 of reselection.h after a stall on the last leg; false when it does not apply.
   // (The JPS render goes through jps_sim_, which Act() set to `sim`.)
   bool StartDetour(const Simulator& sim);
-  bool DetourOn() const;  // rule 5 configured and re-selection on
+  bool DetourOn() const;          // rule 5 configured and re-selection on
+  bool TrappedTriggerOn() const;  // re-selection on with ReselectTrigger::kTrapped
   // A local-planner leg of the JPS planner with this arrival radius and action budget.
   LocalPlannerConfig JpsLegConfig(float goal_radius_m, int max_actions) const;
   std::vector<Vec3f> LegsTo(int node_id, const Vec3f& position) const;
@@ -174,6 +178,7 @@ class EtpNavAgent : public NavigationAgent {
 
   // Episode statistics.
   int planning_steps_ = 0, reselections_ = 0, stalls_ = 0, blocked_ = 0, nav_collisions_ = 0;
+  int consumed_ = 0;  // ghosts deleted after a trapped Tryout (ReselectTrigger::kTrapped)
   int detours_ = 0, detours_reached_ = 0;
   int actions_ = 0;
   WaypointCollisionRateMeter wc_;

@@ -24,8 +24,16 @@
 //      shows a free path to that point (behind a wall it does not); arriving
 //      there ends the travel as if the ghost was reached. Only when that fails do rules 1-4
 //      act. A person standing on the ghost is the case it is for.
+//
+// ReselectTrigger::kTrapped is the authors' released rule (references.md section 12) instead of
+// rules 1-5: re-select only when the controller's Tryout found no direction that moves
+// (controller.h), consume (delete) the ghost it tried, as ETPNav deletes every ghost it
+// travels to, so that a later sighting adds it again, and go to the next best ghost not yet
+// tried in this planning step.
 #pragma once
 
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "safevln/agent/planner.h"
@@ -35,7 +43,14 @@ namespace safevln {
 
 inline constexpr float kMaxDetourBeyondM = 3.0f;  // a detour point stays on the 6 m JPS grid
 
+// What makes the agent give up the chosen ghost: a stall (StallDetector over the leg's
+// forward steps; rules 1-5) or a Tryout in which no probe moved (the released code).
+enum class ReselectTrigger { kStall, kTrapped };
+const char* ReselectTriggerName(ReselectTrigger t);  // "stall", "trapped"
+std::optional<ReselectTrigger> ParseReselectTrigger(const std::string& name);
+
 struct ReselectionConfig {
+  ReselectTrigger trigger = ReselectTrigger::kStall;
   StallConfig stall;
   int max_per_planning_step = 3;  // re-selections before giving up the planning step
   // Rule 1: a stall blocks the (ghost, front node) pair the leg started from, not the ghost
