@@ -61,15 +61,17 @@ void AddEvalFlags(CLI::App* c, EvalArgs& a) {
                 "only a person that cuts the route off is taken away)")
       ->default_str("no limit")
       ->check(RealRange(0.0, INFINITY));
-  c->add_option("--mask", a.etpnav.mask,
-                "etpnav: occupancy mask SPEC: 2d@H | 3d@H | 2d+3d | 2d@H+3d@H (H = LiDAR height "
-                "in m, one height for both; M = norm(M2D + M3D) when fused), optionally with "
-                ",c=<m> (also mask cells within this many m of a LiDAR hit: a configuration-space "
-                "mask), ,bin=median (a heading row's range is the median of its beams, not the "
-                "nearest hit) and ,unseen=blocked (rows without a valid beam are occupied): the "
-                "authors' released scan is 2d@0.24,bin=median,unseen=blocked; or none (no LiDAR, "
-                "no p_o; not with --safe-vln mask|full). --safe-vln "
-                "mask|full fuses it into the heatmap; otherwise it is only measured (p_o)");
+  c->add_option(
+      "--mask", a.etpnav.mask,
+      "etpnav: occupancy mask SPEC: 2d@H | 3d@H | 2d+3d | 2d@H+3d@H (H = LiDAR height "
+      "in m; 2d@1.0+3d@1.5 puts them at two heights, each on its own rig; M = norm(M2D + M3D) "
+      "when fused), optionally with "
+      ",c=<m> (also mask cells within this many m of a LiDAR hit: a configuration-space "
+      "mask), ,bin=median (a heading row's range is the median of its beams, not the "
+      "nearest hit) and ,unseen=blocked (rows without a valid beam are occupied): the "
+      "authors' released scan is 2d@0.24,bin=median,unseen=blocked; or none (no LiDAR, "
+      "no p_o; not with --safe-vln mask|full). --safe-vln "
+      "mask|full fuses it into the heatmap; otherwise it is only measured (p_o)");
   c->add_option(
        "--controller", a.etpnav.controller,
        "etpnav only: low-level controller: straight (rotate-then-forward) | jps (JPS on the "
@@ -219,12 +221,6 @@ MaskSpec ParseAgentMask(const std::string& text, const char* flag) {
   } catch (const ConfigError& e) {
     ThrowInput("", flag, e.problem());
   }
-  if (m.use_2d && m.use_3d && m.height_2d_m != m.height_3d_m) {
-    ThrowInput("", flag,
-               "'" + text +
-                   "': the agent's 2-D and 3-D LiDAR share one height (write 2d@H+3d@H "
-                   "with the same H)");
-  }
   return m;
 }
 
@@ -239,10 +235,7 @@ void ApplyAgentMask(const std::string& text, SafeVlnMode mode, EtpNavConfig* c) 
     c->track_occupancy = false;
     return;
   }
-  c->occupancy.use_2d = m.use_2d;
-  c->occupancy.use_3d = m.use_3d;
-  c->occupancy.lidar_height_m = m.use_2d ? m.height_2d_m : m.height_3d_m;
-  m.ApplyTo(&c->occupancy.mask);
+  m.ApplyTo(&c->occupancy);
 }
 
 // A name for the mask in a default directory: "" for the default mask.
@@ -250,8 +243,9 @@ std::string MaskDirSuffix(const std::string& text) {
   const MaskSpec m = ParseAgentMask(text);
   const MaskSpec d = ParseMaskSpec(kDefaultAgentMask);
   const bool is_default = m.use_2d == d.use_2d && m.use_3d == d.use_3d &&
-                          m.height_2d_m == d.height_2d_m && m.clearance_m == d.clearance_m &&
-                          m.row_range == d.row_range && m.block_unseen_rows == d.block_unseen_rows;
+                          m.height_2d_m == d.height_2d_m && m.height_3d_m == d.height_3d_m &&
+                          m.clearance_m == d.clearance_m && m.row_range == d.row_range &&
+                          m.block_unseen_rows == d.block_unseen_rows;
   return is_default ? "" : "_" + text;
 }
 
@@ -536,6 +530,7 @@ nlohmann::json EvalRunConfig(const EvalArgs& a, const LoadedEpisodes& eps, const
   const MaskSpec mask = ParseAgentMask(e.mask);
   m["mask"] = e.mask;
   m["lidar_height"] = mask.use_2d ? mask.height_2d_m : mask.height_3d_m;
+  if (mask.use_2d && mask.use_3d) m["lidar_3d_height"] = mask.height_3d_m;
   m["lidar"] = mask.none()                  ? "none"
                : mask.use_2d && mask.use_3d ? "2d+3d"
                : mask.use_2d                ? "2d"

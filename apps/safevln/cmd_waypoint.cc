@@ -685,18 +685,10 @@ void AddVizHeatmap(CLI::App& app) {
     const Panorama pano = RenderPanorama(scene, floor, yaw, rig);
     const Heatmap heat = model->Predict(pano.depth);
     PolarGrid mask;
-    auto sense = [&](bool use3d, float height) {
+    if (!spec.none()) {
       OccupancySensorConfig oc;
-      oc.lidar_height_m = height;
-      oc.use_2d = !use3d;
-      oc.use_3d = use3d;
-      OccupancySensor s(rig, oc);
-      return s.Sense(scene, floor, yaw);
-    };
-    if (spec.use_2d && spec.use_3d) {
-      mask = FuseMasks(sense(false, spec.height_2d_m), sense(true, spec.height_3d_m));
-    } else if (!spec.none()) {
-      mask = sense(spec.use_3d, spec.use_3d ? spec.height_3d_m : spec.height_2d_m);
+      spec.ApplyTo(&oc);
+      mask = OccupancySensor(rig, oc).Sense(scene, floor, yaw);
     }
     const Heatmap fused = spec.none() ? heat : FuseHeatmap(heat, mask, a->delta);
     const auto cands = ExtractCandidates(fused, floor, yaw);

@@ -75,8 +75,7 @@ struct EvalArgs {
 };
 
 void AddEvalFlags(CLI::App* c, EvalArgs& a);
-// An etpnav --mask SPEC (MaskSpec grammar), checked for what the agent's sensor can do (one
-// LiDAR height); throws InputError naming `flag`.
+// An etpnav --mask SPEC (MaskSpec grammar); throws InputError naming `flag`.
 MaskSpec ParseAgentMask(const std::string& text, const char* flag = "--mask");
 // The model files an etpnav run reads and their sha256: agent_model (directory),
 // agent_model_sha256 ({file: hash} of its .ckpt files), waypoint_model, waypoint_model_sha256.

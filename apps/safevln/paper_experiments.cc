@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "command_registry.h"
@@ -30,6 +32,8 @@ struct PaperArgs {
   EvalArgs eval;
   ExperimentConfig experiment;
   std::string splits = "val_seen,val_unseen,test";  // sota
+  std::string ablation_models = "models/ablation";  // ablation: <dir>/{m,r,mr}
+  double ablation_dynamic = 0.1;                    // ablation: the D-C SR runs
   bool quick = false;
   bool json = false;
 };
@@ -128,6 +132,8 @@ ExperimentSpec LidarSpec(const PaperArgs& d, const LoadedEpisodes& eps) {
                 {"3d@1.5", "3-D", "1.5 m"},
                 {"2d@1.0+3d@1.0", "2-D + 3-D", "1.0 m"},
                 {"2d@1.5+3d@1.5", "2-D + 3-D", "1.5 m"},
+                {"2d@1.0+3d@1.5", "2-D + 3-D", "2-D 1.0 m, 3-D 1.5 m"},
+                {"2d@1.5+3d@1.0", "2-D + 3-D", "2-D 1.5 m, 3-D 1.0 m"},
                 {"2d@0.24", "2-D (released code's height)", "0.24 m"},
                 {"2d@0.24,bin=median,unseen=blocked", "2-D, released binning", "0.24 m"}};
   for (const auto& m : kMasks) {
@@ -146,9 +152,8 @@ ExperimentSpec LidarSpec(const PaperArgs& d, const LoadedEpisodes& eps) {
   }
   s.notes =
       "Every masked row is Safe-VLN full (mask + re-selection) with that mask; the first row is "
-      "the agent without Safe-VLN. 2-D + 3-D fuses both masks as norm(M_2D + M_3D) with both "
-      "LiDARs at one height; the mixed-height fusions (2-D at 1.0 m with 3-D at 1.5 m and the "
-      "other way round) need a second LiDAR rig in the agent and are not run. The two 0.24 m "
+      "the agent without Safe-VLN. 2-D + 3-D fuses both masks as norm(M_2D + M_3D); in the "
+      "mixed-height rows each LiDAR has its own rig at its own height. The two 0.24 m "
       "rows are the released code's height with our binning (the nearest hit per 3 deg row) "
       "and with the released binning (the median of the row's beams, rows without a valid beam "
       "blocked). The paper gives no per-LiDAR values in the references, so no paper column.";
@@ -273,6 +278,110 @@ ExperimentSpec SotaSpec(const PaperArgs& d, const std::vector<LoadedEpisodes>& e
   return s;
 }
 
+// The ablation's planners: trained with the mask in their rollouts (M-Use) and/or the
+// re-selection loss lambda2 (R-Use), one recipe and seed (docs/experiments.md).
+struct AblationPlanner {
+  const char* dir;  // under --ablation-models
+  bool m_use, r_use;
+};
+const AblationPlanner kAblationPlanners[] = {
+    {"m", true, false}, {"r", false, true}, {"mr", true, true}};
+const char* const kAblationValidation[] = {"off", "mask", "reselect", "full"};
+constexpr const char* kAblationSplits[] = {"val_seen", "val_unseen"};
+
+const char* Tick(bool on) { return on ? "x" : "-"; }
+
+std::string AblationDir(const PaperArgs& d, const AblationPlanner& p) {
+  return d.ablation_models + "/" + p.dir;
+}
+
+void CheckAblationModels(const PaperArgs& d) {
+  for (const AblationPlanner& p : kAblationPlanners) {
+    const std::string dir = AblationDir(d, p);
+    const std::string missing = MissingAgentModelFile(dir, EtpNavModelLayout());
+    if (!missing.empty()) {
+      ThrowInput(dir + "/" + missing, "--ablation-models",
+                 "an ablation planner is missing; train it with the command in "
+                 "docs/experiments.md");
+    }
+  }
+}
+
+ExperimentSpec AblationSpec(const PaperArgs& d, const std::vector<LoadedEpisodes>& eps) {
+  ExperimentSpec s;
+  s.name = "ablation";
+  s.title = "Ablation: M-Use and R-Use in training and in validation (Safe-VLN parts)";
+  s.label_headers = {"train M", "train R", "val M", "val R"};
+  for (size_t k = 0; k < eps.size(); ++k) {
+    s.sources.push_back(
+        {kAblationSplits[k], &eps[k].file, eps[k].gt ? &*eps[k].gt : nullptr, eps[k].scenes});
+  }
+  const char* short_split[] = {"seen", "unseen"};
+  for (int k = 0; k < 2; ++k) {
+    const std::string sp = short_split[k];
+    s.columns.push_back({"sr_" + sp, "SR " + sp, "success", Kind::kPercent, 1, ""});
+    s.columns.push_back({"dcsr_" + sp, "D-C SR " + sp, "success", Kind::kPercent, 1, ""});
+    s.columns.push_back({"nc_" + sp, "N-C " + sp, "collision_rate", Kind::kPercent, 1, ""});
+  }
+  // run index of (planner, validation, split, dynamic)
+  std::map<std::tuple<int, int, int, bool>, int> index;
+  for (int p = 0; p < 3; ++p) {
+    for (int v = 0; v < 4; ++v) {
+      for (int k = 0; k < 2; ++k) {
+        for (bool dyn : {false, true}) {
+          EvalArgs a = Agent(d, kAblationValidation[v]);
+          a.split = kAblationSplits[k];
+          a.etpnav.agent_model = AblationDir(d, kAblationPlanners[p]);
+          a.etpnav.dynamic = dyn ? d.ablation_dynamic : -1.0;
+          const std::string name = std::string("abl_") + kAblationPlanners[p].dir + "_" +
+                                   kAblationValidation[v] + (dyn ? "_dyn" : "");
+          index[{p, v, k, dyn}] = static_cast<int>(s.runs.size());
+          s.runs.push_back(EvalExperimentRun(name, a, eps[static_cast<size_t>(k)]));
+          s.run_source.push_back(k);
+        }
+      }
+      ExperimentRow row;
+      row.labels = {Tick(kAblationPlanners[p].m_use), Tick(kAblationPlanners[p].r_use),
+                    Tick(v == 1 || v == 3), Tick(v == 2 || v == 3)};
+      row.run = index[{p, v, 1, false}];
+      for (int k = 0; k < 2; ++k) {
+        const std::string sp = short_split[k];
+        row.column_runs["sr_" + sp] = index[{p, v, k, false}];
+        row.column_runs["dcsr_" + sp] = index[{p, v, k, true}];
+        row.column_runs["nc_" + sp] = index[{p, v, k, false}];
+      }
+      s.rows.push_back(row);
+    }
+  }
+  for (int p = 0; p < 3; ++p) {
+    const std::string trained = kAblationPlanners[p].dir;
+    s.claims.push_back(
+        {"D-C SR is not lower with M + R in validation (trained " + trained + ", val_unseen)",
+         index[{p, 0, 1, true}], index[{p, 3, 1, true}], "dcsr_unseen", ClaimExpect::kNotLower});
+    s.claims.push_back({"N-C falls with M + R in validation (trained " + trained + ", val_unseen)",
+                        index[{p, 0, 1, false}], index[{p, 3, 1, false}], "nc_unseen",
+                        ClaimExpect::kLower});
+  }
+  for (int p = 0; p < 2; ++p) {
+    s.claims.push_back({std::string("Training with M + R: SR not lower than with ") +
+                            kAblationPlanners[p].dir + " alone (validated with M + R, val_unseen)",
+                        index[{p, 3, 1, false}], index[{2, 3, 1, false}], "sr_unseen",
+                        ClaimExpect::kNotLower});
+  }
+  char notes[640];
+  std::snprintf(notes, sizeof(notes),
+                "M-Use: the occupancy mask fused into the heatmap (training: in the planner's "
+                "rollouts, `train agent --mask`); R-Use: re-selection (training: the "
+                "re-selection loss, lambda2 = 0.2; without it `--no-reselect-loss`; "
+                "validation: the re-selection navigator). Each planner is one model of a "
+                "smaller recipe than the shipped three-model ensemble (docs/experiments.md), "
+                "so its SR is lower. D-C SR: SR with dynamic obstacles at probability %g, one "
+                "seed. N-C: static runs.",
+                d.ablation_dynamic);
+  s.notes = notes;
+  return s;
+}
+
 void Finish(const PaperArgs& d, const ExperimentResult& r) {
   if (!Cluster::Get().is_root()) return;
   if (d.json) {
@@ -295,9 +404,19 @@ void Prepare(PaperArgs& d, CLI::App* c, const std::string& name) {
   CheckOutputWritable(d.experiment.out_dir, OutputKind::kDirectory, "--out");
   CheckOutputWritable(d.experiment.cache_dir, OutputKind::kDirectory, "--cache");
   CheckLearnedAgentModels({"etpnav"}, "--agent-model");
+  if (name == "ablation" || name == "all") CheckAblationModels(d);
 }
 
 ExperimentResult RunNamed(const PaperArgs& d, const std::string& name) {
+  if (name == "ablation") {
+    std::vector<LoadedEpisodes> eps;
+    for (const char* split : kAblationSplits) {
+      EvalArgs a = d.eval;
+      a.split = split;
+      eps.push_back(LoadEvalEpisodes(a));
+    }
+    return RunExperiment(AblationSpec(d, eps), d.experiment);
+  }
   if (name == "sota") {
     const std::vector<std::string> splits = SplitList(d.splits);
     std::vector<LoadedEpisodes> eps;
@@ -333,7 +452,7 @@ std::string Demoted(const std::string& md) {
   return out;
 }
 
-const char* const kAllExperiments[] = {"table1", "jps", "lidar", "delta", "sota"};
+const char* const kAllExperiments[] = {"table1", "jps", "lidar", "delta", "sota", "ablation"};
 
 // Every table into <out>/<name>/, then <out>/report.md: the claims first, then each table.
 void RunAll(PaperArgs& d) {
@@ -368,9 +487,7 @@ void RunAll(PaperArgs& d) {
   }
   std::string md = "# safevln: the paper's experiments on this benchmark\n\n";
   md += std::to_string(reproduced) + " of " + std::to_string(total) +
-        " claims reproduced (each decided by the 95 % CI of its paired difference).\n\n" + lines +
-        "\nNot run here: the training ablation (planners trained with M-Use / R-Use), which "
-        "needs three more trained planners.\n";
+        " claims reproduced (each decided by the 95 % CI of its paired difference).\n\n" + lines;
   for (const std::string name : kAllExperiments) {
     const std::string dir = root + "/" + name;
     const std::string table = dir + (name == "table1" ? "/table1.md" : "/table.md");
@@ -386,7 +503,7 @@ void RunAll(PaperArgs& d) {
     std::printf("%s", md.c_str());
   }
   std::fprintf(stderr, "wrote %s/report.md, report.json and {%s}/\n", root.c_str(),
-               "table1,jps,lidar,delta,sota");
+               "table1,jps,lidar,delta,sota,ablation");
 }
 
 void AddPaperExperiment(CLI::App* exp, const std::string& name, const std::string& help) {
@@ -397,8 +514,18 @@ void AddPaperExperiment(CLI::App* exp, const std::string& name, const std::strin
     c->add_option("--splits", d->splits, "Comma-separated benchmark splits of sota")
         ->capture_default_str();
   }
-  if (name != "sota") {
+  if (name != "sota" && name != "ablation") {
     c->add_option("--split", d->eval.split, "Benchmark split")->capture_default_str();
+  }
+  if (name == "ablation" || name == "all") {
+    c->add_option("--ablation-models", d->ablation_models,
+                  "Directory of the ablation's planners m/, r/ and mr/ (each a `train agent "
+                  "--export` directory)")
+        ->capture_default_str();
+    c->add_option("--ablation-dynamic", d->ablation_dynamic,
+                  "Dynamic-obstacle probability of the ablation's D-C SR runs")
+        ->capture_default_str()
+        ->check(RealRange(0.0, 1.0));
   }
   AddExperimentRunFlags(c, d->eval, "Seed of the runs");
   c->add_option(
@@ -433,17 +560,23 @@ void AddPaperExperiments(CLI::App& app) {
                      "ETPNav, ETPNav w/ JPS and Safe-VLN: SR, SPL, W-C, N-C, the collision-aware "
                      "metrics and the time per decision and per episode, with their ratio");
   AddPaperExperiment(exp, "lidar",
-                     "Safe-VLN with 2-D, 3-D and 2-D + 3-D LiDAR masks at 1.0 m and 1.5 m and a "
-                     "2-D scan at 0.24 m, against the agent without Safe-VLN (with p_o)");
+                     "Safe-VLN with 2-D, 3-D and 2-D + 3-D LiDAR masks at 1.0 m and 1.5 m, the "
+                     "two mixed-height fusions and a 2-D scan at 0.24 m, against the agent "
+                     "without Safe-VLN (with p_o)");
   AddPaperExperiment(exp, "delta",
                      "Safe-VLN with delta in {1e-6, ..., 1e-1}: table and a four-panel figure "
                      "(SR, SPL, N-C, W-C against delta)");
   AddPaperExperiment(exp, "sota",
                      "TL, NE, OSR, SR, SPL (and N-C, collision-aware metrics) of the shipped "
                      "agent with and without Safe-VLN on val_seen, val_unseen and test");
-  AddPaperExperiment(exp, "all",
-                     "Every table (table1, jps, lidar, delta, sota) into <out>/<name>/, then "
-                     "<out>/report.md: every claim's verdict and every table on one page");
+  AddPaperExperiment(exp, "ablation",
+                     "Planners trained with M-Use, R-Use or both, each validated with none, M, R "
+                     "or both, on val_seen and val_unseen: SR, D-C SR and N-C (the paper's 12 "
+                     "rows)");
+  AddPaperExperiment(
+      exp, "all",
+      "Every table (table1, jps, lidar, delta, sota, ablation) into <out>/<name>/, then "
+      "<out>/report.md: every claim's verdict and every table on one page");
 }
 
 const CommandRegistrar kPaperExperiments(41, AddPaperExperiments);

@@ -66,6 +66,10 @@ void Validate(const ExperimentSpec& spec) {
   };
   for (const ExperimentRow& row : spec.rows) {
     check_run(row.run);
+    for (const auto& [key, run] : row.column_runs) {
+      check_run(run);
+      ColumnByKey(spec, key);
+    }
     if (row.labels.size() != spec.label_headers.size()) throw ConfigError(field, "row labels");
   }
   auto check_pair = [&](int a, int b) {
@@ -241,7 +245,9 @@ ExperimentResult RunExperiment(const ExperimentSpec& spec, const ExperimentConfi
     row["run"] = spec.runs[static_cast<size_t>(r.run)].name;
     row["episodes"] = ids_of(r.run).size();
     for (const ExperimentColumn& c : spec.columns) {
-      row[c.key] = FiniteOrNull(Aggregate(c, out.docs[static_cast<size_t>(r.run)], ids_of(r.run)));
+      const auto other = r.column_runs.find(c.key);
+      const int run = other == r.column_runs.end() ? r.run : other->second;
+      row[c.key] = FiniteOrNull(Aggregate(c, out.docs[static_cast<size_t>(run)], ids_of(run)));
     }
     for (const auto& [key, value] : r.paper.items()) row["paper_" + key] = value;
     out.rows.push_back(row);

@@ -41,6 +41,15 @@ float ParseSpecNumber(const std::string& s, const std::string& text, float lo, f
 
 }  // namespace
 
+void MaskSpec::ApplyTo(OccupancySensorConfig* sensor) const {
+  SAFEVLN_CHECK(!none());
+  sensor->use_2d = use_2d;
+  sensor->use_3d = use_3d;
+  sensor->lidar_height_m = use_2d ? height_2d_m : height_3d_m;
+  sensor->lidar_3d_height_m = use_2d && use_3d ? height_3d_m : 0.0f;
+  ApplyTo(&sensor->mask);
+}
+
 MaskSpec ParseMaskSpec(const std::string& text) {
   MaskSpec m;
   m.name = text;
@@ -266,25 +275,12 @@ std::vector<WaypointEvalRow> EvaluateWaypoints(const std::vector<WaypointHouse>&
             ? Mesh()
             : ApplyReconstructionNoise(h.mesh, ReconNoiseConfig::ForLevel(level), noise_rng);
     const RayScene scene(level == ReconNoiseLevel::kNone ? h.mesh : noisy);
-    // One sensor per (kind, height) so that "2d@1.0+3d@1.5" fuses two rigs.
-    std::vector<std::unique_ptr<OccupancySensor>> s2d(nm), s3d(nm);
+    std::vector<std::unique_ptr<OccupancySensor>> sensors(nm);
     for (size_t m = 0; m < nm; ++m) {
-      const MaskSpec& spec = config.masks[m];
       OccupancySensorConfig oc;
       oc.resolution = config.lidar_resolution;
-      spec.ApplyTo(&oc.mask);
-      if (spec.use_2d) {
-        oc.lidar_height_m = spec.height_2d_m;
-        oc.use_2d = true;
-        oc.use_3d = false;
-        s2d[m] = std::make_unique<OccupancySensor>(rig, oc);
-      }
-      if (spec.use_3d) {
-        oc.lidar_height_m = spec.height_3d_m;
-        oc.use_2d = false;
-        oc.use_3d = true;
-        s3d[m] = std::make_unique<OccupancySensor>(rig, oc);
-      }
+      config.masks[m].ApplyTo(&oc);
+      sensors[m] = std::make_unique<OccupancySensor>(rig, oc);
     }
     const int nv = static_cast<int>(h.floor.size());
     const int limit =
@@ -298,15 +294,7 @@ std::vector<WaypointEvalRow> EvaluateWaypoints(const std::vector<WaypointHouse>&
       const auto targets = NeighbourTargets(h, v, floor, yaw, targets_cfg);
       const auto ranges = HeadingObstacleRanges(*h.navmesh, floor, yaw);
       std::vector<PolarGrid> masks(nm);
-      for (size_t m = 0; m < nm; ++m) {
-        if (s2d[m] && s3d[m]) {
-          masks[m] = FuseMasks(s2d[m]->Sense(scene, floor, yaw), s3d[m]->Sense(scene, floor, yaw));
-        } else if (s2d[m]) {
-          masks[m] = s2d[m]->Sense(scene, floor, yaw);
-        } else if (s3d[m]) {
-          masks[m] = s3d[m]->Sense(scene, floor, yaw);
-        }
-      }
+      for (size_t m = 0; m < nm; ++m) masks[m] = sensors[m]->Sense(scene, floor, yaw);
       for (size_t p = 0; p < predictors.size(); ++p) {
         const Heatmap heat = predictors[p].predictor->Predict(pano, rig).heatmap;
         for (size_t m = 0; m < nm; ++m) {

@@ -9,3 +9,4 @@ safevln_test(waypoint_planner_test SOURCES waypoint_planner_test.cc DEPS safevln
 safevln_test(learned_planner_test SOURCES learned_planner_test.cc DEPS safevln_agent safevln_scene)
 safevln_test(agent_scan_waypoints_test SOURCES scan_waypoints_test.cc DEPS safevln_agent)
 safevln_test(candidate_agent_test SOURCES candidate_agent_test.cc DEPS safevln_agent safevln_scene)
+safevln_test(occupancy_sensor_test SOURCES occupancy_sensor_test.cc DEPS safevln_agent)

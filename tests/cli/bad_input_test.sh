@@ -61,7 +61,6 @@ expect_error "bad.map" "$BIN" grid solve "$TMP/bad.map" "$TMP/bad.scen"
 # Bad option values name the option (no data needed: they fail before anything is loaded).
 expect_error "bad clearance" "$BIN" eval waypoint --data-dir "$TMP" --mask "2d@1.0,c=x" --out "$TMP/wp"
 expect_error "--mask: bad clearance" "$BIN" eval --agent etpnav --mask "2d,c=-1" --data-dir "$TMP"
-expect_error "--mask: '2d@1.0+3d@1.5': the agent's 2-D and 3-D LiDAR share one height" "$BIN" eval --agent etpnav --mask "2d@1.0+3d@1.5" --data-dir "$TMP"
 expect_error "--mask: none, but --safe-vln mask|full" "$BIN" eval --agent etpnav --safe-vln full --mask none --data-dir "$TMP"
 expect_error "--mask: '3d@1.0': a real scan gives only the 2-D mask" "$BIN" lidar waypoints "$DATA/lidar/carmen/intel-corrected.log.gz" --mask 3d@1.0 --out "$TMP/lw"
 expect_error "--mask: 'none': a real scan gives only the 2-D mask" "$BIN" lidar waypoints "$DATA/lidar/carmen/intel-corrected.log.gz" --mask none --out "$TMP/lw"

@@ -126,6 +126,21 @@ TEST_F(ExperimentTest, ASecondCallReusesItsRuns) {
   EXPECT_EQ(ReadFileBytes(*dir_ + "/b1/table.csv"), ReadFileBytes(*dir_ + "/b2/table.csv"));
 }
 
+TEST_F(ExperimentTest, AColumnCanReadAnotherRunOfItsRow) {
+  ExperimentSpec s = Spec();
+  s.columns.push_back(
+      {"sr_other", "SR (other run)", "success", ExperimentColumn::Kind::kPercent, 1, ""});
+  s.rows[0].column_runs = {{"sr_other", 1}};
+  const ExperimentResult r = RunExperiment(s, Config("d"));
+  EXPECT_DOUBLE_EQ(r.rows[0]["sr_other"].get<double>(), 100.0);  // the oracle's
+  EXPECT_DOUBLE_EQ(r.rows[1]["sr_other"].get<double>(), 100.0);
+  EXPECT_LT(r.rows[0]["sr"].get<double>(), 100.0);  // the forward walker's own
+  s.rows[0].column_runs = {{"sr_other", 7}};
+  EXPECT_THROW(RunExperiment(s, Config("d2")), ConfigError);
+  s.rows[0].column_runs = {{"nope", 1}};
+  EXPECT_THROW(RunExperiment(s, Config("d2")), ConfigError);
+}
+
 TEST_F(ExperimentTest, RefusesASpecWhoseIndicesOrColumnsDoNotMatch) {
   ExperimentSpec bad = Spec();
   bad.rows[0].run = 5;

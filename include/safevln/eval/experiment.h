@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -43,6 +44,9 @@ struct ExperimentRow {
   std::vector<std::string> labels;                  // one per ExperimentSpec::label_headers
   int run = 0;                                      // index into ExperimentSpec::runs
   nlohmann::json paper = nlohmann::json::object();  // column key -> the paper's value
+  // Column key -> the run that column reads instead of `run`: a row spanning several runs
+  // (e.g. SR and D-C SR on two splits). Its "episodes" are those of `run`.
+  std::map<std::string, int> column_runs = {};
 };
 
 struct ExperimentClaim {

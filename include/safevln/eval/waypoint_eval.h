@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "safevln/agent/occupancy_sensor.h"
 #include "safevln/agent/waypoint_source.h"
 #include "safevln/nn/waypoint_data.h"
 #include "safevln/nn/waypoint_model.h"
@@ -35,6 +36,9 @@ struct MaskSpec {
     mask->row_range = row_range;
     mask->block_unseen_rows = block_unseen_rows;
   }
+  // The LiDARs, their heights (two rigs when they differ) and the options into a sensor
+  // configuration; not for "none".
+  void ApplyTo(OccupancySensorConfig* sensor) const;
 };
 // "none", "2d@1.0", "3d@1.5", "2d+3d", "2d@1.0+3d@1.5", each optionally followed by options
 // ",c=<metres>", ",bin=nearest|median", ",unseen=free|blocked" (e.g. the released code's scan:
