@@ -32,9 +32,10 @@ struct DemoArgs {
   SafeVlnDemoConfig demo;
   double dynamic = 0.1;
   int dynamic_seeds = 2;  // seeds seed .. seed + n - 1 of the dynamic runs
-  // The extra "full-cspace" run: Safe-VLN with the configuration-space mask ("none" = skip it).
-  std::string cspace_mask = "2d@1.0,c=0.25";
-  float cspace_delta = 0.01f;
+  // The extra "full-cspace" run: Safe-VLN with the configuration-space mask of --preset cspace
+  // ("none" = skip it).
+  std::string cspace_mask = PresetFlagValue("cspace", "--mask");
+  float cspace_delta = std::stof(PresetFlagValue("cspace", "--delta"));
   bool quick = false;
   DemoConfig quick_cfg;
 };
@@ -176,7 +177,9 @@ void AddDemo(CLI::App& app) {
       ->check(IntRange(1, 100));
   c->add_option("--cspace-mask", d->cspace_mask,
                 "Mask SPEC of the extra full-cspace run (as eval --mask; a ,c=<m> clearance "
-                "makes it a configuration-space mask; none = skip the run)");
+                "makes it a configuration-space mask; none = skip the run); default: the mask "
+                "of --preset cspace")
+      ->capture_default_str();
   c->add_option("--cspace-delta", d->cspace_delta, "Mask weight delta of the full-cspace run")
       ->capture_default_str()
       ->check(RealRange(0.0, INFINITY));

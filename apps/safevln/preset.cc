@@ -1,6 +1,7 @@
 #include "preset.h"
 
 #include <functional>
+#include <string>
 
 #include "flag_checks.h"
 #include "safevln/core/error.h"
@@ -29,6 +30,17 @@ std::vector<PresetValue> ReleasedValues() {
           {"--reselections-per-step", "1"}};
 }
 
+// The paper's agent with a configuration-space mask from a low planar scan: the released
+// scan (0.24 m, median binning, unseen bins blocked) with every cell within 0.25 m of a hit
+// masked, fused with delta 1e-2; chosen on val_seen among the masks that cut W-C by >= 30 %
+// (docs/results.md, "Cutting W-C").
+std::vector<PresetValue> CspaceValues() {
+  std::vector<PresetValue> v = PaperValues();
+  v[0].value = "2d@0.24,bin=median,unseen=blocked,c=0.25";
+  v[1].value = "0.01";
+  return v;
+}
+
 // Writes `v` (its text as on the command line) into the field of `e` its flag names.
 void SetValue(const PresetValue& v, EtpNavArgs* e) {
   if (v.flag == "--mask") {
@@ -49,7 +61,8 @@ void SetValue(const PresetValue& v, EtpNavArgs* e) {
 std::vector<PresetValue> PresetValues(const std::string& name) {
   if (name == "paper") return PaperValues();
   if (name == "released") return ReleasedValues();
-  ThrowInput("", "--preset", "unknown preset '" + name + "' (expected paper or released)");
+  if (name == "cspace") return CspaceValues();
+  ThrowInput("", "--preset", "unknown preset '" + name + "' (expected paper, released or cspace)");
 }
 
 void AddPresetFlag(CLI::App* c, EtpNavArgs* e) {
@@ -57,7 +70,9 @@ void AddPresetFlag(CLI::App* c, EtpNavArgs* e) {
                 "etpnav: paper (the paper's text: 2-D LiDAR at 1.0 m, delta 1e-4, re-selection "
                 "after a stall) | released (the authors' released code: 0.24 m planar scan, "
                 "median binning, unseen rows blocked, delta 1e-5, motion-based Tryout, one "
-                "re-selection per decision after a trapped Tryout, tried ghosts consumed); "
+                "re-selection per decision after a trapped Tryout, tried ghosts consumed) | "
+                "cspace (paper, but a configuration-space mask from the released scan: "
+                "2d@0.24,bin=median,unseen=blocked,c=0.25, delta 1e-2; cuts W-C the most); "
                 "flags given explicitly override the preset's values")
       ->capture_default_str();
 }
@@ -75,6 +90,13 @@ void ApplyPreset(const CLI::App* c, EtpNavArgs* e) {
     set[v.flag] = v.value;
   }
   e->preset_record = {{"preset", e->preset}, {"set", set}, {"overridden", overridden}};
+}
+
+std::string PresetFlagValue(const std::string& name, const std::string& flag) {
+  for (const auto& v : PresetValues(name)) {
+    if (v.flag == flag) return v.value;
+  }
+  ThrowInput("", "--preset", "preset '" + name + "' sets no " + flag);
 }
 
 bool PresetSet(const EtpNavArgs& e, const std::string& flag) {

@@ -1,6 +1,7 @@
-// `--preset paper|released`: named sets of the Safe-VLN flags of the agents (eval, viz, demo,
-// experiments). `paper` is the paper's text and the defaults; `released` is the authors'
-// released code (references.md section 12). A flag given on the command line overrides its
+// `--preset paper|released|cspace`: named sets of the Safe-VLN flags of the agents (eval, viz,
+// demo, experiments). `paper` is the paper's text and the defaults; `released` is the authors'
+// released code (references.md section 12); `cspace` is the paper's agent with the
+// configuration-space mask that cuts W-C. A flag given on the command line overrides its
 // preset value; the run's metadata records the preset, the values it set and the flags that
 // overrode it.
 #pragma once
@@ -24,6 +25,9 @@ struct PresetValue {
 
 // The values of preset `name`; throws InputError("--preset") for an unknown name.
 std::vector<PresetValue> PresetValues(const std::string& name);
+
+// The text of `flag`'s value in preset `name`.
+std::string PresetFlagValue(const std::string& name, const std::string& flag);
 
 // Adds --preset (into e->preset) to `c`.
 void AddPresetFlag(CLI::App* c, EtpNavArgs* e);

@@ -65,6 +65,11 @@ for want in '"preset":{"overridden":["--delta"],"preset":"released","set":{"--ma
   grep -qF -- "$want" <<<"$meta" || { echo "FAIL: pr/metrics.json lacks $want"; fail=1; }
 done
 grep -qF '"trapped":' pr/episodes.jsonl || { echo "FAIL: no trapped count per episode"; fail=1; }
+expect_ok "$BIN" eval --agent etpnav --planner teacher --waypoints geometric --safe-vln full \
+  --preset cspace --split tiny --data-dir bench --max-episodes 3 --out pc
+grep -qF '"mask":"2d@0.24,bin=median,unseen=blocked,c=0.25"' <(tr -d ' \n' < pc/metrics.json) &&
+  grep -qF '"--delta":"0.01"' <(tr -d ' \n' < pc/metrics.json) ||
+  { echo "FAIL: --preset cspace not applied and recorded"; fail=1; }
 # The paper preset is the defaults: the same run as no preset.
 expect_ok "$BIN" eval --agent etpnav --planner teacher --waypoints geometric --safe-vln full \
   --split tiny --data-dir bench --max-episodes 3 --out pd
