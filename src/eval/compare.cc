@@ -13,6 +13,7 @@
 #include "safevln/core/json_number.h"
 #include "safevln/core/number_text.h"
 #include "safevln/core/rng.h"
+#include "safevln/eval/experiment_runs.h"
 #include "safevln/eval/metrics.h"
 
 namespace safevln {
@@ -239,6 +240,22 @@ std::vector<MetricComparison> CompareResults(const NamedResults& a, const NamedR
     if (in_a.count(m) && in_b.count(m)) out.push_back(ComparePaired(m, va, vb, config));
   }
   return out;
+}
+
+MetricComparison ComparePairedMeans(const std::string& field, const std::vector<NamedResults>& a,
+                                    const std::vector<NamedResults>& b,
+                                    const CompareConfig& config) {
+  if (a.empty() || b.empty()) throw ConfigError("compare.runs", "each side needs a run");
+  std::vector<const NamedResults*> all;
+  for (const auto& d : a) all.push_back(&d);
+  for (const auto& d : b) all.push_back(&d);
+  const std::vector<std::string> ids = PairedEpisodeIds(all, config.common_subset);
+  auto means = [&](const std::vector<NamedResults>& side) {
+    std::vector<const nlohmann::json*> docs;
+    for (const auto& d : side) docs.push_back(&d.results);
+    return MeanOverRuns(docs, ids, field);
+  };
+  return ComparePaired(field, means(a), means(b), config);
 }
 
 DropComparison CompareDrops(const std::string& metric, const NamedResults& static_a,

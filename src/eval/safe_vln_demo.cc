@@ -62,6 +62,27 @@ void DropTableFor(const std::map<std::string, RunResult>& runs, const SafeVlnDem
   summary["dynamic_sr_drop"] = DropJson(d);
 }
 
+// W-C over every paired run: per episode the mean over the baseline's static and dynamic runs
+// against the same mean of Safe-VLN's. The mask acts on every decision of every run, and the
+// per-episode mean over the runs is a less noisy paired measure than one pair of runs (the
+// paths, and so the decisions, differ between the runs of a pair).
+void WaypointCollisionOverRuns(const std::map<std::string, RunResult>& runs,
+                               const SafeVlnDemoConfig& config, std::ostringstream& md,
+                               nlohmann::json& summary) {
+  std::vector<std::string> names_a = {config.baseline}, names_b = {config.safe};
+  names_a.insert(names_a.end(), config.baseline_dynamic.begin(), config.baseline_dynamic.end());
+  names_b.insert(names_b.end(), config.safe_dynamic.begin(), config.safe_dynamic.end());
+  const std::vector<NamedResults> a = PresentResults(runs, names_a);
+  const std::vector<NamedResults> b = PresentResults(runs, names_b);
+  if (a.size() < 2 || a.size() != b.size()) return;  // no dynamic run: the pair above says it
+  const MetricComparison m = ComparePairedMeans("waypoint_collision", a, b, {});
+  md << "\n### W-C over every paired run: " << config.baseline << " (A) vs " << config.safe
+     << " (B)\n\nPer episode the mean over the static run and the " << a.size() - 1
+     << " runs with dynamic obstacles.\n\n"
+     << ComparisonTable({m}, config.baseline, config.safe);
+  summary["waypoint_collision_over_runs"] = ComparisonJson({m});
+}
+
 }  // namespace
 
 std::vector<PicturedEpisode> ChooseDemoEpisodes(const RunResult& baseline, const RunResult& safe,
@@ -144,6 +165,7 @@ nlohmann::json RunSafeVlnDemo(const EpisodeFile& episodes, const GroundTruth* gt
   std::ostringstream md;
   md << SafetyTable(rows) << "\n" << MetricsTable(metric_rows);
   for (const auto& [a, b] : config.comparisons) Compare(results, a, b, md, summary);
+  WaypointCollisionOverRuns(results, config, md, summary);
   DropTableFor(results, config, md, summary);
   WriteFileAtomic(config.out_dir + "/table.md", md.str());
   // Pictures: the episodes where the two runs differ most (see ChooseDemoEpisodes), drawn for

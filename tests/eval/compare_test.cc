@@ -150,6 +150,32 @@ NamedResults SuccessRun(const std::string& name, int n, F value) {
   return {name, j};
 }
 
+// Two runs a side, opposite in every episode: each side's per-episode mean is constant, so
+// the paired difference is exact and its interval collapses onto it; one run alone is noisy.
+TEST(ComparePairedMeans, PairsThePerEpisodeMeansOverEachSidesRuns) {
+  const int n = 200;
+  const auto a1 = SuccessRun("a1", n, [](int i) { return i % 2 ? 1.0 : 0.0; });
+  const auto a2 = SuccessRun("a2", n, [](int i) { return i % 2 ? 0.0 : 1.0; });
+  const auto b1 = SuccessRun("b1", n, [](int i) { return i % 2 ? 0.5 : 0.25; });
+  const auto b2 = SuccessRun("b2", n, [](int i) { return i % 2 ? 0.25 : 0.5; });
+  const MetricComparison m = ComparePairedMeans("success", {a1, a2}, {b1, b2}, {});
+  EXPECT_EQ(m.n, static_cast<size_t>(n));
+  EXPECT_DOUBLE_EQ(m.mean_a, 0.5);
+  EXPECT_DOUBLE_EQ(m.mean_b, 0.375);
+  EXPECT_DOUBLE_EQ(m.diff, -0.125);
+  EXPECT_DOUBLE_EQ(m.ci_low, -0.125);
+  EXPECT_DOUBLE_EQ(m.ci_high, -0.125);
+  EXPECT_LT(m.p_value, 0.001);
+  const MetricComparison one = ComparePairedMeans("success", {a1}, {b1}, {});
+  EXPECT_DOUBLE_EQ(one.diff, -0.125);
+  EXPECT_LT(one.ci_low, -0.15);  // the per-episode differences -0.5 and +0.25
+  EXPECT_GT(one.ci_high, -0.1);
+  EXPECT_THROW(ComparePairedMeans("success", {}, {b1}, {}), ConfigError);
+  EXPECT_THROW(
+      ComparePairedMeans("success", {a1}, {SuccessRun("b", n - 1, [](int) { return 0.0; })}, {}),
+      InputError);
+}
+
 TEST(CompareDrops, DropsRatioAndDifferenceAreTheAnalyticValues) {
   const int n = 400;
   const auto all = SuccessRun("static", n, [](int) { return 1.0; });

@@ -69,6 +69,14 @@ std::vector<std::string> PairedEpisodeIds(const std::vector<const NamedResults*>
 std::vector<MetricComparison> CompareResults(const NamedResults& a, const NamedResults& b,
                                              const CompareConfig& config);
 
+// `field` paired over the episodes of PairedEpisodeIds of all documents, where each side's
+// value of an episode is its mean over that side's runs (e.g. a static run and its runs with
+// dynamic obstacles). Throws ConfigError when a side has no run; InputError as
+// PairedEpisodeIds does.
+MetricComparison ComparePairedMeans(const std::string& field, const std::vector<NamedResults>& a,
+                                    const std::vector<NamedResults>& b,
+                                    const CompareConfig& config);
+
 // Where one agent's drop comes from, counted over its episode runs with obstacles (one per
 // episode and dynamic run). An event "blocks" when it lengthened the agent's shortest route to
 // the goal by more than kBlockingRouteIncreaseM or cut it off (the per-episode
