@@ -17,6 +17,7 @@
 #include "flag_checks.h"
 #include "preset.h"
 #include "rank_output_path.h"
+#include "safevln/agent/learned_planner.h"
 #include "safevln/cluster/cluster.h"
 #include "safevln/core/canvas.h"
 #include "safevln/core/error.h"
@@ -32,7 +33,7 @@ struct PaperArgs {
   EvalArgs eval;
   ExperimentConfig experiment;
   std::string splits = "val_seen,val_unseen,test";  // sota
-  std::string ablation_models = "models/ablation";  // ablation: <dir>/{m,r,mr}
+  std::string ablation_models;  // ablation: <dir>/{m,r,mr}; "" = the shipped models/ablation
   double ablation_dynamic = 0.1;                    // ablation: the D-C SR runs
   bool quick = false;
   bool json = false;
@@ -291,8 +292,11 @@ constexpr const char* kAblationSplits[] = {"val_seen", "val_unseen"};
 
 const char* Tick(bool on) { return on ? "x" : "-"; }
 
+// Found like the shipped agent's models (beside the executable, SAFEVLN_MODELS, the current
+// directory) unless --ablation-models names the directory.
 std::string AblationDir(const PaperArgs& d, const AblationPlanner& p) {
-  return d.ablation_models + "/" + p.dir;
+  if (!d.ablation_models.empty()) return d.ablation_models + "/" + p.dir;
+  return DefaultModelDir(std::string("ablation/") + p.dir, EtpNavModelLayout().files);
 }
 
 void CheckAblationModels(const PaperArgs& d) {
@@ -520,8 +524,7 @@ void AddPaperExperiment(CLI::App* exp, const std::string& name, const std::strin
   if (name == "ablation" || name == "all") {
     c->add_option("--ablation-models", d->ablation_models,
                   "Directory of the ablation's planners m/, r/ and mr/ (each a `train agent "
-                  "--export` directory)")
-        ->capture_default_str();
+                  "--export` directory); default: the shipped models/ablation");
     c->add_option("--ablation-dynamic", d->ablation_dynamic,
                   "Dynamic-obstacle probability of the ablation's D-C SR runs")
         ->capture_default_str()

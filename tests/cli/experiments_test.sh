@@ -55,6 +55,29 @@ else
   bad "delta outputs: $(tail -1 delta.err)"
 fi
 
+# The ablation: 12 rows (3 trained planners x 4 validation modes), each column read from its
+# split's static or dynamic run; here the three planners are the shipped one.
+MODELS=$(cd "$(dirname "$BIN")/../../models" && pwd)
+mkdir -p abl && for p in m r mr; do ln -s "$MODELS/agent" abl/$p; done
+"$BIN" experiments ablation --data-dir bench --max-episodes 6 --threads 2 --cache runs \
+  --no-progress --ablation-models abl --out ablation >/dev/null 2>abl.err || { cat abl.err; exit 1; }
+run_of() { jq -r --arg n "$1" '.runs[$n] | .agent_model' ablation/results.json; }
+seen_dyn=$(ls -d runs/abl_mr_full_dyn_val_seen_*/ | head -1)
+dcsr=$(jq '[.[] | .success] | add / length * 100' "$seen_dyn/results.json")
+if [ "$(jq '.rows | length' ablation/results.json)" = 12 ] &&
+   [ "$(jq '.claims | length' ablation/results.json)" = 8 ] &&
+   [ "$(jq -r '.rows[11] | [."train M", ."train R", ."val M", ."val R"] | join("")' ablation/results.json)" = xxxx ] &&
+   [ "$(jq -n --argjson a "$dcsr" --argjson b "$(jq '.rows[11].dcsr_seen' ablation/results.json)" '($a - $b) | fabs < 1e-9')" = true ] &&
+   [ "$(run_of abl_m_off)" = abl/m ]; then
+  ok "ablation: 12 rows, 8 claims, D-C SR from the dynamic val_seen run"
+else
+  bad "ablation outputs: $(tail -1 abl.err)"
+fi
+mkdir -p empty
+"$BIN" experiments ablation --data-dir bench --ablation-models empty --out bad2 >/dev/null 2>bad.err
+[ $? -eq 2 ] && grep -q "empty/m/planner.ckpt: --ablation-models" bad.err && [ ! -e bad2 ] &&
+  ok "missing ablation planners refused" || bad "missing ablation planners: $(cat bad.err)"
+
 # Bad input: exit 2, one line, nothing written.
 "$BIN" experiments lidar --data-dir bench --split nope --out bad --cache badruns >/dev/null 2>bad.err
 rc=$?
