@@ -33,8 +33,8 @@ struct PaperArgs {
   EvalArgs eval;
   ExperimentConfig experiment;
   std::string splits = "val_seen,val_unseen,test";  // sota
-  std::string ablation_models;  // ablation: <dir>/{m,r,mr}; "" = the shipped models/ablation
-  double ablation_dynamic = 0.1;                    // ablation: the D-C SR runs
+  std::string ablation_models;    // ablation: <dir>/{m,r,mr}; "" = the shipped models/ablation
+  double ablation_dynamic = 0.1;  // ablation: the D-C SR runs
   bool quick = false;
   bool json = false;
 };
@@ -80,7 +80,7 @@ ExperimentSpec JpsSpec(const PaperArgs& d, const LoadedEpisodes& eps) {
   s.columns = StandardColumns();
   s.columns.push_back(DecisionMs());
   s.columns.push_back(EpisodeDecisionMs());
-  s.comparisons = {{1, 2}, {0, 2}};
+  s.comparisons = {{1, 2}, {0, 2}, {0, 1}};
   s.claims = {{"Safe-VLN succeeds more often than ETPNav w/ JPS", 1, 2, "sr", ClaimExpect::kHigher},
               {"Safe-VLN's paths are more efficient than ETPNav w/ JPS's (SPL)", 1, 2, "spl",
                ClaimExpect::kHigher},
@@ -462,6 +462,7 @@ const char* const kAllExperiments[] = {"table1", "jps", "lidar", "delta", "sota"
 void RunAll(PaperArgs& d) {
   const std::string root = d.experiment.out_dir;
   std::vector<std::pair<std::string, std::vector<Claim>>> claims;
+  std::vector<std::string> disagreements;
   nlohmann::json summary = nlohmann::json::object();
   for (const std::string name : kAllExperiments) {
     PaperArgs one = d;
@@ -472,6 +473,7 @@ void RunAll(PaperArgs& d) {
     } else {
       const ExperimentResult r = RunNamed(one, name);
       claims.emplace_back(name, r.claims);
+      for (const std::string& line : r.disagreements) disagreements.push_back(name + ": " + line);
       summary[name] = r.ToJson();
     }
   }
@@ -492,6 +494,12 @@ void RunAll(PaperArgs& d) {
   std::string md = "# safevln: the paper's experiments on this benchmark\n\n";
   md += std::to_string(reproduced) + " of " + std::to_string(total) +
         " claims reproduced (each decided by the 95 % CI of its paired difference).\n\n" + lines;
+  if (!disagreements.empty()) {
+    md +=
+        "\nWhere this benchmark disagrees with the paper (the paper's difference between two "
+        "rows has one sign, the whole 95 % CI of ours the other):\n\n";
+    for (const std::string& line : disagreements) md += "- " + line + "\n";
+  }
   for (const std::string name : kAllExperiments) {
     const std::string dir = root + "/" + name;
     const std::string table = dir + (name == "table1" ? "/table1.md" : "/table.md");
@@ -499,8 +507,10 @@ void RunAll(PaperArgs& d) {
     if (name == "delta") md += "\n![delta](delta/delta.png)\n";
   }
   WriteFileAtomic(root + "/report.md", md);
-  WriteJsonFile(root + "/report.json",
-                {{"claims", all_claims}, {"reproduced", reproduced}, {"claims_total", total}});
+  WriteJsonFile(root + "/report.json", {{"claims", all_claims},
+                                        {"reproduced", reproduced},
+                                        {"claims_total", total},
+                                        {"disagreements", disagreements}});
   if (d.json) {
     std::printf("%s\n", nlohmann::json({{"claims", all_claims}}).dump(2).c_str());
   } else {

@@ -158,6 +158,10 @@ std::string Markdown(const ExperimentSpec& spec, const ExperimentResult& out,
     md << "\n## Findings\n\n";
     for (const std::string& f : out.findings) md << "- " << f << "\n";
   }
+  if (!out.disagreements.empty()) {
+    md << "\n## Where this benchmark disagrees with the paper\n\n";
+    for (const std::string& f : out.disagreements) md << "- " << f << "\n";
+  }
   md << "\nCIs: percentile bootstrap (" << compare.bootstrap_samples
      << " resamples) of the paired per-episode differences; p: two-sided sign-flip permutation "
         "test ("
@@ -168,6 +172,47 @@ std::string Markdown(const ExperimentSpec& spec, const ExperimentResult& out,
         "compare the per-episode ratios, whose mean differs.\n";
   if (!spec.notes.empty()) md << "\n" << spec.notes << "\n";
   return md.str();
+}
+
+// The rows that show run `run` (a row's own run, not the runs its columns borrow).
+std::vector<const ExperimentRow*> RowsOfRun(const ExperimentSpec& spec, int run) {
+  std::vector<const ExperimentRow*> out;
+  for (const ExperimentRow& r : spec.rows) {
+    if (r.run == run && r.column_runs.empty()) out.push_back(&r);
+  }
+  return out;
+}
+
+std::string Label(const ExperimentRow& r) {
+  std::string out;
+  for (const std::string& l : r.labels) out += (out.empty() ? "" : " ") + l;
+  return out;
+}
+
+using PairedMap = std::map<std::tuple<int, int, std::string>, MetricComparison>;
+
+std::vector<std::string> Disagreements(const ExperimentSpec& spec, const PairedMap& paired) {
+  std::vector<std::string> out;
+  for (const auto& [a, b] : spec.comparisons) {
+    for (const ExperimentColumn& c : spec.columns) {
+      for (const ExperimentRow* ra : RowsOfRun(spec, a)) {
+        for (const ExperimentRow* rb : RowsOfRun(spec, b)) {
+          if (!ra->paper.contains(c.key) || !rb->paper.contains(c.key)) continue;
+          const double paper = rb->paper[c.key].get<double>() - ra->paper[c.key].get<double>();
+          const MetricComparison& m = paired.at({a, b, c.key});
+          const double k = Scale(c), lo = k * m.ci_low, hi = k * m.ci_high;
+          if (!((paper > 0 && hi < 0) || (paper < 0 && lo > 0))) continue;
+          char buf[320];
+          std::snprintf(buf, sizeof(buf),
+                        "%s, %s against %s: ours %+.*f [%+.*f, %+.*f], the paper's %+.*f",
+                        c.header.c_str(), Label(*rb).c_str(), Label(*ra).c_str(), c.digits + 1,
+                        k * m.diff, c.digits + 1, lo, c.digits + 1, hi, c.digits + 1, paper);
+          out.push_back(buf);
+        }
+      }
+    }
+  }
+  return out;
 }
 
 std::string Csv(const ExperimentSpec& spec, const ExperimentResult& out) {
@@ -195,7 +240,11 @@ std::string Csv(const ExperimentSpec& spec, const ExperimentResult& out) {
 nlohmann::json ExperimentResult::ToJson() const {
   nlohmann::json c = nlohmann::json::array();
   for (const Claim& claim : claims) c.push_back(claim.ToJson());
-  return {{"rows", rows}, {"comparisons", comparisons}, {"claims", c}, {"findings", findings}};
+  return {{"rows", rows},
+          {"comparisons", comparisons},
+          {"claims", c},
+          {"findings", findings},
+          {"disagreements", disagreements}};
 }
 
 std::vector<ExperimentColumn> StandardColumns() {
@@ -254,7 +303,7 @@ ExperimentResult RunExperiment(const ExperimentSpec& spec, const ExperimentConfi
   }
   // Every paired comparison the table and the claims need, each once, on all cores (each is
   // deterministic on its own, so the order of computing them does not matter).
-  std::map<std::tuple<int, int, std::string>, MetricComparison> paired;
+  PairedMap paired;
   for (const auto& [a, b] : spec.comparisons) {
     for (const ExperimentColumn& c : spec.columns) paired[{a, b, c.key}];
   }
@@ -295,6 +344,7 @@ ExperimentResult RunExperiment(const ExperimentSpec& spec, const ExperimentConfi
     out.claims.push_back(ClaimFromComparison(cl.claim, cl.expect, m, Scale(c), Unit(c)));
   }
   if (spec.findings) out.findings = spec.findings(out);
+  out.disagreements = Disagreements(spec, paired);
   MakeDirs(config.out_dir);
   WriteFileAtomic(config.out_dir + "/table.md", Markdown(spec, out, episodes, config.compare));
   WriteFileAtomic(config.out_dir + "/table.csv", Csv(spec, out));

@@ -141,6 +141,26 @@ TEST_F(ExperimentTest, AColumnCanReadAnotherRunOfItsRow) {
   EXPECT_THROW(RunExperiment(s, Config("d2")), ConfigError);
 }
 
+// The paper's SR falls from the forward walker to the oracle (made up: 90 -> 10); ours rises
+// with the whole CI above 0, so the table says the benchmark disagrees. With the paper's
+// rise (10 -> 90) it does not.
+TEST_F(ExperimentTest, ADifferenceOfTheOtherSignThanThePapersIsADisagreement) {
+  ExperimentSpec s = Spec();
+  s.rows[0].paper = {{"sr", 90.0}};
+  s.rows[1].paper = {{"sr", 10.0}};
+  const ExperimentResult r = RunExperiment(s, Config("e"));
+  ASSERT_EQ(r.disagreements.size(), 1u);
+  EXPECT_EQ(r.disagreements[0].rfind("SR, oracle against forward: ours +", 0), 0u)
+      << r.disagreements[0];
+  EXPECT_NE(r.disagreements[0].find("the paper's -80.00"), std::string::npos);
+  EXPECT_NE(ReadFileBytes(*dir_ + "/e/table.md").find("## Where this benchmark disagrees"),
+            std::string::npos);
+  EXPECT_EQ(ReadJsonFile(*dir_ + "/e/results.json")["disagreements"].size(), 1u);
+  s.rows[0].paper = {{"sr", 10.0}};
+  s.rows[1].paper = {{"sr", 90.0}};
+  EXPECT_TRUE(RunExperiment(s, Config("e2")).disagreements.empty());
+}
+
 TEST_F(ExperimentTest, RefusesASpecWhoseIndicesOrColumnsDoNotMatch) {
   ExperimentSpec bad = Spec();
   bad.rows[0].run = 5;

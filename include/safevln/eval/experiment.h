@@ -85,9 +85,13 @@ struct ExperimentResult {
   nlohmann::json comparisons = nlohmann::json::array();  // {a, b, metric, diff, ci, p, n}
   std::vector<Claim> claims;
   std::vector<std::string> findings;
+  // Every compared pair of rows that both have the paper's value of a column, where the
+  // paper's difference has one sign and our whole CI the other.
+  std::vector<std::string> disagreements;
   std::vector<nlohmann::json> docs;  // each run's results.json (rank 0)
   int runs_computed = 0, runs_reused = 0;
-  nlohmann::json ToJson() const;  // {"rows", "comparisons", "claims", "findings"}
+  // {"rows", "comparisons", "claims", "findings", "disagreements"}
+  nlohmann::json ToJson() const;
 };
 
 // The columns every experiment table shows: SR, SPL, W-C, N-C, coll./m, clean SR, stuck.
