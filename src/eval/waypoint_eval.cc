@@ -275,8 +275,9 @@ std::vector<WaypointEvalRow> EvaluateWaypoints(const std::vector<WaypointHouse>&
             ? Mesh()
             : ApplyReconstructionNoise(h.mesh, ReconNoiseConfig::ForLevel(level), noise_rng);
     const RayScene scene(level == ReconNoiseLevel::kNone ? h.mesh : noisy);
-    std::vector<std::unique_ptr<OccupancySensor>> sensors(nm);
+    std::vector<std::unique_ptr<OccupancySensor>> sensors(nm);  // null for "none"
     for (size_t m = 0; m < nm; ++m) {
+      if (config.masks[m].none()) continue;
       OccupancySensorConfig oc;
       oc.resolution = config.lidar_resolution;
       config.masks[m].ApplyTo(&oc);
@@ -294,7 +295,9 @@ std::vector<WaypointEvalRow> EvaluateWaypoints(const std::vector<WaypointHouse>&
       const auto targets = NeighbourTargets(h, v, floor, yaw, targets_cfg);
       const auto ranges = HeadingObstacleRanges(*h.navmesh, floor, yaw);
       std::vector<PolarGrid> masks(nm);
-      for (size_t m = 0; m < nm; ++m) masks[m] = sensors[m]->Sense(scene, floor, yaw);
+      for (size_t m = 0; m < nm; ++m) {
+        if (sensors[m]) masks[m] = sensors[m]->Sense(scene, floor, yaw);
+      }
       for (size_t p = 0; p < predictors.size(); ++p) {
         const Heatmap heat = predictors[p].predictor->Predict(pano, rig).heatmap;
         for (size_t m = 0; m < nm; ++m) {

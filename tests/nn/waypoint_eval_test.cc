@@ -103,6 +103,24 @@ TEST(ScoreWaypoints, CollisionOpenSpaceAndDistances) {
   EXPECT_NEAR(r.p_o, 0.5 / PolarGrid::kSize, 1e-9);
 }
 
+// No mask, one rig and a mixed-height fusion (two rigs) side by side on a generated house:
+// one row each, and without a mask the heatmap is the predictor's own.
+TEST(EvaluateWaypoints, NoMaskOneRigAndTwoRigsSideBySide) {
+  GeneratedHousesConfig g;
+  g.count = 1;
+  const std::vector<WaypointHouse> houses = GenerateWaypointHouses(g);
+  GeometricHeatmapPredictor geometric;
+  WaypointEvalConfig c;
+  c.masks = {ParseMaskSpec("none"), ParseMaskSpec("2d@1.0"), ParseMaskSpec("2d@1.0+3d@1.5")};
+  c.max_viewpoints_per_house = 2;
+  c.progress = false;
+  const std::vector<WaypointEvalRow> rows = EvaluateWaypoints(houses, {{"geo", &geometric}}, c);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].mask, "none");
+  EXPECT_EQ(rows[2].mask, "2d@1.0+3d@1.5");
+  for (const WaypointEvalRow& r : rows) EXPECT_EQ(r.metrics.viewpoints, 2);
+}
+
 TEST(SoftmaxHeatmap, SumsToOneAndKeepsOrder) {
   PolarGrid l;
   l.at(3, 4) = 5.0f;
