@@ -329,6 +329,16 @@ HeatmapPredictorFactory WaypointSourceFromArgs(const EtpNavArgs& e) {
 
 namespace {
 
+// The models in `dir`, loaded once per process: the experiments build an agent for every run,
+// most of them on the same models (they are immutable and already shared by the workers).
+template <typename Models>
+const Models& LoadedOnce(const std::string& dir, Models (*load)(const std::string&)) {
+  static std::map<std::string, Models> loaded;
+  auto it = loaded.find(dir);
+  if (it == loaded.end()) it = loaded.emplace(dir, load(dir)).first;
+  return it->second;
+}
+
 // The waypoint source `--waypoints` resolves to (learned or geometric) for the agents that
 // propose waypoints; records the choice in a.resolved.
 HeatmapPredictorFactory ResolvedWaypointSource(EvalArgs& a) {
@@ -397,7 +407,7 @@ AgentFactory CandidateAgentByName(EvalArgs& a) {
   if (a.resolved.planner == "learned") {
     const std::string dir =
         a.etpnav.agent_model.empty() ? DefaultCandidateModelDir(a.agent) : a.etpnav.agent_model;
-    const CandidateAgentModels models = LoadCandidateAgentModels(dir);
+    const CandidateAgentModels models = LoadedOnce(dir, &LoadCandidateAgentModels);
     if (models.policy->config().architecture != a.agent) {
       ThrowInput(dir + "/" + kCandidatePolicyFile, "--agent-model",
                  "a " + models.policy->config().architecture + " policy, but --agent " + a.agent);
@@ -441,7 +451,7 @@ AgentFactory AgentByName(EvalArgs& a) {
   if (a.resolved.planner == "learned") {
     const std::string dir =
         a.etpnav.agent_model.empty() ? DefaultAgentModelDir() : a.etpnav.agent_model;
-    const LearnedAgentModels models = LoadLearnedAgentModels(dir);
+    const LearnedAgentModels models = LoadedOnce(dir, &LoadLearnedAgentModels);
     a.resolved.planner_dir = dir;
     for (const auto& p : models.planners()) {
       a.resolved.planner_vocab_sizes.push_back(p->config().vocab_size);
